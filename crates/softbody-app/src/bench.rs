@@ -1,0 +1,449 @@
+//! `softbody bench`: the thesis's performance test, headless, against the thesis's own C++ loop.
+//!
+//! Bodies of 2^10 … 2^20 particles on a square lattice, each particle displaced from its goal by the
+//! same pseudo-random offsets as `shared/bench/seed_step.cpp` (the thesis's settle loop, restated),
+//! stepped with the same constants (`a` = α = 0.02, `fp` = 1 − damping = 0.98, interval = h = 10).
+//! Each measurement is repeated after a warm-up; the median and the spread are reported, as
+//! particle-steps per second, and — with `--vs-seed` — as a ratio against the C++ loop compiled with
+//! `g++ -O2` and run at the same sizes and steps in the same run. Repetitions of every configuration
+//! and of the seed loop take turns, so that a busy moment of a shared machine slows all of them alike
+//! and the ratios stay fair.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+use std::time::Instant;
+
+use glam::Vec2;
+use serde::Serialize;
+use softbody::{Body, BodyBuilder, Deformation, Dim2, Mode, RestTolerance};
+use softbody_scene::write_atomic;
+
+/// Arguments of `softbody bench`.
+#[derive(Debug, clap::Args)]
+pub struct BenchArgs {
+    /// Particle counts, comma-separated; `2^k` is accepted. Default: 2^10, 2^11, …, 2^20.
+    #[arg(long, value_delimiter = ',')]
+    sizes: Vec<String>,
+    /// Modes: release, continuous (rigid), linear, quadratic (continuous, β 0.5).
+    #[arg(long, value_delimiter = ',', default_value = "release,continuous")]
+    modes: Vec<String>,
+    /// Thread counts to measure, comma-separated; `all` is every core. Default: 1 and all.
+    #[arg(long, value_delimiter = ',')]
+    threads: Vec<String>,
+    /// Timed repetitions per measurement (after one warm-up).
+    #[arg(long, default_value_t = 5)]
+    repeats: usize,
+    /// Steps per repetition (default: about 5·10^7 particle-steps, 50 to 1000 steps).
+    #[arg(long)]
+    steps: Option<u64>,
+    /// Also build and run the thesis's C++ settle loop (needs g++) and print our/seed ratios.
+    #[arg(long)]
+    vs_seed: bool,
+    /// Where seed_step.cpp is (default: shared/bench/seed_step.cpp beside or above the current folder).
+    #[arg(long)]
+    seed_source: Option<PathBuf>,
+    /// Print JSON instead of the table.
+    #[arg(long)]
+    json: bool,
+    /// Also write the JSON report to this file (atomically).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+const ALPHA: f32 = 0.02;
+const DAMPING: f32 = 0.02;
+const H: f32 = 10.0;
+const LATTICE: f32 = 8.0;
+const MAX_BENCH_PARTICLES: u64 = 1 << 24;
+
+#[derive(Debug, Serialize)]
+struct Machine {
+    cores: usize,
+    cpu: String,
+    os: String,
+}
+
+#[derive(Debug, Serialize)]
+struct Measurement {
+    particles: usize,
+    mode: String,
+    threads: usize,
+    steps: u64,
+    repeats: usize,
+    /// Median simulation steps per second.
+    steps_per_second: f64,
+    /// Median particle-steps per second.
+    particle_steps_per_second: f64,
+    /// Slowest and fastest repetition, particle-steps per second.
+    min_particle_steps_per_second: f64,
+    max_particle_steps_per_second: f64,
+    /// Heap bytes of the body's particle arrays per particle.
+    bytes_per_particle: f64,
+    /// our / seed particle-steps per second at this size, when the seed ran.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ratio_vs_seed: Option<f64>,
+}
+
+#[derive(Debug, Serialize)]
+struct SeedMeasurement {
+    particles: usize,
+    steps: u64,
+    particle_steps_per_second: f64,
+    min_particle_steps_per_second: f64,
+    max_particle_steps_per_second: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct Report {
+    machine: Machine,
+    alpha: f32,
+    damping: f32,
+    h: f32,
+    measurements: Vec<Measurement>,
+    seed: Vec<SeedMeasurement>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    seed_unavailable: Option<String>,
+    peak_memory_bytes: Option<u64>,
+}
+
+fn parse_size(s: &str) -> Result<usize, String> {
+    let s = s.trim();
+    let n = if let Some(k) = s.strip_prefix("2^") {
+        let k: u32 = k.parse().map_err(|_| format!("--sizes: {s:?} is not a size"))?;
+        if k >= 63 {
+            return Err(format!("--sizes: {s} is too large"));
+        }
+        1u64 << k
+    } else {
+        s.parse::<u64>().map_err(|_| format!("--sizes: {s:?} is not a whole number of particles"))?
+    };
+    if n == 0 {
+        return Err("--sizes: 0 particles is not a body".into());
+    }
+    if n > MAX_BENCH_PARTICLES {
+        return Err(format!("--sizes: {n} is over the limit of {MAX_BENCH_PARTICLES} particles"));
+    }
+    Ok(n as usize)
+}
+
+/// The seed's body: a square lattice of `n` goals, each particle displaced by the seed's LCG offsets.
+fn seed_lattice(n: usize) -> (Vec<Vec2>, Vec<Vec2>) {
+    let side = (n as f64).sqrt().ceil() as usize;
+    let mut seed: u32 = 12345;
+    let mut next = || {
+        seed = seed.wrapping_mul(1_103_515_245).wrapping_add(12345);
+        ((seed >> 16) % 1000) as f32 / 50.0 - 10.0
+    };
+    let mut goals = Vec::with_capacity(n);
+    let mut displaced = Vec::with_capacity(n);
+    for i in 0..n {
+        let g = Vec2::new((i % side) as f32 * LATTICE, (i / side) as f32 * LATTICE);
+        let d = Vec2::new(next(), next());
+        goals.push(g);
+        displaced.push(g + d);
+    }
+    (goals, displaced)
+}
+
+fn bench_body(n: usize, mode: &str) -> Result<(Body<Dim2>, Vec<Vec2>), String> {
+    let (goals, displaced) = seed_lattice(n);
+    let (sim_mode, deformation) = match mode {
+        "release" => (Mode::Release, Deformation::Rigid),
+        "continuous" => (Mode::Continuous, Deformation::Rigid),
+        "linear" => (Mode::Continuous, Deformation::Linear { beta: 0.5 }),
+        "quadratic" => (Mode::Continuous, Deformation::Quadratic { beta: 0.5 }),
+        other => return Err(format!("--modes: unknown mode {other:?} (known: release, continuous, linear, quadratic)")),
+    };
+    let body = BodyBuilder::points(goals)
+        .spacing(LATTICE)
+        .stiffness(ALPHA)
+        .damping(DAMPING)
+        .mode(sim_mode)
+        .deformation(deformation)
+        .rest_tolerance(RestTolerance { position: 1e-4, velocity: 1e-4 })
+        .build()
+        .map_err(|e| e.to_string())?;
+    Ok((body, displaced))
+}
+
+fn median_and_spread(mut v: Vec<f64>) -> (f64, f64, f64) {
+    v.sort_by(f64::total_cmp);
+    let mid = v.len() / 2;
+    let median = if v.len() % 2 == 1 { v[mid] } else { 0.5 * (v[mid - 1] + v[mid]) };
+    (median, v[0], v[v.len() - 1])
+}
+
+/// One timed repetition: reset the body to the displaced lattice, release, step. Returns
+/// particle-steps per second.
+fn repetition(body: &mut Body<Dim2>, displaced: &[Vec2], steps: u64, mode: &str) -> Result<f64, String> {
+    body.set_positions(displaced).map_err(|e| e.to_string())?;
+    body.release();
+    let t0 = Instant::now();
+    body.step_many(H, steps).map_err(|e| e.to_string())?;
+    let secs = t0.elapsed().as_secs_f64().max(1e-9);
+    if body.is_at_rest() {
+        return Err(format!(
+            "{} particles, {mode}: the body came to rest within {steps} steps; use fewer --steps",
+            body.len()
+        ));
+    }
+    Ok(body.len() as f64 * steps as f64 / secs)
+}
+
+fn find_seed_source(explicit: Option<&Path>) -> Option<PathBuf> {
+    if let Some(p) = explicit {
+        return Some(p.to_path_buf());
+    }
+    let mut candidates = Vec::new();
+    if let Ok(cwd) = std::env::current_dir() {
+        for dir in cwd.ancestors().take(4) {
+            candidates.push(dir.join("shared/bench/seed_step.cpp"));
+            candidates.push(dir.join("../shared/bench/seed_step.cpp"));
+        }
+    }
+    candidates.push(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/bench/seed_step.cpp"));
+    candidates.into_iter().find(|p| p.is_file())
+}
+
+fn build_seed(explicit: Option<&Path>) -> Result<PathBuf, String> {
+    let source = find_seed_source(explicit)
+        .ok_or("seed_step.cpp not found (looked for shared/bench/seed_step.cpp; pass --seed-source)")?;
+    if !source.is_file() {
+        return Err(format!("{}: not found", source.display()));
+    }
+    let exe = std::env::temp_dir().join(format!("softbody-seed-step-{}", std::process::id()));
+    let out = Command::new("g++")
+        .arg("-O2")
+        .arg("-o")
+        .arg(&exe)
+        .arg(&source)
+        .output()
+        .map_err(|e| format!("cannot run g++: {e}"))?;
+    if !out.status.success() {
+        return Err(format!("g++ failed on {}: {}", source.display(), String::from_utf8_lossy(&out.stderr)));
+    }
+    Ok(exe)
+}
+
+/// One run of the seed loop; returns its particle-steps per second.
+fn run_seed(exe: &Path, n: usize, steps: u64) -> Result<f64, String> {
+    let out = Command::new(exe)
+        .arg(n.to_string())
+        .arg(steps.to_string())
+        .output()
+        .map_err(|e| format!("cannot run the seed loop: {e}"))?;
+    let line = String::from_utf8_lossy(&out.stdout);
+    let v: serde_json::Value =
+        serde_json::from_str(line.trim()).map_err(|e| format!("the seed loop printed {line:?}: {e}"))?;
+    let done = v["steps"].as_u64().unwrap_or(0);
+    if done != steps {
+        return Err(format!("the seed loop stopped after {done} of {steps} steps"));
+    }
+    v["particle_steps_per_s"].as_f64().ok_or_else(|| "the seed loop printed no rate".to_string())
+}
+
+fn machine() -> Machine {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|s| s.trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown".into());
+    Machine {
+        cores: std::thread::available_parallelism().map_or(1, usize::from),
+        cpu,
+        os: std::env::consts::OS.to_string(),
+    }
+}
+
+fn peak_memory() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+fn fmt_rate(r: f64) -> String {
+    if r >= 1e9 {
+        format!("{:.2} G", r / 1e9)
+    } else if r >= 1e6 {
+        format!("{:.1} M", r / 1e6)
+    } else {
+        format!("{:.0} k", r / 1e3)
+    }
+}
+
+pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
+    let sizes: Vec<usize> = if args.sizes.is_empty() {
+        (10..=20).map(|k| 1usize << k).collect()
+    } else {
+        args.sizes.iter().map(|s| parse_size(s)).collect::<Result<_, _>>()?
+    };
+    if args.repeats == 0 {
+        return Err("--repeats: at least 1".into());
+    }
+    if let Some(out) = &args.out {
+        crate::cli::check_writable(out)?;
+    }
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    let mut threads: Vec<usize> = Vec::new();
+    let thread_args: Vec<String> = if args.threads.is_empty() {
+        vec!["1".into(), "all".into()]
+    } else {
+        args.threads.clone()
+    };
+    for t in &thread_args {
+        let t = if t == "all" {
+            cores
+        } else {
+            t.parse::<usize>()
+                .ok()
+                .filter(|&t| (1..=1024).contains(&t))
+                .ok_or_else(|| format!("--threads: {t:?} is not a thread count (1 to 1024, or all)"))?
+        };
+        if !threads.contains(&t) {
+            threads.push(t);
+        }
+    }
+    for m in &args.modes {
+        bench_body(1, m)?;
+    }
+    let steps_for = |n: usize| args.steps.unwrap_or_else(|| (50_000_000 / n as u64).clamp(50, 1000));
+
+    let (seed_exe, seed_unavailable) = if args.vs_seed {
+        match build_seed(args.seed_source.as_deref()) {
+            Ok(exe) => (Some(exe), None),
+            Err(e) => {
+                eprintln!("bench: cannot run the seed loop: {e}");
+                (None, Some(e))
+            }
+        }
+    } else {
+        (None, Some("not requested (--vs-seed)".to_string()))
+    };
+    let mut seed = Vec::new();
+    let mut measurements = Vec::new();
+    let pools = threads
+        .iter()
+        .map(|&t| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .map(|p| (t, p))
+                .map_err(|e| format!("cannot start {t} threads: {e}"))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    for &n in &sizes {
+        let steps = steps_for(n);
+        // Every configuration at this size, measured in turns: one repetition of each (the seed loop
+        // included) per round, so that a slow moment of the machine hits all of them alike.
+        let mut configs = Vec::new();
+        for (t, _) in &pools {
+            for mode in &args.modes {
+                let (body, displaced) = bench_body(n, mode)?;
+                configs.push((*t, mode.clone(), body, displaced, Vec::with_capacity(args.repeats)));
+            }
+        }
+        let mut seed_rates = Vec::with_capacity(args.repeats);
+        for round in 0..=args.repeats {
+            if let Some(exe) = &seed_exe {
+                let rate = run_seed(exe, n, steps)?;
+                if round > 0 {
+                    seed_rates.push(rate);
+                }
+            }
+            for (t, mode, body, displaced, rates) in &mut configs {
+                let pool = &pools.iter().find(|(pt, _)| pt == t).expect("pool per thread count").1;
+                let rate = pool.install(|| repetition(body, displaced, steps, mode))?;
+                if round > 0 {
+                    rates.push(rate);
+                }
+            }
+        }
+        let seed_rate = if seed_rates.is_empty() {
+            None
+        } else {
+            let (median, min, max) = median_and_spread(seed_rates);
+            seed.push(SeedMeasurement {
+                particles: n,
+                steps,
+                particle_steps_per_second: median,
+                min_particle_steps_per_second: min,
+                max_particle_steps_per_second: max,
+            });
+            Some(median)
+        };
+        for (t, mode, body, _, rates) in configs {
+            let (median, min, max) = median_and_spread(rates);
+            let m = Measurement {
+                particles: n,
+                mode,
+                threads: t,
+                steps,
+                repeats: args.repeats,
+                steps_per_second: median / n as f64,
+                particle_steps_per_second: median,
+                min_particle_steps_per_second: min,
+                max_particle_steps_per_second: max,
+                bytes_per_particle: body.heap_bytes() as f64 / n as f64,
+                ratio_vs_seed: seed_rate.map(|s| median / s),
+            };
+            if !args.json {
+                print_row(&m, seed_rate, measurements.is_empty());
+            }
+            measurements.push(m);
+        }
+    }
+    if let Some(exe) = &seed_exe {
+        let _ = std::fs::remove_file(exe);
+    }
+    let report = Report {
+        machine: machine(),
+        alpha: ALPHA,
+        damping: DAMPING,
+        h: H,
+        measurements,
+        seed,
+        seed_unavailable,
+        peak_memory_bytes: peak_memory(),
+    };
+    let json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())? + "\n";
+    if args.json {
+        print!("{json}");
+    } else {
+        let m = &report.machine;
+        println!("\nmachine: {} cores, {}; peak memory {:.1} MiB", m.cores, m.cpu, report.peak_memory_bytes.unwrap_or(0) as f64 / 1048576.0);
+        if let Some(why) = &report.seed_unavailable {
+            println!("seed loop: {why}");
+        }
+    }
+    if let Some(out) = &args.out {
+        write_atomic(out, json.as_bytes())?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn print_row(m: &Measurement, seed: Option<f64>, header: bool) {
+    if header {
+        println!(
+            "{:>9}  {:<10} {:>3}  {:>6}  {:>12}  {:>14}  {:>19}  {:>6}  {:>12}  {:>7}",
+            "particles", "mode", "thr", "steps", "steps/s", "particle-st/s", "spread (min–max)", "B/p", "seed p-st/s", "ratio"
+        );
+    }
+    println!(
+        "{:>9}  {:<10} {:>3}  {:>6}  {:>12.1}  {:>14}  {:>19}  {:>6.1}  {:>12}  {:>7}",
+        m.particles,
+        m.mode,
+        m.threads,
+        m.steps,
+        m.steps_per_second,
+        fmt_rate(m.particle_steps_per_second),
+        format!("{}–{}", fmt_rate(m.min_particle_steps_per_second), fmt_rate(m.max_particle_steps_per_second)),
+        m.bytes_per_particle,
+        seed.map_or("–".into(), fmt_rate),
+        m.ratio_vs_seed.map_or("–".into(), |r| format!("{r:.2}×")),
+    );
+}

@@ -1,0 +1,39 @@
+//! # softbody-scene
+//!
+//! Scenes: bodies, their deformations and a run, described in a JSON file (`docs/scene-format.md`),
+//! loaded with every value checked, run headless, and written out as a JSON result. The app, the
+//! command line, the tests and the benchmarks all read scenes through this crate, and the example
+//! scenes live in one folder, `scenes/` at the top of the repository.
+//!
+//! ```
+//! use softbody_scene::{Scene, RunOptions};
+//! let json = r#"{
+//!     "bodies": [{ "blueprint": { "builtin": "rectangle", "width": 6, "height": 4 },
+//!                  "origin": [256, 256],
+//!                  "drags": [{ "at": [271, 265], "by": [20, 10] }] }],
+//!     "until_rest": true
+//! }"#;
+//! let mut scene = Scene::from_json(json, None).unwrap();
+//! let result = scene.run(&RunOptions::default());
+//! assert!(result.bodies[0].at_rest);
+//! ```
+
+mod atomic;
+mod error;
+mod result;
+mod run;
+mod scene;
+mod spec;
+
+pub use atomic::write_atomic;
+pub use error::SceneError;
+pub use result::{BodyResult, BodyTrace, RunResult};
+pub use run::RunOptions;
+pub use scene::{Drag, Scene, Stop, read_blueprint_file};
+pub use spec::{BlueprintSpec, BodySpec, DragSpec, FalloffSpec, SceneSpec};
+
+/// The most steps one run may take (`steps` or `max_steps`).
+pub const MAX_STEPS: u64 = 100_000_000;
+
+/// The largest scene file accepted, in bytes (256 MiB: room for `positions` of a million particles).
+pub const MAX_SCENE_BYTES: u64 = 256 << 20;

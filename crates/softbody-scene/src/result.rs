@@ -1,0 +1,57 @@
+//! The result of a headless run, as written to JSON.
+
+use serde::{Deserialize, Serialize};
+
+/// What `softbody simulate` writes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunResult {
+    /// Steps run.
+    pub steps: u64,
+    /// `steps × dt`.
+    pub simulated_seconds: f64,
+    /// Whether every body is at rest at the end.
+    pub at_rest: bool,
+    /// One entry per body, in scene order.
+    pub bodies: Vec<BodyResult>,
+}
+
+/// One body's result.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BodyResult {
+    /// Particle count.
+    pub particles: usize,
+    /// Final positions `[x, y]`, in particle order (the blueprint read row by row from the top, or
+    /// the order of `points`).
+    pub positions: Vec<[f32; 2]>,
+    /// Whether the body is at rest at the end.
+    pub at_rest: bool,
+    /// The step at which it came to rest (counted from 1 at the first step of the run), or null.
+    pub rest_step: Option<u64>,
+    /// Translation of the pose fitted to the final positions: centre of mass − rest centre of mass.
+    pub translation: [f64; 2],
+    /// Rotation of that pose, radians, counter-clockwise, in (−π, π].
+    pub rotation: f64,
+    /// The final centre of mass.
+    pub centre_of_mass: [f64; 2],
+    /// Per-step trace, with `--trace`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trace: Option<BodyTrace>,
+}
+
+/// Per-step values of one body.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct BodyTrace {
+    /// `½ Σ m |v|²` after each step.
+    pub kinetic_energy: Vec<f64>,
+    /// The largest particle distance to its goal after each step.
+    pub max_goal_distance: Vec<f32>,
+}
+
+impl RunResult {
+    /// The result as pretty JSON.
+    pub fn to_json(&self) -> String {
+        let mut s = serde_json::to_string_pretty(self).expect("results always serialise");
+        s.push('\n');
+        s
+    }
+}

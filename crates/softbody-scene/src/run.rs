@@ -1,0 +1,66 @@
+//! Running a scene headless.
+
+use softbody::{Dim, Dim2};
+
+use crate::result::{BodyResult, BodyTrace, RunResult};
+use crate::scene::{Scene, Stop};
+
+/// Options of a headless run.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub struct RunOptions {
+    /// Record per-step kinetic energy and largest distance to goal of every body.
+    pub trace: bool,
+}
+
+impl Scene {
+    /// Runs the scene to its stop (steps, or rest) and returns the result. Deterministic: the same
+    /// scene gives bit-identical results.
+    pub fn run(&mut self, options: &RunOptions) -> RunResult {
+        self.run_with_progress(options, |_| {})
+    }
+
+    /// As [`Scene::run`], calling `progress(steps done)` after every step.
+    pub fn run_with_progress(&mut self, options: &RunOptions, mut progress: impl FnMut(u64)) -> RunResult {
+        let n = self.world.bodies().len();
+        let mut traces: Vec<BodyTrace> = vec![BodyTrace::default(); if options.trace { n } else { 0 }];
+        let limit = match self.stop {
+            Stop::Steps(s) => s,
+            Stop::UntilRest { max_steps } => max_steps,
+        };
+        let until_rest = matches!(self.stop, Stop::UntilRest { .. });
+        let mut steps = 0;
+        while steps < limit && !(until_rest && self.world.is_at_rest()) {
+            self.world.step().expect("the scene's dt was checked when it was built");
+            steps += 1;
+            if options.trace {
+                for (t, b) in traces.iter_mut().zip(self.world.bodies()) {
+                    t.kinetic_energy.push(b.kinetic_energy());
+                    t.max_goal_distance.push(b.max_goal_distance());
+                }
+            }
+            progress(steps);
+        }
+        let dt = self.world.dt();
+        let mut bodies = Vec::with_capacity(n);
+        for (i, body) in self.world.bodies_mut().iter_mut().enumerate() {
+            let pose = body.fit();
+            let translation = pose.centre - body.rest().centre();
+            bodies.push(BodyResult {
+                particles: body.len(),
+                positions: body.positions().iter().map(|p| [p.x, p.y]).collect(),
+                at_rest: body.is_at_rest(),
+                rest_step: body.rest_step(),
+                translation: [translation.x, translation.y],
+                rotation: Dim2::rotation_components(pose.rotation)[0],
+                centre_of_mass: [pose.centre.x, pose.centre.y],
+                trace: traces.get(i).cloned(),
+            });
+        }
+        RunResult {
+            steps,
+            simulated_seconds: steps as f64 * dt,
+            at_rest: self.world.is_at_rest(),
+            bodies,
+        }
+    }
+}

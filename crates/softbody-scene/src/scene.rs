@@ -1,0 +1,444 @@
+//! A checked, ready-to-run scene.
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec2;
+use softbody::params::{DT, PICK_RADIUS, SPACING};
+use softbody::{
+    Blueprint, Body, BodyBuilder, Builtin, Deformation, Dim2, Error, Falloff, Mode, RestTolerance,
+    RotationEstimator, World,
+};
+
+use crate::error::SceneError;
+use crate::spec::{BlueprintSpec, BodySpec, DragSpec, FalloffSpec, SceneSpec};
+use crate::{MAX_SCENE_BYTES, MAX_STEPS};
+
+/// When a run ends.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Stop {
+    /// After exactly this many steps.
+    Steps(u64),
+    /// When every body is at rest, or after `max_steps`.
+    UntilRest {
+        /// The cap.
+        max_steps: u64,
+    },
+}
+
+/// A drag as applied: which particle was grabbed.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Drag {
+    /// Body index.
+    pub body: usize,
+    /// The grabbed particle.
+    pub particle: usize,
+    /// The delta.
+    pub by: Vec2,
+    /// The falloff.
+    pub falloff: Falloff,
+}
+
+/// A scene, checked and built: bodies deformed by their `positions` and `drags` and, in the
+/// release mode, released; ready to [`run`](Scene::run).
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// The bodies on their clock.
+    pub world: World<Dim2>,
+    /// The simulation mode of every body.
+    pub mode: Mode,
+    /// When the run ends.
+    pub stop: Stop,
+    /// The drags that were applied.
+    pub drags: Vec<Drag>,
+    /// The scene's description, if any.
+    pub description: Option<String>,
+}
+
+fn core(location: impl Into<String>, e: Error) -> SceneError {
+    SceneError::at(location, e.to_string())
+}
+
+impl Scene {
+    /// Reads and builds a scene file. Blueprint `file`s are found relative to the scene's folder.
+    ///
+    /// # Errors
+    /// A [`SceneError`] naming the file and the field or line at fault.
+    pub fn load(path: &Path) -> Result<Self, SceneError> {
+        let shown = path.display().to_string();
+        let meta = std::fs::metadata(path)
+            .map_err(|e| SceneError::at("", format!("cannot read: {e}")).in_file(Some(&shown)))?;
+        if meta.len() > MAX_SCENE_BYTES {
+            return Err(SceneError::at(
+                "",
+                format!("the file is {} bytes, over the limit of {MAX_SCENE_BYTES}", meta.len()),
+            )
+            .in_file(Some(&shown)));
+        }
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| SceneError::at("", format!("cannot read: {e}")).in_file(Some(&shown)))?;
+        Self::from_json(&text, Some(path))
+    }
+
+    /// Builds a scene from JSON text. `file` is where the text came from (for messages, and as the
+    /// folder blueprint `file`s are relative to; the current folder when `None`).
+    ///
+    /// # Errors
+    /// A [`SceneError`] naming the field or line at fault.
+    pub fn from_json(text: &str, file: Option<&Path>) -> Result<Self, SceneError> {
+        let shown = file.map(|p| p.display().to_string());
+        let spec: SceneSpec = serde_json::from_str(text).map_err(|e| {
+            let message = e.to_string();
+            // serde_json ends its messages with " at line L column C"; put the place first.
+            let (what, place) = match message.rfind(" at line ") {
+                Some(i) => (message[..i].to_string(), message[i + 4..].to_string()),
+                None => (message.clone(), String::new()),
+            };
+            SceneError::at(place, what).in_file(shown.as_deref())
+        })?;
+        let base = file.and_then(Path::parent).map(Path::to_path_buf).unwrap_or_default();
+        Self::from_spec(&spec, &base).map_err(|e| e.in_file(shown.as_deref()))
+    }
+
+    /// Builds a scene from its parsed form. Blueprint `file`s are relative to `base`.
+    ///
+    /// # Errors
+    /// A [`SceneError`] naming the field at fault.
+    pub fn from_spec(spec: &SceneSpec, base: &Path) -> Result<Self, SceneError> {
+        let mode = match spec.mode.as_deref() {
+            None => Mode::Release,
+            Some(name) => Mode::from_name(name).ok_or_else(|| {
+                SceneError::at("mode", format!("unknown mode {name:?} (known: {})", Mode::NAMES.join(", ")))
+            })?,
+        };
+        let dt = DT.check(spec.dt.unwrap_or(DT.default)).map_err(|e| core("dt", e))?;
+        let stop = match (spec.steps, spec.until_rest) {
+            (Some(_), Some(true)) => {
+                return Err(SceneError::at("steps", "give either `steps` or `until_rest`, not both"));
+            }
+            (Some(steps), _) => {
+                if spec.max_steps.is_some() {
+                    return Err(SceneError::at("max_steps", "only used with `until_rest`"));
+                }
+                check_steps("steps", steps)?;
+                Stop::Steps(steps)
+            }
+            (None, Some(true)) => {
+                let max_steps = spec.max_steps.unwrap_or(100_000);
+                check_steps("max_steps", max_steps)?;
+                Stop::UntilRest { max_steps }
+            }
+            (None, _) => {
+                return Err(SceneError::at(
+                    "",
+                    "say how long to run: `\"steps\": N` or `\"until_rest\": true` (with optional `max_steps`)",
+                ));
+            }
+        };
+        let pick_radius = PICK_RADIUS
+            .check(spec.pick_radius.unwrap_or(PICK_RADIUS.default))
+            .map_err(|e| core("pick_radius", e))?;
+        if spec.bodies.is_empty() {
+            return Err(SceneError::at("bodies", "a scene needs at least one body"));
+        }
+        let mut world = World::new(f64::from(dt)).map_err(|e| core("dt", e))?;
+        let mut drags = Vec::new();
+        for (index, body_spec) in spec.bodies.iter().enumerate() {
+            let at = format!("bodies[{index}]");
+            let mut body = build_body(body_spec, mode, base, &at)?;
+            if let Some(positions) = &body_spec.positions {
+                let points = to_points(positions, &format!("{at}.positions"))?;
+                body.set_positions(&points).map_err(|e| core(format!("{at}.positions"), e))?;
+            }
+            for (k, drag) in body_spec.drags.iter().enumerate() {
+                let where_ = format!("{at}.drags[{k}]");
+                let applied = apply_drag(&mut body, drag, pick_radius, &where_)?;
+                drags.push(Drag { body: index, ..applied });
+            }
+            body.release();
+            world.add(body);
+        }
+        Ok(Self {
+            world,
+            mode,
+            stop,
+            drags,
+            description: spec.description.clone(),
+        })
+    }
+
+    /// The bodies.
+    pub fn bodies(&self) -> &[Body<Dim2>] {
+        self.world.bodies()
+    }
+}
+
+fn check_steps(field: &str, steps: u64) -> Result<(), SceneError> {
+    if steps > MAX_STEPS {
+        Err(SceneError::at(field, format!("{steps} is over the limit of {MAX_STEPS} steps")))
+    } else {
+        Ok(())
+    }
+}
+
+fn finite(v: f64, location: &str) -> Result<f32, SceneError> {
+    if v.is_finite() && v.abs() < 1e30 {
+        Ok(v as f32)
+    } else {
+        Err(SceneError::at(location, format!("{v} is not a finite coordinate")))
+    }
+}
+
+fn to_point(p: &[f64; 2], location: &str) -> Result<Vec2, SceneError> {
+    Ok(Vec2::new(finite(p[0], location)?, finite(p[1], location)?))
+}
+
+fn to_points(points: &[[f64; 2]], location: &str) -> Result<Vec<Vec2>, SceneError> {
+    points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| to_point(p, &format!("{location}[{i}]")))
+        .collect()
+}
+
+fn blueprint_builder(spec: &BlueprintSpec, base: &Path, at: &str) -> Result<BodyBuilder<Dim2>, SceneError> {
+    let given = [
+        spec.builtin.is_some(),
+        spec.grid.is_some(),
+        spec.file.is_some(),
+        spec.points.is_some(),
+    ]
+    .iter()
+    .filter(|&&b| b)
+    .count();
+    if given != 1 {
+        return Err(SceneError::at(
+            at,
+            "give exactly one of `builtin`, `grid`, `file` or `points`",
+        ));
+    }
+    let is_rectangle = spec.builtin.as_deref() == Some("rectangle");
+    if !is_rectangle && (spec.width.is_some() || spec.height.is_some()) {
+        return Err(SceneError::at(
+            format!("{at}.width"),
+            "`width` and `height` belong to `\"builtin\": \"rectangle\"` only",
+        ));
+    }
+    if let Some(name) = &spec.builtin {
+        let (w, h) = if is_rectangle {
+            let w = spec
+                .width
+                .ok_or_else(|| SceneError::at(format!("{at}.width"), "a rectangle needs `width`"))?;
+            let h = spec
+                .height
+                .ok_or_else(|| SceneError::at(format!("{at}.height"), "a rectangle needs `height`"))?;
+            (usize::try_from(w).unwrap_or(usize::MAX), usize::try_from(h).unwrap_or(usize::MAX))
+        } else {
+            (0, 0)
+        };
+        let builtin = Builtin::from_name(name, w, h).map_err(|e| core(format!("{at}.builtin"), e))?;
+        return BodyBuilder::builtin(builtin).map_err(|e| core(at, e));
+    }
+    if let Some(rows) = &spec.grid {
+        let bp = Blueprint::parse_lines(rows.iter().map(String::as_str)).map_err(|e| match e {
+            Error::Blueprint { line: Some(line), message } => {
+                SceneError::at(format!("{at}.grid[{}]", line - 1), message)
+            }
+            other => core(format!("{at}.grid"), other),
+        })?;
+        return Ok(BodyBuilder::blueprint(&bp));
+    }
+    if let Some(file) = &spec.file {
+        let path: PathBuf = base.join(file);
+        let shown = path.display().to_string();
+        let bp = read_blueprint_file(&path)
+            .map_err(|m| SceneError::at(format!("{at}.file"), format!("{shown}: {m}")))?;
+        return Ok(BodyBuilder::blueprint(&bp));
+    }
+    let points = spec.points.as_deref().unwrap_or_default();
+    if points.is_empty() {
+        return Err(SceneError::at(format!("{at}.points"), "no points: a body needs at least one"));
+    }
+    if points.len() > softbody::body::MAX_PARTICLES {
+        return Err(SceneError::at(
+            format!("{at}.points"),
+            format!("{} points, over the limit of {}", points.len(), softbody::body::MAX_PARTICLES),
+        ));
+    }
+    Ok(BodyBuilder::points(to_points(points, &format!("{at}.points"))?))
+}
+
+/// Reads a blueprint file: the message names the line at fault.
+///
+/// # Errors
+/// A message (without the path) for an unreadable, oversized or malformed file.
+pub fn read_blueprint_file(path: &Path) -> Result<Blueprint, String> {
+    let meta = std::fs::metadata(path).map_err(|e| format!("cannot read: {e}"))?;
+    if meta.len() > softbody::body::MAX_BLUEPRINT_BYTES as u64 {
+        return Err(format!(
+            "the file is {} bytes, over the limit of {}",
+            meta.len(),
+            softbody::body::MAX_BLUEPRINT_BYTES
+        ));
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"))?;
+    Blueprint::parse(&text).map_err(|e| match e {
+        Error::Blueprint { line: Some(line), message } => format!("line {line}: {message}"),
+        other => other.to_string(),
+    })
+}
+
+fn build_body(spec: &BodySpec, mode: Mode, base: &Path, at: &str) -> Result<Body<Dim2>, SceneError> {
+    let mut builder = blueprint_builder(&spec.blueprint, base, &format!("{at}.blueprint"))?;
+    let spacing = SPACING
+        .check(spec.spacing.unwrap_or(SPACING.default))
+        .map_err(|e| core(format!("{at}.spacing"), e))?;
+    builder = builder.spacing(spacing).mode(mode);
+    if let Some(o) = &spec.origin {
+        builder = builder.origin(to_point(o, &format!("{at}.origin"))?);
+    }
+    if let Some(masses) = &spec.masses {
+        let mut m = Vec::with_capacity(masses.len());
+        for (i, &w) in masses.iter().enumerate() {
+            if !(w.is_finite() && w > 0.0 && w < 1e30) {
+                return Err(SceneError::at(
+                    format!("{at}.masses[{i}]"),
+                    format!("{w} is not a positive finite mass"),
+                ));
+            }
+            m.push(w as f32);
+        }
+        builder = builder.masses(m);
+    }
+    let stiffness = softbody::params::STIFFNESS
+        .check(spec.stiffness.unwrap_or(softbody::params::STIFFNESS.default))
+        .map_err(|e| core(format!("{at}.stiffness"), e))?;
+    let damping = softbody::params::DAMPING
+        .check(spec.damping.unwrap_or(softbody::params::DAMPING.default))
+        .map_err(|e| core(format!("{at}.damping"), e))?;
+    let beta = spec.beta.unwrap_or(softbody::params::BETA.default);
+    let deformation = match spec.deformation.as_deref() {
+        None => {
+            if spec.beta.is_some() {
+                return Err(SceneError::at(format!("{at}.beta"), "`beta` needs `deformation` linear or quadratic"));
+            }
+            Deformation::Rigid
+        }
+        Some(name) => Deformation::from_name(name, beta).map_err(|e| match e {
+            Error::InvalidParameter { .. } => core(format!("{at}.beta"), e),
+            other => core(format!("{at}.deformation"), other),
+        })?,
+    };
+    let rotation = match spec.rotation.as_deref() {
+        None => RotationEstimator::Optimal,
+        Some(name) => RotationEstimator::from_name(name).ok_or_else(|| {
+            SceneError::at(
+                format!("{at}.rotation"),
+                format!("unknown estimator {name:?} (known: {})", RotationEstimator::NAMES.join(", ")),
+            )
+        })?,
+    };
+    let tolerance = RestTolerance::relative(
+        spacing,
+        spec.rest_position_tolerance
+            .unwrap_or(softbody::params::REST_POSITION_TOLERANCE.default),
+        spec.rest_velocity_tolerance
+            .unwrap_or(softbody::params::REST_VELOCITY_TOLERANCE.default),
+    )
+    .map_err(|e| match &e {
+        Error::InvalidParameter { name, .. } => core(format!("{at}.{name}"), e.clone()),
+        _ => core(at, e),
+    })?;
+    builder
+        .stiffness(stiffness)
+        .damping(damping)
+        .deformation(deformation)
+        .rotation(rotation)
+        .rest_tolerance(tolerance)
+        .build()
+        .map_err(|e| match e {
+            Error::LengthMismatch { .. } | Error::InvalidValue { .. } if spec.masses.is_some() => {
+                core(format!("{at}.masses"), e)
+            }
+            other => core(at, other),
+        })
+}
+
+fn falloff(spec: Option<&FalloffSpec>, at: &str) -> Result<Falloff, SceneError> {
+    let unknown = |name: &str| {
+        SceneError::at(
+            at,
+            format!("unknown falloff {name:?} (known: {})", Falloff::NAMES.join(", ")),
+        )
+    };
+    let f = match spec {
+        None => Falloff::default(),
+        Some(FalloffSpec::Name(name)) => match name.as_str() {
+            "individual" => Falloff::Individual,
+            "inverse_distance" => Falloff::default(),
+            "gaussian" => Falloff::gaussian(),
+            other => return Err(unknown(other)),
+        },
+        Some(FalloffSpec::WithParams(map)) => {
+            if map.len() != 1 {
+                return Err(SceneError::at(at, "name exactly one falloff, e.g. {\"gaussian\": {\"radius\": 20}}"));
+            }
+            let (name, params) = map.iter().next().expect("one entry");
+            let inner = format!("{at}.{name}");
+            match name.as_str() {
+                "individual" => {
+                    if params.length.is_some() || params.radius.is_some() {
+                        return Err(SceneError::at(inner, "`individual` takes no parameters"));
+                    }
+                    Falloff::Individual
+                }
+                "inverse_distance" => {
+                    if params.radius.is_some() {
+                        return Err(SceneError::at(format!("{inner}.radius"), "`inverse_distance` takes `length`"));
+                    }
+                    let length = softbody::params::FALLOFF_LENGTH
+                        .check(params.length.unwrap_or(softbody::params::FALLOFF_LENGTH.default))
+                        .map_err(|e| core(format!("{inner}.length"), e))?;
+                    Falloff::InverseDistance { length }
+                }
+                "gaussian" => {
+                    if params.length.is_some() {
+                        return Err(SceneError::at(format!("{inner}.length"), "`gaussian` takes `radius`"));
+                    }
+                    let radius = softbody::params::GAUSSIAN_RADIUS
+                        .check(params.radius.unwrap_or(softbody::params::GAUSSIAN_RADIUS.default))
+                        .map_err(|e| core(format!("{inner}.radius"), e))?;
+                    Falloff::Gaussian { radius }
+                }
+                other => return Err(unknown(other)),
+            }
+        }
+    };
+    Ok(f)
+}
+
+fn apply_drag(body: &mut Body<Dim2>, drag: &DragSpec, pick_radius: f32, at: &str) -> Result<Drag, SceneError> {
+    let point = to_point(&drag.at, &format!("{at}.at"))?;
+    let by = to_point(&drag.by, &format!("{at}.by"))?;
+    let falloff = falloff(drag.falloff.as_ref(), &format!("{at}.falloff"))?;
+    let particle = body.pick(point, pick_radius).ok_or_else(|| {
+        let nearest = body
+            .positions()
+            .iter()
+            .map(|p| p.distance(point))
+            .fold(f32::INFINITY, f32::min);
+        SceneError::at(
+            format!("{at}.at"),
+            format!(
+                "no particle within the pick radius {pick_radius} of [{}, {}] (the nearest is {nearest} away)",
+                drag.at[0], drag.at[1]
+            ),
+        )
+    })?;
+    body.drag(particle, by, falloff).map_err(|e| core(at, e))?;
+    Ok(Drag {
+        body: 0,
+        particle,
+        by,
+        falloff,
+    })
+}

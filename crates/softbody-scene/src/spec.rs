@@ -1,0 +1,141 @@
+//! The scene file as written: serde types, with every field documented in `docs/scene-format.md`.
+//!
+//! These mirror the JSON one to one and reject unknown fields. Values are checked when a
+//! [`Scene`](crate::Scene) is built from them, so that errors can name the field.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+/// A whole scene file.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneSpec {
+    /// The bodies, at least one.
+    pub bodies: Vec<BodySpec>,
+    /// `release` (default) or `continuous`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mode: Option<String>,
+    /// Step interval in seconds (default 0.1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt: Option<f64>,
+    /// Run exactly this many steps.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steps: Option<u64>,
+    /// Run until every body is at rest (or `max_steps`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub until_rest: Option<bool>,
+    /// Cap for `until_rest` (default 100 000).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_steps: Option<u64>,
+    /// How far from a particle a drag's `at` may be (default 12 world units).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pick_radius: Option<f64>,
+    /// A free-form description, ignored by the simulation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+}
+
+/// One body.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    /// Where the particles come from.
+    pub blueprint: BlueprintSpec,
+    /// Particle spacing in world units (default 6).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spacing: Option<f64>,
+    /// Rest centre of mass (default `[0, 0]` for grids; points stay where they are).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub origin: Option<[f64; 2]>,
+    /// Per-particle masses, in particle order.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub masses: Option<Vec<f64>>,
+    /// Stiffness α in (0, 1].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<f64>,
+    /// Damping in [0, 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping: Option<f64>,
+    /// `rigid` (default), `linear` or `quadratic`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deformation: Option<String>,
+    /// β in [0, 1] for the linear and quadratic modes (default 0.5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beta: Option<f64>,
+    /// `optimal` (default) or `average_angle`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotation: Option<String>,
+    /// Current (deformed) positions, one per particle, overriding the rest positions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub positions: Option<Vec<[f64; 2]>>,
+    /// Drags applied in order after `positions`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub drags: Vec<DragSpec>,
+    /// Rest position tolerance, × spacing (default 1e-3).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rest_position_tolerance: Option<f64>,
+    /// Rest velocity tolerance, × spacing per second (default 1e-3).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rest_velocity_tolerance: Option<f64>,
+}
+
+/// Where a body's particles come from: exactly one of `builtin`, `grid`, `file`, `points`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BlueprintSpec {
+    /// `rectangle` (with `width`, `height`), `human`, `glass`, `glass_hollow`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub builtin: Option<String>,
+    /// Rectangle columns.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width: Option<u64>,
+    /// Rectangle rows.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub height: Option<u64>,
+    /// Rows of the text format, one string per row.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grid: Option<Vec<String>>,
+    /// A blueprint file, relative to the scene file's folder.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// Explicit rest positions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub points: Option<Vec<[f64; 2]>>,
+}
+
+/// One drag: grab the particle nearest `at`, move it by `by`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DragSpec {
+    /// Where the grab happens, world units.
+    pub at: [f64; 2],
+    /// How far the grabbed particle moves.
+    pub by: [f64; 2],
+    /// How the others follow (default `inverse_distance` with L = 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub falloff: Option<FalloffSpec>,
+}
+
+/// A falloff: a name (`"individual"`, `"inverse_distance"`, `"gaussian"`) or an object naming one
+/// with its parameter (`{"gaussian": {"radius": 20}}`, `{"inverse_distance": {"length": 2}}`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged, expecting = "a falloff name (\"individual\", \"inverse_distance\", \"gaussian\") or an object like {\"gaussian\": {\"radius\": 20}}")]
+pub enum FalloffSpec {
+    /// Just the name, default parameter.
+    Name(String),
+    /// Name → parameters.
+    WithParams(BTreeMap<String, FalloffParams>),
+}
+
+/// A falloff's parameter.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FalloffParams {
+    /// `inverse_distance`: L, world units.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length: Option<f64>,
+    /// `gaussian`: r, world units.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+}

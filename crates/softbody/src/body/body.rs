@@ -1,0 +1,580 @@
+//! The body: particles, their rest shape, and the step that springs them back.
+//!
+//! # Design
+//!
+//! Particle data is struct-of-arrays, split by how hot it is:
+//!
+//! * **hot**, touched every step: `positions`, `velocities`, `goals` — one `Vec<D::Vector>` each
+//!   (8 bytes per particle per array in 2D);
+//! * **warm**, read by every fit: the rest offsets (and masses, when not uniform) in [`RestShape`];
+//! * **cold**, per body: parameters, the fitted [`Pose`], the state, stage timers, scratch space.
+//!
+//! A 2D body of uniform mass costs 32 bytes per particle. [`Body::step`] runs named stages
+//! ([`Stage`]): *fit* and *goals* (every step in [`Mode::Continuous`], once per release in
+//! [`Mode::Release`]), then *integrate*, which also counts the particles not yet at rest. A step
+//! allocates nothing once the body has stepped once.
+
+use crate::body::RestShape;
+use crate::dim::Dim;
+use crate::drag::Falloff;
+use crate::dynamics::{Integrator, Mode, RestTolerance, integrate, integrate_many};
+use crate::error::Error;
+use crate::params::{BETA, DAMPING, DT, STIFFNESS};
+use crate::shape::{Deformation, FitScratch, Pose, RotationEstimator, fit_pose, goal_bias, write_goals};
+use crate::stats::{Stage, StageTimer, StepStats};
+
+/// What a body is doing.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
+pub enum BodyState {
+    /// Release mode, before [`Body::release`] or after a drag: particles stay where they are put.
+    Deforming,
+    /// Moving towards the goals.
+    Moving,
+    /// Every particle within the rest tolerances of its goal since step `step` (the body's step
+    /// count when it came to rest). In the release mode nothing moves until the next drag.
+    AtRest {
+        /// The step count at which the body came to rest.
+        step: u64,
+    },
+}
+
+/// An elastic body of particles, simulated by shape matching.
+///
+/// Build one with [`BodyBuilder`](crate::BodyBuilder). The thesis's interaction is [`Body::pick`],
+/// [`Body::drag`], [`Body::release`], then [`Body::step`] until [`Body::is_at_rest`].
+///
+/// ```
+/// use softbody::{BodyBuilder, Builtin, Falloff, Dim2};
+/// let mut body = BodyBuilder::builtin(Builtin::Rectangle { width: 8, height: 4 }).unwrap().build().unwrap();
+/// let corner = body.pick([-21.0, 9.0].into(), 10.0).unwrap();
+/// body.drag(corner, [30.0, 10.0].into(), Falloff::default()).unwrap();
+/// body.release();
+/// while !body.is_at_rest() {
+///     body.step(0.1).unwrap();
+/// }
+/// // Back in its rest shape, at a rigid pose.
+/// let rest = body.rest();
+/// let pose = body.pose();
+/// for (i, &x) in body.positions().iter().enumerate() {
+///     assert!((x - pose.goal(rest, rest.offsets()[i])).length() < 0.01);
+/// }
+/// ```
+#[derive(Clone, Debug)]
+pub struct Body<D: Dim> {
+    // Hot.
+    positions: Vec<D::Vector>,
+    velocities: Vec<D::Vector>,
+    goals: Vec<D::Vector>,
+    // Warm.
+    rest: RestShape<D>,
+    // Cold.
+    spacing: f32,
+    stiffness: f32,
+    damping: f32,
+    acceleration: D::Vector,
+    deformation: Deformation,
+    rotation: RotationEstimator,
+    mode: Mode,
+    tolerance: RestTolerance,
+    state: BodyState,
+    pose: Pose<D>,
+    goal_bias: D::Vector,
+    steps: u64,
+    stats: StepStats,
+    scratch: FitScratch<D>,
+    /// Positions and velocities at the start of a batch of [`Body::step_many`], to redo the batch's
+    /// end one step at a time when the body comes to rest inside it.
+    snapshot: Vec<D::Vector>,
+}
+
+impl<D: Dim> Body<D> {
+    pub(crate) fn from_rest(rest: RestShape<D>, spacing: f32, tolerance: RestTolerance) -> Self {
+        let n = rest.len();
+        let positions: Vec<D::Vector> = (0..n).map(|i| rest.position(i)).collect();
+        let pose = Pose::identity(rest.centre());
+        Self {
+            goals: positions.clone(),
+            positions,
+            velocities: vec![D::zero(); n],
+            rest,
+            spacing,
+            stiffness: STIFFNESS.default_f32(),
+            damping: DAMPING.default_f32(),
+            acceleration: D::zero(),
+            deformation: Deformation::default(),
+            rotation: RotationEstimator::default(),
+            mode: Mode::default(),
+            tolerance,
+            state: BodyState::AtRest { step: 0 },
+            pose,
+            goal_bias: D::zero(),
+            steps: 0,
+            stats: StepStats::default(),
+            scratch: FitScratch::default(),
+            snapshot: Vec::new(),
+        }
+    }
+
+    /// Number of particles (at least 1).
+    pub fn len(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// Always false: a body has at least one particle.
+    pub fn is_empty(&self) -> bool {
+        self.positions.is_empty()
+    }
+
+    /// Current positions, in particle order.
+    pub fn positions(&self) -> &[D::Vector] {
+        &self.positions
+    }
+
+    /// Current velocities, in world units per second.
+    pub fn velocities(&self) -> &[D::Vector] {
+        &self.velocities
+    }
+
+    /// Goal positions of the last fit.
+    pub fn goals(&self) -> &[D::Vector] {
+        &self.goals
+    }
+
+    /// The rest shape.
+    pub fn rest(&self) -> &RestShape<D> {
+        &self.rest
+    }
+
+    /// The pose of the last fit (at release, or at the last step in the continuous mode).
+    pub fn pose(&self) -> &Pose<D> {
+        &self.pose
+    }
+
+    /// What the body is doing.
+    pub fn state(&self) -> BodyState {
+        self.state
+    }
+
+    /// True when at rest.
+    pub fn is_at_rest(&self) -> bool {
+        matches!(self.state, BodyState::AtRest { .. })
+    }
+
+    /// The step count at which the body came to rest, if it is at rest.
+    pub fn rest_step(&self) -> Option<u64> {
+        match self.state {
+            BodyState::AtRest { step } => Some(step),
+            _ => None,
+        }
+    }
+
+    /// Steps taken so far.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Stage timers.
+    pub fn stats(&self) -> &StepStats {
+        &self.stats
+    }
+
+    /// Particle spacing (the scale of the rest tolerances).
+    pub fn spacing(&self) -> f32 {
+        self.spacing
+    }
+
+    /// Stiffness α.
+    pub fn stiffness(&self) -> f32 {
+        self.stiffness
+    }
+
+    /// Sets the stiffness α, in (0, 1] ([`STIFFNESS`]).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] outside the range; the body is unchanged.
+    pub fn set_stiffness(&mut self, stiffness: f32) -> Result<(), Error> {
+        self.stiffness = STIFFNESS.check(f64::from(stiffness))?;
+        Ok(())
+    }
+
+    /// Damping.
+    pub fn damping(&self) -> f32 {
+        self.damping
+    }
+
+    /// Sets the damping, in [0, 1) ([`DAMPING`]).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] outside the range; the body is unchanged.
+    pub fn set_damping(&mut self, damping: f32) -> Result<(), Error> {
+        self.damping = DAMPING.check(f64::from(damping))?;
+        Ok(())
+    }
+
+    /// The uniform acceleration applied to every particle (`f/m` of the integrator), world units/s².
+    pub fn acceleration(&self) -> D::Vector {
+        self.acceleration
+    }
+
+    /// Sets a uniform acceleration (gravity, say). Zero by default.
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] for a non-finite vector; the body is unchanged.
+    pub fn set_acceleration(&mut self, acceleration: D::Vector) -> Result<(), Error> {
+        if !D::is_finite(acceleration) {
+            return Err(Error::InvalidValue {
+                what: "acceleration".into(),
+                index: 0,
+                message: "not a finite vector".into(),
+            });
+        }
+        self.acceleration = acceleration;
+        Ok(())
+    }
+
+    /// The deformation mode.
+    pub fn deformation(&self) -> Deformation {
+        self.deformation
+    }
+
+    /// Sets the deformation mode. Takes effect at the next fit.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for β outside [0, 1]; the body is unchanged.
+    pub fn set_deformation(&mut self, deformation: Deformation) -> Result<(), Error> {
+        BETA.check(f64::from(deformation.beta()))?;
+        self.deformation = deformation;
+        Ok(())
+    }
+
+    /// The rotation estimator.
+    pub fn rotation_estimator(&self) -> RotationEstimator {
+        self.rotation
+    }
+
+    /// Sets the rotation estimator. Takes effect at the next fit.
+    pub fn set_rotation_estimator(&mut self, rotation: RotationEstimator) {
+        self.rotation = rotation;
+    }
+
+    /// The simulation mode.
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// Sets the simulation mode. Switching to continuous sets the body moving; switching to release
+    /// leaves it where it is, deforming, until the next [`Body::release`].
+    pub fn set_mode(&mut self, mode: Mode) {
+        if mode != self.mode {
+            self.mode = mode;
+            self.state = match mode {
+                Mode::Continuous => BodyState::Moving,
+                Mode::Release => BodyState::Deforming,
+            };
+        }
+    }
+
+    /// The rest tolerances.
+    pub fn rest_tolerance(&self) -> RestTolerance {
+        self.tolerance
+    }
+
+    /// Sets the rest tolerances (world units and world units per second).
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] when either is not positive and finite.
+    pub fn set_rest_tolerance(&mut self, tolerance: RestTolerance) -> Result<(), Error> {
+        for (i, v) in [tolerance.position, tolerance.velocity].into_iter().enumerate() {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::InvalidValue {
+                    what: "rest tolerance".into(),
+                    index: i,
+                    message: format!("{v} is not a positive finite tolerance"),
+                });
+            }
+        }
+        self.tolerance = tolerance;
+        Ok(())
+    }
+
+    /// Replaces the current positions (a deformed body), keeping velocities.
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`] or [`Error::InvalidValue`] (a non-finite point, named by index);
+    /// the body is unchanged.
+    pub fn set_positions(&mut self, positions: &[D::Vector]) -> Result<(), Error> {
+        if positions.len() != self.len() {
+            return Err(Error::LengthMismatch {
+                what: "positions".into(),
+                expected: self.len(),
+                got: positions.len(),
+            });
+        }
+        if let Some(i) = positions.iter().position(|&p| !D::is_finite(p)) {
+            return Err(Error::InvalidValue {
+                what: "positions".into(),
+                index: i,
+                message: "not a finite point".into(),
+            });
+        }
+        self.positions.copy_from_slice(positions);
+        self.touched();
+        Ok(())
+    }
+
+    /// Puts every particle back at its rest position with zero velocity: the body as built.
+    pub fn reset(&mut self) {
+        for (i, p) in self.positions.iter_mut().enumerate() {
+            *p = self.rest.position(i);
+        }
+        self.velocities.fill(D::zero());
+        self.goals.copy_from_slice(&self.positions);
+        self.pose = Pose::identity(self.rest.centre());
+        self.goal_bias = D::zero();
+        self.state = BodyState::AtRest { step: self.steps };
+    }
+
+    /// The particle nearest `point` within `radius` (ties go to the lower index), or `None`.
+    pub fn pick(&self, point: D::Vector, radius: f32) -> Option<usize> {
+        let r2 = radius * radius;
+        let mut best: Option<(usize, f32)> = None;
+        for (i, &p) in self.positions.iter().enumerate() {
+            let d2 = D::length_squared(p - point);
+            if d2 <= r2 && best.is_none_or(|(_, b)| d2 < b) {
+                best = Some((i, d2));
+            }
+        }
+        best.map(|(i, _)| i)
+    }
+
+    /// Drags `particle` by `delta`; every other particle moves by `delta × falloff(d)` with `d` its
+    /// rest distance to `particle`. In the release mode this stops a settle: velocities are zeroed and
+    /// the body is deforming until the next [`Body::release`]. Many drags in a row build one
+    /// deformation.
+    ///
+    /// # Errors
+    /// [`Error::NoSuchParticle`], [`Error::InvalidValue`] for a non-finite delta, or the falloff's
+    /// own validation error; the body is unchanged.
+    pub fn drag(&mut self, particle: usize, delta: D::Vector, falloff: Falloff) -> Result<(), Error> {
+        if particle >= self.len() {
+            return Err(Error::NoSuchParticle {
+                index: particle,
+                count: self.len(),
+            });
+        }
+        if !D::is_finite(delta) {
+            return Err(Error::InvalidValue {
+                what: "drag delta".into(),
+                index: 0,
+                message: "not a finite vector".into(),
+            });
+        }
+        falloff.validate()?;
+        let offsets = self.rest.offsets();
+        let grabbed = offsets[particle];
+        match falloff {
+            Falloff::Individual => self.positions[particle] += delta,
+            _ => {
+                for (p, &q) in self.positions.iter_mut().zip(offsets) {
+                    let d = D::length_squared(q - grabbed).sqrt();
+                    *p += delta * falloff.factor(d);
+                }
+            }
+        }
+        self.touched();
+        Ok(())
+    }
+
+    /// After particles were moved by hand: a release-mode body stops and deforms; a continuous one
+    /// keeps moving.
+    fn touched(&mut self) {
+        match self.mode {
+            Mode::Release => {
+                self.velocities.fill(D::zero());
+                self.state = BodyState::Deforming;
+            }
+            Mode::Continuous => self.state = BodyState::Moving,
+        }
+    }
+
+    /// Fits the pose of the current positions without changing the body's goals or state.
+    pub fn fit(&mut self) -> Pose<D> {
+        fit_pose(
+            &self.positions,
+            &self.rest,
+            self.rotation,
+            self.deformation,
+            &self.pose,
+            &mut self.scratch,
+        )
+    }
+
+    /// The thesis's `s`: fits the pose of the deformed body, fixes the goals, zeroes the velocities
+    /// and starts settling. In the continuous mode it only zeroes the velocities and refits.
+    pub fn release(&mut self) {
+        self.pose = self.fit();
+        self.goal_bias = write_goals(&self.pose, &self.rest, &mut self.goals, &mut self.scratch);
+        self.velocities.fill(D::zero());
+        self.state = BodyState::Moving;
+    }
+
+    /// Advances the body by one step of `h` seconds.
+    ///
+    /// In the release mode a body that is deforming or at rest does not move (the step still
+    /// counts). Afterwards [`Body::state`] tells whether the body is at rest.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] when `h` is outside [`DT`]'s range; the body is unchanged.
+    pub fn step(&mut self, h: f32) -> Result<(), Error> {
+        let h = DT.check(f64::from(h))?;
+        let mut timer = StageTimer::start();
+        self.steps += 1;
+        let active = match self.mode {
+            Mode::Release => self.state == BodyState::Moving,
+            Mode::Continuous => true,
+        };
+        if !active {
+            let n = self.len();
+            timer.finish(&mut self.stats, n);
+            return Ok(());
+        }
+        let tol = self.tolerance;
+        let mut k = Integrator::new::<D>(
+            1.0 - self.damping,
+            self.stiffness / h,
+            h,
+            self.acceleration * h + self.goal_bias * (self.stiffness / h),
+            tol.position,
+            tol.velocity,
+        );
+        let moving = if self.mode == Mode::Continuous {
+            self.pose = self.fit();
+            timer.end(Stage::Fit);
+            if self.pose.quadratic.is_some() {
+                self.goal_bias = write_goals(&self.pose, &self.rest, &mut self.goals, &mut self.scratch);
+                k = k.with_accel_h::<D>(self.acceleration * h + self.goal_bias * (self.stiffness / h));
+                timer.end(Stage::Goals);
+                integrate::<D>(&mut self.positions, &mut self.velocities, &self.goals, &mut [], &k)
+            } else {
+                // Goals are computed inside the integration pass (see `dynamics::integrate`).
+                self.goal_bias = goal_bias(&self.pose, &self.rest);
+                k = k
+                    .with_accel_h::<D>(self.acceleration * h + self.goal_bias * (self.stiffness / h))
+                    .with_goals::<D>(self.pose.linear, D::narrow(self.pose.centre));
+                integrate::<D>(
+                    &mut self.positions,
+                    &mut self.velocities,
+                    self.rest.offsets(),
+                    &mut self.goals,
+                    &k,
+                )
+            }
+        } else {
+            integrate::<D>(&mut self.positions, &mut self.velocities, &self.goals, &mut [], &k)
+        };
+        timer.end(Stage::Integrate);
+        self.state = match (moving, self.state) {
+            (false, BodyState::AtRest { step }) => BodyState::AtRest { step },
+            (false, _) => BodyState::AtRest { step: self.steps },
+            (true, _) => BodyState::Moving,
+        };
+        if self.mode == Mode::Release && self.is_at_rest() {
+            // The settle is over: what velocity is left is below the tolerance; the body stops.
+            self.velocities.fill(D::zero());
+        }
+        let n = self.len();
+        timer.finish(&mut self.stats, n);
+        Ok(())
+    }
+
+    /// Advances the body by `n` steps of `h` seconds: the same result, bit for bit, as `n` calls of
+    /// [`Body::step`], but faster in the release mode, where the goals are fixed and each particle
+    /// moves on its own: particles are stepped in cache-sized chunks, up to 64 steps at a time (see
+    /// `dynamics::integrate`). Stops early only where `step` would stop moving the body (at rest in
+    /// the release mode); the step count still advances by `n`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] when `h` is outside [`DT`]'s range; the body is unchanged.
+    pub fn step_many(&mut self, h: f32, n: u64) -> Result<(), Error> {
+        let h = DT.check(f64::from(h))?;
+        let mut left = n;
+        while left > 0 {
+            if self.mode != Mode::Release || self.state != BodyState::Moving || left < 4 {
+                self.step(h)?;
+                left -= 1;
+                continue;
+            }
+            let batch = left.min(64) as u32;
+            let mut timer = StageTimer::start();
+            let tol = self.tolerance;
+            let k = Integrator::new::<D>(
+                1.0 - self.damping,
+                self.stiffness / h,
+                h,
+                self.acceleration * h + self.goal_bias * (self.stiffness / h),
+                tol.position,
+                tol.velocity,
+            );
+            self.snapshot.clear();
+            self.snapshot.extend_from_slice(&self.positions);
+            self.snapshot.extend_from_slice(&self.velocities);
+            let mask = integrate_many::<D>(&mut self.positions, &mut self.velocities, &self.goals, &k, batch);
+            timer.end(Stage::Integrate);
+            let full = if batch == 64 { u64::MAX } else { (1u64 << batch) - 1 };
+            if mask & full == full {
+                // Moving after every step of the batch.
+                self.steps += u64::from(batch);
+                left -= u64::from(batch);
+                let count = self.len();
+                timer.finish_many(&mut self.stats, count, u64::from(batch));
+                continue;
+            }
+            // At rest after step `first_rest` of the batch: go back and take the steps up to it
+            // one at a time, which leaves exactly the state `step` would.
+            let first_rest = (!mask & full).trailing_zeros();
+            let n_particles = self.len();
+            self.positions.copy_from_slice(&self.snapshot[..n_particles]);
+            self.velocities.copy_from_slice(&self.snapshot[n_particles..]);
+            for _ in 0..=first_rest {
+                self.step(h)?;
+            }
+            left -= u64::from(first_rest) + 1;
+        }
+        Ok(())
+    }
+
+    /// Kinetic energy `½ Σ m |v|²`.
+    pub fn kinetic_energy(&self) -> f64 {
+        let mut e = 0.0;
+        for (i, &v) in self.velocities.iter().enumerate() {
+            e += f64::from(self.rest.mass(i)) * f64::from(D::length_squared(v));
+        }
+        0.5 * e
+    }
+
+    /// The largest distance of a particle from its goal.
+    pub fn max_goal_distance(&self) -> f32 {
+        self.positions
+            .iter()
+            .zip(&self.goals)
+            .map(|(&x, &g)| D::length_squared(g - x))
+            .fold(0.0f32, f32::max)
+            .sqrt()
+    }
+
+    /// The current centre of mass.
+    pub fn centre_of_mass(&self) -> D::DVector {
+        let mut sum = D::widen(D::zero());
+        for (i, &x) in self.positions.iter().enumerate() {
+            sum += D::widen(x) * f64::from(self.rest.mass(i));
+        }
+        sum * (1.0 / self.rest.total_mass())
+    }
+
+    /// Heap bytes held by the particle arrays (hot and warm).
+    pub fn heap_bytes(&self) -> usize {
+        let v = std::mem::size_of::<D::Vector>();
+        (self.positions.capacity() + self.velocities.capacity() + self.goals.capacity()) * v
+            + self.rest.heap_bytes()
+    }
+}

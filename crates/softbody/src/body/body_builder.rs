@@ -1,0 +1,201 @@
+//! Building bodies from blueprints or point sets.
+
+use crate::body::{Blueprint, Body, Builtin, MAX_PARTICLES, RestShape};
+use crate::dim::{Dim, Dim2};
+use crate::dynamics::{Mode, RestTolerance};
+use crate::error::Error;
+use crate::params::{DAMPING, SPACING, STIFFNESS};
+use crate::shape::{Deformation, RotationEstimator};
+
+/// Describes a body before it is built: its particles, masses, placement and parameters.
+///
+/// ```
+/// use softbody::{BodyBuilder, Builtin, Mode};
+/// let body = BodyBuilder::builtin(Builtin::Human)
+///     .unwrap()
+///     .spacing(6.0)
+///     .origin([256.0, 256.0])
+///     .mode(Mode::Release)
+///     .build()
+///     .unwrap();
+/// assert_eq!(body.len(), Builtin::Human.blueprint().unwrap().particle_count());
+/// ```
+#[derive(Clone, Debug)]
+pub struct BodyBuilder<D: Dim> {
+    source: Source<D>,
+    spacing: f32,
+    origin: Option<D::Vector>,
+    masses: Option<Vec<f32>>,
+    stiffness: f32,
+    damping: f32,
+    deformation: Deformation,
+    rotation: RotationEstimator,
+    mode: Mode,
+    tolerance: Option<RestTolerance>,
+}
+
+#[derive(Clone, Debug)]
+enum Source<D: Dim> {
+    /// Grid points around the grid centre, scaled by the spacing at build time.
+    Grid(Vec<[f32; 2]>),
+    /// Explicit rest positions in world units.
+    Points(Vec<D::Vector>),
+}
+
+impl BodyBuilder<Dim2> {
+    /// A 2D body from a blueprint: one particle per set cell, `spacing` apart, rows going down the
+    /// screen (world y up; see [`Blueprint::points`]).
+    pub fn blueprint(blueprint: &Blueprint) -> Self {
+        Self::with_source(Source::Grid(blueprint.points(1.0)))
+    }
+
+    /// A 2D body from a built-in blueprint.
+    ///
+    /// # Errors
+    /// As [`Builtin::blueprint`].
+    pub fn builtin(builtin: Builtin) -> Result<Self, Error> {
+        Ok(Self::blueprint(&builtin.blueprint()?))
+    }
+}
+
+impl<D: Dim> BodyBuilder<D> {
+    /// A body whose rest positions are exactly `points` (in world units; [`BodyBuilder::origin`]
+    /// can still move them). Any point set works: one point, points on a line, repeated points.
+    pub fn points(points: Vec<D::Vector>) -> Self {
+        Self::with_source(Source::Points(points))
+    }
+
+    fn with_source(source: Source<D>) -> Self {
+        Self {
+            source,
+            spacing: SPACING.default_f32(),
+            origin: None,
+            masses: None,
+            stiffness: STIFFNESS.default_f32(),
+            damping: DAMPING.default_f32(),
+            deformation: Deformation::default(),
+            rotation: RotationEstimator::default(),
+            mode: Mode::default(),
+            tolerance: None,
+        }
+    }
+
+    /// Particle spacing in world units ([`SPACING`]). For a point set it does not move the points;
+    /// it sets the scale of the rest tolerances.
+    pub fn spacing(mut self, spacing: f32) -> Self {
+        self.spacing = spacing;
+        self
+    }
+
+    /// Where the rest centre of mass goes. A blueprint body is centred on the origin of the world
+    /// by default; a point set stays where its points are.
+    pub fn origin(mut self, origin: impl Into<D::Vector>) -> Self {
+        self.origin = Some(origin.into());
+        self
+    }
+
+    /// Per-particle masses, in particle order (uniform when not given).
+    pub fn masses(mut self, masses: Vec<f32>) -> Self {
+        self.masses = Some(masses);
+        self
+    }
+
+    /// Stiffness α ([`STIFFNESS`]).
+    pub fn stiffness(mut self, stiffness: f32) -> Self {
+        self.stiffness = stiffness;
+        self
+    }
+
+    /// Damping ([`DAMPING`]).
+    pub fn damping(mut self, damping: f32) -> Self {
+        self.damping = damping;
+        self
+    }
+
+    /// Deformation mode.
+    pub fn deformation(mut self, deformation: Deformation) -> Self {
+        self.deformation = deformation;
+        self
+    }
+
+    /// Rotation estimator.
+    pub fn rotation(mut self, rotation: RotationEstimator) -> Self {
+        self.rotation = rotation;
+        self
+    }
+
+    /// Simulation mode.
+    pub fn mode(mut self, mode: Mode) -> Self {
+        self.mode = mode;
+        self
+    }
+
+    /// Rest tolerances in world units (default: [`RestTolerance::for_spacing`]).
+    pub fn rest_tolerance(mut self, tolerance: RestTolerance) -> Self {
+        self.tolerance = Some(tolerance);
+        self
+    }
+
+    /// Builds the body, at rest in its rest shape.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a parameter out of range, [`Error::EmptyBody`],
+    /// [`Error::TooLarge`] past [`MAX_PARTICLES`], or the errors of [`RestShape::new`].
+    pub fn build(self) -> Result<Body<D>, Error> {
+        let spacing = SPACING.check(f64::from(self.spacing))?;
+        let is_grid = matches!(self.source, Source::Grid(_));
+        let mut positions: Vec<D::Vector> = match self.source {
+            Source::Grid(points) => points
+                .iter()
+                .map(|p| {
+                    let mut c = [0.0f32; 3];
+                    c[0] = p[0] * spacing;
+                    c[1] = p[1] * spacing;
+                    D::from_slice(&c)
+                })
+                .collect(),
+            Source::Points(points) => points,
+        };
+        if positions.is_empty() {
+            return Err(Error::EmptyBody);
+        }
+        if positions.len() > MAX_PARTICLES {
+            return Err(Error::TooLarge {
+                what: "particle count".into(),
+                size: positions.len(),
+                limit: MAX_PARTICLES,
+            });
+        }
+        let rest = RestShape::<D>::new(&positions, self.masses.clone())?;
+        let origin = match self.origin {
+            Some(o) if !D::is_finite(o) => {
+                return Err(Error::InvalidValue {
+                    what: "origin".into(),
+                    index: 0,
+                    message: "not a finite point".into(),
+                });
+            }
+            Some(o) => Some(o),
+            None if is_grid => Some(D::zero()),
+            None => None,
+        };
+        let rest = match origin {
+            Some(o) => {
+                let shift = o - D::narrow(rest.centre());
+                for p in &mut positions {
+                    *p += shift;
+                }
+                RestShape::<D>::new(&positions, self.masses)?
+            }
+            None => rest,
+        };
+        let tolerance = self.tolerance.unwrap_or_else(|| RestTolerance::for_spacing(spacing));
+        let mut body = Body::from_rest(rest, spacing, tolerance);
+        body.set_stiffness(self.stiffness)?;
+        body.set_damping(self.damping)?;
+        body.set_deformation(self.deformation)?;
+        body.set_rotation_estimator(self.rotation);
+        body.set_mode(self.mode);
+        Ok(body)
+    }
+}

@@ -1,0 +1,235 @@
+//! The semi-implicit Euler step.
+//!
+//! Per particle, with goal `g`, step `h`, stiffness `α`, damping `δ` and acceleration `a = f/m`:
+//!
+//! ```text
+//! v ← (1 − δ) · (v + α (g − x) / h + h a)
+//! x ← x + h v
+//! ```
+//!
+//! The thesis wrote `v ← fp · (v + a (g − x) / interval)`, `x ← x + v · interval`: its `a` is `α`, its
+//! `fp` is `1 − δ` and its `interval` is `h`. For `0 < α ≤ 1` and `0 < δ < 1` the update is stable for
+//! any `h`: per axis the error `e = x − g` and `u = h v` evolve by a matrix of determinant `1 − δ < 1`
+//! and trace `1 + (1 − δ)(1 − α)`, both eigenvalues inside the unit circle.
+//!
+//! # Design
+//!
+//! The hot loop runs over the position, velocity and goal arrays viewed as flat `f32` slices, in
+//! blocks of [`BLOCK`] floats (a whole number of particles in 2D and 3D). Every float of a block
+//! gets the same arithmetic — per-axis constants such as the acceleration are pre-spread into
+//! block-long patterns — so the compiler turns it into straight SIMD code with no shuffles.
+//!
+//! In the continuous mode the goals are computed in the same pass, particle by particle, from the
+//! rest offsets (`g = T q + c`): one pass reads `x`, `v`, `q` and writes `x`, `v`, `g`.
+//!
+//! In the release mode the goals are fixed and every particle moves on its own, so
+//! [`integrate_many`] runs a batch of steps chunk by chunk (temporal blocking): a chunk's positions,
+//! velocities and goals stay in cache for the whole batch, and memory is touched once per batch
+//! rather than once per step. The arithmetic per particle is unchanged, so the results are the same
+//! bits as one step at a time.
+//!
+//! The rest test needs each particle's Euclidean distance to its goal and speed, which pairs floats
+//! up. The loop instead ORs one per-float flag: some component above `tolerance / √N`. Without it,
+//! every particle of the chunk is certainly at rest. With it, an exact per-particle test runs over
+//! the chunk while it is still in cache, and stops at the first particle that is not at rest — at
+//! once while a body is moving, over the whole chunk only in the last steps of a settle. The result
+//! is the exact Euclidean test.
+
+use crate::dim::Dim;
+use crate::kernels::{GoalStep, goals_step};
+use crate::parallel::{zip3_or, zip4_or};
+
+/// Floats per block: a multiple of 2 and of 3, and of the SIMD widths in use.
+pub(crate) const BLOCK: usize = 48;
+
+/// The constants of one integration step, spread into block patterns.
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct Integrator {
+    keep: f32,
+    pull: f32,
+    h: f32,
+    accel_h: [f32; BLOCK],
+    tol_position2: f32,
+    tol_velocity2: f32,
+    edge_position2: f32,
+    edge_velocity2: f32,
+    /// Goal transform for the continuous mode: `coef[s][j]` and `centre[j]`.
+    transform: Option<GoalTransform>,
+    dims: usize,
+}
+
+#[derive(Copy, Clone, Debug)]
+struct GoalTransform {
+    /// The `N × N` matrix, row-major.
+    rows: [[f32; 3]; 3],
+    centre: [f32; BLOCK],
+}
+
+
+
+impl Integrator {
+    /// Constants for step `h`; `accel_h` is `h a` (plus any uniform correction), per axis.
+    pub(crate) fn new<D: Dim>(
+        keep: f32,
+        pull: f32,
+        h: f32,
+        accel_h: D::Vector,
+        tol_position: f32,
+        tol_velocity: f32,
+    ) -> Self {
+        let n = D::N as f32;
+        Self {
+            keep,
+            pull,
+            h,
+            accel_h: std::array::from_fn(|j| D::component(accel_h, j % D::N)),
+            tol_position2: tol_position * tol_position,
+            tol_velocity2: tol_velocity * tol_velocity,
+            edge_position2: tol_position * tol_position / n,
+            edge_velocity2: tol_velocity * tol_velocity / n,
+            transform: None,
+            dims: D::N,
+        }
+    }
+
+    /// Replaces the per-axis `h a` term.
+    pub(crate) fn with_accel_h<D: Dim>(mut self, accel_h: D::Vector) -> Self {
+        self.accel_h = std::array::from_fn(|j| D::component(accel_h, j % D::N));
+        self
+    }
+
+    /// Computes goals `g = t q + centre` in the same pass (continuous mode, rigid or linear).
+    pub(crate) fn with_goals<D: Dim>(mut self, t: D::DMatrix, centre: D::Vector) -> Self {
+        let mut rows = [[0.0f32; 3]; 3];
+        for (r, row) in rows.iter_mut().enumerate().take(D::N) {
+            for (c, v) in row.iter_mut().enumerate().take(D::N) {
+                *v = D::dmat_get(t, r, c) as f32;
+            }
+        }
+        self.transform = Some(GoalTransform {
+            rows,
+            centre: std::array::from_fn(|j| D::component(centre, j % D::N)),
+        });
+        self
+    }
+}
+
+/// The Euler update of `x.len()` floats towards goals `g`; returns whether some float is above the
+/// edge thresholds (`tolerance² / N`) afterwards.
+#[inline(always)]
+fn update_to_goals(x: &mut [f32], v: &mut [f32], g: &[f32], k: &Integrator) -> u32 {
+    let mut edge = 0u32;
+    for (((x, v), &g), &a) in x.iter_mut().zip(v.iter_mut()).zip(g).zip(&k.accel_h) {
+        let nv = (*v + (g - *x) * k.pull + a) * k.keep;
+        let nx = *x + nv * k.h;
+        *v = nv;
+        *x = nx;
+        let left = g - nx;
+        edge |= u32::from(left * left > k.edge_position2) | u32::from(nv * nv > k.edge_velocity2);
+    }
+    edge
+}
+
+/// One chunk of particles: the update, then — only when some float is near a tolerance — the exact
+/// per-particle test, stopping at the first moving particle. Returns 1 when some particle of the
+/// chunk is not at rest.
+/// One step of one chunk towards stored goals; returns 1 when some particle of it is not at rest.
+fn chunk_to_goals<D: Dim>(x: &mut [D::Vector], v: &mut [D::Vector], goals: &[D::Vector], k: &Integrator) -> u64 {
+    let mut edge = 0u32;
+    {
+        let xf: &mut [f32] = bytemuck::cast_slice_mut(x);
+        let vf: &mut [f32] = bytemuck::cast_slice_mut(v);
+        let gf: &[f32] = bytemuck::cast_slice(goals);
+        for ((x, v), g) in xf.chunks_mut(BLOCK).zip(vf.chunks_mut(BLOCK)).zip(gf.chunks(BLOCK)) {
+            edge |= update_to_goals(x, v, g, k);
+        }
+    }
+    if edge == 0 {
+        return 0;
+    }
+    let moving = x.iter().zip(v.iter()).zip(goals).any(|((&x, &v), &g)| {
+        D::length_squared(g - x) > k.tol_position2 || D::length_squared(v) > k.tol_velocity2
+    });
+    u64::from(moving)
+}
+
+/// Up to 64 steps of one chunk towards stored goals; bit `s` of the result is set when some particle
+/// of the chunk is not at rest after step `s`.
+fn chunk_to_goals_many<D: Dim>(
+    x: &mut [D::Vector],
+    v: &mut [D::Vector],
+    goals: &[D::Vector],
+    k: &Integrator,
+    steps: u32,
+) -> u64 {
+    let mut mask = 0u64;
+    for s in 0..steps {
+        mask |= chunk_to_goals::<D>(x, v, goals, k) << s;
+    }
+    mask
+}
+
+/// One chunk in the continuous mode: goals `g = T q + c` computed and written in the same pass, by
+/// the lane kernel of [`crate::kernels`]. The pull is taken in relative coordinates,
+/// `d = T q − (x − c)`, so that rounding the goals far from the origin does not bias it (see
+/// `shape::fit::goal_bias`). The rest test here is the exact per-particle one.
+fn chunk_with_goals<D: Dim>(
+    x: &mut [D::Vector],
+    v: &mut [D::Vector],
+    offsets: &[D::Vector],
+    goals: &mut [D::Vector],
+    k: &Integrator,
+) -> u64 {
+    let t = k.transform.as_ref().expect("goal transform set");
+    let step = GoalStep::new(
+        D::N,
+        t.rows,
+        [t.centre[0], t.centre[1], t.centre[2 % D::N]],
+        [k.accel_h[0], k.accel_h[1], k.accel_h[2 % D::N]],
+        k.pull,
+        k.keep,
+        k.h,
+        k.tol_position2,
+        k.tol_velocity2,
+    );
+    let (x, v) = (bytemuck::cast_slice_mut(x), bytemuck::cast_slice_mut(v));
+    let (q, g) = (bytemuck::cast_slice(offsets), bytemuck::cast_slice_mut(goals));
+    match D::N {
+        2 => goals_step::<2>(x, v, q, g, &step),
+        _ => goals_step::<3>(x, v, q, g, &step),
+    }
+}
+
+/// One step for every particle; returns whether some particle is not at rest (the exact Euclidean
+/// test). `src` is the goals (release mode) or the rest offsets (continuous mode, with
+/// [`Integrator::with_goals`]; the goals are then written to `goals`).
+pub(crate) fn integrate<D: Dim>(
+    positions: &mut [D::Vector],
+    velocities: &mut [D::Vector],
+    src: &[D::Vector],
+    goals: &mut [D::Vector],
+    k: &Integrator,
+) -> bool {
+    debug_assert_eq!(k.dims, D::N);
+    let moving = if k.transform.is_some() {
+        zip4_or(positions, velocities, src, goals, |x, v, s, g| chunk_with_goals::<D>(x, v, s, g, k))
+    } else {
+        zip3_or(positions, velocities, src, |x, v, g| chunk_to_goals::<D>(x, v, g, k))
+    };
+    moving != 0
+}
+
+/// `steps` (at most 64) steps towards fixed goals (release mode), chunk by chunk: each chunk of
+/// particles takes all its steps while it is in cache, so memory is read and written once per batch
+/// instead of once per step. Each particle's arithmetic is exactly that of `steps` calls of
+/// [`integrate`]; bit `s` of the result is set when some particle is not at rest after step `s`.
+pub(crate) fn integrate_many<D: Dim>(
+    positions: &mut [D::Vector],
+    velocities: &mut [D::Vector],
+    goals: &[D::Vector],
+    k: &Integrator,
+    steps: u32,
+) -> u64 {
+    debug_assert!(steps <= 64 && k.transform.is_none());
+    zip3_or(positions, velocities, goals, |x, v, g| chunk_to_goals_many::<D>(x, v, g, k, steps))
+}

@@ -1,0 +1,9 @@
+//! Dynamics: the integrator, the simulation modes and rest detection.
+
+mod integrate;
+mod mode;
+mod rest;
+
+pub(crate) use integrate::{Integrator, integrate, integrate_many};
+pub use mode::Mode;
+pub use rest::RestTolerance;

@@ -1,0 +1,277 @@
+//! Lane kernels: the two hottest loops of the continuous mode.
+//!
+//! # Design
+//!
+//! Positions, velocities, goals and rest offsets are interleaved (`x0 y0 x1 y1 …`). Element-wise
+//! loops vectorise on that layout as they are (see `dynamics::integrate`); the loops here also mix a
+//! particle's components — `T q` for the goals, `Σ x qᵀ` for the fit. They work on blocks of
+//! [`W`] = 12 floats (6 particles in 2D, 4 in 3D) and never de-interleave: the component `s` places
+//! further along in the same particle is a fixed permutation of the block, `partner(j, s)`, so
+//! `(T q)[j] = Σₛ Tₛ[j] · q[partner(j, s)]` with `Tₛ[j] = T[j mod N][(j + s) mod N]` spread into
+//! block-long patterns once per step. The blocks have constant size, the compiler unrolls the loops,
+//! the permutations become shuffles and the arithmetic 4-wide SIMD on any x86-64 or aarch64
+//! baseline. The code is the same for 2 and 3 components; `N` is a const parameter.
+//!
+//! The moment sums are taken relative to a reference point near the centre of mass (the previous
+//! fit's), so the summands are offsets, not coordinates far from the origin. [`FLUSH`] blocks are
+//! summed in f32 lanes, then added to f64 totals: f32 arithmetic at SIMD width, with the error of a
+//! short sum of small terms per flush, while a million particles still add up in f64.
+
+/// Floats per block: a multiple of 2, 3 and 4.
+pub(crate) const W: usize = 12;
+
+/// Blocks summed in f32 before they are added to the f64 moment totals.
+const FLUSH: usize = 16;
+
+#[inline(always)]
+const fn partner(j: usize, s: usize, n: usize) -> usize {
+    j - j % n + (j % n + s) % n
+}
+
+/// What the goal-and-integrate kernel needs, spread into block patterns.
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct GoalStep {
+    /// `coef[s][j] = T[j mod N][(j + s) mod N]`.
+    coef: [[f32; W]; 3],
+    centre: [f32; W],
+    accel_h: [f32; W],
+    pull: f32,
+    keep: f32,
+    h: f32,
+    tol_position2: f32,
+    tol_velocity2: f32,
+}
+
+impl GoalStep {
+    /// The step constants for `n` components: row-major `rows` of `T`, centre `c`, `h a` per axis.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn new(
+        n: usize,
+        rows: [[f32; 3]; 3],
+        centre: [f32; 3],
+        accel_h: [f32; 3],
+        pull: f32,
+        keep: f32,
+        h: f32,
+        tol_position2: f32,
+        tol_velocity2: f32,
+    ) -> Self {
+        let mut coef = [[0.0f32; W]; 3];
+        for (s, row) in coef.iter_mut().enumerate().take(n) {
+            for (j, c) in row.iter_mut().enumerate() {
+                *c = rows[j % n][(j % n + s) % n];
+            }
+        }
+        Self {
+            coef,
+            centre: std::array::from_fn(|j| centre[j % n]),
+            accel_h: std::array::from_fn(|j| accel_h[j % n]),
+            pull,
+            keep,
+            h,
+            tol_position2,
+            tol_velocity2,
+        }
+    }
+}
+
+/// Moment sums of a run of particles relative to a reference point `r`: `Σ (x − r)` and
+/// `Σ (x − r) qᵀ` (row-major), uniform mass.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub(crate) struct MomentSums {
+    pub sum_x: [f64; 3],
+    pub sum_xq: [[f64; 3]; 3],
+}
+
+/// `T q` of one block (or a shorter tail).
+#[inline(always)]
+fn transform<const N: usize>(q: &[f32], k: &GoalStep, tq: &mut [f32; W]) {
+    if q.len() == W {
+        for j in 0..W {
+            let mut acc = 0.0;
+            for s in 0..N {
+                acc += k.coef[s][j] * q[partner(j, s, N)];
+            }
+            tq[j] = acc;
+        }
+    } else {
+        for j in 0..q.len() {
+            let mut acc = 0.0;
+            for s in 0..N {
+                acc += k.coef[s][j] * q[partner(j, s, N)];
+            }
+            tq[j] = acc;
+        }
+    }
+}
+
+/// The update of one block, given `T q`; returns whether some particle is outside a tolerance.
+#[inline(always)]
+fn update_block<const N: usize, const L: usize>(
+    x: &mut [f32],
+    v: &mut [f32],
+    g: &mut [f32],
+    tq: &[f32; W],
+    k: &GoalStep,
+) -> bool {
+    let mut left2 = [0.0f32; W];
+    let mut speed2 = [0.0f32; W];
+    let (x, v, g) = (&mut x[..L], &mut v[..L], &mut g[..L]);
+    for j in 0..L {
+        // Relative coordinates: d = T q − (x − c), no rounding at the scale of the positions.
+        let d = tq[j] - (x[j] - k.centre[j]);
+        let nv = (v[j] + d * k.pull + k.accel_h[j]) * k.keep;
+        let step = nv * k.h;
+        let left = d - step;
+        left2[j] = left * left;
+        speed2[j] = nv * nv;
+        g[j] = tq[j] + k.centre[j];
+        x[j] += step;
+        v[j] = nv;
+    }
+    // Per particle: the sum of its components' squares.
+    let mut moving = 0u32;
+    for j in 0..L {
+        if j % N == 0 {
+            let mut l2 = 0.0;
+            let mut s2 = 0.0;
+            for c in 0..N {
+                l2 += left2[j + c];
+                s2 += speed2[j + c];
+            }
+            moving |= u32::from(l2 > k.tol_position2) | u32::from(s2 > k.tol_velocity2);
+        }
+    }
+    moving != 0
+}
+
+/// Goals `g = T q + c` and one Euler step over a run of particles of `N` components (`x.len()` a
+/// multiple of `N`); returns 1 when some particle is not within the tolerances afterwards.
+pub(crate) fn goals_step<const N: usize>(x: &mut [f32], v: &mut [f32], q: &[f32], g: &mut [f32], k: &GoalStep) -> u64 {
+    let mut moving = false;
+    let full = x.len() / W * W;
+    let mut tq = [0.0f32; W];
+    {
+        let (xb, _) = x[..full].as_chunks_mut::<W>();
+        let (vb, _) = v[..full].as_chunks_mut::<W>();
+        let (qb, _) = q[..full].as_chunks::<W>();
+        let (gb, _) = g[..full].as_chunks_mut::<W>();
+        for (((x, v), q), g) in xb.iter_mut().zip(vb.iter_mut()).zip(qb).zip(gb.iter_mut()) {
+            transform::<N>(q, k, &mut tq);
+            moving |= update_block::<N, W>(x, v, g, &tq, k);
+        }
+    }
+    // The tail, one particle at a time.
+    for start in (full..x.len()).step_by(N) {
+        let end = start + N;
+        transform::<N>(&q[start..end], k, &mut tq);
+        moving |= update_block::<N, N>(&mut x[start..end], &mut v[start..end], &mut g[start..end], &tq, k);
+    }
+    u64::from(moving)
+}
+
+/// `Σ (x − r)` and `Σ (x − r) qᵀ` over a run of particles of `N` components, uniform mass.
+pub(crate) fn moments<const N: usize>(x: &[f32], q: &[f32], r: [f32; 3]) -> MomentSums {
+    let rp: [f32; W] = std::array::from_fn(|j| r[j % N]);
+    let mut lanes_x = [0.0f64; W];
+    let mut lanes_xq = [[0.0f64; W]; 3];
+    let full = x.len() / W * W;
+    let (xb, _) = x[..full].as_chunks::<W>();
+    let (qb, _) = q[..full].as_chunks::<W>();
+    for (xb, qb) in xb.chunks(FLUSH).zip(qb.chunks(FLUSH)) {
+        let mut sx = [0.0f32; W];
+        let mut sxq = [[0.0f32; W]; 3];
+        for (xb, qb) in xb.iter().zip(qb) {
+            let mut d = [0.0f32; W];
+            for j in 0..W {
+                d[j] = xb[j] - rp[j];
+                sx[j] += d[j];
+            }
+            for s in 0..N {
+                for j in 0..W {
+                    sxq[s][j] += d[j] * qb[partner(j, s, N)];
+                }
+            }
+        }
+        for j in 0..W {
+            lanes_x[j] += f64::from(sx[j]);
+            for s in 0..N {
+                lanes_xq[s][j] += f64::from(sxq[s][j]);
+            }
+        }
+    }
+    let mut out = MomentSums::default();
+    for j in 0..W {
+        let a = j % N;
+        out.sum_x[a] += lanes_x[j];
+        for s in 0..N {
+            out.sum_xq[a][(a + s) % N] += lanes_xq[s][j];
+        }
+    }
+    for i in (full / N)..(x.len() / N) {
+        for a in 0..N {
+            let xa = f64::from(x[i * N + a] - r[a]);
+            out.sum_x[a] += xa;
+            for c in 0..N {
+                out.sum_xq[a][c] += xa * f64::from(q[i * N + c]);
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check<const N: usize>() {
+        for particles in [0usize, 1, 3, 4, 5, 9, 33, 500] {
+            let x: Vec<f32> = (0..N * particles).map(|i| (i as f32 * 0.7).sin() * 50.0 + 100.0).collect();
+            let q: Vec<f32> = (0..N * particles).map(|i| (i as f32 * 1.3).cos() * 20.0).collect();
+            let reference = [100.0, 90.0, 80.0];
+            let m = moments::<N>(&x, &q, reference);
+            let mut want = MomentSums::default();
+            let mut scale = 1.0f64;
+            for i in 0..particles {
+                for a in 0..N {
+                    let d = f64::from(x[N * i + a]) - f64::from(reference[a]);
+                    want.sum_x[a] += d;
+                    for c in 0..N {
+                        want.sum_xq[a][c] += d * f64::from(q[N * i + c]);
+                        scale += (d * f64::from(q[N * i + c])).abs();
+                    }
+                }
+            }
+            for a in 0..N {
+                assert!((m.sum_x[a] - want.sum_x[a]).abs() < 1e-5 * scale, "{N}D {particles}");
+                for c in 0..N {
+                    assert!((m.sum_xq[a][c] - want.sum_xq[a][c]).abs() < 1e-5 * scale, "{N}D {particles}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn moments_match_a_plain_sum_for_any_length() {
+        check::<2>();
+        check::<3>();
+    }
+
+    #[test]
+    fn goal_transform_matches_the_matrix_product() {
+        // T q for a 3D rotation-and-shear matrix, through the block patterns.
+        let rows = [[0.0, -1.0, 0.5], [1.0, 0.0, 0.0], [0.2, 0.0, 1.0]];
+        let k = GoalStep::new(3, rows, [1.0, 2.0, 3.0], [0.0; 3], 0.0, 1.0, 1.0, 1.0, 1.0);
+        let q: Vec<f32> = (0..15).map(|i| i as f32 - 7.0).collect();
+        let mut x = vec![0.0f32; 15];
+        let mut v = vec![0.0f32; 15];
+        let mut g = vec![0.0f32; 15];
+        goals_step::<3>(&mut x, &mut v, &q, &mut g, &k);
+        for p in 0..5 {
+            for r in 0..3 {
+                let want: f32 = (0..3).map(|c| rows[r][c] * q[3 * p + c]).sum::<f32>() + [1.0, 2.0, 3.0][r];
+                assert!((g[3 * p + r] - want).abs() < 1e-5, "particle {p} row {r}");
+            }
+        }
+    }
+}

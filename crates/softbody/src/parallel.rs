@@ -1,0 +1,129 @@
+//! Deterministic data parallelism.
+//!
+//! # Design
+//!
+//! Every per-particle loop works on fixed chunks of [`CHUNK`] particles. Element-wise stages write
+//! their own chunk only, so they give the same bits however the chunks are spread over threads. Sums
+//! are computed per chunk, stored in chunk order, then added up sequentially on one thread: the
+//! order of floating-point additions depends on the particle count alone, never on the thread count
+//! or on whether the `parallel` feature is on. Small bodies (under [`PARALLEL_MIN`] particles) run on
+//! the calling thread, where handing work to a pool would cost more than it saves.
+
+/// Particles per chunk of every per-particle loop.
+pub const CHUNK: usize = 8192;
+
+/// Bodies with fewer particles than this are stepped on the calling thread.
+pub const PARALLEL_MIN: usize = 32_768;
+
+/// Runs `f` on every chunk `start..end` of `0..n` and stores the results, in chunk order, in `out`
+/// (reusing its allocation).
+pub(crate) fn map_chunks<T, F>(n: usize, out: &mut Vec<T>, f: F)
+where
+    T: Send,
+    F: Fn(usize, usize) -> T + Sync + Send,
+{
+    let chunks = n.div_ceil(CHUNK);
+    let bounds = move |k: usize| (k * CHUNK, ((k + 1) * CHUNK).min(n));
+    out.clear();
+    #[cfg(feature = "parallel")]
+    if n >= PARALLEL_MIN {
+        use rayon::prelude::*;
+        (0..chunks)
+            .into_par_iter()
+            .map(|k| {
+                let (s, e) = bounds(k);
+                f(s, e)
+            })
+            .collect_into_vec(out);
+        return;
+    }
+    out.extend((0..chunks).map(|k| {
+        let (s, e) = bounds(k);
+        f(s, e)
+    }));
+}
+
+/// Runs `f` on matching chunks of two mutable slices and one shared slice (all of one length), and
+/// returns the bitwise OR of its results (order-independent, so deterministic).
+pub(crate) fn zip3_or<A, B, C, F>(a: &mut [A], b: &mut [B], c: &[C], f: F) -> u64
+where
+    A: Send,
+    B: Send,
+    C: Sync,
+    F: Fn(&mut [A], &mut [B], &[C]) -> u64 + Sync + Send,
+{
+    debug_assert!(a.len() == b.len() && b.len() == c.len());
+    #[cfg(feature = "parallel")]
+    if a.len() >= PARALLEL_MIN {
+        use rayon::prelude::*;
+        return a
+            .par_chunks_mut(CHUNK)
+            .zip(b.par_chunks_mut(CHUNK))
+            .zip(c.par_chunks(CHUNK))
+            .map(|((a, b), c)| f(a, b, c))
+            .reduce(|| 0, |x, y| x | y);
+    }
+    a.chunks_mut(CHUNK)
+        .zip(b.chunks_mut(CHUNK))
+        .zip(c.chunks(CHUNK))
+        .map(|((a, b), c)| f(a, b, c))
+        .fold(0, |x, y| x | y)
+}
+
+/// As [`zip3_or`] with a fourth, mutable slice.
+pub(crate) fn zip4_or<A, B, C, E, F>(a: &mut [A], b: &mut [B], c: &[C], d: &mut [E], f: F) -> u64
+where
+    A: Send,
+    B: Send,
+    C: Sync,
+    E: Send,
+    F: Fn(&mut [A], &mut [B], &[C], &mut [E]) -> u64 + Sync + Send,
+{
+    debug_assert!(a.len() == b.len() && b.len() == c.len() && c.len() == d.len());
+    #[cfg(feature = "parallel")]
+    if a.len() >= PARALLEL_MIN {
+        use rayon::prelude::*;
+        return a
+            .par_chunks_mut(CHUNK)
+            .zip(b.par_chunks_mut(CHUNK))
+            .zip(c.par_chunks(CHUNK))
+            .zip(d.par_chunks_mut(CHUNK))
+            .map(|(((a, b), c), d)| f(a, b, c, d))
+            .reduce(|| 0, |x, y| x | y);
+    }
+    a.chunks_mut(CHUNK)
+        .zip(b.chunks_mut(CHUNK))
+        .zip(c.chunks(CHUNK))
+        .zip(d.chunks_mut(CHUNK))
+        .map(|(((a, b), c), d)| f(a, b, c, d))
+        .fold(0, |x, y| x | y)
+}
+
+/// Runs `f` on matching chunks of one mutable and one shared slice (of one length) and stores its
+/// results, in chunk order, in `out` (reusing its allocation).
+pub(crate) fn zip_chunks<A, C, T, F>(a: &mut [A], c: &[C], out: &mut Vec<T>, f: F)
+where
+    A: Send,
+    C: Sync,
+    T: Send,
+    F: Fn(usize, &mut [A], &[C]) -> T + Sync + Send,
+{
+    debug_assert!(a.len() == c.len());
+    out.clear();
+    #[cfg(feature = "parallel")]
+    if a.len() >= PARALLEL_MIN {
+        use rayon::prelude::*;
+        a.par_chunks_mut(CHUNK)
+            .zip(c.par_chunks(CHUNK))
+            .enumerate()
+            .map(|(k, (a, c))| f(k * CHUNK, a, c))
+            .collect_into_vec(out);
+        return;
+    }
+    out.extend(
+        a.chunks_mut(CHUNK)
+            .zip(c.chunks(CHUNK))
+            .enumerate()
+            .map(|(k, (a, c))| f(k * CHUNK, a, c)),
+    );
+}

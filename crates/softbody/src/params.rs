@@ -1,0 +1,378 @@
+//! Every tunable number of the simulation, described once.
+//!
+//! [`PARAMS`] is the single table of parameters: unit, valid range, default and effect. The scene
+//! loader validates against it, `softbody params` prints it, the app's sliders take their ranges and
+//! tooltips from it, and the table below is generated from it (`softbody params --markdown`; a test
+//! fails when the file and the table disagree).
+//!
+#![doc = include_str!("../../../docs/parameters.md")]
+
+use std::fmt;
+
+use crate::error::Error;
+
+/// How a parameter's bound treats its end point.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Bound {
+    /// The end point is allowed.
+    Inclusive,
+    /// The end point is not allowed.
+    Exclusive,
+}
+
+/// One tunable parameter: what it is, its unit, its valid range and its default.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct ParamSpec {
+    /// The key in scene files and on the command line (`stiffness`).
+    pub key: &'static str,
+    /// A label for a UI ("Stiffness α").
+    pub label: &'static str,
+    /// The unit ("1" for a plain number).
+    pub unit: &'static str,
+    /// The smallest value, see [`ParamSpec::min_bound`].
+    pub min: f64,
+    /// Whether `min` itself is allowed.
+    pub min_bound: Bound,
+    /// The largest value, see [`ParamSpec::max_bound`].
+    pub max: f64,
+    /// Whether `max` itself is allowed.
+    pub max_bound: Bound,
+    /// The upper end of a UI slider (at most `max`; the full range stays valid in files).
+    pub slider_max: f64,
+    /// Whether a UI slider should be logarithmic.
+    pub logarithmic: bool,
+    /// The default value.
+    pub default: f64,
+    /// What changing it does.
+    pub effect: &'static str,
+    /// How it relates to the thesis program's variables, where it does.
+    pub thesis: &'static str,
+}
+
+impl ParamSpec {
+    /// True when `value` lies in the valid range (NaN never does).
+    pub fn contains(&self, value: f64) -> bool {
+        let above = match self.min_bound {
+            Bound::Inclusive => value >= self.min,
+            Bound::Exclusive => value > self.min,
+        };
+        let below = match self.max_bound {
+            Bound::Inclusive => value <= self.max,
+            Bound::Exclusive => value < self.max,
+        };
+        above && below
+    }
+
+    /// Checks `value` against the range and returns it as f32.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming this parameter when `value` is NaN, infinite or out of range.
+    pub fn check(&self, value: f64) -> Result<f32, Error> {
+        if value.is_finite() && self.contains(value) {
+            Ok(value as f32)
+        } else {
+            Err(Error::InvalidParameter {
+                name: self.key.to_string(),
+                value,
+                expected: self.range_text(),
+            })
+        }
+    }
+
+    /// The range in interval notation, e.g. `(0, 1]`.
+    pub fn range_text(&self) -> String {
+        let open = if self.min_bound == Bound::Inclusive { '[' } else { '(' };
+        let close = if self.max_bound == Bound::Inclusive { ']' } else { ')' };
+        format!("{open}{}, {}{close}", fmt_num(self.min), fmt_num(self.max))
+    }
+
+    /// The default as f32.
+    pub fn default_f32(&self) -> f32 {
+        self.default as f32
+    }
+}
+
+impl fmt::Display for ParamSpec {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} ({}): {}, unit {}, default {}. {}",
+            self.key,
+            self.label,
+            self.range_text(),
+            self.unit,
+            fmt_num(self.default),
+            self.effect
+        )
+    }
+}
+
+fn fmt_num(v: f64) -> String {
+    if v == f64::MAX {
+        "∞".to_string()
+    } else {
+        format!("{v}")
+    }
+}
+
+/// Stiffness α: the fraction of the way to its goal a particle's velocity is pulled towards per step.
+pub const STIFFNESS: ParamSpec = ParamSpec {
+    key: "stiffness",
+    label: "Stiffness α",
+    unit: "1",
+    min: 0.0,
+    min_bound: Bound::Exclusive,
+    max: 1.0,
+    max_bound: Bound::Inclusive,
+    slider_max: 1.0,
+    logarithmic: true,
+    default: 0.1,
+    effect: "How hard particles are pulled to their goals: each step adds α·(g − x)/h to the velocity. \
+             Higher is stiffer and faster to return; 1 reaches the goal in one undamped step.",
+    thesis: "the thesis's stiffness factor `a`",
+};
+
+/// Damping: the fraction of velocity removed per step.
+pub const DAMPING: ParamSpec = ParamSpec {
+    key: "damping",
+    label: "Damping",
+    unit: "1 per step",
+    min: 0.0,
+    min_bound: Bound::Inclusive,
+    max: 1.0,
+    max_bound: Bound::Exclusive,
+    slider_max: 0.99,
+    logarithmic: false,
+    default: 0.1,
+    effect: "Fraction of velocity lost each step: v ← (1 − damping)·(…). 0 oscillates for ever; \
+             near 1 creeps back without overshoot.",
+    thesis: "1 − the thesis's damping factor `fp`",
+};
+
+/// The fixed step interval h.
+pub const DT: ParamSpec = ParamSpec {
+    key: "dt",
+    label: "Step interval h",
+    unit: "s",
+    min: 0.0,
+    min_bound: Bound::Exclusive,
+    max: 10.0,
+    max_bound: Bound::Inclusive,
+    slider_max: 0.5,
+    logarithmic: true,
+    default: 0.1,
+    effect: "Simulated time per step. The app runs one step per h of wall time, whatever the frame \
+             rate; smaller h gives smoother motion at more steps per second.",
+    thesis: "the thesis's `interval` (100 ms), here in seconds",
+};
+
+/// β: blend between the rigid pose and the linear or quadratic fit.
+pub const BETA: ParamSpec = ParamSpec {
+    key: "beta",
+    label: "Deformation β",
+    unit: "1",
+    min: 0.0,
+    min_bound: Bound::Inclusive,
+    max: 1.0,
+    max_bound: Bound::Inclusive,
+    slider_max: 1.0,
+    logarithmic: false,
+    default: 0.5,
+    effect: "Goals follow β·A + (1 − β)·R: 0 is rigid, 1 lets the body keep any linear (or \
+             quadratic) deformation. Unused by the rigid mode.",
+    thesis: "",
+};
+
+/// Particle spacing of blueprint bodies.
+pub const SPACING: ParamSpec = ParamSpec {
+    key: "spacing",
+    label: "Particle spacing",
+    unit: "world units",
+    min: 0.0,
+    min_bound: Bound::Exclusive,
+    max: 1.0e6,
+    max_bound: Bound::Inclusive,
+    slider_max: 32.0,
+    logarithmic: false,
+    default: 6.0,
+    effect: "Distance between neighbouring blueprint cells. The app's world unit is one pixel at \
+             zoom 1.",
+    thesis: "`pointSize + offset`",
+};
+
+/// Length L of the inverse-distance drag falloff.
+pub const FALLOFF_LENGTH: ParamSpec = ParamSpec {
+    key: "falloff_length",
+    label: "Falloff length L",
+    unit: "world units",
+    min: 0.0,
+    min_bound: Bound::Exclusive,
+    max: 1.0e6,
+    max_bound: Bound::Inclusive,
+    slider_max: 100.0,
+    logarithmic: true,
+    default: 1.0,
+    effect: "Inverse-distance drag: a particle at rest distance d from the grabbed one moves by \
+             min(1, L/d) of the drag. Larger L drags more of the body along.",
+    thesis: "the thesis divides by d in pixels: L = 1",
+};
+
+/// Radius r of the Gaussian drag falloff.
+pub const GAUSSIAN_RADIUS: ParamSpec = ParamSpec {
+    key: "radius",
+    label: "Gaussian radius r",
+    unit: "world units",
+    min: 0.0,
+    min_bound: Bound::Exclusive,
+    max: 1.0e6,
+    max_bound: Bound::Inclusive,
+    slider_max: 200.0,
+    logarithmic: true,
+    default: 30.0,
+    effect: "Gaussian drag: a particle at rest distance d moves by exp(−(d/r)²) of the drag. A \
+             smooth bump, no kink at the grabbed particle.",
+    thesis: "",
+};
+
+/// Pick radius for grabbing a particle.
+pub const PICK_RADIUS: ParamSpec = ParamSpec {
+    key: "pick_radius",
+    label: "Pick radius",
+    unit: "world units",
+    min: 0.0,
+    min_bound: Bound::Exclusive,
+    max: f64::MAX,
+    max_bound: Bound::Inclusive,
+    slider_max: 100.0,
+    logarithmic: true,
+    default: 12.0,
+    effect: "How far from a particle a press (or a drag's `at`) may be and still grab it; the \
+             nearest particle within it is taken.",
+    thesis: "the thesis's proximity search (`checkProximity`)",
+};
+
+/// Position tolerance of rest detection, relative to the spacing.
+pub const REST_POSITION_TOLERANCE: ParamSpec = ParamSpec {
+    key: "rest_position_tolerance",
+    label: "Rest position tolerance",
+    unit: "× spacing",
+    min: 0.0,
+    min_bound: Bound::Exclusive,
+    max: 1.0,
+    max_bound: Bound::Inclusive,
+    slider_max: 0.1,
+    logarithmic: true,
+    default: 1.0e-3,
+    effect: "A body is at rest when every particle is within this distance of its goal (and \
+             slower than the velocity tolerance).",
+    thesis: "the thesis's `eps` in its stop test",
+};
+
+/// Velocity tolerance of rest detection, relative to the spacing.
+pub const REST_VELOCITY_TOLERANCE: ParamSpec = ParamSpec {
+    key: "rest_velocity_tolerance",
+    label: "Rest velocity tolerance",
+    unit: "× spacing per s",
+    min: 0.0,
+    min_bound: Bound::Exclusive,
+    max: 1.0e3,
+    max_bound: Bound::Inclusive,
+    slider_max: 0.1,
+    logarithmic: true,
+    default: 1.0e-3,
+    effect: "A body is at rest when every particle is slower than this (and within the position \
+             tolerance of its goal).",
+    thesis: "the thesis's zero-velocity check",
+};
+
+/// Cap on steps per frame of the fixed-step clock.
+pub const MAX_STEPS_PER_FRAME: ParamSpec = ParamSpec {
+    key: "max_steps_per_frame",
+    label: "Max steps per frame",
+    unit: "steps",
+    min: 1.0,
+    min_bound: Bound::Inclusive,
+    max: 100_000.0,
+    max_bound: Bound::Inclusive,
+    slider_max: 100.0,
+    logarithmic: true,
+    default: 8.0,
+    effect: "The clock runs at most this many steps for one frame and drops the rest of a long \
+             frame's time, so one slow frame cannot snowball into slower ones.",
+    thesis: "",
+};
+
+/// Every parameter, in the order a UI lists them.
+pub const PARAMS: &[&ParamSpec] = &[
+    &STIFFNESS,
+    &DAMPING,
+    &DT,
+    &BETA,
+    &SPACING,
+    &FALLOFF_LENGTH,
+    &GAUSSIAN_RADIUS,
+    &PICK_RADIUS,
+    &REST_POSITION_TOLERANCE,
+    &REST_VELOCITY_TOLERANCE,
+    &MAX_STEPS_PER_FRAME,
+];
+
+/// Looks a parameter up by its key.
+pub fn find(key: &str) -> Option<&'static ParamSpec> {
+    PARAMS.iter().copied().find(|p| p.key == key)
+}
+
+/// The parameter table as Markdown (the content of `docs/parameters.md`).
+pub fn markdown_table() -> String {
+    let mut s = String::from(
+        "| key | parameter | unit | range | default | effect | thesis |\n|---|---|---|---|---|---|---|\n",
+    );
+    for p in PARAMS {
+        s.push_str(&format!(
+            "| `{}` | {} | {} | {} | {} | {} | {} |\n",
+            p.key,
+            p.label,
+            p.unit,
+            p.range_text(),
+            fmt_num(p.default),
+            p.effect,
+            if p.thesis.is_empty() { "–" } else { p.thesis }
+        ));
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_lie_in_their_ranges_and_keys_are_unique() {
+        for p in PARAMS {
+            assert!(p.contains(p.default), "{} default {} outside {}", p.key, p.default, p.range_text());
+            assert!(p.slider_max <= p.max, "{}", p.key);
+            assert_eq!(PARAMS.iter().filter(|q| q.key == p.key).count(), 1, "{}", p.key);
+        }
+    }
+
+    #[test]
+    fn check_rejects_nan_infinity_and_out_of_range() {
+        assert!(STIFFNESS.check(f64::NAN).is_err());
+        assert!(STIFFNESS.check(f64::INFINITY).is_err());
+        assert!(STIFFNESS.check(0.0).is_err());
+        assert!(STIFFNESS.check(1.0).is_ok());
+        assert!(DAMPING.check(1.0).is_err());
+        assert!(DAMPING.check(0.0).is_ok());
+        let msg = STIFFNESS.check(1.5).unwrap_err().to_string();
+        assert!(msg.contains("stiffness") && msg.contains("(0, 1]"), "{msg}");
+    }
+
+    #[test]
+    fn docs_parameters_md_is_generated_from_the_table() {
+        let file = include_str!("../../../docs/parameters.md");
+        assert!(
+            file.contains(&markdown_table()),
+            "docs/parameters.md is stale: regenerate it with `softbody params --markdown`"
+        );
+    }
+}

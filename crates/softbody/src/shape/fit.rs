@@ -1,0 +1,280 @@
+//! Fitting a pose to deformed particles, and turning a pose into goal positions.
+//!
+//! # Design
+//!
+//! A fit is one pass over the particles for the moments `Σ m`, `Σ m x` and `Σ m x qᵀ`, from which
+//! come the centre of mass `c` and `Apq = Σ m x qᵀ − c (Σ m q)ᵀ = Σ m (x − c) qᵀ` (the rest offsets'
+//! weighted sum is zero up to rounding, and is subtracted exactly rather than assumed). The rotation
+//! comes from `Apq` in closed form, or — for the thesis's average-angle estimator and for the
+//! quadratic mode, which need `x − c` per particle — from a second pass. Sums are f64 and taken per
+//! fixed chunk, then added in chunk order (see [`crate::parallel`]): a million particles fit without
+//! losing precision, with the same bits on any thread count.
+
+use crate::body::RestShape;
+use crate::dim::Dim;
+use crate::math::SmallMatrix;
+use crate::parallel::{map_chunks, zip_chunks};
+
+use super::{Deformation, Pose, RotationEstimator};
+
+/// Per-chunk moment sums, relative to a reference point: `Σ m`, `Σ m (x − r)`, `Σ m (x − r) qᵀ`.
+#[derive(Copy, Clone, Debug)]
+struct Moments<D: Dim> {
+    mass: f64,
+    mx: D::DVector,
+    mxq: D::DMatrix,
+}
+
+impl<D: Dim> Moments<D> {
+    fn zero() -> Self {
+        Self {
+            mass: 0.0,
+            mx: D::DVector::default(),
+            mxq: D::dmat_zero(),
+        }
+    }
+}
+
+/// Reusable buffers for the per-chunk partial sums of a fit, so that a step allocates nothing.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct FitScratch<D: Dim> {
+    moments: Vec<Moments<D>>,
+    rotations: Vec<D::RotationSum>,
+    quadratic: Vec<SmallMatrix>,
+    goal_sums: Vec<D::DVector>,
+}
+
+/// Fits the pose of particles at `positions` to the rest shape.
+///
+/// `previous` supplies the rotation kept when the current one is undefined (a body collapsed to a
+/// point). The result is always finite when the positions are.
+pub(crate) fn fit_pose<D: Dim>(
+    positions: &[D::Vector],
+    rest: &RestShape<D>,
+    estimator: RotationEstimator,
+    deformation: Deformation,
+    previous: &Pose<D>,
+    scratch: &mut FitScratch<D>,
+) -> Pose<D> {
+    let n = positions.len();
+    let offsets = rest.offsets();
+    let masses = rest.masses();
+    // Sums are taken relative to the previous centre of mass, so that they add offsets, not
+    // coordinates far from the origin.
+    let reference32 = D::narrow(previous.centre);
+    let reference = D::widen(reference32);
+    let mut reference3 = [0.0f32; 3];
+    for (i, r) in reference3.iter_mut().enumerate().take(D::N) {
+        *r = D::component(reference32, i);
+    }
+
+    map_chunks(n, &mut scratch.moments, |s, e| {
+        let mut m = Moments::<D>::zero();
+        match masses {
+            None => {
+                let (x, q) = (bytemuck::cast_slice(&positions[s..e]), bytemuck::cast_slice(&offsets[s..e]));
+                let sums = match D::N {
+                    2 => crate::kernels::moments::<2>(x, q, reference3),
+                    _ => crate::kernels::moments::<3>(x, q, reference3),
+                };
+                m.mx = D::dfrom_slice(&sums.sum_x);
+                m.mxq = D::dmat_from_fn(|r, c| sums.sum_xq[r][c]);
+                m.mass = (e - s) as f64;
+            }
+            Some(w) => {
+                for ((&x, &q), &w) in positions[s..e].iter().zip(&offsets[s..e]).zip(&w[s..e]) {
+                    let w = f64::from(w);
+                    let x = D::widen(x) - reference;
+                    m.mass += w;
+                    m.mx += x * w;
+                    m.mxq += D::outer(x, D::widen(q)) * w;
+                }
+            }
+        }
+        m
+    });
+    let mut total = Moments::<D>::zero();
+    for m in &scratch.moments {
+        total.mass += m.mass;
+        total.mx += m.mx;
+        total.mxq += m.mxq;
+    }
+    // The sums are relative to `reference`: c = r + Σ m (x − r) / M, and
+    // Apq = Σ m (x − c) qᵀ = Σ m (x − r) qᵀ − (c − r) (Σ m q)ᵀ.
+    let relative_centre = total.mx * (1.0 / total.mass);
+    let centre = reference + relative_centre;
+    let apq = total.mxq - D::outer(relative_centre, rest.sum_mq());
+
+    let weight = |i: usize| masses.map_or(1.0, |m| f64::from(m[i]));
+    let rotation = match estimator {
+        RotationEstimator::Optimal => D::optimal_rotation(apq, previous.rotation),
+        RotationEstimator::AverageAngle => {
+            map_chunks(n, &mut scratch.rotations, |s, e| {
+                let mut sum = D::RotationSum::default();
+                for i in s..e {
+                    let p = D::widen(positions[i]) - centre;
+                    if let Some(r) = D::arc_rotation(D::widen(offsets[i]), p, weight(i)) {
+                        sum += r;
+                    }
+                }
+                sum
+            });
+            let mut sum = D::RotationSum::default();
+            for &r in &scratch.rotations {
+                sum += r;
+            }
+            D::mean_rotation(sum).unwrap_or(previous.rotation)
+        }
+    };
+    let r = D::rotation_matrix(rotation);
+
+    let pose = match deformation {
+        Deformation::Rigid => Pose {
+            centre,
+            rotation,
+            linear: r,
+            quadratic: None,
+        },
+        Deformation::Linear { beta } => {
+            let a = apq * rest.aqq_inv();
+            let a = volume_preserving::<D>(a).unwrap_or(r);
+            let beta = f64::from(beta);
+            Pose {
+                centre,
+                rotation,
+                linear: a * beta + r * (1.0 - beta),
+                quadratic: None,
+            }
+        }
+        Deformation::Quadratic { beta } => {
+            map_chunks(n, &mut scratch.quadratic, |s, e| {
+                let mut apq_quad = SmallMatrix::zeros(D::N, D::QUAD_TERMS);
+                for i in s..e {
+                    let p = D::widen(positions[i]) - centre;
+                    let p = [D::dcomponent(p, 0), D::dcomponent(p, 1), if D::N > 2 { D::dcomponent(p, 2) } else { 0.0 }];
+                    let basis = rest.quad_basis(offsets[i]).map(f64::from);
+                    apq_quad.add_outer(&p, &basis, weight(i));
+                }
+                apq_quad
+            });
+            let mut apq_quad = SmallMatrix::zeros(D::N, D::QUAD_TERMS);
+            for m in &scratch.quadratic {
+                apq_quad.add_assign(m);
+            }
+            let fit = apq_quad.mul(rest.quad_inv());
+            let beta = f64::from(beta);
+            let mut t = SmallMatrix::zeros(D::N, D::QUAD_TERMS);
+            for row in 0..D::N {
+                for col in 0..D::QUAD_TERMS {
+                    let rigid = if col < D::N { D::dmat_get(r, row, col) } else { 0.0 };
+                    t.set(row, col, beta * fit.get(row, col) + (1.0 - beta) * rigid);
+                }
+            }
+            let linear = D::dmat_from_fn(|row, col| t.get(row, col));
+            Pose {
+                centre,
+                rotation,
+                linear,
+                quadratic: Some(t),
+            }
+        }
+    };
+    if pose.is_finite() {
+        pose
+    } else {
+        // Only reachable through overflow of enormous coordinates: fall back to a rigid pose.
+        Pose {
+            centre,
+            rotation,
+            linear: r,
+            quadratic: None,
+        }
+    }
+}
+
+/// `A` scaled to unit determinant, or `None` when `det A` is not clearly positive (an inverted or
+/// collapsed fit, which must not become a goal).
+fn volume_preserving<D: Dim>(a: D::DMatrix) -> Option<D::DMatrix> {
+    let det = D::determinant(a);
+    let mut norm2 = 0.0;
+    for r in 0..D::N {
+        for c in 0..D::N {
+            norm2 += D::dmat_get(a, r, c).powi(2);
+        }
+    }
+    let scale = (norm2 / D::N as f64).powf(D::N as f64 / 2.0);
+    if det.is_finite() && det > 1e-9 * scale && scale > 0.0 {
+        Some(a * (1.0 / det.powf(1.0 / D::N as f64)))
+    } else {
+        None
+    }
+}
+
+/// Writes `g = T q + c` (or `T̃ q̃ + c`) for every particle into `goals`.
+///
+/// Returns the *goal bias* `b = c − Σ m g / Σ m`: what rounding the goals to f32 took away from their
+/// centre of mass. The integrator adds `α b / h` to every velocity, so that the pull towards the goals
+/// sums to no net force and the centre of mass does not creep by rounding (the bias is far below the
+/// rest tolerance, but it is the same for every particle and would otherwise accumulate).
+pub(crate) fn write_goals<D: Dim>(
+    pose: &Pose<D>,
+    rest: &RestShape<D>,
+    goals: &mut [D::Vector],
+    scratch: &mut FitScratch<D>,
+) -> D::Vector {
+    let offsets = rest.offsets();
+    let masses = rest.masses();
+    let centre = D::narrow(pose.centre);
+    let sum_goals = |start: usize, g: &[D::Vector]| {
+        let mut sum = D::DVector::default();
+        match masses {
+            None => g.iter().for_each(|&g| sum += D::widen(g)),
+            Some(m) => g.iter().zip(&m[start..]).for_each(|(&g, &m)| sum += D::widen(g) * f64::from(m)),
+        }
+        sum
+    };
+    match &pose.quadratic {
+        None => {
+            let t = D::narrow_matrix(pose.linear);
+            zip_chunks(goals, offsets, &mut scratch.goal_sums, |start, g, q| {
+                for (g, &q) in g.iter_mut().zip(q) {
+                    *g = t * q + centre;
+                }
+                sum_goals(start, g)
+            });
+        }
+        Some(tq) => {
+            let mut rows = [[0.0f32; crate::dim::MAX_QUAD_TERMS]; 3];
+            for (r, row) in rows.iter_mut().enumerate().take(D::N) {
+                for (k, v) in row.iter_mut().enumerate().take(D::QUAD_TERMS) {
+                    *v = tq.get(r, k) as f32;
+                }
+            }
+            zip_chunks(goals, offsets, &mut scratch.goal_sums, |start, g, q| {
+                for (g, &q) in g.iter_mut().zip(q) {
+                    let basis = rest.quad_basis(q);
+                    let mut comps = [0.0f32; 3];
+                    for (r, comp) in comps.iter_mut().enumerate().take(D::N) {
+                        *comp = (0..D::QUAD_TERMS).map(|k| rows[r][k] * basis[k]).sum();
+                    }
+                    *g = D::from_slice(&comps) + centre;
+                }
+                sum_goals(start, g)
+            });
+        }
+    }
+    let mut sum = D::DVector::default();
+    for &s in &scratch.goal_sums {
+        sum += s;
+    }
+    D::narrow(pose.centre - sum * (1.0 / rest.total_mass()))
+}
+
+/// The goal bias for goals computed inside the integration pass, which pulls by `T q − (x − c₃₂)`
+/// (relative coordinates, no rounding at the scale of the positions): `b = c − c₃₂ − T Σ m q / Σ m`,
+/// the centre of mass's rounding to f32 and the rest offsets' tiny weighted sum.
+pub(crate) fn goal_bias<D: Dim>(pose: &Pose<D>, rest: &RestShape<D>) -> D::Vector {
+    let centre32 = D::widen(D::narrow(pose.centre));
+    let mean_q = rest.sum_mq() * (1.0 / rest.total_mass());
+    D::narrow(pose.centre - centre32 - pose.linear * mean_q)
+}

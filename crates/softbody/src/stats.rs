@@ -1,0 +1,125 @@
+//! Stage timers of a step.
+
+use std::time::Instant;
+
+/// The named stages of [`Body::step`](crate::Body::step), in the order they run.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Stage {
+    /// Shape matching, part one: centre of mass, moment matrices, rotation and deformation fit.
+    /// Runs every step in the continuous mode, once per release in the release mode.
+    Fit,
+    /// Shape matching, part two: goal positions `g = T q + c` from the fitted pose. In the continuous
+    /// rigid and linear modes the goals are computed inside the integration pass (one pass over the
+    /// particles instead of two), and their time is counted there.
+    Goals,
+    /// Semi-implicit Euler: velocities pulled towards the goals, damped and accelerated, then
+    /// positions advanced; the rest test is counted in the same pass.
+    Integrate,
+}
+
+impl Stage {
+    /// Every stage, in order.
+    pub const ALL: [Stage; 3] = [Stage::Fit, Stage::Goals, Stage::Integrate];
+    /// Number of stages.
+    pub const COUNT: usize = Self::ALL.len();
+
+    /// A short lower-case name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Stage::Fit => "fit",
+            Stage::Goals => "goals",
+            Stage::Integrate => "integrate",
+        }
+    }
+}
+
+/// Wall time spent in each stage, for the last step and in total.
+///
+/// Timings are measurements, not results: they differ run to run and are never part of a
+/// simulation's output.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct StepStats {
+    /// Seconds per stage of the last step, indexed like [`Stage::ALL`].
+    pub last: [f64; Stage::COUNT],
+    /// Seconds per stage over all steps.
+    pub total: [f64; Stage::COUNT],
+    /// Steps measured.
+    pub steps: u64,
+    /// Particles in the last step.
+    pub particles: usize,
+}
+
+impl StepStats {
+    /// Seconds of the last step, all stages.
+    pub fn last_seconds(&self) -> f64 {
+        self.last.iter().sum()
+    }
+
+    /// Seconds of all steps, all stages.
+    pub fn total_seconds(&self) -> f64 {
+        self.total.iter().sum()
+    }
+
+    /// Mean seconds per step.
+    pub fn mean_step_seconds(&self) -> f64 {
+        if self.steps == 0 { 0.0 } else { self.total_seconds() / self.steps as f64 }
+    }
+
+    /// Seconds of one stage in the last step.
+    pub fn stage(&self, stage: Stage) -> f64 {
+        self.last[stage as usize]
+    }
+
+    /// Adds another body's stats of the same step (for a world of several bodies).
+    pub fn merge(&mut self, other: &StepStats) {
+        for i in 0..Stage::COUNT {
+            self.last[i] += other.last[i];
+            self.total[i] += other.total[i];
+        }
+        self.particles += other.particles;
+        self.steps = self.steps.max(other.steps);
+    }
+}
+
+/// Times the stages of one step.
+pub(crate) struct StageTimer {
+    last: [f64; Stage::COUNT],
+    mark: Instant,
+}
+
+impl StageTimer {
+    pub(crate) fn start() -> Self {
+        Self {
+            last: [0.0; Stage::COUNT],
+            mark: Instant::now(),
+        }
+    }
+
+    /// Ends `stage`: the time since the last mark is charged to it.
+    pub(crate) fn end(&mut self, stage: Stage) {
+        let now = Instant::now();
+        self.last[stage as usize] += (now - self.mark).as_secs_f64();
+        self.mark = now;
+    }
+
+    /// Folds a batch of `steps` steps into `stats` (the last step's share is the batch's mean).
+    pub(crate) fn finish_many(self, stats: &mut StepStats, particles: usize, steps: u64) {
+        let share = 1.0 / steps.max(1) as f64;
+        stats.last = self.last.map(|t| t * share);
+        for i in 0..Stage::COUNT {
+            stats.total[i] += self.last[i];
+        }
+        stats.steps += steps;
+        stats.particles = particles;
+    }
+
+    /// Folds this step into `stats`.
+    pub(crate) fn finish(self, stats: &mut StepStats, particles: usize) {
+        stats.last = self.last;
+        for i in 0..Stage::COUNT {
+            stats.total[i] += self.last[i];
+        }
+        stats.steps += 1;
+        stats.particles = particles;
+    }
+}
