@@ -33,7 +33,7 @@ pub struct BenchArgs {
     /// Timed repetitions per measurement (after one warm-up).
     #[arg(long, default_value_t = 5)]
     repeats: usize,
-    /// Steps per repetition (default: about 5·10^7 particle-steps, 50 to 1000 steps).
+    /// Steps per repetition (default: about 5·10^7 particle-steps, 50 to 500 steps).
     #[arg(long)]
     steps: Option<u64>,
     /// Also build and run the thesis's C++ settle loop (needs g++) and print our/seed ratios.
@@ -109,19 +109,24 @@ struct Report {
 fn parse_size(s: &str) -> Result<usize, String> {
     let s = s.trim();
     let n = if let Some(k) = s.strip_prefix("2^") {
-        let k: u32 = k.parse().map_err(|_| format!("--sizes: {s:?} is not a size"))?;
+        let k: u32 = k
+            .parse()
+            .map_err(|_| format!("--sizes: {s:?} is not a size"))?;
         if k >= 63 {
             return Err(format!("--sizes: {s} is too large"));
         }
         1u64 << k
     } else {
-        s.parse::<u64>().map_err(|_| format!("--sizes: {s:?} is not a whole number of particles"))?
+        s.parse::<u64>()
+            .map_err(|_| format!("--sizes: {s:?} is not a whole number of particles"))?
     };
     if n == 0 {
         return Err("--sizes: 0 particles is not a body".into());
     }
     if n > MAX_BENCH_PARTICLES {
-        return Err(format!("--sizes: {n} is over the limit of {MAX_BENCH_PARTICLES} particles"));
+        return Err(format!(
+            "--sizes: {n} is over the limit of {MAX_BENCH_PARTICLES} particles"
+        ));
     }
     Ok(n as usize)
 }
@@ -152,7 +157,11 @@ fn bench_body(n: usize, mode: &str) -> Result<(Body<Dim2>, Vec<Vec2>), String> {
         "continuous" => (Mode::Continuous, Deformation::Rigid),
         "linear" => (Mode::Continuous, Deformation::Linear { beta: 0.5 }),
         "quadratic" => (Mode::Continuous, Deformation::Quadratic { beta: 0.5 }),
-        other => return Err(format!("--modes: unknown mode {other:?} (known: release, continuous, linear, quadratic)")),
+        other => {
+            return Err(format!(
+                "--modes: unknown mode {other:?} (known: release, continuous, linear, quadratic)"
+            ));
+        }
     };
     let body = BodyBuilder::points(goals)
         .spacing(LATTICE)
@@ -160,7 +169,10 @@ fn bench_body(n: usize, mode: &str) -> Result<(Body<Dim2>, Vec<Vec2>), String> {
         .damping(DAMPING)
         .mode(sim_mode)
         .deformation(deformation)
-        .rest_tolerance(RestTolerance { position: 1e-4, velocity: 1e-4 })
+        .rest_tolerance(RestTolerance {
+            position: 1e-4,
+            velocity: 1e-4,
+        })
         .build()
         .map_err(|e| e.to_string())?;
     Ok((body, displaced))
@@ -169,13 +181,22 @@ fn bench_body(n: usize, mode: &str) -> Result<(Body<Dim2>, Vec<Vec2>), String> {
 fn median_and_spread(mut v: Vec<f64>) -> (f64, f64, f64) {
     v.sort_by(f64::total_cmp);
     let mid = v.len() / 2;
-    let median = if v.len() % 2 == 1 { v[mid] } else { 0.5 * (v[mid - 1] + v[mid]) };
+    let median = if v.len() % 2 == 1 {
+        v[mid]
+    } else {
+        0.5 * (v[mid - 1] + v[mid])
+    };
     (median, v[0], v[v.len() - 1])
 }
 
 /// One timed repetition: reset the body to the displaced lattice, release, step. Returns
 /// particle-steps per second.
-fn repetition(body: &mut Body<Dim2>, displaced: &[Vec2], steps: u64, mode: &str) -> Result<f64, String> {
+fn repetition(
+    body: &mut Body<Dim2>,
+    displaced: &[Vec2],
+    steps: u64,
+    mode: &str,
+) -> Result<f64, String> {
     body.set_positions(displaced).map_err(|e| e.to_string())?;
     body.release();
     let t0 = Instant::now();
@@ -201,13 +222,15 @@ fn find_seed_source(explicit: Option<&Path>) -> Option<PathBuf> {
             candidates.push(dir.join("../shared/bench/seed_step.cpp"));
         }
     }
-    candidates.push(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/bench/seed_step.cpp"));
+    candidates
+        .push(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/bench/seed_step.cpp"));
     candidates.into_iter().find(|p| p.is_file())
 }
 
 fn build_seed(explicit: Option<&Path>) -> Result<PathBuf, String> {
-    let source = find_seed_source(explicit)
-        .ok_or("seed_step.cpp not found (looked for shared/bench/seed_step.cpp; pass --seed-source)")?;
+    let source = find_seed_source(explicit).ok_or(
+        "seed_step.cpp not found (looked for shared/bench/seed_step.cpp; pass --seed-source)",
+    )?;
     if !source.is_file() {
         return Err(format!("{}: not found", source.display()));
     }
@@ -220,7 +243,11 @@ fn build_seed(explicit: Option<&Path>) -> Result<PathBuf, String> {
         .output()
         .map_err(|e| format!("cannot run g++: {e}"))?;
     if !out.status.success() {
-        return Err(format!("g++ failed on {}: {}", source.display(), String::from_utf8_lossy(&out.stderr)));
+        return Err(format!(
+            "g++ failed on {}: {}",
+            source.display(),
+            String::from_utf8_lossy(&out.stderr)
+        ));
     }
     Ok(exe)
 }
@@ -233,13 +260,17 @@ fn run_seed(exe: &Path, n: usize, steps: u64) -> Result<f64, String> {
         .output()
         .map_err(|e| format!("cannot run the seed loop: {e}"))?;
     let line = String::from_utf8_lossy(&out.stdout);
-    let v: serde_json::Value =
-        serde_json::from_str(line.trim()).map_err(|e| format!("the seed loop printed {line:?}: {e}"))?;
+    let v: serde_json::Value = serde_json::from_str(line.trim())
+        .map_err(|e| format!("the seed loop printed {line:?}: {e}"))?;
     let done = v["steps"].as_u64().unwrap_or(0);
     if done != steps {
-        return Err(format!("the seed loop stopped after {done} of {steps} steps"));
+        return Err(format!(
+            "the seed loop stopped after {done} of {steps} steps"
+        ));
     }
-    v["particle_steps_per_s"].as_f64().ok_or_else(|| "the seed loop printed no rate".to_string())
+    v["particle_steps_per_s"]
+        .as_f64()
+        .ok_or_else(|| "the seed loop printed no rate".to_string())
 }
 
 fn machine() -> Machine {
@@ -280,7 +311,10 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
     let sizes: Vec<usize> = if args.sizes.is_empty() {
         (10..=20).map(|k| 1usize << k).collect()
     } else {
-        args.sizes.iter().map(|s| parse_size(s)).collect::<Result<_, _>>()?
+        args.sizes
+            .iter()
+            .map(|s| parse_size(s))
+            .collect::<Result<_, _>>()?
     };
     if args.repeats == 0 {
         return Err("--repeats: at least 1".into());
@@ -302,7 +336,9 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
             t.parse::<usize>()
                 .ok()
                 .filter(|&t| (1..=1024).contains(&t))
-                .ok_or_else(|| format!("--threads: {t:?} is not a thread count (1 to 1024, or all)"))?
+                .ok_or_else(|| {
+                    format!("--threads: {t:?} is not a thread count (1 to 1024, or all)")
+                })?
         };
         if !threads.contains(&t) {
             threads.push(t);
@@ -311,7 +347,10 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
     for m in &args.modes {
         bench_body(1, m)?;
     }
-    let steps_for = |n: usize| args.steps.unwrap_or_else(|| (50_000_000 / n as u64).clamp(50, 1000));
+    let steps_for = |n: usize| {
+        args.steps
+            .unwrap_or_else(|| (50_000_000 / n as u64).clamp(50, 500))
+    };
 
     let (seed_exe, seed_unavailable) = if args.vs_seed {
         match build_seed(args.seed_source.as_deref()) {
@@ -344,7 +383,13 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
         for (t, _) in &pools {
             for mode in &args.modes {
                 let (body, displaced) = bench_body(n, mode)?;
-                configs.push((*t, mode.clone(), body, displaced, Vec::with_capacity(args.repeats)));
+                configs.push((
+                    *t,
+                    mode.clone(),
+                    body,
+                    displaced,
+                    Vec::with_capacity(args.repeats),
+                ));
             }
         }
         let mut seed_rates = Vec::with_capacity(args.repeats);
@@ -356,7 +401,11 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
                 }
             }
             for (t, mode, body, displaced, rates) in &mut configs {
-                let pool = &pools.iter().find(|(pt, _)| pt == t).expect("pool per thread count").1;
+                let pool = &pools
+                    .iter()
+                    .find(|(pt, _)| pt == t)
+                    .expect("pool per thread count")
+                    .1;
                 let rate = pool.install(|| repetition(body, displaced, steps, mode))?;
                 if round > 0 {
                     rates.push(rate);
@@ -415,7 +464,12 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
         print!("{json}");
     } else {
         let m = &report.machine;
-        println!("\nmachine: {} cores, {}; peak memory {:.1} MiB", m.cores, m.cpu, report.peak_memory_bytes.unwrap_or(0) as f64 / 1048576.0);
+        println!(
+            "\nmachine: {} cores, {}; peak memory {:.1} MiB",
+            m.cores,
+            m.cpu,
+            report.peak_memory_bytes.unwrap_or(0) as f64 / 1048576.0
+        );
         if let Some(why) = &report.seed_unavailable {
             println!("seed loop: {why}");
         }
@@ -430,7 +484,16 @@ fn print_row(m: &Measurement, seed: Option<f64>, header: bool) {
     if header {
         println!(
             "{:>9}  {:<10} {:>3}  {:>6}  {:>12}  {:>14}  {:>19}  {:>6}  {:>12}  {:>7}",
-            "particles", "mode", "thr", "steps", "steps/s", "particle-st/s", "spread (min–max)", "B/p", "seed p-st/s", "ratio"
+            "particles",
+            "mode",
+            "thr",
+            "steps",
+            "steps/s",
+            "particle-st/s",
+            "spread (min–max)",
+            "B/p",
+            "seed p-st/s",
+            "ratio"
         );
     }
     println!(
@@ -441,7 +504,11 @@ fn print_row(m: &Measurement, seed: Option<f64>, header: bool) {
         m.steps,
         m.steps_per_second,
         fmt_rate(m.particle_steps_per_second),
-        format!("{}–{}", fmt_rate(m.min_particle_steps_per_second), fmt_rate(m.max_particle_steps_per_second)),
+        format!(
+            "{}–{}",
+            fmt_rate(m.min_particle_steps_per_second),
+            fmt_rate(m.max_particle_steps_per_second)
+        ),
         m.bytes_per_particle,
         seed.map_or("–".into(), fmt_rate),
         m.ratio_vs_seed.map_or("–".into(), |r| format!("{r:.2}×")),

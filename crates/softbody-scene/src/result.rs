@@ -48,8 +48,15 @@ pub struct BodyTrace {
 }
 
 impl RunResult {
-    /// The result as pretty JSON.
+    /// The result as compact JSON on one line (with a final newline).
     pub fn to_json(&self) -> String {
+        let mut s = serde_json::to_string(self).expect("results always serialise");
+        s.push('\n');
+        s
+    }
+
+    /// The result as indented JSON.
+    pub fn to_json_pretty(&self) -> String {
         let mut s = serde_json::to_string_pretty(self).expect("results always serialise");
         s.push('\n');
         s

@@ -20,9 +20,14 @@ impl Scene {
     }
 
     /// As [`Scene::run`], calling `progress(steps done)` after every step.
-    pub fn run_with_progress(&mut self, options: &RunOptions, mut progress: impl FnMut(u64)) -> RunResult {
+    pub fn run_with_progress(
+        &mut self,
+        options: &RunOptions,
+        mut progress: impl FnMut(u64),
+    ) -> RunResult {
         let n = self.world.bodies().len();
-        let mut traces: Vec<BodyTrace> = vec![BodyTrace::default(); if options.trace { n } else { 0 }];
+        let mut traces: Vec<BodyTrace> =
+            vec![BodyTrace::default(); if options.trace { n } else { 0 }];
         let limit = match self.stop {
             Stop::Steps(s) => s,
             Stop::UntilRest { max_steps } => max_steps,
@@ -30,7 +35,9 @@ impl Scene {
         let until_rest = matches!(self.stop, Stop::UntilRest { .. });
         let mut steps = 0;
         while steps < limit && !(until_rest && self.world.is_at_rest()) {
-            self.world.step().expect("the scene's dt was checked when it was built");
+            self.world
+                .step()
+                .expect("the scene's dt was checked when it was built");
             steps += 1;
             if options.trace {
                 for (t, b) in traces.iter_mut().zip(self.world.bodies()) {

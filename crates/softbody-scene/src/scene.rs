@@ -54,8 +54,18 @@ pub struct Scene {
     pub description: Option<String>,
 }
 
+/// A core error at a scene field. The field path already names the parameter, so a range error
+/// says only what was wrong with the value.
 fn core(location: impl Into<String>, e: Error) -> SceneError {
-    SceneError::at(location, e.to_string())
+    let message = match &e {
+        Error::InvalidParameter {
+            value, expected, ..
+        } => {
+            format!("{value} is not a valid value (expected a number in {expected})")
+        }
+        _ => e.to_string(),
+    };
+    SceneError::at(location, message)
 }
 
 impl Scene {
@@ -70,7 +80,10 @@ impl Scene {
         if meta.len() > MAX_SCENE_BYTES {
             return Err(SceneError::at(
                 "",
-                format!("the file is {} bytes, over the limit of {MAX_SCENE_BYTES}", meta.len()),
+                format!(
+                    "the file is {} bytes, over the limit of {MAX_SCENE_BYTES}",
+                    meta.len()
+                ),
             )
             .in_file(Some(&shown)));
         }
@@ -95,7 +108,10 @@ impl Scene {
             };
             SceneError::at(place, what).in_file(shown.as_deref())
         })?;
-        let base = file.and_then(Path::parent).map(Path::to_path_buf).unwrap_or_default();
+        let base = file
+            .and_then(Path::parent)
+            .map(Path::to_path_buf)
+            .unwrap_or_default();
         Self::from_spec(&spec, &base).map_err(|e| e.in_file(shown.as_deref()))
     }
 
@@ -107,13 +123,20 @@ impl Scene {
         let mode = match spec.mode.as_deref() {
             None => Mode::Release,
             Some(name) => Mode::from_name(name).ok_or_else(|| {
-                SceneError::at("mode", format!("unknown mode {name:?} (known: {})", Mode::NAMES.join(", ")))
+                SceneError::at(
+                    "mode",
+                    format!("unknown mode {name:?} (known: {})", Mode::NAMES.join(", ")),
+                )
             })?,
         };
-        let dt = DT.check(spec.dt.unwrap_or(DT.default)).map_err(|e| core("dt", e))?;
+        let dt = spec.dt.unwrap_or(DT.default);
+        DT.check(dt).map_err(|e| core("dt", e))?;
         let stop = match (spec.steps, spec.until_rest) {
             (Some(_), Some(true)) => {
-                return Err(SceneError::at("steps", "give either `steps` or `until_rest`, not both"));
+                return Err(SceneError::at(
+                    "steps",
+                    "give either `steps` or `until_rest`, not both",
+                ));
             }
             (Some(steps), _) => {
                 if spec.max_steps.is_some() {
@@ -140,19 +163,23 @@ impl Scene {
         if spec.bodies.is_empty() {
             return Err(SceneError::at("bodies", "a scene needs at least one body"));
         }
-        let mut world = World::new(f64::from(dt)).map_err(|e| core("dt", e))?;
+        let mut world = World::new(dt).map_err(|e| core("dt", e))?;
         let mut drags = Vec::new();
         for (index, body_spec) in spec.bodies.iter().enumerate() {
             let at = format!("bodies[{index}]");
             let mut body = build_body(body_spec, mode, base, &at)?;
             if let Some(positions) = &body_spec.positions {
                 let points = to_points(positions, &format!("{at}.positions"))?;
-                body.set_positions(&points).map_err(|e| core(format!("{at}.positions"), e))?;
+                body.set_positions(&points)
+                    .map_err(|e| core(format!("{at}.positions"), e))?;
             }
             for (k, drag) in body_spec.drags.iter().enumerate() {
                 let where_ = format!("{at}.drags[{k}]");
                 let applied = apply_drag(&mut body, drag, pick_radius, &where_)?;
-                drags.push(Drag { body: index, ..applied });
+                drags.push(Drag {
+                    body: index,
+                    ..applied
+                });
             }
             body.release();
             world.add(body);
@@ -174,7 +201,10 @@ impl Scene {
 
 fn check_steps(field: &str, steps: u64) -> Result<(), SceneError> {
     if steps > MAX_STEPS {
-        Err(SceneError::at(field, format!("{steps} is over the limit of {MAX_STEPS} steps")))
+        Err(SceneError::at(
+            field,
+            format!("{steps} is over the limit of {MAX_STEPS} steps"),
+        ))
     } else {
         Ok(())
     }
@@ -184,7 +214,10 @@ fn finite(v: f64, location: &str) -> Result<f32, SceneError> {
     if v.is_finite() && v.abs() < 1e30 {
         Ok(v as f32)
     } else {
-        Err(SceneError::at(location, format!("{v} is not a finite coordinate")))
+        Err(SceneError::at(
+            location,
+            format!("{v} is not a finite coordinate"),
+        ))
     }
 }
 
@@ -200,7 +233,11 @@ fn to_points(points: &[[f64; 2]], location: &str) -> Result<Vec<Vec2>, SceneErro
         .collect()
 }
 
-fn blueprint_builder(spec: &BlueprintSpec, base: &Path, at: &str) -> Result<BodyBuilder<Dim2>, SceneError> {
+fn blueprint_builder(
+    spec: &BlueprintSpec,
+    base: &Path,
+    at: &str,
+) -> Result<BodyBuilder<Dim2>, SceneError> {
     let given = [
         spec.builtin.is_some(),
         spec.grid.is_some(),
@@ -225,24 +262,29 @@ fn blueprint_builder(spec: &BlueprintSpec, base: &Path, at: &str) -> Result<Body
     }
     if let Some(name) = &spec.builtin {
         let (w, h) = if is_rectangle {
-            let w = spec
-                .width
-                .ok_or_else(|| SceneError::at(format!("{at}.width"), "a rectangle needs `width`"))?;
-            let h = spec
-                .height
-                .ok_or_else(|| SceneError::at(format!("{at}.height"), "a rectangle needs `height`"))?;
-            (usize::try_from(w).unwrap_or(usize::MAX), usize::try_from(h).unwrap_or(usize::MAX))
+            let w = spec.width.ok_or_else(|| {
+                SceneError::at(format!("{at}.width"), "a rectangle needs `width`")
+            })?;
+            let h = spec.height.ok_or_else(|| {
+                SceneError::at(format!("{at}.height"), "a rectangle needs `height`")
+            })?;
+            (
+                usize::try_from(w).unwrap_or(usize::MAX),
+                usize::try_from(h).unwrap_or(usize::MAX),
+            )
         } else {
             (0, 0)
         };
-        let builtin = Builtin::from_name(name, w, h).map_err(|e| core(format!("{at}.builtin"), e))?;
+        let builtin =
+            Builtin::from_name(name, w, h).map_err(|e| core(format!("{at}.builtin"), e))?;
         return BodyBuilder::builtin(builtin).map_err(|e| core(at, e));
     }
     if let Some(rows) = &spec.grid {
         let bp = Blueprint::parse_lines(rows.iter().map(String::as_str)).map_err(|e| match e {
-            Error::Blueprint { line: Some(line), message } => {
-                SceneError::at(format!("{at}.grid[{}]", line - 1), message)
-            }
+            Error::Blueprint {
+                line: Some(line),
+                message,
+            } => SceneError::at(format!("{at}.grid[{}]", line - 1), message),
             other => core(format!("{at}.grid"), other),
         })?;
         return Ok(BodyBuilder::blueprint(&bp));
@@ -256,15 +298,25 @@ fn blueprint_builder(spec: &BlueprintSpec, base: &Path, at: &str) -> Result<Body
     }
     let points = spec.points.as_deref().unwrap_or_default();
     if points.is_empty() {
-        return Err(SceneError::at(format!("{at}.points"), "no points: a body needs at least one"));
+        return Err(SceneError::at(
+            format!("{at}.points"),
+            "no points: a body needs at least one",
+        ));
     }
     if points.len() > softbody::body::MAX_PARTICLES {
         return Err(SceneError::at(
             format!("{at}.points"),
-            format!("{} points, over the limit of {}", points.len(), softbody::body::MAX_PARTICLES),
+            format!(
+                "{} points, over the limit of {}",
+                points.len(),
+                softbody::body::MAX_PARTICLES
+            ),
         ));
     }
-    Ok(BodyBuilder::points(to_points(points, &format!("{at}.points"))?))
+    Ok(BodyBuilder::points(to_points(
+        points,
+        &format!("{at}.points"),
+    )?))
 }
 
 /// Reads a blueprint file: the message names the line at fault.
@@ -282,12 +334,20 @@ pub fn read_blueprint_file(path: &Path) -> Result<Blueprint, String> {
     }
     let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"))?;
     Blueprint::parse(&text).map_err(|e| match e {
-        Error::Blueprint { line: Some(line), message } => format!("line {line}: {message}"),
+        Error::Blueprint {
+            line: Some(line),
+            message,
+        } => format!("line {line}: {message}"),
         other => other.to_string(),
     })
 }
 
-fn build_body(spec: &BodySpec, mode: Mode, base: &Path, at: &str) -> Result<Body<Dim2>, SceneError> {
+fn build_body(
+    spec: &BodySpec,
+    mode: Mode,
+    base: &Path,
+    at: &str,
+) -> Result<Body<Dim2>, SceneError> {
     let mut builder = blueprint_builder(&spec.blueprint, base, &format!("{at}.blueprint"))?;
     let spacing = SPACING
         .check(spec.spacing.unwrap_or(SPACING.default))
@@ -310,7 +370,10 @@ fn build_body(spec: &BodySpec, mode: Mode, base: &Path, at: &str) -> Result<Body
         builder = builder.masses(m);
     }
     let stiffness = softbody::params::STIFFNESS
-        .check(spec.stiffness.unwrap_or(softbody::params::STIFFNESS.default))
+        .check(
+            spec.stiffness
+                .unwrap_or(softbody::params::STIFFNESS.default),
+        )
         .map_err(|e| core(format!("{at}.stiffness"), e))?;
     let damping = softbody::params::DAMPING
         .check(spec.damping.unwrap_or(softbody::params::DAMPING.default))
@@ -319,7 +382,10 @@ fn build_body(spec: &BodySpec, mode: Mode, base: &Path, at: &str) -> Result<Body
     let deformation = match spec.deformation.as_deref() {
         None => {
             if spec.beta.is_some() {
-                return Err(SceneError::at(format!("{at}.beta"), "`beta` needs `deformation` linear or quadratic"));
+                return Err(SceneError::at(
+                    format!("{at}.beta"),
+                    "`beta` needs `deformation` linear or quadratic",
+                ));
             }
             Deformation::Rigid
         }
@@ -333,7 +399,10 @@ fn build_body(spec: &BodySpec, mode: Mode, base: &Path, at: &str) -> Result<Body
         Some(name) => RotationEstimator::from_name(name).ok_or_else(|| {
             SceneError::at(
                 format!("{at}.rotation"),
-                format!("unknown estimator {name:?} (known: {})", RotationEstimator::NAMES.join(", ")),
+                format!(
+                    "unknown estimator {name:?} (known: {})",
+                    RotationEstimator::NAMES.join(", ")
+                ),
             )
         })?,
     };
@@ -367,7 +436,10 @@ fn falloff(spec: Option<&FalloffSpec>, at: &str) -> Result<Falloff, SceneError> 
     let unknown = |name: &str| {
         SceneError::at(
             at,
-            format!("unknown falloff {name:?} (known: {})", Falloff::NAMES.join(", ")),
+            format!(
+                "unknown falloff {name:?} (known: {})",
+                Falloff::NAMES.join(", ")
+            ),
         )
     };
     let f = match spec {
@@ -380,7 +452,10 @@ fn falloff(spec: Option<&FalloffSpec>, at: &str) -> Result<Falloff, SceneError> 
         },
         Some(FalloffSpec::WithParams(map)) => {
             if map.len() != 1 {
-                return Err(SceneError::at(at, "name exactly one falloff, e.g. {\"gaussian\": {\"radius\": 20}}"));
+                return Err(SceneError::at(
+                    at,
+                    "name exactly one falloff, e.g. {\"gaussian\": {\"radius\": 20}}",
+                ));
             }
             let (name, params) = map.iter().next().expect("one entry");
             let inner = format!("{at}.{name}");
@@ -393,19 +468,33 @@ fn falloff(spec: Option<&FalloffSpec>, at: &str) -> Result<Falloff, SceneError> 
                 }
                 "inverse_distance" => {
                     if params.radius.is_some() {
-                        return Err(SceneError::at(format!("{inner}.radius"), "`inverse_distance` takes `length`"));
+                        return Err(SceneError::at(
+                            format!("{inner}.radius"),
+                            "`inverse_distance` takes `length`",
+                        ));
                     }
                     let length = softbody::params::FALLOFF_LENGTH
-                        .check(params.length.unwrap_or(softbody::params::FALLOFF_LENGTH.default))
+                        .check(
+                            params
+                                .length
+                                .unwrap_or(softbody::params::FALLOFF_LENGTH.default),
+                        )
                         .map_err(|e| core(format!("{inner}.length"), e))?;
                     Falloff::InverseDistance { length }
                 }
                 "gaussian" => {
                     if params.length.is_some() {
-                        return Err(SceneError::at(format!("{inner}.length"), "`gaussian` takes `radius`"));
+                        return Err(SceneError::at(
+                            format!("{inner}.length"),
+                            "`gaussian` takes `radius`",
+                        ));
                     }
                     let radius = softbody::params::GAUSSIAN_RADIUS
-                        .check(params.radius.unwrap_or(softbody::params::GAUSSIAN_RADIUS.default))
+                        .check(
+                            params
+                                .radius
+                                .unwrap_or(softbody::params::GAUSSIAN_RADIUS.default),
+                        )
                         .map_err(|e| core(format!("{inner}.radius"), e))?;
                     Falloff::Gaussian { radius }
                 }
@@ -416,7 +505,12 @@ fn falloff(spec: Option<&FalloffSpec>, at: &str) -> Result<Falloff, SceneError> 
     Ok(f)
 }
 
-fn apply_drag(body: &mut Body<Dim2>, drag: &DragSpec, pick_radius: f32, at: &str) -> Result<Drag, SceneError> {
+fn apply_drag(
+    body: &mut Body<Dim2>,
+    drag: &DragSpec,
+    pick_radius: f32,
+    at: &str,
+) -> Result<Drag, SceneError> {
     let point = to_point(&drag.at, &format!("{at}.at"))?;
     let by = to_point(&drag.by, &format!("{at}.by"))?;
     let falloff = falloff(drag.falloff.as_ref(), &format!("{at}.falloff"))?;

@@ -120,7 +120,10 @@ pub struct DragSpec {
 /// A falloff: a name (`"individual"`, `"inverse_distance"`, `"gaussian"`) or an object naming one
 /// with its parameter (`{"gaussian": {"radius": 20}}`, `{"inverse_distance": {"length": 2}}`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(untagged, expecting = "a falloff name (\"individual\", \"inverse_distance\", \"gaussian\") or an object like {\"gaussian\": {\"radius\": 20}}")]
+#[serde(
+    untagged,
+    expecting = "a falloff name (\"individual\", \"inverse_distance\", \"gaussian\") or an object like {\"gaussian\": {\"radius\": 20}}"
+)]
 pub enum FalloffSpec {
     /// Just the name, default parameter.
     Name(String),

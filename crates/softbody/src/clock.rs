@@ -105,7 +105,9 @@ mod tests {
     fn steps_over(total: f64, fps: f64, dt: f64) -> u64 {
         let mut clock = FixedClock::new(dt, 1000).unwrap();
         let frames = (total * fps).round() as u64;
-        (0..frames).map(|_| u64::from(clock.advance(1.0 / fps))).sum()
+        (0..frames)
+            .map(|_| u64::from(clock.advance(1.0 / fps)))
+            .sum()
     }
 
     #[test]

@@ -66,7 +66,9 @@ impl Falloff {
     pub fn validate(&self) -> Result<(), Error> {
         match *self {
             Falloff::Individual => Ok(()),
-            Falloff::InverseDistance { length } => FALLOFF_LENGTH.check(f64::from(length)).map(|_| ()),
+            Falloff::InverseDistance { length } => {
+                FALLOFF_LENGTH.check(f64::from(length)).map(|_| ())
+            }
             Falloff::Gaussian { radius } => GAUSSIAN_RADIUS.check(f64::from(radius)).map(|_| ()),
         }
     }
@@ -118,7 +120,11 @@ mod tests {
         let thesis = Falloff::InverseDistance { length: 1.0 };
         assert_eq!(thesis.factor(4.0), 0.25);
         assert_eq!(thesis.factor(0.5), 1.0);
-        assert!(Falloff::InverseDistance { length: f32::NAN }.validate().is_err());
+        assert!(
+            Falloff::InverseDistance { length: f32::NAN }
+                .validate()
+                .is_err()
+        );
         assert!(Falloff::Gaussian { radius: 0.0 }.validate().is_err());
     }
 }

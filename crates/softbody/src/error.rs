@@ -63,21 +63,48 @@ pub enum Error {
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Error::InvalidParameter { name, value, expected } => {
-                write!(f, "{name}: {value} is not a valid value (expected a number in {expected})")
+            Error::InvalidParameter {
+                name,
+                value,
+                expected,
+            } => {
+                write!(
+                    f,
+                    "{name}: {value} is not a valid value (expected a number in {expected})"
+                )
             }
-            Error::Blueprint { line: Some(line), message } => write!(f, "blueprint line {line}: {message}"),
-            Error::Blueprint { line: None, message } => write!(f, "blueprint: {message}"),
+            Error::Blueprint {
+                line: Some(line),
+                message,
+            } => write!(f, "blueprint line {line}: {message}"),
+            Error::Blueprint {
+                line: None,
+                message,
+            } => write!(f, "blueprint: {message}"),
             Error::EmptyBody => write!(f, "the body has no particles"),
             Error::TooLarge { what, size, limit } => {
                 write!(f, "{what} is {size}, over the limit of {limit}")
             }
-            Error::LengthMismatch { what, expected, got } => {
-                write!(f, "{what} has {got} entries but the body has {expected} particles")
+            Error::LengthMismatch {
+                what,
+                expected,
+                got,
+            } => {
+                write!(
+                    f,
+                    "{what} has {got} entries but the body has {expected} particles"
+                )
             }
-            Error::InvalidValue { what, index, message } => write!(f, "{what}[{index}]: {message}"),
+            Error::InvalidValue {
+                what,
+                index,
+                message,
+            } => write!(f, "{what}[{index}]: {message}"),
             Error::NoSuchParticle { index, count } => {
-                write!(f, "particle {index} does not exist (the body has {count} particles)")
+                write!(
+                    f,
+                    "particle {index} does not exist (the body has {count} particles)"
+                )
             }
         }
     }

@@ -17,6 +17,10 @@
 //! summed in f32 lanes, then added to f64 totals: f32 arithmetic at SIMD width, with the error of a
 //! short sum of small terms per flush, while a million particles still add up in f64.
 
+// The kernels index several block arrays with one lane index on purpose: that is the shape the
+// compiler vectorises.
+#![allow(clippy::needless_range_loop)]
+
 /// Floats per block: a multiple of 2, 3 and 4.
 pub(crate) const W: usize = 12;
 
@@ -147,7 +151,13 @@ fn update_block<const N: usize, const L: usize>(
 
 /// Goals `g = T q + c` and one Euler step over a run of particles of `N` components (`x.len()` a
 /// multiple of `N`); returns 1 when some particle is not within the tolerances afterwards.
-pub(crate) fn goals_step<const N: usize>(x: &mut [f32], v: &mut [f32], q: &[f32], g: &mut [f32], k: &GoalStep) -> u64 {
+pub(crate) fn goals_step<const N: usize>(
+    x: &mut [f32],
+    v: &mut [f32],
+    q: &[f32],
+    g: &mut [f32],
+    k: &GoalStep,
+) -> u64 {
     let mut moving = false;
     let full = x.len() / W * W;
     let mut tq = [0.0f32; W];
@@ -165,7 +175,13 @@ pub(crate) fn goals_step<const N: usize>(x: &mut [f32], v: &mut [f32], q: &[f32]
     for start in (full..x.len()).step_by(N) {
         let end = start + N;
         transform::<N>(&q[start..end], k, &mut tq);
-        moving |= update_block::<N, N>(&mut x[start..end], &mut v[start..end], &mut g[start..end], &tq, k);
+        moving |= update_block::<N, N>(
+            &mut x[start..end],
+            &mut v[start..end],
+            &mut g[start..end],
+            &tq,
+            k,
+        );
     }
     u64::from(moving)
 }
@@ -226,8 +242,12 @@ mod tests {
 
     fn check<const N: usize>() {
         for particles in [0usize, 1, 3, 4, 5, 9, 33, 500] {
-            let x: Vec<f32> = (0..N * particles).map(|i| (i as f32 * 0.7).sin() * 50.0 + 100.0).collect();
-            let q: Vec<f32> = (0..N * particles).map(|i| (i as f32 * 1.3).cos() * 20.0).collect();
+            let x: Vec<f32> = (0..N * particles)
+                .map(|i| (i as f32 * 0.7).sin() * 50.0 + 100.0)
+                .collect();
+            let q: Vec<f32> = (0..N * particles)
+                .map(|i| (i as f32 * 1.3).cos() * 20.0)
+                .collect();
             let reference = [100.0, 90.0, 80.0];
             let m = moments::<N>(&x, &q, reference);
             let mut want = MomentSums::default();
@@ -243,9 +263,15 @@ mod tests {
                 }
             }
             for a in 0..N {
-                assert!((m.sum_x[a] - want.sum_x[a]).abs() < 1e-5 * scale, "{N}D {particles}");
+                assert!(
+                    (m.sum_x[a] - want.sum_x[a]).abs() < 1e-5 * scale,
+                    "{N}D {particles}"
+                );
                 for c in 0..N {
-                    assert!((m.sum_xq[a][c] - want.sum_xq[a][c]).abs() < 1e-5 * scale, "{N}D {particles}");
+                    assert!(
+                        (m.sum_xq[a][c] - want.sum_xq[a][c]).abs() < 1e-5 * scale,
+                        "{N}D {particles}"
+                    );
                 }
             }
         }
@@ -269,7 +295,8 @@ mod tests {
         goals_step::<3>(&mut x, &mut v, &q, &mut g, &k);
         for p in 0..5 {
             for r in 0..3 {
-                let want: f32 = (0..3).map(|c| rows[r][c] * q[3 * p + c]).sum::<f32>() + [1.0, 2.0, 3.0][r];
+                let want: f32 =
+                    (0..3).map(|c| rows[r][c] * q[3 * p + c]).sum::<f32>() + [1.0, 2.0, 3.0][r];
                 assert!((g[3 * p + r] - want).abs() < 1e-5, "particle {p} row {r}");
             }
         }

@@ -69,3 +69,8 @@ pub use params::{PARAMS, ParamSpec};
 pub use shape::{Deformation, Pose, RotationEstimator};
 pub use stats::{Stage, StepStats};
 pub use world::World;
+
+/// The README's Rust example, compiled and run as a doc-test.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;

@@ -81,8 +81,16 @@ impl ParamSpec {
 
     /// The range in interval notation, e.g. `(0, 1]`.
     pub fn range_text(&self) -> String {
-        let open = if self.min_bound == Bound::Inclusive { '[' } else { '(' };
-        let close = if self.max_bound == Bound::Inclusive { ']' } else { ')' };
+        let open = if self.min_bound == Bound::Inclusive {
+            '['
+        } else {
+            '('
+        };
+        let close = if self.max_bound == Bound::Inclusive {
+            ']'
+        } else {
+            ')'
+        };
         format!("{open}{}, {}{close}", fmt_num(self.min), fmt_num(self.max))
     }
 
@@ -349,9 +357,20 @@ mod tests {
     #[test]
     fn defaults_lie_in_their_ranges_and_keys_are_unique() {
         for p in PARAMS {
-            assert!(p.contains(p.default), "{} default {} outside {}", p.key, p.default, p.range_text());
+            assert!(
+                p.contains(p.default),
+                "{} default {} outside {}",
+                p.key,
+                p.default,
+                p.range_text()
+            );
             assert!(p.slider_max <= p.max, "{}", p.key);
-            assert_eq!(PARAMS.iter().filter(|q| q.key == p.key).count(), 1, "{}", p.key);
+            assert_eq!(
+                PARAMS.iter().filter(|q| q.key == p.key).count(),
+                1,
+                "{}",
+                p.key
+            );
         }
     }
 

@@ -62,7 +62,11 @@ impl StepStats {
 
     /// Mean seconds per step.
     pub fn mean_step_seconds(&self) -> f64 {
-        if self.steps == 0 { 0.0 } else { self.total_seconds() / self.steps as f64 }
+        if self.steps == 0 {
+            0.0
+        } else {
+            self.total_seconds() / self.steps as f64
+        }
     }
 
     /// Seconds of one stage in the last step.

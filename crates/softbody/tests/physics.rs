@@ -1,5 +1,6 @@
 //! Physics properties of shape matching: recovery of shape, rigid invariance, proper rotations,
 //! conservation of the centre of mass, damping, rest detection, degenerate bodies, determinism.
+#![allow(clippy::unwrap_used)] // Test code: a failed unwrap is a failed test.
 
 mod common;
 
@@ -14,10 +15,13 @@ const SPACING: f32 = 6.0;
 const H: f32 = 0.1;
 
 fn rectangle(w: usize, h: usize) -> BodyBuilder<Dim2> {
-    BodyBuilder::builtin(Builtin::Rectangle { width: w, height: h })
-        .unwrap()
-        .spacing(SPACING)
-        .origin([200.0, 150.0])
+    BodyBuilder::builtin(Builtin::Rectangle {
+        width: w,
+        height: h,
+    })
+    .unwrap()
+    .spacing(SPACING)
+    .origin([200.0, 150.0])
 }
 
 fn falloff_strategy() -> impl Strategy<Value = Falloff> {
@@ -29,7 +33,14 @@ fn falloff_strategy() -> impl Strategy<Value = Falloff> {
 }
 
 fn drags_strategy() -> impl Strategy<Value = Vec<(usize, (f32, f32), Falloff)>> {
-    prop::collection::vec((0usize..10_000, (-40.0f32..40.0, -40.0f32..40.0), falloff_strategy()), 1..5)
+    prop::collection::vec(
+        (
+            0usize..10_000,
+            (-40.0f32..40.0, -40.0f32..40.0),
+            falloff_strategy(),
+        ),
+        1..5,
+    )
 }
 
 fn apply_drags(body: &mut Body<Dim2>, drags: &[(usize, (f32, f32), Falloff)]) {
@@ -75,7 +86,7 @@ proptest! {
     /// A rigidly moved body is already at its goal: it stays exactly where it is.
     #[test]
     fn a_rigidly_moved_body_stays_put(
-        angle in -3.14f32..3.14, tx in -300.0f32..300.0, ty in -300.0f32..300.0,
+        angle in -std::f32::consts::PI..std::f32::consts::PI, tx in -300.0f32..300.0, ty in -300.0f32..300.0,
         mode in prop_oneof![Just(Mode::Release), Just(Mode::Continuous)],
         estimator in prop_oneof![Just(RotationEstimator::Optimal), Just(RotationEstimator::AverageAngle)],
     ) {
@@ -135,13 +146,25 @@ proptest! {
 #[test]
 fn rotations_of_179_degrees_are_recovered_by_optimal() {
     for degrees in [179.0f32, -179.0, 120.0, -90.0, 90.0, 180.0] {
-        let mut body = BodyBuilder::builtin(Builtin::Glass).unwrap().spacing(SPACING).build().unwrap();
+        let mut body = BodyBuilder::builtin(Builtin::Glass)
+            .unwrap()
+            .spacing(SPACING)
+            .build()
+            .unwrap();
         let angle = degrees.to_radians();
-        let moved: Vec<Vec2> = body.rest().offsets().iter().map(|&q| rotate(q, angle)).collect();
+        let moved: Vec<Vec2> = body
+            .rest()
+            .offsets()
+            .iter()
+            .map(|&q| rotate(q, angle))
+            .collect();
         body.set_positions(&moved).unwrap();
         let fitted = body.fit().rotation;
         // Compare as angles on the circle.
-        let diff = (fitted - angle).sin().abs().max(((fitted - angle).cos() - 1.0).abs());
+        let diff = (fitted - angle)
+            .sin()
+            .abs()
+            .max(((fitted - angle).cos() - 1.0).abs());
         assert!(diff < 1e-5, "{degrees}°: fitted {} rad", fitted);
     }
 }
@@ -150,13 +173,24 @@ fn rotations_of_179_degrees_are_recovered_by_optimal() {
 fn average_angle_handles_vertical_offsets_and_obtuse_angles() {
     // The thesis's slope formula breaks on vertical offsets and angles over 90°; atan2 does not.
     for degrees in [100.0f32, 170.0, -135.0] {
-        let mut body = rectangle(1, 9).rotation(RotationEstimator::AverageAngle).build().unwrap();
+        let mut body = rectangle(1, 9)
+            .rotation(RotationEstimator::AverageAngle)
+            .build()
+            .unwrap();
         let angle = degrees.to_radians();
         let c = Vec2::new(200.0, 150.0);
-        let moved: Vec<Vec2> = body.rest().offsets().iter().map(|&q| rotate(q, angle) + c).collect();
+        let moved: Vec<Vec2> = body
+            .rest()
+            .offsets()
+            .iter()
+            .map(|&q| rotate(q, angle) + c)
+            .collect();
         body.set_positions(&moved).unwrap();
         let fitted = body.fit().rotation;
-        assert!((fitted - angle).sin().abs() < 1e-5 && (fitted - angle).cos() > 0.0, "{degrees}°: {fitted}");
+        assert!(
+            (fitted - angle).sin().abs() < 1e-5 && (fitted - angle).cos() > 0.0,
+            "{degrees}°: {fitted}"
+        );
     }
 }
 
@@ -183,10 +217,16 @@ fn a_mirror_flipped_body_returns_to_a_proper_rotation() {
             settle(&mut body, H, 50_000);
             assert!(body.is_at_rest(), "{estimator:?} {deformation:?}");
             let area = signed_area(body.positions(), a, b, c);
-            assert!(area.signum() == rest_area.signum(), "{estimator:?} {deformation:?}: still mirrored");
+            assert!(
+                area.signum() == rest_area.signum(),
+                "{estimator:?} {deformation:?}: still mirrored"
+            );
             if deformation == Deformation::Rigid {
                 let (_, _, worst) = rigid_residual(&body);
-                assert!(worst < 2e-3 * f64::from(SPACING), "{estimator:?}: residual {worst}");
+                assert!(
+                    worst < 2e-3 * f64::from(SPACING),
+                    "{estimator:?}: residual {worst}"
+                );
             }
         }
     }
@@ -195,9 +235,18 @@ fn a_mirror_flipped_body_returns_to_a_proper_rotation() {
 #[test]
 fn damping_makes_the_oscillation_decay_and_zero_damping_keeps_it() {
     let amplitude_after = |damping: f32, steps: usize| {
-        let mut body = rectangle(8, 8).damping(damping).stiffness(0.1).build().unwrap();
+        let mut body = rectangle(8, 8)
+            .damping(damping)
+            .stiffness(0.1)
+            .build()
+            .unwrap();
         let corner = 0;
-        body.drag(corner, Vec2::new(30.0, -20.0), Falloff::InverseDistance { length: 12.0 }).unwrap();
+        body.drag(
+            corner,
+            Vec2::new(30.0, -20.0),
+            Falloff::InverseDistance { length: 12.0 },
+        )
+        .unwrap();
         body.release();
         let start = body.max_goal_distance();
         let mut peak = 0.0f32;
@@ -210,7 +259,10 @@ fn damping_makes_the_oscillation_decay_and_zero_damping_keeps_it() {
         (start, peak)
     };
     let (start, undamped) = amplitude_after(0.0, 2000);
-    assert!(undamped > 0.5 * start, "undamped oscillation lost amplitude: {undamped} of {start}");
+    assert!(
+        undamped > 0.5 * start,
+        "undamped oscillation lost amplitude: {undamped} of {start}"
+    );
     let mut last = f32::INFINITY;
     for damping in [0.02f32, 0.05, 0.2] {
         let (start, peak) = amplitude_after(damping, 400);
@@ -220,7 +272,12 @@ fn damping_makes_the_oscillation_decay_and_zero_damping_keeps_it() {
     }
     // The envelope decays monotonically from one oscillation to the next.
     let mut body = rectangle(8, 8).damping(0.05).build().unwrap();
-    body.drag(0, Vec2::new(30.0, -20.0), Falloff::InverseDistance { length: 12.0 }).unwrap();
+    body.drag(
+        0,
+        Vec2::new(30.0, -20.0),
+        Falloff::InverseDistance { length: 12.0 },
+    )
+    .unwrap();
     body.release();
     let mut energies = Vec::new();
     let mut window = 0.0f64;
@@ -233,22 +290,33 @@ fn damping_makes_the_oscillation_decay_and_zero_damping_keeps_it() {
         }
     }
     for pair in energies.windows(2).take_while(|p| p[0] > 0.0) {
-        assert!(pair[1] < pair[0], "kinetic energy envelope grew: {energies:?}");
+        assert!(
+            pair[1] < pair[0],
+            "kinetic energy envelope grew: {energies:?}"
+        );
     }
 }
 
 #[test]
 fn the_rest_step_is_the_first_step_within_both_tolerances() {
-    let mut body = rectangle(6, 5).stiffness(0.15).damping(0.12).build().unwrap();
-    body.drag(3, Vec2::new(25.0, 14.0), Falloff::default()).unwrap();
+    let mut body = rectangle(6, 5)
+        .stiffness(0.15)
+        .damping(0.12)
+        .build()
+        .unwrap();
+    body.drag(3, Vec2::new(25.0, 14.0), Falloff::default())
+        .unwrap();
     body.release();
     let tol = body.rest_tolerance();
     let mut first = None;
     for _ in 0..20_000 {
         body.step(H).unwrap();
-        let within = body.positions().iter().zip(body.goals()).zip(body.velocities()).all(|((x, g), v)| {
-            (*g - *x).length() <= tol.position && v.length() <= tol.velocity
-        });
+        let within = body
+            .positions()
+            .iter()
+            .zip(body.goals())
+            .zip(body.velocities())
+            .all(|((x, g), v)| (*g - *x).length() <= tol.position && v.length() <= tol.velocity);
         if within && first.is_none() {
             first = Some(body.steps());
         }
@@ -262,7 +330,8 @@ fn the_rest_step_is_the_first_step_within_both_tolerances() {
     let frozen = body.positions().to_vec();
     body.step(H).unwrap();
     assert_eq!(body.positions(), &frozen[..]);
-    body.drag(0, Vec2::new(5.0, 0.0), Falloff::Individual).unwrap();
+    body.drag(0, Vec2::new(5.0, 0.0), Falloff::Individual)
+        .unwrap();
     assert_eq!(body.state(), BodyState::Deforming);
     body.release();
     settle(&mut body, H, 20_000);
@@ -272,7 +341,9 @@ fn the_rest_step_is_the_first_step_within_both_tolerances() {
 #[test]
 fn particles_at_the_goal_but_moving_are_not_at_rest() {
     // A particle passing through its goal must not stop the settle (the thesis's velocity check).
-    let mut body = BodyBuilder::<Dim2>::points(vec![Vec2::ZERO]).build().unwrap();
+    let mut body = BodyBuilder::<Dim2>::points(vec![Vec2::ZERO])
+        .build()
+        .unwrap();
     body.set_damping(0.0).unwrap();
     body.set_stiffness(0.5).unwrap();
     body.release();
@@ -298,12 +369,25 @@ fn particles_at_the_goal_but_moving_are_not_at_rest() {
 fn degenerate_bodies_get_finite_sensible_poses() {
     let cases: Vec<(&str, Vec<Vec2>)> = vec![
         ("one particle", vec![Vec2::new(3.0, 4.0)]),
-        ("a line", (0..10).map(|i| Vec2::new(i as f32 * 6.0, 0.0)).collect()),
-        ("a diagonal line", (0..10).map(|i| Vec2::new(i as f32, i as f32)).collect()),
+        (
+            "a line",
+            (0..10).map(|i| Vec2::new(i as f32 * 6.0, 0.0)).collect(),
+        ),
+        (
+            "a diagonal line",
+            (0..10).map(|i| Vec2::new(i as f32, i as f32)).collect(),
+        ),
         ("one point, many particles", vec![Vec2::new(1.0, 1.0); 7]),
-        ("two particles", vec![Vec2::new(0.0, 0.0), Vec2::new(10.0, 0.0)]),
+        (
+            "two particles",
+            vec![Vec2::new(0.0, 0.0), Vec2::new(10.0, 0.0)],
+        ),
     ];
-    let modes = [Deformation::Rigid, Deformation::Linear { beta: 1.0 }, Deformation::Quadratic { beta: 1.0 }];
+    let modes = [
+        Deformation::Rigid,
+        Deformation::Linear { beta: 1.0 },
+        Deformation::Quadratic { beta: 1.0 },
+    ];
     for (name, points) in cases {
         for deformation in modes {
             for estimator in [RotationEstimator::Optimal, RotationEstimator::AverageAngle] {
@@ -317,18 +401,25 @@ fn degenerate_bodies_get_finite_sensible_poses() {
                     // Deform: collapse everything onto one point, then drag one particle away.
                     let c = body.positions()[0];
                     body.set_positions(&vec![c; body.len()]).unwrap();
-                    body.drag(0, Vec2::new(7.0, -3.0), Falloff::default()).unwrap();
+                    body.drag(0, Vec2::new(7.0, -3.0), Falloff::default())
+                        .unwrap();
                     body.release();
                     let pose = body.fit();
                     assert!(pose.is_finite(), "{name} {deformation:?} {estimator:?}");
                     settle(&mut body, H, 30_000);
                     let finite = body.positions().iter().all(|p| p.is_finite());
                     assert!(finite, "{name} {deformation:?} {estimator:?} {mode:?}: NaN");
-                    assert!(body.is_at_rest(), "{name} {deformation:?} {estimator:?} {mode:?}");
+                    assert!(
+                        body.is_at_rest(),
+                        "{name} {deformation:?} {estimator:?} {mode:?}"
+                    );
                     // Rigid recovery of the shape, where the shape is not itself degenerate to a point.
                     if deformation == Deformation::Rigid {
                         let (_, _, worst) = rigid_residual(&body);
-                        assert!(worst < 0.05, "{name} {estimator:?} {mode:?}: residual {worst}");
+                        assert!(
+                            worst < 0.05,
+                            "{name} {estimator:?} {mode:?}: residual {worst}"
+                        );
                     }
                 }
             }
@@ -338,15 +429,32 @@ fn degenerate_bodies_get_finite_sensible_poses() {
 
 #[test]
 fn a_linear_fit_with_beta_one_keeps_an_area_preserving_shear() {
-    let mut body = rectangle(8, 6).deformation(Deformation::Linear { beta: 1.0 }).build().unwrap();
+    let mut body = rectangle(8, 6)
+        .deformation(Deformation::Linear { beta: 1.0 })
+        .build()
+        .unwrap();
     let c = Vec2::new(200.0, 150.0);
-    let sheared: Vec<Vec2> = body.rest().offsets().iter().map(|&q| Vec2::new(q.x + 0.4 * q.y, q.y) + c).collect();
+    let sheared: Vec<Vec2> = body
+        .rest()
+        .offsets()
+        .iter()
+        .map(|&q| Vec2::new(q.x + 0.4 * q.y, q.y) + c)
+        .collect();
     body.set_positions(&sheared).unwrap();
     body.release();
-    let worst = body.goals().iter().zip(&sheared).map(|(g, x)| (*g - *x).length()).fold(0.0, f32::max);
-    assert!(worst < 1e-3, "a shear of determinant 1 is its own goal (off by {worst})");
+    let worst = body
+        .goals()
+        .iter()
+        .zip(&sheared)
+        .map(|(g, x)| (*g - *x).length())
+        .fold(0.0, f32::max);
+    assert!(
+        worst < 1e-3,
+        "a shear of determinant 1 is its own goal (off by {worst})"
+    );
     // β = 0 is rigid: the same shear goes back.
-    body.set_deformation(Deformation::Linear { beta: 0.0 }).unwrap();
+    body.set_deformation(Deformation::Linear { beta: 0.0 })
+        .unwrap();
     body.set_positions(&sheared).unwrap();
     body.release();
     settle(&mut body, H, 50_000);
@@ -356,20 +464,39 @@ fn a_linear_fit_with_beta_one_keeps_an_area_preserving_shear() {
 
 #[test]
 fn a_quadratic_fit_with_beta_one_keeps_a_bend() {
-    let mut body = rectangle(12, 4).deformation(Deformation::Quadratic { beta: 1.0 }).build().unwrap();
+    let mut body = rectangle(12, 4)
+        .deformation(Deformation::Quadratic { beta: 1.0 })
+        .build()
+        .unwrap();
     let c = Vec2::new(200.0, 150.0);
-    let bent: Vec<Vec2> = body.rest().offsets().iter().map(|&q| Vec2::new(q.x, q.y + 0.01 * q.x * q.x) + c).collect();
+    let bent: Vec<Vec2> = body
+        .rest()
+        .offsets()
+        .iter()
+        .map(|&q| Vec2::new(q.x, q.y + 0.01 * q.x * q.x) + c)
+        .collect();
     body.set_positions(&bent).unwrap();
     body.release();
     // The bend is quadratic, so the quadratic fit reproduces it up to the centre-of-mass shift.
     let shift = body.goals()[0] - bent[0];
-    let worst = body.goals().iter().zip(&bent).map(|(g, x)| (*g - *x - shift).length()).fold(0.0, f32::max);
+    let worst = body
+        .goals()
+        .iter()
+        .zip(&bent)
+        .map(|(g, x)| (*g - *x - shift).length())
+        .fold(0.0, f32::max);
     assert!(worst < 1e-2, "bend not kept: {worst}");
     // The linear mode cannot: it straightens it.
-    body.set_deformation(Deformation::Linear { beta: 1.0 }).unwrap();
+    body.set_deformation(Deformation::Linear { beta: 1.0 })
+        .unwrap();
     body.set_positions(&bent).unwrap();
     body.release();
-    let worst_linear = body.goals().iter().zip(&bent).map(|(g, x)| (*g - *x).length()).fold(0.0, f32::max);
+    let worst_linear = body
+        .goals()
+        .iter()
+        .zip(&bent)
+        .map(|(g, x)| (*g - *x).length())
+        .fold(0.0, f32::max);
     assert!(worst_linear > 1.0);
 }
 
@@ -377,17 +504,28 @@ fn a_quadratic_fit_with_beta_one_keeps_a_bend() {
 fn individual_drags_move_one_particle_and_inverse_distance_follows_the_thesis() {
     let mut body = rectangle(5, 5).build().unwrap();
     let before = body.positions().to_vec();
-    body.drag(12, Vec2::new(10.0, 0.0), Falloff::Individual).unwrap();
-    let moved: Vec<usize> = (0..body.len()).filter(|&i| body.positions()[i] != before[i]).collect();
+    body.drag(12, Vec2::new(10.0, 0.0), Falloff::Individual)
+        .unwrap();
+    let moved: Vec<usize> = (0..body.len())
+        .filter(|&i| body.positions()[i] != before[i])
+        .collect();
     assert_eq!(moved, vec![12]);
     let mut body = rectangle(5, 5).build().unwrap();
     let before = body.positions().to_vec();
-    body.drag(12, Vec2::new(12.0, 0.0), Falloff::InverseDistance { length: 1.0 }).unwrap();
-    for i in 0..body.len() {
+    body.drag(
+        12,
+        Vec2::new(12.0, 0.0),
+        Falloff::InverseDistance { length: 1.0 },
+    )
+    .unwrap();
+    for (i, was) in before.iter().enumerate() {
         let d = (body.rest().offsets()[i] - body.rest().offsets()[12]).length();
         let want = if i == 12 { 12.0 } else { 12.0 / d };
-        let got = body.positions()[i].x - before[i].x;
-        assert!((got - want).abs() < 1e-4, "particle {i}: moved {got}, thesis says {want}");
+        let got = body.positions()[i].x - was.x;
+        assert!(
+            (got - want).abs() < 1e-4,
+            "particle {i}: moved {got}, thesis says {want}"
+        );
     }
     assert!(body.drag(99, Vec2::X, Falloff::Individual).is_err());
     assert!(body.drag(0, Vec2::NAN, Falloff::Individual).is_err());
@@ -404,28 +542,41 @@ fn picking_takes_the_nearest_particle_within_the_radius() {
 #[test]
 fn results_are_bit_identical_for_any_thread_count() {
     let run = |threads: usize, deformation: Deformation, estimator: RotationEstimator| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| {
-            let mut body = BodyBuilder::builtin(Builtin::Rectangle { width: 220, height: 200 })
-                .unwrap()
-                .spacing(2.0)
-                .origin([1000.0, 700.0])
-                .mode(Mode::Continuous)
-                .deformation(deformation)
-                .rotation(estimator)
-                .build()
-                .unwrap();
+            let mut body = BodyBuilder::builtin(Builtin::Rectangle {
+                width: 220,
+                height: 200,
+            })
+            .unwrap()
+            .spacing(2.0)
+            .origin([1000.0, 700.0])
+            .mode(Mode::Continuous)
+            .deformation(deformation)
+            .rotation(estimator)
+            .build()
+            .unwrap();
             assert!(body.len() >= softbody::parallel::PARALLEL_MIN);
-            body.drag(17, Vec2::new(150.0, -60.0), Falloff::gaussian()).unwrap();
+            body.drag(17, Vec2::new(150.0, -60.0), Falloff::gaussian())
+                .unwrap();
             for _ in 0..15 {
                 body.step(H).unwrap();
             }
-            body.positions().iter().flat_map(|p| [p.x.to_bits(), p.y.to_bits()]).collect::<Vec<u32>>()
+            body.positions()
+                .iter()
+                .flat_map(|p| [p.x.to_bits(), p.y.to_bits()])
+                .collect::<Vec<u32>>()
         })
     };
     for (deformation, estimator) in [
         (Deformation::Rigid, RotationEstimator::Optimal),
-        (Deformation::Quadratic { beta: 0.4 }, RotationEstimator::AverageAngle),
+        (
+            Deformation::Quadratic { beta: 0.4 },
+            RotationEstimator::AverageAngle,
+        ),
     ] {
         let one = run(1, deformation, estimator);
         assert_eq!(one, run(2, deformation, estimator), "{deformation:?}");
@@ -439,7 +590,10 @@ fn bad_parameters_are_rejected_and_leave_the_body_unchanged() {
     assert!(body.set_stiffness(0.0).is_err());
     assert!(body.set_stiffness(f32::NAN).is_err());
     assert!(body.set_damping(1.0).is_err());
-    assert!(body.set_deformation(Deformation::Linear { beta: 1.5 }).is_err());
+    assert!(
+        body.set_deformation(Deformation::Linear { beta: 1.5 })
+            .is_err()
+    );
     assert!(body.step(0.0).is_err());
     assert!(body.step(f32::INFINITY).is_err());
     assert_eq!(body.stiffness(), softbody::params::STIFFNESS.default_f32());
@@ -450,23 +604,36 @@ fn bad_parameters_are_rejected_and_leave_the_body_unchanged() {
     let err = body.set_positions(&bad).unwrap_err().to_string();
     assert!(err.contains("positions[4]"), "{err}");
     assert!(BodyBuilder::<Dim2>::points(vec![]).build().is_err());
-    assert!(rectangle(2, 2).masses(vec![1.0, 2.0, -1.0, 1.0]).build().is_err());
+    assert!(
+        rectangle(2, 2)
+            .masses(vec![1.0, 2.0, -1.0, 1.0])
+            .build()
+            .is_err()
+    );
     assert!(rectangle(2, 2).masses(vec![1.0]).build().is_err());
 }
 
 #[test]
 fn step_many_is_bit_identical_to_single_steps() {
-    for (mode, n) in [(Mode::Release, 3000u64), (Mode::Release, 37), (Mode::Continuous, 150)] {
+    for (mode, n) in [
+        (Mode::Release, 3000u64),
+        (Mode::Release, 37),
+        (Mode::Continuous, 150),
+    ] {
         let build = || {
-            let mut body = BodyBuilder::builtin(Builtin::Rectangle { width: 190, height: 180 })
-                .unwrap()
-                .spacing(2.0)
-                .mode(mode)
-                .stiffness(0.3)
-                .damping(0.15)
-                .build()
+            let mut body = BodyBuilder::builtin(Builtin::Rectangle {
+                width: 190,
+                height: 180,
+            })
+            .unwrap()
+            .spacing(2.0)
+            .mode(mode)
+            .stiffness(0.3)
+            .damping(0.15)
+            .build()
+            .unwrap();
+            body.drag(5, Vec2::new(40.0, -25.0), Falloff::gaussian())
                 .unwrap();
-            body.drag(5, Vec2::new(40.0, -25.0), Falloff::gaussian()).unwrap();
             body.release();
             body
         };
@@ -481,7 +648,10 @@ fn step_many_is_bit_identical_to_single_steps() {
         assert_eq!(one.state(), many.state(), "{mode:?} {n}");
         assert_eq!(one.steps(), many.steps());
         if n == 3000 {
-            assert!(one.is_at_rest(), "the long release run reaches rest inside a batch");
+            assert!(
+                one.is_at_rest(),
+                "the long release run reaches rest inside a batch"
+            );
         }
     }
 }

@@ -38,7 +38,11 @@ impl Blueprint {
                 got: cells.len(),
             });
         }
-        let bp = Self { width, height, cells };
+        let bp = Self {
+            width,
+            height,
+            cells,
+        };
         let count = bp.particle_count();
         if count == 0 {
             return Err(Error::EmptyBody);
@@ -128,7 +132,9 @@ impl Blueprint {
                 if row.len() > MAX_BLUEPRINT_SIDE {
                     return Err(Error::Blueprint {
                         line: Some(line_no),
-                        message: format!("row is wider than the limit of {MAX_BLUEPRINT_SIDE} cells"),
+                        message: format!(
+                            "row is wider than the limit of {MAX_BLUEPRINT_SIDE} cells"
+                        ),
                     });
                 }
             }
@@ -150,7 +156,10 @@ impl Blueprint {
                 message: "no particles: the blueprint has no 1 or # cell".into(),
             });
         };
-        let last = parsed.iter().rposition(|r| r.iter().any(|&c| c)).unwrap_or(first);
+        let last = parsed
+            .iter()
+            .rposition(|r| r.iter().any(|&c| c))
+            .unwrap_or(first);
         let rows = &parsed[first..=last];
         // Trim empty columns on the left as well, so a blueprint's placement depends on its cells only.
         let left = rows
@@ -291,7 +300,10 @@ mod tests {
     #[test]
     fn unknown_character_names_line_and_column() {
         let err = Blueprint::parse("11\n1x1\n").unwrap_err();
-        assert_eq!(err.to_string().split(':').next().unwrap(), "blueprint line 2");
+        assert_eq!(
+            err.to_string().split(':').next().unwrap(),
+            "blueprint line 2"
+        );
         assert!(err.to_string().contains("column 2"), "{err}");
     }
 
@@ -300,8 +312,14 @@ mod tests {
         assert!(Blueprint::parse("").is_err());
         assert!(Blueprint::parse("000\n...\n; only comments").is_err());
         let wide = "1".repeat(MAX_BLUEPRINT_SIDE + 1);
-        assert!(matches!(Blueprint::parse(&wide), Err(Error::Blueprint { line: Some(1), .. })));
-        assert!(matches!(Blueprint::rectangle(MAX_BLUEPRINT_SIDE + 1, 1), Err(Error::TooLarge { .. })));
+        assert!(matches!(
+            Blueprint::parse(&wide),
+            Err(Error::Blueprint { line: Some(1), .. })
+        ));
+        assert!(matches!(
+            Blueprint::rectangle(MAX_BLUEPRINT_SIDE + 1, 1),
+            Err(Error::TooLarge { .. })
+        ));
         assert!(Blueprint::rectangle(0, 3).is_err());
     }
 

@@ -20,7 +20,9 @@ use crate::drag::Falloff;
 use crate::dynamics::{Integrator, Mode, RestTolerance, integrate, integrate_many};
 use crate::error::Error;
 use crate::params::{BETA, DAMPING, DT, STIFFNESS};
-use crate::shape::{Deformation, FitScratch, Pose, RotationEstimator, fit_pose, goal_bias, write_goals};
+use crate::shape::{
+    Deformation, FitScratch, Pose, RotationEstimator, fit_pose, goal_bias, write_goals,
+};
 use crate::stats::{Stage, StageTimer, StepStats};
 
 /// What a body is doing.
@@ -284,7 +286,10 @@ impl<D: Dim> Body<D> {
     /// # Errors
     /// [`Error::InvalidValue`] when either is not positive and finite.
     pub fn set_rest_tolerance(&mut self, tolerance: RestTolerance) -> Result<(), Error> {
-        for (i, v) in [tolerance.position, tolerance.velocity].into_iter().enumerate() {
+        for (i, v) in [tolerance.position, tolerance.velocity]
+            .into_iter()
+            .enumerate()
+        {
             if !(v.is_finite() && v > 0.0) {
                 return Err(Error::InvalidValue {
                     what: "rest tolerance".into(),
@@ -355,7 +360,12 @@ impl<D: Dim> Body<D> {
     /// # Errors
     /// [`Error::NoSuchParticle`], [`Error::InvalidValue`] for a non-finite delta, or the falloff's
     /// own validation error; the body is unchanged.
-    pub fn drag(&mut self, particle: usize, delta: D::Vector, falloff: Falloff) -> Result<(), Error> {
+    pub fn drag(
+        &mut self,
+        particle: usize,
+        delta: D::Vector,
+        falloff: Falloff,
+    ) -> Result<(), Error> {
         if particle >= self.len() {
             return Err(Error::NoSuchParticle {
                 index: particle,
@@ -451,15 +461,26 @@ impl<D: Dim> Body<D> {
             self.pose = self.fit();
             timer.end(Stage::Fit);
             if self.pose.quadratic.is_some() {
-                self.goal_bias = write_goals(&self.pose, &self.rest, &mut self.goals, &mut self.scratch);
-                k = k.with_accel_h::<D>(self.acceleration * h + self.goal_bias * (self.stiffness / h));
+                self.goal_bias =
+                    write_goals(&self.pose, &self.rest, &mut self.goals, &mut self.scratch);
+                k = k.with_accel_h::<D>(
+                    self.acceleration * h + self.goal_bias * (self.stiffness / h),
+                );
                 timer.end(Stage::Goals);
-                integrate::<D>(&mut self.positions, &mut self.velocities, &self.goals, &mut [], &k)
+                integrate::<D>(
+                    &mut self.positions,
+                    &mut self.velocities,
+                    &self.goals,
+                    &mut [],
+                    &k,
+                )
             } else {
                 // Goals are computed inside the integration pass (see `dynamics::integrate`).
                 self.goal_bias = goal_bias(&self.pose, &self.rest);
                 k = k
-                    .with_accel_h::<D>(self.acceleration * h + self.goal_bias * (self.stiffness / h))
+                    .with_accel_h::<D>(
+                        self.acceleration * h + self.goal_bias * (self.stiffness / h),
+                    )
                     .with_goals::<D>(self.pose.linear, D::narrow(self.pose.centre));
                 integrate::<D>(
                     &mut self.positions,
@@ -470,7 +491,13 @@ impl<D: Dim> Body<D> {
                 )
             }
         } else {
-            integrate::<D>(&mut self.positions, &mut self.velocities, &self.goals, &mut [], &k)
+            integrate::<D>(
+                &mut self.positions,
+                &mut self.velocities,
+                &self.goals,
+                &mut [],
+                &k,
+            )
         };
         timer.end(Stage::Integrate);
         self.state = match (moving, self.state) {
@@ -518,9 +545,19 @@ impl<D: Dim> Body<D> {
             self.snapshot.clear();
             self.snapshot.extend_from_slice(&self.positions);
             self.snapshot.extend_from_slice(&self.velocities);
-            let mask = integrate_many::<D>(&mut self.positions, &mut self.velocities, &self.goals, &k, batch);
+            let mask = integrate_many::<D>(
+                &mut self.positions,
+                &mut self.velocities,
+                &self.goals,
+                &k,
+                batch,
+            );
             timer.end(Stage::Integrate);
-            let full = if batch == 64 { u64::MAX } else { (1u64 << batch) - 1 };
+            let full = if batch == 64 {
+                u64::MAX
+            } else {
+                (1u64 << batch) - 1
+            };
             if mask & full == full {
                 // Moving after every step of the batch.
                 self.steps += u64::from(batch);
@@ -533,8 +570,10 @@ impl<D: Dim> Body<D> {
             // one at a time, which leaves exactly the state `step` would.
             let first_rest = (!mask & full).trailing_zeros();
             let n_particles = self.len();
-            self.positions.copy_from_slice(&self.snapshot[..n_particles]);
-            self.velocities.copy_from_slice(&self.snapshot[n_particles..]);
+            self.positions
+                .copy_from_slice(&self.snapshot[..n_particles]);
+            self.velocities
+                .copy_from_slice(&self.snapshot[n_particles..]);
             for _ in 0..=first_rest {
                 self.step(h)?;
             }

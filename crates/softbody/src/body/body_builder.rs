@@ -189,7 +189,9 @@ impl<D: Dim> BodyBuilder<D> {
             }
             None => rest,
         };
-        let tolerance = self.tolerance.unwrap_or_else(|| RestTolerance::for_spacing(spacing));
+        let tolerance = self
+            .tolerance
+            .unwrap_or_else(|| RestTolerance::for_spacing(spacing));
         let mut body = Body::from_rest(rest, spacing, tolerance);
         body.set_stiffness(self.stiffness)?;
         body.set_damping(self.damping)?;

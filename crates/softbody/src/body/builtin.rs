@@ -104,7 +104,10 @@ impl Builtin {
             other => Err(Error::InvalidValue {
                 what: "builtin".into(),
                 index: 0,
-                message: format!("unknown built-in {other:?} (known: {})", BUILTIN_NAMES.join(", ")),
+                message: format!(
+                    "unknown built-in {other:?} (known: {})",
+                    BUILTIN_NAMES.join(", ")
+                ),
             }),
         }
     }
@@ -145,7 +148,10 @@ mod tests {
         }
         let solid = Builtin::Glass.blueprint().unwrap();
         let hollow = Builtin::GlassHollow.blueprint().unwrap();
-        assert_eq!((solid.width(), solid.height()), (hollow.width(), hollow.height()));
+        assert_eq!(
+            (solid.width(), solid.height()),
+            (hollow.width(), hollow.height())
+        );
         assert!(hollow.particle_count() * 2 < solid.particle_count());
         // Every hollow cell is a solid cell, and the rim's corners stay.
         for r in 0..solid.height() {

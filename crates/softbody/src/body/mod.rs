@@ -9,5 +9,5 @@ mod rest_shape;
 pub use blueprint::{Blueprint, MAX_BLUEPRINT_BYTES, MAX_BLUEPRINT_SIDE, MAX_PARTICLES};
 pub use body::{Body, BodyState};
 pub use body_builder::BodyBuilder;
-pub use builtin::{Builtin, BUILTIN_NAMES};
+pub use builtin::{BUILTIN_NAMES, Builtin};
 pub use rest_shape::RestShape;

@@ -1,8 +1,8 @@
 //! The rest shape: what a body returns to, precomputed once.
 
 use crate::dim::Dim;
-use crate::error::Error;
 use crate::dim::MAX_QUAD_TERMS;
+use crate::error::Error;
 use crate::math::SmallMatrix;
 
 /// Cut-off for the pseudo-inverses of the rest moment matrices, relative to their largest eigenvalue.

@@ -89,8 +89,12 @@ impl Dim for Dim2 {
         // by construction, whatever the sign of det(Apq).
         let dot = apq.x_axis.x + apq.y_axis.y; // Σ m (px qx + py qy)
         let cross = apq.x_axis.y - apq.y_axis.x; // Σ m (qx py − qy px)
-        let scale = apq.x_axis.abs().max_element().max(apq.y_axis.abs().max_element());
-        if !(scale > 0.0) || !dot.is_finite() || !cross.is_finite() {
+        let scale = apq
+            .x_axis
+            .abs()
+            .max_element()
+            .max(apq.y_axis.abs().max_element());
+        if scale.is_nan() || scale <= 0.0 || !dot.is_finite() || !cross.is_finite() {
             return previous;
         }
         // Relative to the matrix's size: when the rotational part is lost in rounding, keep the
@@ -130,6 +134,16 @@ impl Dim for Dim2 {
 
     #[inline]
     fn quad_basis(q: Vec2) -> [f32; MAX_QUAD_TERMS] {
-        [q.x, q.y, q.x * q.x, q.y * q.y, q.x * q.y, 0.0, 0.0, 0.0, 0.0]
+        [
+            q.x,
+            q.y,
+            q.x * q.x,
+            q.y * q.y,
+            q.x * q.y,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ]
     }
 }

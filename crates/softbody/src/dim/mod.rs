@@ -6,5 +6,5 @@
 mod dim2;
 mod dim_trait;
 
-pub use dim2::Dim2;
 pub use dim_trait::{Dim, MAX_QUAD_TERMS};
+pub use dim2::Dim2;

@@ -65,8 +65,6 @@ struct GoalTransform {
     centre: [f32; BLOCK],
 }
 
-
-
 impl Integrator {
     /// Constants for step `h`; `accel_h` is `h a` (plus any uniform correction), per axis.
     pub(crate) fn new<D: Dim>(
@@ -134,13 +132,22 @@ fn update_to_goals(x: &mut [f32], v: &mut [f32], g: &[f32], k: &Integrator) -> u
 /// per-particle test, stopping at the first moving particle. Returns 1 when some particle of the
 /// chunk is not at rest.
 /// One step of one chunk towards stored goals; returns 1 when some particle of it is not at rest.
-fn chunk_to_goals<D: Dim>(x: &mut [D::Vector], v: &mut [D::Vector], goals: &[D::Vector], k: &Integrator) -> u64 {
+fn chunk_to_goals<D: Dim>(
+    x: &mut [D::Vector],
+    v: &mut [D::Vector],
+    goals: &[D::Vector],
+    k: &Integrator,
+) -> u64 {
     let mut edge = 0u32;
     {
         let xf: &mut [f32] = bytemuck::cast_slice_mut(x);
         let vf: &mut [f32] = bytemuck::cast_slice_mut(v);
         let gf: &[f32] = bytemuck::cast_slice(goals);
-        for ((x, v), g) in xf.chunks_mut(BLOCK).zip(vf.chunks_mut(BLOCK)).zip(gf.chunks(BLOCK)) {
+        for ((x, v), g) in xf
+            .chunks_mut(BLOCK)
+            .zip(vf.chunks_mut(BLOCK))
+            .zip(gf.chunks(BLOCK))
+        {
             edge |= update_to_goals(x, v, g, k);
         }
     }
@@ -193,7 +200,10 @@ fn chunk_with_goals<D: Dim>(
         k.tol_velocity2,
     );
     let (x, v) = (bytemuck::cast_slice_mut(x), bytemuck::cast_slice_mut(v));
-    let (q, g) = (bytemuck::cast_slice(offsets), bytemuck::cast_slice_mut(goals));
+    let (q, g) = (
+        bytemuck::cast_slice(offsets),
+        bytemuck::cast_slice_mut(goals),
+    );
     match D::N {
         2 => goals_step::<2>(x, v, q, g, &step),
         _ => goals_step::<3>(x, v, q, g, &step),
@@ -212,9 +222,13 @@ pub(crate) fn integrate<D: Dim>(
 ) -> bool {
     debug_assert_eq!(k.dims, D::N);
     let moving = if k.transform.is_some() {
-        zip4_or(positions, velocities, src, goals, |x, v, s, g| chunk_with_goals::<D>(x, v, s, g, k))
+        zip4_or(positions, velocities, src, goals, |x, v, s, g| {
+            chunk_with_goals::<D>(x, v, s, g, k)
+        })
     } else {
-        zip3_or(positions, velocities, src, |x, v, g| chunk_to_goals::<D>(x, v, g, k))
+        zip3_or(positions, velocities, src, |x, v, g| {
+            chunk_to_goals::<D>(x, v, g, k)
+        })
     };
     moving != 0
 }
@@ -231,5 +245,7 @@ pub(crate) fn integrate_many<D: Dim>(
     steps: u32,
 ) -> u64 {
     debug_assert!(steps <= 64 && k.transform.is_none());
-    zip3_or(positions, velocities, goals, |x, v, g| chunk_to_goals_many::<D>(x, v, g, k, steps))
+    zip3_or(positions, velocities, goals, |x, v, g| {
+        chunk_to_goals_many::<D>(x, v, g, k, steps)
+    })
 }

@@ -28,7 +28,10 @@ impl SmallMatrix {
     /// # Panics
     /// If `rows` or `cols` exceeds 9 (a programming error: sizes come from [`crate::Dim`]).
     pub fn zeros(rows: usize, cols: usize) -> Self {
-        assert!(rows <= CAP && cols <= CAP, "SmallMatrix is at most {CAP}×{CAP}");
+        assert!(
+            rows <= CAP && cols <= CAP,
+            "SmallMatrix is at most {CAP}×{CAP}"
+        );
         Self {
             rows,
             cols,
@@ -83,7 +86,10 @@ impl SmallMatrix {
     /// # Panics
     /// If the inner sizes differ.
     pub fn mul(&self, other: &Self) -> Self {
-        assert_eq!(self.cols, other.rows, "SmallMatrix::mul: inner sizes differ");
+        assert_eq!(
+            self.cols, other.rows,
+            "SmallMatrix::mul: inner sizes differ"
+        );
         let mut out = Self::zeros(self.rows, other.cols);
         for r in 0..self.rows {
             for c in 0..other.cols {
@@ -105,16 +111,18 @@ impl SmallMatrix {
     /// # Panics
     /// If the matrix is not square.
     pub fn pseudo_inverse_symmetric(&self, relative_cutoff: f64) -> Self {
-        assert_eq!(self.rows, self.cols, "pseudo-inverse of a non-square matrix");
+        assert_eq!(
+            self.rows, self.cols,
+            "pseudo-inverse of a non-square matrix"
+        );
         let n = self.rows;
         let (values, vectors) = self.jacobi_eigen();
         let largest = values[..n].iter().fold(0.0f64, |m, &v| m.max(v.abs()));
         let mut out = Self::zeros(n, n);
-        if !(largest > 0.0) || !largest.is_finite() {
+        if largest.is_nan() || largest <= 0.0 || !largest.is_finite() {
             return out;
         }
-        for k in 0..n {
-            let lambda = values[k];
+        for (k, &lambda) in values.iter().enumerate().take(n) {
             if lambda.abs() <= relative_cutoff * largest {
                 continue;
             }
@@ -205,7 +213,11 @@ mod tests {
         for r in 0..3 {
             for c in 0..3 {
                 let want = if r == c { 1.0 } else { 0.0 };
-                assert!((id.get(r, c) - want).abs() < 1e-12, "({r},{c}) = {}", id.get(r, c));
+                assert!(
+                    (id.get(r, c) - want).abs() < 1e-12,
+                    "({r},{c}) = {}",
+                    id.get(r, c)
+                );
             }
         }
     }
@@ -218,6 +230,9 @@ mod tests {
         let inv = m.pseudo_inverse_symmetric(1e-9);
         assert!((inv.get(0, 0) - 0.5).abs() < 1e-15);
         assert_eq!(inv.get(1, 1), 0.0);
-        assert_eq!(SmallMatrix::zeros(4, 4).pseudo_inverse_symmetric(1e-9), SmallMatrix::zeros(4, 4));
+        assert_eq!(
+            SmallMatrix::zeros(4, 4).pseudo_inverse_symmetric(1e-9),
+            SmallMatrix::zeros(4, 4)
+        );
     }
 }

@@ -39,8 +39,12 @@ impl Deformation {
     pub fn from_name(name: &str, beta: f64) -> Result<Self, Error> {
         match name {
             "rigid" => Ok(Deformation::Rigid),
-            "linear" => Ok(Deformation::Linear { beta: BETA.check(beta)? }),
-            "quadratic" => Ok(Deformation::Quadratic { beta: BETA.check(beta)? }),
+            "linear" => Ok(Deformation::Linear {
+                beta: BETA.check(beta)?,
+            }),
+            "quadratic" => Ok(Deformation::Quadratic {
+                beta: BETA.check(beta)?,
+            }),
             other => Err(Error::InvalidValue {
                 what: "deformation".into(),
                 index: 0,

@@ -72,7 +72,10 @@ pub(crate) fn fit_pose<D: Dim>(
         let mut m = Moments::<D>::zero();
         match masses {
             None => {
-                let (x, q) = (bytemuck::cast_slice(&positions[s..e]), bytemuck::cast_slice(&offsets[s..e]));
+                let (x, q) = (
+                    bytemuck::cast_slice(&positions[s..e]),
+                    bytemuck::cast_slice(&offsets[s..e]),
+                );
                 let sums = match D::N {
                     2 => crate::kernels::moments::<2>(x, q, reference3),
                     _ => crate::kernels::moments::<3>(x, q, reference3),
@@ -151,7 +154,11 @@ pub(crate) fn fit_pose<D: Dim>(
                 let mut apq_quad = SmallMatrix::zeros(D::N, D::QUAD_TERMS);
                 for i in s..e {
                     let p = D::widen(positions[i]) - centre;
-                    let p = [D::dcomponent(p, 0), D::dcomponent(p, 1), if D::N > 2 { D::dcomponent(p, 2) } else { 0.0 }];
+                    let p = [
+                        D::dcomponent(p, 0),
+                        D::dcomponent(p, 1),
+                        if D::N > 2 { D::dcomponent(p, 2) } else { 0.0 },
+                    ];
                     let basis = rest.quad_basis(offsets[i]).map(f64::from);
                     apq_quad.add_outer(&p, &basis, weight(i));
                 }
@@ -166,7 +173,11 @@ pub(crate) fn fit_pose<D: Dim>(
             let mut t = SmallMatrix::zeros(D::N, D::QUAD_TERMS);
             for row in 0..D::N {
                 for col in 0..D::QUAD_TERMS {
-                    let rigid = if col < D::N { D::dmat_get(r, row, col) } else { 0.0 };
+                    let rigid = if col < D::N {
+                        D::dmat_get(r, row, col)
+                    } else {
+                        0.0
+                    };
                     t.set(row, col, beta * fit.get(row, col) + (1.0 - beta) * rigid);
                 }
             }
@@ -229,7 +240,10 @@ pub(crate) fn write_goals<D: Dim>(
         let mut sum = D::DVector::default();
         match masses {
             None => g.iter().for_each(|&g| sum += D::widen(g)),
-            Some(m) => g.iter().zip(&m[start..]).for_each(|(&g, &m)| sum += D::widen(g) * f64::from(m)),
+            Some(m) => g
+                .iter()
+                .zip(&m[start..])
+                .for_each(|(&g, &m)| sum += D::widen(g) * f64::from(m)),
         }
         sum
     };

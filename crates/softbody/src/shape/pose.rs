@@ -45,7 +45,9 @@ impl<D: Dim> Pose<D> {
                 let basis = rest.quad_basis(q);
                 let mut comps = [0.0f64; 3];
                 for (r, comp) in comps.iter_mut().enumerate().take(D::N) {
-                    *comp = (0..D::QUAD_TERMS).map(|k| t.get(r, k) * f64::from(basis[k])).sum();
+                    *comp = (0..D::QUAD_TERMS)
+                        .map(|k| t.get(r, k) * f64::from(basis[k]))
+                        .sum();
                 }
                 D::dfrom_slice(&comps[..D::N]) + self.centre
             }
@@ -55,7 +57,8 @@ impl<D: Dim> Pose<D> {
     /// Whether every number in the pose is finite.
     pub fn is_finite(&self) -> bool {
         let finite_c = (0..D::N).all(|i| D::dcomponent(self.centre, i).is_finite());
-        let finite_t = (0..D::N).all(|r| (0..D::N).all(|c| D::dmat_get(self.linear, r, c).is_finite()));
+        let finite_t =
+            (0..D::N).all(|r| (0..D::N).all(|c| D::dmat_get(self.linear, r, c).is_finite()));
         let finite_q = self
             .quadratic
             .as_ref()

@@ -1,4 +1,5 @@
 //! Helpers shared by the physics tests.
+#![allow(clippy::unwrap_used)] // Test code: a failed unwrap is a failed test.
 #![allow(dead_code)]
 
 use glam::{DMat2, DVec2, Vec2};
