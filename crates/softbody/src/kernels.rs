@@ -24,6 +24,9 @@
 /// Floats per block: a multiple of 2, 3 and 4.
 pub(crate) const W: usize = 12;
 
+/// Floats per block in 2D: 8 keeps every block array in SSE registers.
+pub(crate) const W2: usize = 8;
+
 /// Blocks summed in f32 before they are added to the f64 moment totals.
 const FLUSH: usize = 16;
 
@@ -89,9 +92,9 @@ pub(crate) struct MomentSums {
 
 /// `T q` of one block (or a shorter tail).
 #[inline(always)]
-fn transform<const N: usize>(q: &[f32], k: &GoalStep, tq: &mut [f32; W]) {
-    if q.len() == W {
-        for j in 0..W {
+fn transform<const N: usize, const B: usize>(q: &[f32], k: &GoalStep, tq: &mut [f32; B]) {
+    if q.len() == B {
+        for j in 0..B {
             let mut acc = 0.0;
             for s in 0..N {
                 acc += k.coef[s][j] * q[partner(j, s, N)];
@@ -111,15 +114,15 @@ fn transform<const N: usize>(q: &[f32], k: &GoalStep, tq: &mut [f32; W]) {
 
 /// The update of one block, given `T q`; returns whether some particle is outside a tolerance.
 #[inline(always)]
-fn update_block<const N: usize, const L: usize>(
+fn update_block<const N: usize, const B: usize, const L: usize>(
     x: &mut [f32],
     v: &mut [f32],
     g: &mut [f32],
-    tq: &[f32; W],
+    tq: &[f32; B],
     k: &GoalStep,
 ) -> bool {
-    let mut left2 = [0.0f32; W];
-    let mut speed2 = [0.0f32; W];
+    let mut left2 = [0.0f32; B];
+    let mut speed2 = [0.0f32; B];
     let (x, v, g) = (&mut x[..L], &mut v[..L], &mut g[..L]);
     for j in 0..L {
         // Relative coordinates: d = T q − (x − c), no rounding at the scale of the positions.
@@ -149,33 +152,118 @@ fn update_block<const N: usize, const L: usize>(
     moving != 0
 }
 
+/// Lane-wise moment sums in the layout of a block: f32 lanes for the last few blocks, f64 lanes for
+/// the rest (see the module docs).
+struct LaneSums<const N: usize, const B: usize> {
+    sx: [f32; B],
+    sxq: [[f32; B]; 3],
+    blocks: usize,
+    wide_x: [f64; B],
+    wide_xq: [[f64; B]; 3],
+}
+
+impl<const N: usize, const B: usize> LaneSums<N, B> {
+    fn new() -> Self {
+        Self {
+            sx: [0.0; B],
+            sxq: [[0.0; B]; 3],
+            blocks: 0,
+            wide_x: [0.0; B],
+            wide_xq: [[0.0; B]; 3],
+        }
+    }
+
+    /// Adds one full block: offsets `d = x − r` and rest offsets `q`.
+    #[inline(always)]
+    fn add(&mut self, d: &[f32; B], q: &[f32; B]) {
+        for j in 0..B {
+            self.sx[j] += d[j];
+        }
+        for s in 0..N {
+            for j in 0..B {
+                self.sxq[s][j] += d[j] * q[partner(j, s, N)];
+            }
+        }
+        self.blocks += 1;
+        if self.blocks == FLUSH {
+            self.flush();
+        }
+    }
+
+    fn flush(&mut self) {
+        for j in 0..B {
+            self.wide_x[j] += f64::from(self.sx[j]);
+            self.sx[j] = 0.0;
+            for s in 0..N {
+                self.wide_xq[s][j] += f64::from(self.sxq[s][j]);
+                self.sxq[s][j] = 0.0;
+            }
+        }
+        self.blocks = 0;
+    }
+
+    /// The totals, per component, plus particles `tail_x − r`, `tail_q` taken one at a time.
+    fn finish(mut self, tail_x: &[f32], tail_q: &[f32], r: &[f32; W]) -> MomentSums {
+        self.flush();
+        let mut out = MomentSums::default();
+        for j in 0..B {
+            let a = j % N;
+            out.sum_x[a] += self.wide_x[j];
+            for s in 0..N {
+                out.sum_xq[a][(a + s) % N] += self.wide_xq[s][j];
+            }
+        }
+        for i in 0..tail_x.len() / N {
+            for a in 0..N {
+                let xa = f64::from(tail_x[i * N + a] - r[a]);
+                out.sum_x[a] += xa;
+                for c in 0..N {
+                    out.sum_xq[a][c] += xa * f64::from(tail_q[i * N + c]);
+                }
+            }
+        }
+        out
+    }
+}
+
 /// Goals `g = T q + c` and one Euler step over a run of particles of `N` components (`x.len()` a
-/// multiple of `N`); returns 1 when some particle is not within the tolerances afterwards.
-pub(crate) fn goals_step<const N: usize>(
+/// multiple of `N`). Returns 1 when some particle is not within the tolerances afterwards, and — with
+/// `SUMS` — the moment sums of the *new* positions relative to `c`, which are what the next step's
+/// fit needs: the continuous mode then reads the particles once per step instead of twice.
+pub(crate) fn goals_step<const N: usize, const B: usize, const SUMS: bool>(
     x: &mut [f32],
     v: &mut [f32],
     q: &[f32],
     g: &mut [f32],
     k: &GoalStep,
-) -> u64 {
+) -> (u64, MomentSums) {
+    debug_assert!(B.is_multiple_of(N) && B <= W);
     let mut moving = false;
-    let full = x.len() / W * W;
-    let mut tq = [0.0f32; W];
+    let full = x.len() / B * B;
+    let mut tq = [0.0f32; B];
+    let mut sums = LaneSums::<N, B>::new();
     {
-        let (xb, _) = x[..full].as_chunks_mut::<W>();
-        let (vb, _) = v[..full].as_chunks_mut::<W>();
-        let (qb, _) = q[..full].as_chunks::<W>();
-        let (gb, _) = g[..full].as_chunks_mut::<W>();
+        let (xb, _) = x[..full].as_chunks_mut::<B>();
+        let (vb, _) = v[..full].as_chunks_mut::<B>();
+        let (qb, _) = q[..full].as_chunks::<B>();
+        let (gb, _) = g[..full].as_chunks_mut::<B>();
         for (((x, v), q), g) in xb.iter_mut().zip(vb.iter_mut()).zip(qb).zip(gb.iter_mut()) {
-            transform::<N>(q, k, &mut tq);
-            moving |= update_block::<N, W>(x, v, g, &tq, k);
+            transform::<N, B>(q, k, &mut tq);
+            moving |= update_block::<N, B, B>(x, v, g, &tq, k);
+            if SUMS {
+                let mut d = [0.0f32; B];
+                for j in 0..B {
+                    d[j] = x[j] - k.centre[j];
+                }
+                sums.add(&d, q);
+            }
         }
     }
     // The tail, one particle at a time.
     for start in (full..x.len()).step_by(N) {
         let end = start + N;
-        transform::<N>(&q[start..end], k, &mut tq);
-        moving |= update_block::<N, N>(
+        transform::<N, B>(&q[start..end], k, &mut tq);
+        moving |= update_block::<N, B, N>(
             &mut x[start..end],
             &mut v[start..end],
             &mut g[start..end],
@@ -183,57 +271,33 @@ pub(crate) fn goals_step<const N: usize>(
             k,
         );
     }
-    u64::from(moving)
+    let sums = if SUMS {
+        sums.finish(&x[full..], &q[full..], &k.centre)
+    } else {
+        MomentSums::default()
+    };
+    (u64::from(moving), sums)
 }
 
 /// `Σ (x − r)` and `Σ (x − r) qᵀ` over a run of particles of `N` components, uniform mass.
-pub(crate) fn moments<const N: usize>(x: &[f32], q: &[f32], r: [f32; 3]) -> MomentSums {
+pub(crate) fn moments<const N: usize, const B: usize>(
+    x: &[f32],
+    q: &[f32],
+    r: [f32; 3],
+) -> MomentSums {
     let rp: [f32; W] = std::array::from_fn(|j| r[j % N]);
-    let mut lanes_x = [0.0f64; W];
-    let mut lanes_xq = [[0.0f64; W]; 3];
-    let full = x.len() / W * W;
-    let (xb, _) = x[..full].as_chunks::<W>();
-    let (qb, _) = q[..full].as_chunks::<W>();
-    for (xb, qb) in xb.chunks(FLUSH).zip(qb.chunks(FLUSH)) {
-        let mut sx = [0.0f32; W];
-        let mut sxq = [[0.0f32; W]; 3];
-        for (xb, qb) in xb.iter().zip(qb) {
-            let mut d = [0.0f32; W];
-            for j in 0..W {
-                d[j] = xb[j] - rp[j];
-                sx[j] += d[j];
-            }
-            for s in 0..N {
-                for j in 0..W {
-                    sxq[s][j] += d[j] * qb[partner(j, s, N)];
-                }
-            }
+    let mut sums = LaneSums::<N, B>::new();
+    let full = x.len() / B * B;
+    let (xb, _) = x[..full].as_chunks::<B>();
+    let (qb, _) = q[..full].as_chunks::<B>();
+    for (xb, qb) in xb.iter().zip(qb) {
+        let mut d = [0.0f32; B];
+        for j in 0..B {
+            d[j] = xb[j] - rp[j];
         }
-        for j in 0..W {
-            lanes_x[j] += f64::from(sx[j]);
-            for s in 0..N {
-                lanes_xq[s][j] += f64::from(sxq[s][j]);
-            }
-        }
+        sums.add(&d, qb);
     }
-    let mut out = MomentSums::default();
-    for j in 0..W {
-        let a = j % N;
-        out.sum_x[a] += lanes_x[j];
-        for s in 0..N {
-            out.sum_xq[a][(a + s) % N] += lanes_xq[s][j];
-        }
-    }
-    for i in (full / N)..(x.len() / N) {
-        for a in 0..N {
-            let xa = f64::from(x[i * N + a] - r[a]);
-            out.sum_x[a] += xa;
-            for c in 0..N {
-                out.sum_xq[a][c] += xa * f64::from(q[i * N + c]);
-            }
-        }
-    }
-    out
+    sums.finish(&x[full..], &q[full..], &rp)
 }
 
 #[cfg(test)]
@@ -249,7 +313,11 @@ mod tests {
                 .map(|i| (i as f32 * 1.3).cos() * 20.0)
                 .collect();
             let reference = [100.0, 90.0, 80.0];
-            let m = moments::<N>(&x, &q, reference);
+            let m = if N == 2 {
+                moments::<N, W2>(&x, &q, reference)
+            } else {
+                moments::<N, W>(&x, &q, reference)
+            };
             let mut want = MomentSums::default();
             let mut scale = 1.0f64;
             for i in 0..particles {
@@ -292,7 +360,7 @@ mod tests {
         let mut x = vec![0.0f32; 15];
         let mut v = vec![0.0f32; 15];
         let mut g = vec![0.0f32; 15];
-        goals_step::<3>(&mut x, &mut v, &q, &mut g, &k);
+        goals_step::<3, W, false>(&mut x, &mut v, &q, &mut g, &k);
         for p in 0..5 {
             for r in 0..3 {
                 let want: f32 =

@@ -70,33 +70,43 @@ where
         .fold(0, |x, y| x | y)
 }
 
-/// As [`zip3_or`] with a fourth, mutable slice.
-pub(crate) fn zip4_or<A, B, C, E, F>(a: &mut [A], b: &mut [B], c: &[C], d: &mut [E], f: F) -> u64
-where
+/// Runs `f` on matching chunks of three mutable slices and one shared slice (all of one length) and
+/// stores its results, in chunk order, in `out` (reusing its allocation).
+pub(crate) fn zip4_map<A, B, C, E, T, F>(
+    a: &mut [A],
+    b: &mut [B],
+    c: &[C],
+    d: &mut [E],
+    out: &mut Vec<T>,
+    f: F,
+) where
     A: Send,
     B: Send,
     C: Sync,
     E: Send,
-    F: Fn(&mut [A], &mut [B], &[C], &mut [E]) -> u64 + Sync + Send,
+    T: Send,
+    F: Fn(&mut [A], &mut [B], &[C], &mut [E]) -> T + Sync + Send,
 {
     debug_assert!(a.len() == b.len() && b.len() == c.len() && c.len() == d.len());
+    out.clear();
     #[cfg(feature = "parallel")]
     if a.len() >= PARALLEL_MIN {
         use rayon::prelude::*;
-        return a
-            .par_chunks_mut(CHUNK)
+        a.par_chunks_mut(CHUNK)
             .zip(b.par_chunks_mut(CHUNK))
             .zip(c.par_chunks(CHUNK))
             .zip(d.par_chunks_mut(CHUNK))
             .map(|(((a, b), c), d)| f(a, b, c, d))
-            .reduce(|| 0, |x, y| x | y);
+            .collect_into_vec(out);
+        return;
     }
-    a.chunks_mut(CHUNK)
-        .zip(b.chunks_mut(CHUNK))
-        .zip(c.chunks(CHUNK))
-        .zip(d.chunks_mut(CHUNK))
-        .map(|(((a, b), c), d)| f(a, b, c, d))
-        .fold(0, |x, y| x | y)
+    out.extend(
+        a.chunks_mut(CHUNK)
+            .zip(b.chunks_mut(CHUNK))
+            .zip(c.chunks(CHUNK))
+            .zip(d.chunks_mut(CHUNK))
+            .map(|(((a, b), c), d)| f(a, b, c, d)),
+    );
 }
 
 /// Runs `f` on matching chunks of one mutable and one shared slice (of one length) and stores its

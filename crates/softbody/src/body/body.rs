@@ -17,11 +17,15 @@
 use crate::body::RestShape;
 use crate::dim::Dim;
 use crate::drag::Falloff;
-use crate::dynamics::{Integrator, Mode, RestTolerance, integrate, integrate_many};
+use crate::dynamics::{
+    Integrator, Mode, RestTolerance, integrate, integrate_many, integrate_with_goals,
+};
 use crate::error::Error;
+use crate::kernels::MomentSums;
 use crate::params::{BETA, DAMPING, DT, STIFFNESS};
 use crate::shape::{
-    Deformation, FitScratch, Pose, RotationEstimator, fit_pose, goal_bias, write_goals,
+    Deformation, FitScratch, Moments, Pose, RotationEstimator, fit_pose, fits_from_moments_alone,
+    goal_bias, pose_from_moments, write_goals,
 };
 use crate::stats::{Stage, StageTimer, StepStats};
 
@@ -87,6 +91,11 @@ pub struct Body<D: Dim> {
     /// Positions and velocities at the start of a batch of [`Body::step_many`], to redo the batch's
     /// end one step at a time when the body comes to rest inside it.
     snapshot: Vec<D::Vector>,
+    /// Per-chunk results of the continuous mode's fused pass.
+    chunk_sums: Vec<(u64, MomentSums)>,
+    /// Moment sums of the current positions, left by the last continuous step for the next fit;
+    /// `None` after anything else touched the positions.
+    fused: Option<Moments<D>>,
 }
 
 impl<D: Dim> Body<D> {
@@ -114,6 +123,8 @@ impl<D: Dim> Body<D> {
             stats: StepStats::default(),
             scratch: FitScratch::default(),
             snapshot: Vec::new(),
+            chunk_sums: Vec::new(),
+            fused: None,
         }
     }
 
@@ -336,6 +347,7 @@ impl<D: Dim> Body<D> {
         self.goals.copy_from_slice(&self.positions);
         self.pose = Pose::identity(self.rest.centre());
         self.goal_bias = D::zero();
+        self.fused = None;
         self.state = BodyState::AtRest { step: self.steps };
     }
 
@@ -398,6 +410,7 @@ impl<D: Dim> Body<D> {
     /// After particles were moved by hand: a release-mode body stops and deforms; a continuous one
     /// keeps moving.
     fn touched(&mut self) {
+        self.fused = None;
         match self.mode {
             Mode::Release => {
                 self.velocities.fill(D::zero());
@@ -422,6 +435,7 @@ impl<D: Dim> Body<D> {
     /// The thesis's `s`: fits the pose of the deformed body, fixes the goals, zeroes the velocities
     /// and starts settling. In the continuous mode it only zeroes the velocities and refits.
     pub fn release(&mut self) {
+        self.fused = None;
         self.pose = self.fit();
         self.goal_bias = write_goals(&self.pose, &self.rest, &mut self.goals, &mut self.scratch);
         self.velocities.fill(D::zero());
@@ -439,6 +453,7 @@ impl<D: Dim> Body<D> {
         let h = DT.check(f64::from(h))?;
         let mut timer = StageTimer::start();
         self.steps += 1;
+        let fused = self.fused.take();
         let active = match self.mode {
             Mode::Release => self.state == BodyState::Moving,
             Mode::Continuous => true,
@@ -448,56 +463,61 @@ impl<D: Dim> Body<D> {
             timer.finish(&mut self.stats, n);
             return Ok(());
         }
-        let tol = self.tolerance;
-        let mut k = Integrator::new::<D>(
-            1.0 - self.damping,
-            self.stiffness / h,
-            h,
-            self.acceleration * h + self.goal_bias * (self.stiffness / h),
-            tol.position,
-            tol.velocity,
-        );
         let moving = if self.mode == Mode::Continuous {
-            self.pose = self.fit();
+            let from_moments = fits_from_moments_alone(
+                self.rotation,
+                self.deformation,
+                self.rest.masses().is_none(),
+            );
+            self.pose = match fused {
+                Some(moments) if from_moments => pose_from_moments(
+                    moments,
+                    &self.positions,
+                    &self.rest,
+                    self.rotation,
+                    self.deformation,
+                    &self.pose,
+                    &mut self.scratch,
+                ),
+                _ => self.fit(),
+            };
             timer.end(Stage::Fit);
             if self.pose.quadratic.is_some() {
                 self.goal_bias =
                     write_goals(&self.pose, &self.rest, &mut self.goals, &mut self.scratch);
-                k = k.with_accel_h::<D>(
-                    self.acceleration * h + self.goal_bias * (self.stiffness / h),
-                );
                 timer.end(Stage::Goals);
-                integrate::<D>(
-                    &mut self.positions,
-                    &mut self.velocities,
-                    &self.goals,
-                    &mut [],
-                    &k,
-                )
+                let k = self.integrator(h);
+                integrate::<D>(&mut self.positions, &mut self.velocities, &self.goals, &k)
             } else {
-                // Goals are computed inside the integration pass (see `dynamics::integrate`).
+                // Goals are computed inside the integration pass (see `dynamics::integrate`), which
+                // also sums the next fit's moments when that fit needs nothing else.
                 self.goal_bias = goal_bias(&self.pose, &self.rest);
-                k = k
-                    .with_accel_h::<D>(
-                        self.acceleration * h + self.goal_bias * (self.stiffness / h),
-                    )
+                let k = self
+                    .integrator(h)
                     .with_goals::<D>(self.pose.linear, D::narrow(self.pose.centre));
-                integrate::<D>(
+                let moving = integrate_with_goals::<D>(
                     &mut self.positions,
                     &mut self.velocities,
                     self.rest.offsets(),
                     &mut self.goals,
                     &k,
-                )
+                    from_moments,
+                    &mut self.chunk_sums,
+                );
+                if from_moments {
+                    let mut total = Moments::<D>::zero();
+                    for (_, sums) in &self.chunk_sums {
+                        total.mx += D::dfrom_slice(&sums.sum_x);
+                        total.mxq += D::dmat_from_fn(|r, c| sums.sum_xq[r][c]);
+                    }
+                    total.mass = self.len() as f64;
+                    self.fused = Some(total);
+                }
+                moving
             }
         } else {
-            integrate::<D>(
-                &mut self.positions,
-                &mut self.velocities,
-                &self.goals,
-                &mut [],
-                &k,
-            )
+            let k = self.integrator(h);
+            integrate::<D>(&mut self.positions, &mut self.velocities, &self.goals, &k)
         };
         timer.end(Stage::Integrate);
         self.state = match (moving, self.state) {
@@ -533,15 +553,7 @@ impl<D: Dim> Body<D> {
             }
             let batch = left.min(64) as u32;
             let mut timer = StageTimer::start();
-            let tol = self.tolerance;
-            let k = Integrator::new::<D>(
-                1.0 - self.damping,
-                self.stiffness / h,
-                h,
-                self.acceleration * h + self.goal_bias * (self.stiffness / h),
-                tol.position,
-                tol.velocity,
-            );
+            let k = self.integrator(h);
             self.snapshot.clear();
             self.snapshot.extend_from_slice(&self.positions);
             self.snapshot.extend_from_slice(&self.velocities);
@@ -580,6 +592,19 @@ impl<D: Dim> Body<D> {
             left -= u64::from(first_rest) + 1;
         }
         Ok(())
+    }
+
+    /// The integrator's constants for a step of `h`: damping, pull, the acceleration with the goal
+    /// bias correction, the rest tolerances.
+    fn integrator(&self, h: f32) -> Integrator {
+        Integrator::new::<D>(
+            1.0 - self.damping,
+            self.stiffness / h,
+            h,
+            self.acceleration * h + self.goal_bias * (self.stiffness / h),
+            self.tolerance.position,
+            self.tolerance.velocity,
+        )
     }
 
     /// Kinetic energy `½ Σ m |v|²`.

@@ -36,8 +36,8 @@
 //! is the exact Euclidean test.
 
 use crate::dim::Dim;
-use crate::kernels::{GoalStep, goals_step};
-use crate::parallel::{zip3_or, zip4_or};
+use crate::kernels::{GoalStep, MomentSums, W, W2, goals_step};
+use crate::parallel::{zip3_or, zip4_map};
 
 /// Floats per block: a multiple of 2 and of 3, and of the SIMD widths in use.
 pub(crate) const BLOCK: usize = 48;
@@ -88,12 +88,6 @@ impl Integrator {
             transform: None,
             dims: D::N,
         }
-    }
-
-    /// Replaces the per-axis `h a` term.
-    pub(crate) fn with_accel_h<D: Dim>(mut self, accel_h: D::Vector) -> Self {
-        self.accel_h = std::array::from_fn(|j| D::component(accel_h, j % D::N));
-        self
     }
 
     /// Computes goals `g = t q + centre` in the same pass (continuous mode, rigid or linear).
@@ -186,7 +180,8 @@ fn chunk_with_goals<D: Dim>(
     offsets: &[D::Vector],
     goals: &mut [D::Vector],
     k: &Integrator,
-) -> u64 {
+    sums: bool,
+) -> (u64, MomentSums) {
     let t = k.transform.as_ref().expect("goal transform set");
     let step = GoalStep::new(
         D::N,
@@ -204,33 +199,46 @@ fn chunk_with_goals<D: Dim>(
         bytemuck::cast_slice(offsets),
         bytemuck::cast_slice_mut(goals),
     );
-    match D::N {
-        2 => goals_step::<2>(x, v, q, g, &step),
-        _ => goals_step::<3>(x, v, q, g, &step),
+    match (D::N, sums) {
+        (2, true) => goals_step::<2, W2, true>(x, v, q, g, &step),
+        (2, false) => goals_step::<2, W2, false>(x, v, q, g, &step),
+        (_, true) => goals_step::<3, W, true>(x, v, q, g, &step),
+        (_, false) => goals_step::<3, W, false>(x, v, q, g, &step),
     }
 }
 
-/// One step for every particle; returns whether some particle is not at rest (the exact Euclidean
-/// test). `src` is the goals (release mode) or the rest offsets (continuous mode, with
-/// [`Integrator::with_goals`]; the goals are then written to `goals`).
+/// One step for every particle towards stored goals (release mode, or goals written by the quadratic
+/// fit); returns whether some particle is not at rest (the exact Euclidean test).
 pub(crate) fn integrate<D: Dim>(
     positions: &mut [D::Vector],
     velocities: &mut [D::Vector],
-    src: &[D::Vector],
-    goals: &mut [D::Vector],
+    goals: &[D::Vector],
     k: &Integrator,
 ) -> bool {
-    debug_assert_eq!(k.dims, D::N);
-    let moving = if k.transform.is_some() {
-        zip4_or(positions, velocities, src, goals, |x, v, s, g| {
-            chunk_with_goals::<D>(x, v, s, g, k)
-        })
-    } else {
-        zip3_or(positions, velocities, src, |x, v, g| {
-            chunk_to_goals::<D>(x, v, g, k)
-        })
-    };
-    moving != 0
+    debug_assert!(k.dims == D::N && k.transform.is_none());
+    zip3_or(positions, velocities, goals, |x, v, g| {
+        chunk_to_goals::<D>(x, v, g, k)
+    }) != 0
+}
+
+/// One step for every particle with the goals computed in the same pass from the rest offsets
+/// (continuous mode, [`Integrator::with_goals`]) and written to `goals`. Returns whether some
+/// particle is not at rest; with `sums`, also stores per chunk, in `out_sums`, the moment sums of
+/// the new positions relative to the pose's centre (the next fit's input).
+pub(crate) fn integrate_with_goals<D: Dim>(
+    positions: &mut [D::Vector],
+    velocities: &mut [D::Vector],
+    offsets: &[D::Vector],
+    goals: &mut [D::Vector],
+    k: &Integrator,
+    sums: bool,
+    out: &mut Vec<(u64, MomentSums)>,
+) -> bool {
+    debug_assert!(k.dims == D::N && k.transform.is_some());
+    zip4_map(positions, velocities, offsets, goals, out, |x, v, q, g| {
+        chunk_with_goals::<D>(x, v, q, g, k, sums)
+    });
+    out.iter().any(|&(m, _)| m != 0)
 }
 
 /// `steps` (at most 64) steps towards fixed goals (release mode), chunk by chunk: each chunk of

@@ -4,6 +4,6 @@ mod integrate;
 mod mode;
 mod rest;
 
-pub(crate) use integrate::{Integrator, integrate, integrate_many};
+pub(crate) use integrate::{Integrator, integrate, integrate_many, integrate_with_goals};
 pub use mode::Mode;
 pub use rest::RestTolerance;

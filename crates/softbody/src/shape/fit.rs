@@ -19,14 +19,18 @@ use super::{Deformation, Pose, RotationEstimator};
 
 /// Per-chunk moment sums, relative to a reference point: `Σ m`, `Σ m (x − r)`, `Σ m (x − r) qᵀ`.
 #[derive(Copy, Clone, Debug)]
-struct Moments<D: Dim> {
-    mass: f64,
-    mx: D::DVector,
-    mxq: D::DMatrix,
+pub(crate) struct Moments<D: Dim> {
+    /// `Σ m`.
+    pub mass: f64,
+    /// `Σ m (x − r)`.
+    pub mx: D::DVector,
+    /// `Σ m (x − r) qᵀ`.
+    pub mxq: D::DMatrix,
 }
 
 impl<D: Dim> Moments<D> {
-    fn zero() -> Self {
+    /// No particles.
+    pub(crate) fn zero() -> Self {
         Self {
             mass: 0.0,
             mx: D::DVector::default(),
@@ -61,7 +65,7 @@ pub(crate) fn fit_pose<D: Dim>(
     let masses = rest.masses();
     // Sums are taken relative to the previous centre of mass, so that they add offsets, not
     // coordinates far from the origin.
-    let reference32 = D::narrow(previous.centre);
+    let reference32 = reference_of(previous);
     let reference = D::widen(reference32);
     let mut reference3 = [0.0f32; 3];
     for (i, r) in reference3.iter_mut().enumerate().take(D::N) {
@@ -77,8 +81,8 @@ pub(crate) fn fit_pose<D: Dim>(
                     bytemuck::cast_slice(&offsets[s..e]),
                 );
                 let sums = match D::N {
-                    2 => crate::kernels::moments::<2>(x, q, reference3),
-                    _ => crate::kernels::moments::<3>(x, q, reference3),
+                    2 => crate::kernels::moments::<2, { crate::kernels::W2 }>(x, q, reference3),
+                    _ => crate::kernels::moments::<3, { crate::kernels::W }>(x, q, reference3),
                 };
                 m.mx = D::dfrom_slice(&sums.sum_x);
                 m.mxq = D::dmat_from_fn(|r, c| sums.sum_xq[r][c]);
@@ -102,6 +106,49 @@ pub(crate) fn fit_pose<D: Dim>(
         total.mx += m.mx;
         total.mxq += m.mxq;
     }
+    pose_from_moments(
+        total,
+        positions,
+        rest,
+        estimator,
+        deformation,
+        previous,
+        scratch,
+    )
+}
+
+/// The reference point of the moment sums of a fit that follows `previous`: its centre, in f32.
+pub(crate) fn reference_of<D: Dim>(previous: &Pose<D>) -> D::Vector {
+    D::narrow(previous.centre)
+}
+
+/// Whether a fit needs nothing but the moments `Σ m`, `Σ m (x − r)`, `Σ m (x − r) qᵀ` of
+/// uniform-mass particles — which the continuous mode's integration pass can sum on the way.
+pub(crate) fn fits_from_moments_alone(
+    estimator: RotationEstimator,
+    deformation: Deformation,
+    uniform_mass: bool,
+) -> bool {
+    uniform_mass
+        && estimator == RotationEstimator::Optimal
+        && matches!(deformation, Deformation::Rigid | Deformation::Linear { .. })
+}
+
+/// The rest of a fit, from the moment sums (relative to [`reference_of`]`(previous)`). The
+/// average-angle estimator and the quadratic mode make a second pass over `positions`.
+pub(crate) fn pose_from_moments<D: Dim>(
+    total: Moments<D>,
+    positions: &[D::Vector],
+    rest: &RestShape<D>,
+    estimator: RotationEstimator,
+    deformation: Deformation,
+    previous: &Pose<D>,
+    scratch: &mut FitScratch<D>,
+) -> Pose<D> {
+    let n = positions.len();
+    let offsets = rest.offsets();
+    let masses = rest.masses();
+    let reference = D::widen(reference_of(previous));
     // The sums are relative to `reference`: c = r + Σ m (x − r) / M, and
     // Apq = Σ m (x − c) qᵀ = Σ m (x − r) qᵀ − (c − r) (Σ m q)ᵀ.
     let relative_centre = total.mx * (1.0 / total.mass);

@@ -6,6 +6,9 @@ mod pose;
 mod rotation_estimator;
 
 pub use deformation::Deformation;
-pub(crate) use fit::{FitScratch, fit_pose, goal_bias, write_goals};
+pub(crate) use fit::{
+    FitScratch, Moments, fit_pose, fits_from_moments_alone, goal_bias, pose_from_moments,
+    write_goals,
+};
 pub use pose::Pose;
 pub use rotation_estimator::RotationEstimator;
