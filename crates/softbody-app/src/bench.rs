@@ -16,6 +16,7 @@ use std::time::Instant;
 use glam::Vec2;
 use serde::Serialize;
 use softbody::{Body, BodyBuilder, Deformation, Dim2, Mode, RestTolerance};
+use softbody_render::{Canvas, Overlays, Style, View, draw_body};
 use softbody_scene::write_atomic;
 
 /// Arguments of `softbody bench`.
@@ -42,6 +43,9 @@ pub struct BenchArgs {
     /// Where seed_step.cpp is (default: shared/bench/seed_step.cpp beside or above the current folder).
     #[arg(long)]
     seed_source: Option<PathBuf>,
+    /// Skip the headless renderer's frame rate.
+    #[arg(long)]
+    no_render: bool,
     /// Print JSON instead of the table.
     #[arg(long)]
     json: bool,
@@ -94,12 +98,24 @@ struct SeedMeasurement {
 }
 
 #[derive(Debug, Serialize)]
+struct RenderMeasurement {
+    particles: usize,
+    width: u32,
+    height: u32,
+    /// Median frames per second: clear, draw every particle, one thread.
+    frames_per_second: f64,
+    min_frames_per_second: f64,
+    max_frames_per_second: f64,
+}
+
+#[derive(Debug, Serialize)]
 struct Report {
     machine: Machine,
     alpha: f32,
     damping: f32,
     h: f32,
     measurements: Vec<Measurement>,
+    render: Vec<RenderMeasurement>,
     seed: Vec<SeedMeasurement>,
     #[serde(skip_serializing_if = "Option::is_none")]
     seed_unavailable: Option<String>,
@@ -365,6 +381,7 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
     };
     let mut seed = Vec::new();
     let mut measurements = Vec::new();
+    let mut render = Vec::new();
     let pools = threads
         .iter()
         .map(|&t| {
@@ -445,6 +462,9 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
             }
             measurements.push(m);
         }
+        if !args.no_render {
+            render.push(measure_render(n, args.repeats)?);
+        }
     }
     if let Some(exe) = &seed_exe {
         let _ = std::fs::remove_file(exe);
@@ -455,6 +475,7 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
         damping: DAMPING,
         h: H,
         measurements,
+        render,
         seed,
         seed_unavailable,
         peak_memory_bytes: peak_memory(),
@@ -463,6 +484,7 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
     if args.json {
         print!("{json}");
     } else {
+        print_summary(&report);
         let m = &report.machine;
         println!(
             "\nmachine: {} cores, {}; peak memory {:.1} MiB",
@@ -478,6 +500,81 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
         write_atomic(out, json.as_bytes())?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Frames per second of the headless renderer drawing the `n`-particle bench body at 512 × 512.
+fn measure_render(n: usize, repeats: usize) -> Result<RenderMeasurement, String> {
+    let (width, height) = (512, 512);
+    let (mut body, displaced) = bench_body(n, "release")?;
+    body.set_positions(&displaced).map_err(|e| e.to_string())?;
+    let mut canvas = Canvas::new(width, height)?;
+    let style = Style::default();
+    let view = View::for_points(body.positions(), width, height);
+    let overlays = Overlays::default();
+    // Enough frames per repetition to time: about 0.1 s.
+    let t0 = Instant::now();
+    canvas.clear(style.background);
+    draw_body(&mut canvas, &view, &body, &style, &overlays);
+    let one = t0.elapsed().as_secs_f64().max(1e-6);
+    let frames = ((0.1 / one).ceil() as usize).clamp(1, 1000);
+    let mut rates = Vec::with_capacity(repeats);
+    for _ in 0..repeats {
+        let t0 = Instant::now();
+        for _ in 0..frames {
+            canvas.clear(style.background);
+            draw_body(&mut canvas, &view, &body, &style, &overlays);
+        }
+        rates.push(frames as f64 / t0.elapsed().as_secs_f64().max(1e-9));
+    }
+    std::hint::black_box(canvas.pixels());
+    let (median, min, max) = median_and_spread(rates);
+    Ok(RenderMeasurement {
+        particles: n,
+        width,
+        height,
+        frames_per_second: median,
+        min_frames_per_second: min,
+        max_frames_per_second: max,
+    })
+}
+
+/// The thesis's table: particles → steps per second (release, all threads) and frames per second.
+fn print_summary(report: &Report) {
+    let max_threads = report
+        .measurements
+        .iter()
+        .map(|m| m.threads)
+        .max()
+        .unwrap_or(1);
+    println!("\nlike the thesis's table ({max_threads} threads; render: one thread, 512x512):");
+    println!(
+        "{:>9}  {:>14}  {:>17}  {:>10}",
+        "particles", "release st/s", "continuous st/s", "render fps"
+    );
+    let sizes: Vec<usize> = {
+        let mut v: Vec<usize> = report.measurements.iter().map(|m| m.particles).collect();
+        v.dedup();
+        v
+    };
+    for n in sizes {
+        let find = |mode: &str| {
+            report
+                .measurements
+                .iter()
+                .find(|m| m.particles == n && m.threads == max_threads && m.mode == mode)
+                .map_or("–".to_string(), |m| format!("{:.1}", m.steps_per_second))
+        };
+        let fps = report
+            .render
+            .iter()
+            .find(|r| r.particles == n)
+            .map_or("–".to_string(), |r| format!("{:.1}", r.frames_per_second));
+        println!(
+            "{n:>9}  {:>14}  {:>17}  {fps:>10}",
+            find("release"),
+            find("continuous")
+        );
+    }
 }
 
 fn print_row(m: &Measurement, seed: Option<f64>, header: bool) {

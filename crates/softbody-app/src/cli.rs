@@ -10,6 +10,7 @@ use softbody::params::{PARAMS, markdown_table};
 use softbody_scene::{RunOptions, Scene, write_atomic};
 
 use crate::bench::{self, BenchArgs};
+use crate::render::{self, RenderArgs};
 
 /// Real-time elastic bodies made of particles, by meshless shape matching.
 #[derive(Debug, Parser)]
@@ -41,6 +42,8 @@ enum Command {
         #[arg(long)]
         pretty: bool,
     },
+    /// Run a scene and draw it: the last frame as PNG, the run as a GIF, or PNG frames in a folder.
+    Render(RenderArgs),
     /// Measure simulation speed on bodies of 2^10 … 2^20 particles, optionally against the thesis's
     /// own C++ settle loop.
     Bench(BenchArgs),
@@ -91,6 +94,7 @@ pub fn run(args: Vec<OsString>) -> Result<ExitCode, String> {
             pretty,
         }) => simulate(&scene, out.as_deref(), trace, quiet, pretty),
         Some(Command::Bench(args)) => bench::run(&args),
+        Some(Command::Render(args)) => render::run(&args),
         Some(Command::Params { markdown }) => {
             if markdown {
                 print!(

@@ -1,7 +1,9 @@
-//! The `softbody` program: headless subcommands for scenes, benchmarks and the parameter table.
+//! The `softbody` program: headless subcommands for scenes, pictures, benchmarks and the parameter
+//! table.
 
 mod bench;
 mod cli;
+mod render;
 
 use std::process::ExitCode;
 

@@ -40,7 +40,7 @@ fn simulate_writes_a_result_with_every_field() {
     assert!(steps > 10);
     assert_eq!(v["at_rest"], true);
     let body = &v["bodies"][0];
-    assert_eq!(body["positions"].as_array().unwrap().len(), 240);
+    assert_eq!(body["positions"].as_array().unwrap().len(), 32 * 20);
     assert_eq!(body["at_rest"], true);
     assert_eq!(body["rest_step"].as_u64().unwrap(), steps);
     assert!(body["translation"].as_array().unwrap().len() == 2);
@@ -219,6 +219,13 @@ fn bench_json_parses_and_holds_every_field() {
         );
     }
     assert!(v["peak_memory_bytes"].as_u64().unwrap() > 0);
+    let r = &v["render"][0];
+    assert_eq!(r["particles"], 1024);
+    assert_eq!(
+        (r["width"].as_u64(), r["height"].as_u64()),
+        (Some(512), Some(512))
+    );
+    assert!(r["frames_per_second"].as_f64().unwrap() > 0.0);
 }
 
 #[test]

@@ -48,8 +48,11 @@ pub struct Scene {
     pub mode: Mode,
     /// When the run ends.
     pub stop: Stop,
-    /// The drags that were applied.
+    /// The drags that were applied, in order.
     pub drags: Vec<Drag>,
+    /// Each body's positions before its drags (its rest positions, or `positions` when given): with
+    /// `drags`, what a picture of the deformation starts from.
+    pub start: Vec<Vec<Vec2>>,
     /// The scene's description, if any.
     pub description: Option<String>,
 }
@@ -165,6 +168,7 @@ impl Scene {
         }
         let mut world = World::new(dt).map_err(|e| core("dt", e))?;
         let mut drags = Vec::new();
+        let mut start = Vec::new();
         for (index, body_spec) in spec.bodies.iter().enumerate() {
             let at = format!("bodies[{index}]");
             let mut body = build_body(body_spec, mode, base, &at)?;
@@ -173,6 +177,7 @@ impl Scene {
                 body.set_positions(&points)
                     .map_err(|e| core(format!("{at}.positions"), e))?;
             }
+            start.push(body.positions().to_vec());
             for (k, drag) in body_spec.drags.iter().enumerate() {
                 let where_ = format!("{at}.drags[{k}]");
                 let applied = apply_drag(&mut body, drag, pick_radius, &where_)?;
@@ -189,6 +194,7 @@ impl Scene {
             mode,
             stop,
             drags,
+            start,
             description: spec.description.clone(),
         })
     }

@@ -1,0 +1,359 @@
+//! `softbody render`: a scene's run as pictures — the last frame as PNG, the whole run as an animated
+//! GIF, or numbered PNG frames in a folder — drawn on the CPU in the app's look.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use glam::Vec2;
+use indicatif::{ProgressBar, ProgressStyle};
+use softbody::{Body, Dim2};
+use softbody_render::{Canvas, GifWriter, Overlays, Style, View, draw_body};
+use softbody_scene::{Scene, Stop, write_atomic};
+
+/// Arguments of `softbody render`.
+#[derive(Debug, clap::Args)]
+pub struct RenderArgs {
+    /// The scene file.
+    scene: PathBuf,
+    /// `x.png` writes the last frame, `x.gif` an animation of the run, a folder (existing, or a path
+    /// ending in `/`) numbered PNG frames.
+    #[arg(long, short)]
+    out: PathBuf,
+    /// Image size, `WIDTHxHEIGHT`.
+    #[arg(long, default_value = "512x512")]
+    size: String,
+    /// Frames per second of a GIF (default: real time, 1/dt, at most 50).
+    #[arg(long)]
+    fps: Option<f64>,
+    /// Simulation steps per frame.
+    #[arg(long, default_value_t = 1)]
+    every: u64,
+    /// Exactly this many frames (the run goes on past the scene's end if needed). Default: every
+    /// frame until the scene ends.
+    #[arg(long)]
+    frames: Option<u64>,
+    /// Start animations with the body at rest and its drags being made, as the thesis's Figure 4.
+    #[arg(long)]
+    intro: bool,
+    /// Draw the goal positions.
+    #[arg(long)]
+    goals: bool,
+    /// Draw the rest shape at the fitted pose.
+    #[arg(long)]
+    rest: bool,
+    /// Draw the centre of mass.
+    #[arg(long)]
+    centre: bool,
+    /// Particle diameter in pixels.
+    #[arg(long)]
+    point_size: Option<f32>,
+}
+
+enum Output {
+    Png(PathBuf),
+    Gif(PathBuf),
+    Frames(PathBuf),
+}
+
+const MAX_FRAMES: u64 = 100_000;
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("--size: {s:?} is not WIDTHxHEIGHT, e.g. 512x512"))?;
+    let parse = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .map_err(|_| format!("--size: {s:?} is not WIDTHxHEIGHT, e.g. 512x512"))
+    };
+    let (w, h) = (parse(w)?, parse(h)?);
+    Canvas::new(1, 1)?; // the limits are the canvas's
+    if w == 0 || h == 0 || w > softbody_render::MAX_SIDE || h > softbody_render::MAX_SIDE {
+        return Err(format!(
+            "--size: {w}x{h} is not a valid size (1 to {} pixels a side)",
+            softbody_render::MAX_SIDE
+        ));
+    }
+    Ok((w, h))
+}
+
+fn output_kind(out: &Path) -> Result<Output, String> {
+    let text = out.to_string_lossy();
+    if out.is_dir() || text.ends_with('/') || text.ends_with(std::path::MAIN_SEPARATOR) {
+        return Ok(Output::Frames(out.to_path_buf()));
+    }
+    match out
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("png") => Ok(Output::Png(out.to_path_buf())),
+        Some("gif") => Ok(Output::Gif(out.to_path_buf())),
+        Some(other) => Err(format!(
+            "{}: unknown extension .{other} (use .png for the last frame, .gif for an animation, or a folder for PNG frames)",
+            out.display()
+        )),
+        None => Err(format!(
+            "{}: no extension (use .png for the last frame, .gif for an animation, or a folder ending in / for PNG frames)",
+            out.display()
+        )),
+    }
+}
+
+struct Painter {
+    canvas: Canvas,
+    view: View,
+    style: Style,
+    overlays: Overlays,
+}
+
+impl Painter {
+    fn paint<'a>(&mut self, bodies: impl IntoIterator<Item = &'a Body<Dim2>>) -> &Canvas {
+        self.canvas.clear(self.style.background);
+        for body in bodies {
+            draw_body(
+                &mut self.canvas,
+                &self.view,
+                body,
+                &self.style,
+                &self.overlays,
+            );
+        }
+        &self.canvas
+    }
+}
+
+enum Sink {
+    Last,
+    Gif(GifWriter, u16),
+    Frames(PathBuf, u64),
+}
+
+impl Sink {
+    fn frame(&mut self, canvas: &Canvas) -> Result<(), String> {
+        match self {
+            Sink::Last => Ok(()),
+            Sink::Gif(gif, delay) => gif.add(canvas, *delay),
+            Sink::Frames(dir, n) => {
+                let path = dir.join(format!("frame-{n:05}.png"));
+                *n += 1;
+                write_atomic(&path, &canvas.to_png()?)
+            }
+        }
+    }
+}
+
+pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
+    let (width, height) = parse_size(&args.size)?;
+    let output = output_kind(&args.out)?;
+    if args.every == 0 {
+        return Err("--every: at least 1 step per frame".into());
+    }
+    if let Some(f) = args.frames
+        && !(1..=MAX_FRAMES).contains(&f)
+    {
+        return Err(format!(
+            "--frames: {f} is not a frame count (1 to {MAX_FRAMES})"
+        ));
+    }
+    if let Some(fps) = args.fps
+        && !(fps.is_finite() && fps > 0.0 && fps <= 100.0)
+    {
+        return Err(format!(
+            "--fps: {fps} is not a frame rate (above 0, at most 100)"
+        ));
+    }
+    if let Some(p) = args.point_size
+        && !(p.is_finite() && p > 0.0 && p <= 256.0)
+    {
+        return Err(format!(
+            "--point-size: {p} is not a size in pixels (above 0, at most 256)"
+        ));
+    }
+    match &output {
+        Output::Png(p) | Output::Gif(p) => crate::cli::check_writable(p)?,
+        Output::Frames(dir) => std::fs::create_dir_all(dir)
+            .map_err(|e| format!("{}: cannot create the folder: {e}", dir.display()))?,
+    }
+    let mut scene = Scene::load(&args.scene).map_err(|e| e.to_string())?;
+
+    let dt = scene.world.dt();
+    let fps = args
+        .fps
+        .unwrap_or((1.0 / (dt * args.every as f64)).min(50.0));
+    let delay = ((100.0 / fps).round() as u16).max(2);
+    let mut style = Style::default();
+    if let Some(p) = args.point_size {
+        style.point_size = p;
+    }
+    // One view for the whole run: everything the animation will show.
+    let mut points: Vec<Vec2> = scene.start.iter().flatten().copied().collect();
+    for b in scene.bodies() {
+        points.extend_from_slice(b.positions());
+        points.extend_from_slice(b.goals());
+    }
+    let mut painter = Painter {
+        canvas: Canvas::new(width, height)?,
+        view: View::for_points(&points, width, height),
+        style,
+        overlays: Overlays {
+            goals: args.goals,
+            rest: args.rest,
+            centre: args.centre,
+            highlight: None,
+        },
+    };
+    let mut sink = match &output {
+        Output::Png(_) => Sink::Last,
+        Output::Gif(_) => Sink::Gif(GifWriter::new(width, height, &painter.style)?, delay),
+        Output::Frames(dir) => Sink::Frames(dir.clone(), 0),
+    };
+    let animated = !matches!(output, Output::Png(_));
+    let steps_to_end = match scene.stop {
+        Stop::Steps(s) => Some(s),
+        Stop::UntilRest { .. } => None,
+    };
+    let limit = match scene.stop {
+        Stop::Steps(s) => s,
+        Stop::UntilRest { max_steps } => max_steps,
+    };
+    let bar_len = args.frames.or(steps_to_end.map(|s| s / args.every + 1));
+    let bar = if std::io::stdout().is_terminal() {
+        let bar = bar_len.map_or_else(ProgressBar::new_spinner, ProgressBar::new);
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{spinner} {elapsed_precise} [{bar:40}] {pos}/{len} frames {msg}",
+            )
+            .map_err(|e| e.to_string())?
+            .progress_chars("=> "),
+        );
+        bar
+    } else {
+        ProgressBar::hidden()
+    };
+
+    let until_rest = steps_to_end.is_none();
+    let mut written = 0u64;
+    let mut steps = 0u64;
+    if animated {
+        if args.intro {
+            written += intro(&scene, &mut painter, &mut sink, fps, args.frames)?;
+            bar.set_position(written);
+        }
+        loop {
+            if args.frames.is_some_and(|n| written >= n) {
+                break;
+            }
+            sink.frame(painter.paint(scene.bodies()))?;
+            written += 1;
+            bar.set_position(written);
+            let done = match args.frames {
+                Some(n) => written >= n,
+                None => steps >= limit || (until_rest && scene.world.is_at_rest()),
+            };
+            if done {
+                break;
+            }
+            let n = if args.frames.is_some() {
+                args.every
+            } else {
+                args.every.min(limit - steps)
+            };
+            scene.world.step_many(n).map_err(|e| e.to_string())?;
+            steps += n;
+        }
+        // A GIF loops: hold the final pose for a moment before it starts again.
+        if args.frames.is_none()
+            && let Sink::Gif(gif, _) = &mut sink
+        {
+            gif.add(painter.paint(scene.bodies()), 150)?;
+        }
+    } else {
+        steps = run_to_end(&mut scene, limit, until_rest)?;
+    }
+    bar.finish_and_clear();
+
+    match (output, sink) {
+        (Output::Png(path), _) => {
+            let canvas = painter.paint(scene.bodies());
+            write_atomic(&path, &canvas.to_png()?)?;
+            eprintln!("{}: the last frame, after {steps} steps", path.display());
+        }
+        (Output::Gif(path), Sink::Gif(gif, _)) => {
+            let frames = gif.frames();
+            write_atomic(&path, &gif.finish()?)?;
+            eprintln!(
+                "{}: {frames} frames at {fps:.1} fps, {steps} steps",
+                path.display()
+            );
+        }
+        (Output::Frames(dir), Sink::Frames(_, n)) => {
+            eprintln!(
+                "{}: {n} PNG frames (frame-00000.png …), {steps} steps",
+                dir.display()
+            );
+        }
+        _ => unreachable!("the sink matches the output"),
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run_to_end(scene: &mut Scene, limit: u64, until_rest: bool) -> Result<u64, String> {
+    let mut steps = 0;
+    while steps < limit && !(until_rest && scene.world.is_at_rest()) {
+        // Step in batches, checking for rest between them: a body at rest does not move in the
+        // release mode, and in the continuous mode a batch never runs past the scene's steps.
+        let n = if until_rest {
+            1
+        } else {
+            (limit - steps).min(1024)
+        };
+        scene.world.step_many(n).map_err(|e| e.to_string())?;
+        steps += n;
+    }
+    Ok(steps)
+}
+
+/// The intro of an animation: half a second at rest, then the drags being made over about a second.
+/// Drawn on copies of the bodies; the run itself starts from the scene exactly as built.
+fn intro(
+    scene: &Scene,
+    painter: &mut Painter,
+    sink: &mut Sink,
+    fps: f64,
+    cap: Option<u64>,
+) -> Result<u64, String> {
+    let mut bodies: Vec<Body<Dim2>> = scene.bodies().to_vec();
+    for (b, start) in bodies.iter_mut().zip(&scene.start) {
+        b.set_positions(start).map_err(|e| e.to_string())?;
+    }
+    let hold = (fps * 0.5).ceil().max(1.0) as u64;
+    let per_drag = ((fps * 1.0) / scene.drags.len().max(1) as f64)
+        .ceil()
+        .max(2.0) as u64;
+    let mut written = 0;
+    let room = |written: u64| cap.is_none_or(|c| written < c);
+    for _ in 0..hold {
+        if !room(written) {
+            return Ok(written);
+        }
+        sink.frame(painter.paint(&bodies))?;
+        written += 1;
+    }
+    for drag in &scene.drags {
+        let by = drag.by / per_drag as f32;
+        for _ in 0..per_drag {
+            if !room(written) {
+                return Ok(written);
+            }
+            bodies[drag.body]
+                .drag(drag.particle, by, drag.falloff)
+                .map_err(|e| e.to_string())?;
+            sink.frame(painter.paint(&bodies))?;
+            written += 1;
+        }
+    }
+    Ok(written)
+}

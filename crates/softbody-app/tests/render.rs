@@ -1,0 +1,243 @@
+//! `softbody render` end to end: pixels where the simulation says, GIF frame counts, frame folders,
+//! bad input.
+#![allow(clippy::unwrap_used)] // Test code: a failed unwrap is a failed test.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn softbody(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_softbody"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("softbody-render-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn decode_png(path: &Path) -> (u32, u32, Vec<u8>) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Rgba);
+    buf.truncate(info.buffer_size());
+    (info.width, info.height, buf)
+}
+
+#[test]
+fn a_rendered_frame_has_particles_where_the_simulation_says() {
+    let dir = temp_dir("png");
+    let scene = repo().join("scenes/points.json");
+    let png_path = dir.join("last.png");
+    let o = softbody(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--out",
+        png_path.to_str().unwrap(),
+        "--size",
+        "512x400",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (w, h, pixels) = decode_png(&png_path);
+    assert_eq!((w, h), (512, 400));
+    let o = softbody(&["simulate", scene.to_str().unwrap(), "--quiet"]);
+    let result: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let style = softbody_render::Style::default();
+    let at = |x: u32, y: u32| {
+        let i = ((y * w + x) * 4) as usize;
+        [pixels[i], pixels[i + 1], pixels[i + 2]]
+    };
+    let particle = [
+        style.particle.0[0],
+        style.particle.0[1],
+        style.particle.0[2],
+    ];
+    let background = [
+        style.background.0[0],
+        style.background.0[1],
+        style.background.0[2],
+    ];
+    // The scene fits the image at one pixel per world unit, y up.
+    let positions = result["bodies"][0]["positions"].as_array().unwrap();
+    assert_eq!(positions.len(), 13);
+    for p in positions {
+        let (x, y) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+        let (px, py) = (x.floor() as u32, (f64::from(h) - y).floor() as u32);
+        assert_eq!(
+            at(px, py),
+            particle,
+            "no particle drawn at world ({x}, {y}) = pixel ({px}, {py})"
+        );
+    }
+    // Far from every particle: background.
+    for (x, y) in [(5, 5), (500, 390), (256, 30), (30, 200)] {
+        assert_eq!(at(x, y), background, "pixel ({x}, {y})");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn an_animated_gif_decodes_to_the_requested_frame_count() {
+    let dir = temp_dir("gif");
+    let scene = repo().join("scenes/thesis-figure4.json");
+    for (extra, frames) in [(vec![], 7usize), (vec!["--intro"], 12)] {
+        let gif_path = dir.join("run.gif");
+        let n = frames.to_string();
+        let mut args = vec![
+            "render",
+            scene.to_str().unwrap(),
+            "--out",
+            gif_path.to_str().unwrap(),
+            "--size",
+            "128x96",
+            "--frames",
+            &n,
+            "--every",
+            "3",
+            "--goals",
+            "--rest",
+            "--centre",
+        ];
+        args.extend(extra.iter().copied());
+        let o = softbody(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let mut options = gif::DecodeOptions::new();
+        options.set_color_output(gif::ColorOutput::RGBA);
+        let mut decoder = options
+            .read_info(std::fs::File::open(&gif_path).unwrap())
+            .unwrap();
+        assert_eq!((decoder.width(), decoder.height()), (128, 96));
+        let mut count = 0;
+        let mut first: Option<Vec<u8>> = None;
+        let mut changed = false;
+        while let Some(frame) = decoder.read_next_frame().unwrap() {
+            count += 1;
+            match &first {
+                None => first = Some(frame.buffer.to_vec()),
+                Some(f) => changed |= f.as_slice() != &frame.buffer[..],
+            }
+        }
+        assert_eq!(count, frames, "{extra:?}");
+        assert!(changed, "the body moves during the animation");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_folder_gets_numbered_png_frames() {
+    let dir = temp_dir("frames");
+    let out = format!("{}/", dir.join("frames").display());
+    let scene = repo().join("scenes/human.json");
+    let o = softbody(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--out",
+        &out,
+        "--frames",
+        "5",
+        "--size",
+        "64x64",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut names: Vec<String> = std::fs::read_dir(dir.join("frames"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "frame-00000.png",
+            "frame-00001.png",
+            "frame-00002.png",
+            "frame-00003.png",
+            "frame-00004.png"
+        ]
+    );
+    let (w, h, _) = decode_png(&dir.join("frames/frame-00004.png"));
+    assert_eq!((w, h), (64, 64));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bad_render_input_is_a_clear_error_and_leaves_no_file() {
+    let dir = temp_dir("bad");
+    let scene = repo().join("scenes/human.json");
+    let s = scene.to_str().unwrap();
+    let out = |name: &str| dir.join(name).display().to_string();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (vec!["--out".into(), out("x.bmp")], "unknown extension .bmp"),
+        (vec!["--out".into(), out("noext")], "no extension"),
+        (
+            vec!["--out".into(), out("x.png"), "--size".into(), "0x5".into()],
+            "not a valid size",
+        ),
+        (
+            vec![
+                "--out".into(),
+                out("x.png"),
+                "--size".into(),
+                "99999x5".into(),
+            ],
+            "not a valid size",
+        ),
+        (
+            vec!["--out".into(), out("x.png"), "--size".into(), "big".into()],
+            "WIDTHxHEIGHT",
+        ),
+        (
+            vec!["--out".into(), out("x.gif"), "--frames".into(), "0".into()],
+            "--frames",
+        ),
+        (
+            vec!["--out".into(), out("x.gif"), "--every".into(), "0".into()],
+            "--every",
+        ),
+        (
+            vec!["--out".into(), out("x.gif"), "--fps=-3".into()],
+            "--fps",
+        ),
+        (
+            vec!["--out".into(), out("missing/dir/x.png")],
+            "does not exist",
+        ),
+    ];
+    for (extra, want) in cases {
+        let mut args = vec!["render", s];
+        args.extend(extra.iter().map(String::as_str));
+        let o = softbody(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    let bad_scene = dir.join("bad.json");
+    std::fs::write(&bad_scene, "{").unwrap();
+    let o = softbody(&[
+        "render",
+        bad_scene.to_str().unwrap(),
+        "--out",
+        &out("y.png"),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("bad.json: line 1"));
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(
+        left,
+        vec![std::ffi::OsString::from("bad.json")],
+        "nothing else was written"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

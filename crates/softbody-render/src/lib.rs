@@ -1,0 +1,32 @@
+//! # softbody-render
+//!
+//! The look of softbody, drawn on the CPU into an RGBA image: a plain background, particles as
+//! enlarged anti-aliased points, and optional overlays — goal positions, the rest shape at the fitted
+//! pose, the centre of mass. The command line (`softbody render`), the tests and the benchmarks draw
+//! with it, and the app uploads the same image as a texture, so every picture of a body looks alike.
+//! No GPU, no display.
+//!
+//! ```
+//! use softbody::{BodyBuilder, Builtin};
+//! use softbody_render::{Canvas, Overlays, Style, View, draw_body};
+//!
+//! let body = BodyBuilder::builtin(Builtin::Human).unwrap().origin([128.0, 128.0]).build().unwrap();
+//! let mut canvas = Canvas::new(256, 256).unwrap();
+//! let style = Style::default();
+//! canvas.clear(style.background);
+//! draw_body(&mut canvas, &View::pixels(256, 256), &body, &style, &Overlays::default());
+//! let png = canvas.to_png().unwrap();
+//! assert!(png.starts_with(b"\x89PNG"));
+//! ```
+
+mod canvas;
+mod draw;
+mod encode;
+mod style;
+mod view;
+
+pub use canvas::{Canvas, MAX_SIDE};
+pub use draw::{Overlays, draw_body};
+pub use encode::GifWriter;
+pub use style::{Rgba, Style};
+pub use view::View;
