@@ -323,6 +323,10 @@ fn fmt_rate(r: f64) -> String {
     }
 }
 
+/// Runs `softbody bench`.
+///
+/// # Errors
+/// A bad argument, an unwritable `--out`, or a failed measurement, as one message.
 pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
     let sizes: Vec<usize> = if args.sizes.is_empty() {
         (10..=20).map(|k| 1usize << k).collect()

@@ -13,14 +13,36 @@ use crate::bench::{self, BenchArgs};
 use crate::render::{self, RenderArgs};
 
 /// Real-time elastic bodies made of particles, by meshless shape matching.
+///
+/// With no subcommand, opens the window on a body: drag particles with the mouse, press s to release,
+/// h for every key.
 #[derive(Debug, Parser)]
 #[command(name = "softbody", version, about, long_about = None, after_help = HELP_FOOTER)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    /// Open the window on this blueprint file (docs/blueprint-format.md).
+    #[arg(long, conflicts_with = "scene")]
+    blueprint: Option<PathBuf>,
+    /// Open the window on this scene file (docs/scene-format.md): its bodies, deformed and released.
+    #[arg(long)]
+    scene: Option<PathBuf>,
+    /// Drawing benchmark: run the window for this many seconds, print frame statistics
+    /// (fps, frame times) to standard output, and close. With --particles, on a rectangle of about
+    /// that many particles, deformed and settling.
+    #[arg(long, value_name = "SECONDS")]
+    measure_frames: Option<f64>,
+    /// With --measure-frames: the body's particle count.
+    #[arg(long, value_name = "N", requires = "measure_frames")]
+    particles: Option<usize>,
+    /// Window size in points, WIDTHxHEIGHT (default 512x512).
+    #[arg(long, value_name = "WxH")]
+    window: Option<String>,
 }
 
-const HELP_FOOTER: &str = "Scenes are JSON files (docs/scene-format.md); examples are in scenes/.\n\
+const HELP_FOOTER: &str = "In the window: drag = deform, q = single particle, s = release, l = live mode, \
+r = reset, space = pause, . = step, ctrl+z = undo, p = parameters, h = help.\n\
+Scenes are JSON files (docs/scene-format.md); examples are in scenes/.\n\
 Every parameter, its unit, range and default: `softbody params`.";
 
 #[derive(Debug, Subcommand)]
@@ -66,6 +88,11 @@ enum Command {
     },
 }
 
+/// Parses the command line and runs the window or a subcommand; returns the exit code, or the one
+/// error message to print.
+///
+/// # Errors
+/// Any subcommand's error, as one message.
 pub fn run(args: Vec<OsString>) -> Result<ExitCode, String> {
     let cli = match Cli::try_parse_from(args) {
         Ok(cli) => cli,
@@ -80,10 +107,46 @@ pub fn run(args: Vec<OsString>) -> Result<ExitCode, String> {
     };
     match cli.command {
         None => {
-            use clap::CommandFactory;
-            let mut cmd = Cli::command();
-            cmd.print_help().map_err(|e| e.to_string())?;
-            println!();
+            let size = match &cli.window {
+                None => None,
+                Some(s) => {
+                    let (w, h) = s
+                        .split_once(['x', 'X'])
+                        .and_then(|(w, h)| {
+                            Some((w.trim().parse::<f32>().ok()?, h.trim().parse::<f32>().ok()?))
+                        })
+                        .filter(|&(w, h)| {
+                            (64.0..=8192.0).contains(&w) && (64.0..=8192.0).contains(&h)
+                        })
+                        .ok_or_else(|| {
+                            format!("--window: {s:?} is not WIDTHxHEIGHT with sides of 64 to 8192")
+                        })?;
+                    Some((w, h))
+                }
+            };
+            if let Some(s) = cli.measure_frames
+                && !(s.is_finite() && s > 0.0 && s <= 3600.0)
+            {
+                return Err(format!(
+                    "--measure-frames: {s} is not a number of seconds (above 0, at most 3600)"
+                ));
+            }
+            if let Some(n) = cli.particles
+                && !(1..=softbody::body::MAX_PARTICLES).contains(&n)
+            {
+                return Err(format!(
+                    "--particles: {n} is not a particle count (1 to {})",
+                    softbody::body::MAX_PARTICLES
+                ));
+            }
+            let options = crate::app::WindowOptions {
+                blueprint: cli.blueprint,
+                scene: cli.scene,
+                measure_frames: cli.measure_frames,
+                particles: cli.particles,
+                size,
+            };
+            crate::app::run_window(&options)?;
             Ok(ExitCode::SUCCESS)
         }
         Some(Command::Simulate {
@@ -186,6 +249,9 @@ fn simulate(
 }
 
 /// Checks that `path`'s folder exists and `path` is not a folder.
+///
+/// # Errors
+/// A message naming the path.
 pub fn check_writable(path: &std::path::Path) -> Result<(), String> {
     if path.is_dir() {
         return Err(format!("{}: is a directory", path.display()));

@@ -1,9 +1,4 @@
-//! The `softbody` program: headless subcommands for scenes, pictures, benchmarks and the parameter
-//! table.
-
-mod bench;
-mod cli;
-mod render;
+//! The `softbody` program: the desktop app with no arguments, headless subcommands with them.
 
 use std::process::ExitCode;
 
@@ -13,7 +8,7 @@ fn main() -> ExitCode {
     std::panic::set_hook(Box::new(|info| {
         eprintln!("softbody: internal error: {info}");
     }));
-    match cli::run(std::env::args_os().collect()) {
+    match softbody_app::cli::run(std::env::args_os().collect()) {
         Ok(code) => code,
         Err(message) => {
             eprintln!("error: {message}");

@@ -145,6 +145,11 @@ impl Sink {
     }
 }
 
+/// Runs `softbody render`.
+///
+/// # Errors
+/// A bad argument, an unreadable scene or an unwritable output, as one message; nothing is left
+/// half-written.
 pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
     let (width, height) = parse_size(&args.size)?;
     let output = output_kind(&args.out)?;

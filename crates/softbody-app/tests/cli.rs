@@ -275,3 +275,36 @@ fn bench_against_the_seed_loop_reports_ratios_when_gplusplus_is_there() {
         );
     }
 }
+
+#[test]
+fn without_a_display_the_window_says_so_and_names_the_headless_commands() {
+    let o = Command::new(env!("CARGO_BIN_EXE_softbody"))
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    for word in [
+        "display",
+        "softbody simulate",
+        "softbody render",
+        "softbody bench",
+    ] {
+        assert!(err.contains(word), "{word}: {err}");
+    }
+    assert!(!err.contains("panicked"));
+    // A bad blueprint for the window is reported before any window opens, with its line.
+    let dir = temp_dir("window-bad");
+    let bad = dir.join("bad.txt");
+    std::fs::write(&bad, "##\n#!\n").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_softbody"))
+        .env("DISPLAY", ":12345")
+        .args(["--blueprint", bad.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("bad.txt") && err.contains("line 2"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

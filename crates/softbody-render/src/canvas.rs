@@ -120,6 +120,26 @@ impl Canvas {
         }
     }
 
+    /// A square of `size × size` pixels centred at `c`, written without blending or anti-aliasing:
+    /// the fast path for many small points.
+    #[inline]
+    pub fn square(&mut self, c: Vec2, size: u32, color: Rgba) {
+        if !c.is_finite() {
+            return;
+        }
+        let half = size as f32 * 0.5;
+        let x0 = (c.x - half).round() as i64;
+        let y0 = (c.y - half).round() as i64;
+        let (w, h) = (i64::from(self.width), i64::from(self.height));
+        let xs = x0.max(0)..(x0 + i64::from(size)).min(w);
+        for y in y0.max(0)..(y0 + i64::from(size)).min(h) {
+            let row = (y * w) as usize;
+            for x in xs.clone() {
+                self.pixels[row + x as usize] = color.0;
+            }
+        }
+    }
+
     /// An anti-aliased line `width` pixels wide from `a` to `b` (pixel coordinates).
     pub fn line(&mut self, a: Vec2, b: Vec2, width: f32, color: Rgba) {
         if !a.is_finite() || !b.is_finite() {

@@ -47,8 +47,15 @@ pub fn draw_body(
             canvas.disc(view.to_pixel(g), size * 0.45, style.goal);
         }
     }
-    for &p in body.positions() {
-        canvas.disc(view.to_pixel(p), size, style.particle);
+    if body.len() > style.fast_points_above {
+        let side = size.round().max(1.0) as u32;
+        for &p in body.positions() {
+            canvas.square(view.to_pixel(p), side, style.particle);
+        }
+    } else {
+        for &p in body.positions() {
+            canvas.disc(view.to_pixel(p), size, style.particle);
+        }
     }
     if overlays.centre {
         let c = view.to_pixel(body.centre_of_mass().as_vec2());

@@ -33,6 +33,9 @@ pub struct Style {
     pub centre: Rgba,
     /// Particle diameter in pixels (the thesis drew enlarged points).
     pub point_size: f32,
+    /// Bodies with more particles than this are drawn as plain squares, without anti-aliasing, to
+    /// keep hundreds of thousands of particles at interactive frame rates.
+    pub fast_points_above: usize,
 }
 
 impl Default for Style {
@@ -45,6 +48,7 @@ impl Default for Style {
             rest: Rgba::rgb(140, 140, 165),
             centre: Rgba::rgb(255, 90, 90),
             point_size: 4.0,
+            fast_points_above: 50_000,
         }
     }
 }

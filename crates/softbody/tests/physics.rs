@@ -655,3 +655,29 @@ fn step_many_is_bit_identical_to_single_steps() {
         }
     }
 }
+
+#[test]
+fn a_pinned_particle_pulls_the_body_along_in_the_continuous_mode() {
+    let mut body = rectangle(10, 6)
+        .mode(Mode::Continuous)
+        .stiffness(0.3)
+        .damping(0.2)
+        .build()
+        .unwrap();
+    let c0 = body.centre_of_mass();
+    let corner = 0;
+    let target = body.positions()[corner] + Vec2::new(60.0, 0.0);
+    body.pin(corner, target).unwrap();
+    for _ in 0..400 {
+        body.step(H).unwrap();
+        assert_eq!(body.positions()[corner], target);
+    }
+    // The body followed the pinned particle: its centre moved most of the way, and it is whole.
+    let moved = body.centre_of_mass() - c0;
+    assert!(moved.x > 40.0, "the body did not follow: {moved:?}");
+    let (_, _, worst) = rigid_residual(&body);
+    assert!(worst < 0.5 * f64::from(SPACING), "the body tore: {worst}");
+    body.unpin();
+    assert!(body.pinned().is_none());
+    assert!(body.pin(999, target).is_err());
+}

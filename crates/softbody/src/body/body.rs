@@ -96,6 +96,8 @@ pub struct Body<D: Dim> {
     /// Moment sums of the current positions, left by the last continuous step for the next fit;
     /// `None` after anything else touched the positions.
     fused: Option<Moments<D>>,
+    /// A particle held at a point (live dragging), see [`Body::pin`].
+    pin: Option<(usize, D::Vector)>,
 }
 
 impl<D: Dim> Body<D> {
@@ -125,6 +127,7 @@ impl<D: Dim> Body<D> {
             snapshot: Vec::new(),
             chunk_sums: Vec::new(),
             fused: None,
+            pin: None,
         }
     }
 
@@ -420,6 +423,55 @@ impl<D: Dim> Body<D> {
         }
     }
 
+    /// Holds `particle` at `target`: it is put there now, and after every step it is put back there
+    /// with zero velocity, while the rest of the body follows through shape matching — live dragging
+    /// in the continuous mode. In the fit the held particle weighs as much as the rest of the body
+    /// ([`PIN_WEIGHT`](crate::shape::PIN_WEIGHT)), so the body swings after it promptly. A new pin
+    /// replaces the old one; [`Body::unpin`] lets go.
+    ///
+    /// # Errors
+    /// [`Error::NoSuchParticle`] or [`Error::InvalidValue`] for a non-finite target; the body is
+    /// unchanged.
+    pub fn pin(&mut self, particle: usize, target: D::Vector) -> Result<(), Error> {
+        if particle >= self.len() {
+            return Err(Error::NoSuchParticle {
+                index: particle,
+                count: self.len(),
+            });
+        }
+        if !D::is_finite(target) {
+            return Err(Error::InvalidValue {
+                what: "pin target".into(),
+                index: 0,
+                message: "not a finite point".into(),
+            });
+        }
+        self.pin = Some((particle, target));
+        self.apply_pin();
+        if self.mode == Mode::Continuous {
+            self.state = BodyState::Moving;
+        }
+        Ok(())
+    }
+
+    /// Lets go of the pinned particle, if any.
+    pub fn unpin(&mut self) {
+        self.pin = None;
+    }
+
+    /// The pinned particle and where it is held.
+    pub fn pinned(&self) -> Option<(usize, D::Vector)> {
+        self.pin
+    }
+
+    fn apply_pin(&mut self) {
+        if let Some((i, target)) = self.pin {
+            self.positions[i] = target;
+            self.velocities[i] = D::zero();
+            self.fused = None;
+        }
+    }
+
     /// Fits the pose of the current positions without changing the body's goals or state.
     pub fn fit(&mut self) -> Pose<D> {
         fit_pose(
@@ -428,6 +480,7 @@ impl<D: Dim> Body<D> {
             self.rotation,
             self.deformation,
             &self.pose,
+            self.pin.map(|(i, _)| i),
             &mut self.scratch,
         )
     }
@@ -477,6 +530,7 @@ impl<D: Dim> Body<D> {
                     self.rotation,
                     self.deformation,
                     &self.pose,
+                    None,
                     &mut self.scratch,
                 ),
                 _ => self.fit(),
@@ -520,6 +574,7 @@ impl<D: Dim> Body<D> {
             integrate::<D>(&mut self.positions, &mut self.velocities, &self.goals, &k)
         };
         timer.end(Stage::Integrate);
+        self.apply_pin();
         self.state = match (moving, self.state) {
             (false, BodyState::AtRest { step }) => BodyState::AtRest { step },
             (false, _) => BodyState::AtRest { step: self.steps },
@@ -546,7 +601,11 @@ impl<D: Dim> Body<D> {
         let h = DT.check(f64::from(h))?;
         let mut left = n;
         while left > 0 {
-            if self.mode != Mode::Release || self.state != BodyState::Moving || left < 4 {
+            if self.mode != Mode::Release
+                || self.state != BodyState::Moving
+                || left < 4
+                || self.pin.is_some()
+            {
                 self.step(h)?;
                 left -= 1;
                 continue;

@@ -58,6 +58,7 @@ pub(crate) fn fit_pose<D: Dim>(
     estimator: RotationEstimator,
     deformation: Deformation,
     previous: &Pose<D>,
+    pinned: Option<usize>,
     scratch: &mut FitScratch<D>,
 ) -> Pose<D> {
     let n = positions.len();
@@ -113,9 +114,13 @@ pub(crate) fn fit_pose<D: Dim>(
         estimator,
         deformation,
         previous,
+        pinned,
         scratch,
     )
 }
+
+/// The extra weight of a pinned particle in a fit, as a multiple of the body's mass.
+pub const PIN_WEIGHT: f64 = 1.0;
 
 /// The reference point of the moment sums of a fit that follows `previous`: its centre, in f32.
 pub(crate) fn reference_of<D: Dim>(previous: &Pose<D>) -> D::Vector {
@@ -136,24 +141,41 @@ pub(crate) fn fits_from_moments_alone(
 
 /// The rest of a fit, from the moment sums (relative to [`reference_of`]`(previous)`). The
 /// average-angle estimator and the quadratic mode make a second pass over `positions`.
+///
+/// A `pinned` particle (held by [`Body::pin`](crate::Body::pin)) counts with an extra weight of
+/// [`PIN_WEIGHT`] × the body's mass in the centre and the moment matrix: the fitted pose then follows
+/// the held particle, so the body swings after it at the speed of its stiffness instead of creeping
+/// after one particle among thousands.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn pose_from_moments<D: Dim>(
-    total: Moments<D>,
+    mut total: Moments<D>,
     positions: &[D::Vector],
     rest: &RestShape<D>,
     estimator: RotationEstimator,
     deformation: Deformation,
     previous: &Pose<D>,
+    pinned: Option<usize>,
     scratch: &mut FitScratch<D>,
 ) -> Pose<D> {
     let n = positions.len();
     let offsets = rest.offsets();
     let masses = rest.masses();
     let reference = D::widen(reference_of(previous));
+    let mut sum_mq = rest.sum_mq();
+    if let Some(i) = pinned {
+        let w = PIN_WEIGHT * rest.total_mass();
+        let x = D::widen(positions[i]) - reference;
+        let q = D::widen(offsets[i]);
+        total.mass += w;
+        total.mx += x * w;
+        total.mxq += D::outer(x, q) * w;
+        sum_mq += q * w;
+    }
     // The sums are relative to `reference`: c = r + Σ m (x − r) / M, and
     // Apq = Σ m (x − c) qᵀ = Σ m (x − r) qᵀ − (c − r) (Σ m q)ᵀ.
     let relative_centre = total.mx * (1.0 / total.mass);
     let centre = reference + relative_centre;
-    let apq = total.mxq - D::outer(relative_centre, rest.sum_mq());
+    let apq = total.mxq - D::outer(relative_centre, sum_mq);
 
     let weight = |i: usize| masses.map_or(1.0, |m| f64::from(m[i]));
     let rotation = match estimator {

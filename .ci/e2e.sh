@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Windowed end-to-end test under Xvfb: start the app, drag a particle with xdotool, press s, wait for
+# the at-rest line on stdout, take a screenshot and check that it shows the body. The screenshots and
+# the app's output are kept in target/e2e/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bin=${1:-target/debug/softbody}
+out=target/e2e
+mkdir -p "$out"
+rm -f "$out"/*.png "$out"/app.log
+
+packages="xvfb xauth xdotool imagemagick libgl1 libgl1-mesa-dri libglx-mesa0 libegl1 libegl-mesa0 \
+libx11-6 libx11-xcb1 libxcursor1 libxi6 libxrandr2 libxkbcommon0 libxkbcommon-x11-0"
+missing=$(for p in $packages; do dpkg -s "$p" >/dev/null 2>&1 || echo "$p"; done)
+if [ -n "$missing" ]; then
+  echo "e2e: installing $missing"
+  apt-get update -qq
+  # shellcheck disable=SC2086
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $missing >/dev/null
+fi
+
+display=:97
+Xvfb "$display" -screen 0 1024x768x24 -nolisten tcp >"$out/xvfb.log" 2>&1 &
+xvfb=$!
+app=
+cleanup() {
+  [ -n "$app" ] && kill "$app" 2>/dev/null || true
+  kill "$xvfb" 2>/dev/null || true
+}
+trap cleanup EXIT
+export DISPLAY=$display
+for _ in $(seq 1 50); do xdpyinfo >/dev/null 2>&1 && break; xdotool getmouselocation >/dev/null 2>&1 && break; sleep 0.1; done
+
+"$bin" --window 512x512 >"$out/app.log" 2>&1 &
+app=$!
+wid=$(timeout 60 xdotool search --sync --name '^softbody$' | head -n 1)
+[ -n "$wid" ] || { echo "e2e: the window did not appear"; cat "$out/app.log"; exit 1; }
+xdotool windowfocus --sync "$wid"
+sleep 1
+
+# The default body is a 30 × 20 rectangle, spacing 6, centred: its top-right particle is at (343, 199).
+xdotool mousemove --window "$wid" 343 199
+sleep 0.3
+xdotool mousedown 1
+for _ in $(seq 1 10); do xdotool mousemove_relative -- 6 5; sleep 0.05; done
+sleep 0.5
+import -window "$wid" "$out/deformed.png"
+xdotool mouseup 1
+sleep 0.3
+xdotool key --window "$wid" s
+
+for _ in $(seq 1 180); do grep -q '^at rest: ' "$out/app.log" && break; sleep 0.5; done
+grep '^at rest: ' "$out/app.log" || { echo "e2e: no at-rest line within 90 s"; cat "$out/app.log"; exit 1; }
+sleep 0.5
+import -window "$wid" "$out/screenshot.png"
+
+# The screenshot shows the body: many pixels of the particle colour (#f2b134), most of the
+# background (#16181e), and the body's pixels are not all in one place.
+count() { convert "$1" -fuzz 8% -fill black +opaque "$2" -fill white -opaque "$2" -format '%[fx:round(mean*w*h)]' info:; }
+particles=$(count "$out/screenshot.png" '#f2b134')
+background=$(count "$out/screenshot.png" '#16181e')
+deformed=$(count "$out/deformed.png" '#f2b134')
+echo "e2e: particle-coloured pixels $particles (while deformed $deformed), background pixels $background of 262144"
+[ "$particles" -gt 3000 ] || { echo "e2e: the screenshot does not show the body"; exit 1; }
+[ "$background" -gt 150000 ] || { echo "e2e: the screenshot is not the app's background"; exit 1; }
+[ "$deformed" -gt 3000 ] || { echo "e2e: the deformed screenshot does not show the body"; exit 1; }
+echo "e2e: ok (screenshots in $out/)"

@@ -1,0 +1,120 @@
+//! Which body the app shows, and building it.
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec2;
+use softbody::{Blueprint, BodyBuilder, Builtin, Dim2, World};
+use softbody_scene::{Scene, read_blueprint_file};
+
+use super::settings::Settings;
+
+/// The body (or scene) on screen.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BodyChoice {
+    /// A filled rectangle of `width × height` particles.
+    Rectangle {
+        /// Columns.
+        width: usize,
+        /// Rows.
+        height: usize,
+    },
+    /// The thesis's human figure.
+    Human,
+    /// The solid wine glass.
+    Glass,
+    /// The hollow wine glass.
+    GlassHollow,
+    /// A blueprint file, kept in memory once read.
+    File {
+        /// Where it came from.
+        path: PathBuf,
+        /// Its cells.
+        blueprint: Blueprint,
+    },
+    /// A scene file: its bodies, deformed and released as the scene says.
+    Scene(PathBuf),
+}
+
+impl Default for BodyChoice {
+    fn default() -> Self {
+        BodyChoice::Rectangle {
+            width: 30,
+            height: 20,
+        }
+    }
+}
+
+impl BodyChoice {
+    /// A short name for the HUD.
+    pub fn label(&self) -> String {
+        match self {
+            BodyChoice::Rectangle { width, height } => format!("rectangle {width}×{height}"),
+            BodyChoice::Human => "human".into(),
+            BodyChoice::Glass => "glass".into(),
+            BodyChoice::GlassHollow => "hollow glass".into(),
+            BodyChoice::File { path, .. } | BodyChoice::Scene(path) => {
+                path.file_name().map_or_else(
+                    || path.display().to_string(),
+                    |n| n.to_string_lossy().into_owned(),
+                )
+            }
+        }
+    }
+
+    /// Reads a blueprint file into a choice.
+    ///
+    /// # Errors
+    /// A message naming the file and, for a malformed one, the line.
+    pub fn from_file(path: &Path) -> Result<Self, String> {
+        let blueprint =
+            read_blueprint_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(BodyChoice::File {
+            path: path.to_path_buf(),
+            blueprint,
+        })
+    }
+
+    /// Builds the world this choice shows, with the bodies' rest centre of mass at `centre`
+    /// (scenes keep their own coordinates). Returns the world and the settings to show (a scene's
+    /// bodies bring their own parameters).
+    ///
+    /// # Errors
+    /// A message for a blueprint or scene that cannot be used.
+    pub fn build(
+        &self,
+        settings: &Settings,
+        centre: Vec2,
+    ) -> Result<(World<Dim2>, Settings), String> {
+        let blueprint = match self {
+            BodyChoice::Rectangle { width, height } => Builtin::Rectangle {
+                width: *width,
+                height: *height,
+            }
+            .blueprint(),
+            BodyChoice::Human => Builtin::Human.blueprint(),
+            BodyChoice::Glass => Builtin::Glass.blueprint(),
+            BodyChoice::GlassHollow => Builtin::GlassHollow.blueprint(),
+            BodyChoice::File { blueprint, .. } => Ok(blueprint.clone()),
+            BodyChoice::Scene(path) => {
+                let scene = Scene::load(path).map_err(|e| e.to_string())?;
+                let world = scene.world;
+                let mut shown = world
+                    .bodies()
+                    .first()
+                    .map_or_else(|| settings.clone(), |b| Settings::from_body(b, settings));
+                shown.dt = world.dt() as f32;
+                return Ok((world, shown));
+            }
+        }
+        .map_err(|e| e.to_string())?;
+        let mut body = BodyBuilder::blueprint(&blueprint)
+            .spacing(settings.spacing)
+            .origin(centre)
+            .build()
+            .map_err(|e| e.to_string())?;
+        settings.apply(&mut body).map_err(|e| e.to_string())?;
+        let mut world = World::new(f64::from(settings.dt)).map_err(|e| e.to_string())?;
+        world.add(body);
+        Ok((world, settings.clone()))
+    }
+}

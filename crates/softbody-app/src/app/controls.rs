@@ -1,0 +1,218 @@
+//! The side panel: the body picker, the mode, and every parameter of the core on a slider or
+//! picker, each with its unit and a tooltip from the parameter table.
+
+use softbody::RotationEstimator;
+use softbody::params::{
+    BETA, Bound, DAMPING, DT, FALLOFF_LENGTH, GAUSSIAN_RADIUS, PICK_RADIUS, ParamSpec, SPACING,
+    STIFFNESS,
+};
+
+use super::body_choice::BodyChoice;
+use super::settings::{DeformationKind, FalloffKind};
+use super::state::SoftbodyApp;
+
+/// A slider over `spec`'s slider range, labelled with its unit, with the table's text as tooltip.
+/// Returns whether the value changed.
+pub(super) fn param_slider(ui: &mut egui::Ui, spec: &ParamSpec, value: &mut f32) -> bool {
+    let low = match spec.min_bound {
+        Bound::Inclusive => spec.min,
+        Bound::Exclusive => spec.slider_max * 1e-3,
+    };
+    let range = (low as f32)..=(spec.slider_max as f32);
+    let unit = if spec.unit == "1" {
+        String::new()
+    } else {
+        format!(" {}", spec.unit)
+    };
+    let tooltip = format!(
+        "{}\n\n{}\nunit: {}, valid range {}, default {}{}",
+        spec.label,
+        spec.effect,
+        spec.unit,
+        spec.range_text(),
+        spec.default,
+        if spec.thesis.is_empty() {
+            String::new()
+        } else {
+            format!("\nthesis: {}", spec.thesis)
+        }
+    );
+    ui.add(
+        egui::Slider::new(value, range)
+            .logarithmic(spec.logarithmic)
+            .text(format!("{}{unit}", spec.label))
+            .clamping(egui::SliderClamping::Always),
+    )
+    .on_hover_text(tooltip)
+    .changed()
+}
+
+/// The panel's contents.
+pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
+    egui::ScrollArea::vertical().show(ui, |ui| {
+        ui.heading("Body");
+        body_picker(app, ui);
+        ui.separator();
+
+        ui.heading("Mode");
+        ui.horizontal(|ui| {
+            let mut live = app.settings.live;
+            if ui.radio_value(&mut live, false, "deform, then release (s)").on_hover_text("The thesis: drag particles, press s, the body settles back at the fixed interval.").changed()
+                || ui.radio_value(&mut live, true, "live (l)").on_hover_text("Simulated continuously: a grabbed particle pulls the body along.").changed()
+            {
+                app.set_live(live);
+            }
+        });
+        let mut single = app.settings.single;
+        if ui.checkbox(&mut single, "single particle (q)").on_hover_text("Only the grabbed particle moves (the thesis's q).").changed() {
+            app.toggle_single();
+        }
+        ui.horizontal(|ui| {
+            if ui.button("release (s)").clicked() {
+                app.release();
+            }
+            if ui.button("reset (r)").clicked() {
+                app.rebuild();
+            }
+            if ui.button(if app.paused { "resume (space)" } else { "pause (space)" }).clicked() {
+                app.paused = !app.paused;
+            }
+            if ui.button("step (.)").clicked() {
+                app.step_once();
+            }
+            if ui.button("undo (ctrl+z)").clicked() {
+                app.undo();
+            }
+        });
+        ui.separator();
+
+        ui.heading("Parameters");
+        let mut changed = false;
+        changed |= param_slider(ui, &STIFFNESS, &mut app.settings.stiffness);
+        changed |= param_slider(ui, &DAMPING, &mut app.settings.damping);
+        changed |= param_slider(ui, &DT, &mut app.settings.dt);
+        ui.horizontal(|ui| {
+            ui.label("Rotation").on_hover_text("How the rotation of the deformed body is estimated.");
+            changed |= ui.radio_value(&mut app.settings.rotation, RotationEstimator::Optimal, "optimal")
+                .on_hover_text("The least-squares rotation (Müller et al. 2005): never a reflection, any angle.")
+                .changed();
+            changed |= ui.radio_value(&mut app.settings.rotation, RotationEstimator::AverageAngle, "average angle")
+                .on_hover_text("The thesis's estimator: the mean of per-particle angles, made robust.")
+                .changed();
+        });
+        ui.horizontal(|ui| {
+            ui.label("Deformation").on_hover_text("What the goals keep besides a rotation (Müller et al. 2005).");
+            for (kind, name, tip) in [
+                (DeformationKind::Rigid, "rigid", "Back to the exact rest shape."),
+                (DeformationKind::Linear, "linear", "Keeps β of an area-preserving linear fit (shear, stretch)."),
+                (DeformationKind::Quadratic, "quadratic", "Keeps β of a quadratic fit (bending, twisting)."),
+            ] {
+                changed |= ui.radio_value(&mut app.settings.deformation, kind, name).on_hover_text(tip).changed();
+            }
+        });
+        if app.settings.deformation != DeformationKind::Rigid {
+            changed |= param_slider(ui, &BETA, &mut app.settings.beta);
+        }
+        ui.horizontal(|ui| {
+            ui.label("Falloff").on_hover_text("How nearby particles follow a dragged one.");
+            ui.radio_value(&mut app.settings.falloff, FalloffKind::InverseDistance, "inverse distance")
+                .on_hover_text("The thesis's: a particle at rest distance d moves by min(1, L/d) of the drag.");
+            ui.radio_value(&mut app.settings.falloff, FalloffKind::Gaussian, "Gaussian")
+                .on_hover_text("A smooth bump: exp(−(d/r)²).");
+        });
+        match app.settings.falloff {
+            FalloffKind::InverseDistance => {
+                param_slider(ui, &FALLOFF_LENGTH, &mut app.settings.falloff_length);
+            }
+            FalloffKind::Gaussian => {
+                param_slider(ui, &GAUSSIAN_RADIUS, &mut app.settings.gaussian_radius);
+            }
+        }
+        let mut pick = PICK_RADIUS;
+        pick.unit = "px";
+        param_slider(ui, &pick, &mut app.settings.pick_radius);
+        let point = ParamSpec {
+            key: "point_size",
+            label: "Point size",
+            unit: "px",
+            min: 0.5,
+            min_bound: Bound::Inclusive,
+            max: 64.0,
+            max_bound: Bound::Inclusive,
+            slider_max: 24.0,
+            logarithmic: false,
+            default: f64::from(softbody_render::Style::default().point_size),
+            effect: "How large particles are drawn (the thesis enlarged its points). Drawing only.",
+            thesis: "`pointSize`",
+        };
+        param_slider(ui, &point, &mut app.settings.point_size);
+        if changed {
+            app.apply_settings();
+        }
+        let spacing_before = app.settings.spacing;
+        if param_slider(ui, &SPACING, &mut app.settings.spacing) && app.settings.spacing != spacing_before {
+            app.rebuild();
+        }
+        ui.separator();
+
+        ui.heading("Show");
+        ui.checkbox(&mut app.settings.show_goals, "goal positions (g)");
+        ui.checkbox(&mut app.settings.show_rest, "rest shape at the fitted pose (o)");
+        ui.checkbox(&mut app.settings.show_centre, "centre of mass (c)");
+    });
+}
+
+fn body_picker(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
+    ui.horizontal_wrapped(|ui| {
+        let current = app.choice.clone();
+        let is = |c: &BodyChoice| std::mem::discriminant(c) == std::mem::discriminant(&current);
+        let (w, h) = app.rect_size;
+        for (choice, name) in [
+            (
+                BodyChoice::Rectangle {
+                    width: w,
+                    height: h,
+                },
+                "rectangle",
+            ),
+            (BodyChoice::Human, "human"),
+            (BodyChoice::Glass, "glass"),
+            (BodyChoice::GlassHollow, "hollow glass"),
+        ] {
+            if ui.selectable_label(is(&choice), name).clicked() {
+                app.choose(choice);
+            }
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.label("rectangle");
+        let (mut w, mut h) = app.rect_size;
+        let a = ui.add(egui::DragValue::new(&mut w).range(1..=2048).suffix(" wide"));
+        ui.label("×");
+        let b = ui.add(egui::DragValue::new(&mut h).range(1..=2048).suffix(" high"));
+        if (a.changed() || b.changed()) && (w, h) != app.rect_size {
+            app.rect_size = (w, h);
+            app.choose(BodyChoice::Rectangle {
+                width: w,
+                height: h,
+            });
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.add(
+            egui::TextEdit::singleline(&mut app.file_field)
+                .hint_text("blueprint .txt or scene .json")
+                .desired_width(170.0),
+        );
+        if ui
+            .button("Open…")
+            .on_hover_text(
+                "Open the blueprint or scene file at this path; or drop a file onto the window.",
+            )
+            .clicked()
+        {
+            let path = std::path::PathBuf::from(app.file_field.trim());
+            app.open_path(&path);
+        }
+    });
+}

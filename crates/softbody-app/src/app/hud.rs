@@ -1,0 +1,122 @@
+//! The heads-up display and the key help.
+
+use super::state::{Phase, SoftbodyApp};
+
+/// Every key, for the help overlay.
+pub const KEYS: &[(&str, &str)] = &[
+    (
+        "drag",
+        "grab the particle nearest the pointer and move it; nearby particles follow",
+    ),
+    (
+        "q",
+        "single-particle mode on/off: only the grabbed particle moves (the thesis's q)",
+    ),
+    (
+        "s",
+        "release: fit the pose, fix the goals, settle back (the thesis's s)",
+    ),
+    (
+        "l",
+        "live mode on/off: simulate continuously, a grabbed particle pulls the body",
+    ),
+    ("r", "reset the body to its rest shape"),
+    ("space", "pause / resume"),
+    (".", "one step (while paused)"),
+    ("ctrl+z", "undo the last drag"),
+    ("p", "show / hide the parameter panel"),
+    (
+        "g / o / c",
+        "overlays: goal positions / rest shape at the fitted pose / centre of mass",
+    ),
+    ("h, F1", "this help"),
+];
+
+/// The HUD line and the status message, over the drawing area.
+pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
+    let painter = ui.painter();
+    let stats = app.world.stats();
+    let particles: usize = app.world.bodies().iter().map(|b| b.len()).sum();
+    let mode = if app.settings.live {
+        "live"
+    } else if app.settings.single {
+        "deform · single particle (q)"
+    } else {
+        "deform · falloff"
+    };
+    let phase = match app.phase() {
+        Phase::Deforming => "deforming — press s to release",
+        Phase::Settling => "settling",
+        Phase::AtRest => "at rest",
+        Phase::Paused => "paused",
+    };
+    let idle = app.phase() == Phase::AtRest && app.grabbed().is_none();
+    let line1 = if idle {
+        format!(
+            "idle · step {:.3} ms · {particles} particles",
+            stats.last_seconds() * 1e3
+        )
+    } else {
+        format!(
+            "{:.0} fps · frame {:.1} ms · step {:.3} ms · {particles} particles",
+            app.frames.fps(),
+            app.frames.frame_time() * 1e3,
+            stats.last_seconds() * 1e3,
+        )
+    };
+    let line2 = format!("{mode} · {phase}");
+    let font = egui::FontId::monospace(12.0);
+    let text = egui::Color32::from_rgb(230, 230, 235);
+    let dim = egui::Color32::from_rgb(150, 150, 160);
+    let at = rect.min + egui::vec2(8.0, 6.0);
+    painter.text(at, egui::Align2::LEFT_TOP, line1, font.clone(), dim);
+    painter.text(
+        at + egui::vec2(0.0, 16.0),
+        egui::Align2::LEFT_TOP,
+        line2,
+        font.clone(),
+        text,
+    );
+    if let Some(status) = &app.status {
+        let colour = if status.error {
+            egui::Color32::from_rgb(255, 110, 110)
+        } else {
+            egui::Color32::from_rgb(140, 220, 140)
+        };
+        painter.text(
+            rect.left_bottom() + egui::vec2(8.0, -8.0),
+            egui::Align2::LEFT_BOTTOM,
+            &status.text,
+            font.clone(),
+            colour,
+        );
+    }
+    painter.text(
+        rect.right_bottom()
+            + egui::vec2(-8.0, -8.0 - if app.status.is_some() { 16.0 } else { 0.0 }),
+        egui::Align2::RIGHT_BOTTOM,
+        "h: help · p: parameters",
+        font,
+        dim,
+    );
+}
+
+/// The help overlay.
+pub(super) fn help(app: &mut SoftbodyApp, ctx: &egui::Context) {
+    let mut open = app.show_help;
+    egui::Window::new("Keys")
+        .open(&mut open)
+        .collapsible(false)
+        .resizable(false)
+        .anchor(egui::Align2::CENTER_CENTER, egui::vec2(0.0, 0.0))
+        .show(ctx, |ui| {
+            egui::Grid::new("keys").striped(true).show(ui, |ui| {
+                for (key, what) in KEYS {
+                    ui.monospace(*key);
+                    ui.label(*what);
+                    ui.end_row();
+                }
+            });
+        });
+    app.show_help = open;
+}

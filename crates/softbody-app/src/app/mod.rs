@@ -1,0 +1,26 @@
+//! The desktop app: the thesis's program, interactive, with every parameter in the UI.
+//!
+//! A window opens on a body. Press near a particle and drag: it follows the pointer, nearby
+//! particles follow with the falloff; `q` moves one particle alone; `s` releases the body, which
+//! settles back at the fixed step interval and says so when it is at rest. Beside that deform-then-
+//! release mode is a live mode (`l`), simulated continuously, where a grabbed particle pulls the body
+//! along. The side panel (`p`) holds every parameter; `h` lists every key.
+//!
+//! [`SoftbodyApp`] is the whole state and [`SoftbodyApp::ui`] draws and handles one frame; it has
+//! no window of its own, so the UI tests drive it through `egui_kittest` exactly as the window does.
+//! [`run_window`] opens the window.
+
+mod body_choice;
+mod controls;
+mod frame_stats;
+mod hud;
+mod settings;
+mod state;
+mod viewport;
+mod window;
+
+pub use body_choice::BodyChoice;
+pub use frame_stats::FrameStats;
+pub use settings::{FalloffKind, Settings};
+pub use state::{Phase, SoftbodyApp};
+pub use window::{WindowOptions, run_window};

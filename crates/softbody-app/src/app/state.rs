@@ -1,0 +1,465 @@
+//! The app's state and what happens in a frame, apart from drawing.
+
+use glam::Vec2;
+use softbody::{BodyState, Dim2, Falloff, FixedClock, Mode, World};
+use softbody_render::{Canvas, View};
+
+use super::body_choice::BodyChoice;
+use super::frame_stats::FrameStats;
+use super::settings::Settings;
+
+/// What the user sees the body doing.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// Being deformed (release mode, before `s`).
+    Deforming,
+    /// Settling back after `s`, or moving in the live mode.
+    Settling,
+    /// At rest.
+    AtRest,
+    /// Paused.
+    Paused,
+}
+
+/// A particle held by the pointer.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub(super) struct Grab {
+    pub body: usize,
+    pub particle: usize,
+    /// Where the pointer was, in world units, at the last drag event.
+    pub last: Vec2,
+}
+
+/// A message shown on screen.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct Status {
+    pub text: String,
+    pub error: bool,
+}
+
+/// The whole app: the world on screen, the settings, and the interaction state. One call of
+/// [`SoftbodyApp::ui`] is one frame.
+pub struct SoftbodyApp {
+    /// The bodies on screen.
+    pub world: World<Dim2>,
+    /// Every parameter.
+    pub settings: Settings,
+    /// The body (or scene) on screen.
+    pub choice: BodyChoice,
+    /// Paused: no steps run until resumed (`space`) or stepped (`.`).
+    pub paused: bool,
+    /// The key help overlay (`h`, F1).
+    pub show_help: bool,
+    /// The side panel of parameters (`p`).
+    pub show_panel: bool,
+    /// Lines the app printed to standard output (the at-rest reports), kept for tests.
+    pub printed: Vec<String>,
+    /// World point shown at the centre of the view.
+    pub(super) focus: Vec2,
+    pub(super) clock: FixedClock,
+    pub(super) grab: Option<Grab>,
+    pub(super) undo: Vec<Vec<Vec<Vec2>>>,
+    pub(super) status: Option<Status>,
+    /// Step count at the last `s`, while the settle it started is running.
+    pub(super) settling_since: Option<u64>,
+    pub(super) canvas: Option<Canvas>,
+    pub(super) texture: Option<egui::TextureHandle>,
+    pub(super) view: Option<View>,
+    pub(super) area: Option<egui::Rect>,
+    pub(super) frames: FrameStats,
+    pub(super) last_frame: Option<std::time::Instant>,
+    pub(super) file_field: String,
+    pub(super) rect_size: (usize, usize),
+    /// `--measure-frames`: stop after this many seconds and print the frame statistics.
+    pub(super) measure: Option<(f64, f64)>,
+    pub(super) quit: bool,
+}
+
+/// The default world point bodies are built around: the middle of a 512 × 512 window at zoom 1.
+pub const CENTRE: Vec2 = Vec2::new(256.0, 256.0);
+
+/// At most this many drags can be undone.
+const UNDO_DEPTH: usize = 64;
+
+impl SoftbodyApp {
+    /// The app on `choice` with `settings`.
+    ///
+    /// # Errors
+    /// A message when the body cannot be built (a bad blueprint or scene file).
+    pub fn new(choice: BodyChoice, settings: Settings) -> Result<Self, String> {
+        let (world, settings) = choice.build(&settings, CENTRE)?;
+        let focus = focus_of(&world);
+        let rect_size = match choice {
+            BodyChoice::Rectangle { width, height } => (width, height),
+            _ => (30, 20),
+        };
+        let clock = FixedClock::new(
+            world.dt(),
+            softbody::params::MAX_STEPS_PER_FRAME.default as u32,
+        )
+        .map_err(|e| e.to_string())?;
+        let file_field = match &choice {
+            BodyChoice::File { path, .. } | BodyChoice::Scene(path) => path.display().to_string(),
+            _ => String::new(),
+        };
+        // A scene's bodies are already released: their settle is running.
+        let settling_since = matches!(choice, BodyChoice::Scene(_)).then_some(0);
+        Ok(Self {
+            world,
+            settings,
+            choice,
+            paused: false,
+            show_help: false,
+            show_panel: false,
+            printed: Vec::new(),
+            focus,
+            clock,
+            grab: None,
+            undo: Vec::new(),
+            status: None,
+            settling_since,
+            canvas: None,
+            texture: None,
+            view: None,
+            area: None,
+            frames: FrameStats::default(),
+            last_frame: None,
+            file_field,
+            rect_size,
+            measure: None,
+            quit: false,
+        })
+    }
+
+    /// Runs for `seconds` of wall time, then prints frame statistics and closes (`--measure-frames`).
+    pub fn measure_frames(&mut self, seconds: f64) {
+        self.measure = Some((seconds, 0.0));
+        self.frames.reset();
+    }
+
+    /// Frame timing.
+    pub fn frame_stats(&self) -> &FrameStats {
+        &self.frames
+    }
+
+    /// The message on screen, if any.
+    pub fn status(&self) -> Option<&str> {
+        self.status.as_ref().map(|s| s.text.as_str())
+    }
+
+    /// The view of the last frame (world ↔ physical pixels of the drawing area), once drawn.
+    pub fn view(&self) -> Option<View> {
+        self.view
+    }
+
+    /// The drawing area of the last frame, in egui points.
+    pub fn area(&self) -> Option<egui::Rect> {
+        self.area
+    }
+
+    /// Where world point `p` was on screen in the last frame, in egui points.
+    pub fn screen_of(&self, p: Vec2, pixels_per_point: f32) -> Option<egui::Pos2> {
+        let (view, area) = (self.view?, self.area?);
+        let q = view.to_pixel(p) / pixels_per_point;
+        Some(area.min + egui::vec2(q.x, q.y))
+    }
+
+    /// What the body is doing, as the HUD says it.
+    pub fn phase(&self) -> Phase {
+        if self.paused {
+            return Phase::Paused;
+        }
+        let states: Vec<BodyState> = self.world.bodies().iter().map(|b| b.state()).collect();
+        if states.iter().all(|s| matches!(s, BodyState::AtRest { .. })) {
+            Phase::AtRest
+        } else if states.contains(&BodyState::Moving) {
+            Phase::Settling
+        } else {
+            Phase::Deforming
+        }
+    }
+
+    pub(super) fn say(&mut self, text: impl Into<String>) {
+        self.status = Some(Status {
+            text: text.into(),
+            error: false,
+        });
+    }
+
+    pub(super) fn complain(&mut self, text: impl Into<String>) {
+        self.status = Some(Status {
+            text: text.into(),
+            error: true,
+        });
+    }
+
+    /// Prints a line to standard output and keeps it in [`SoftbodyApp::printed`].
+    fn print(&mut self, line: String) {
+        println!("{line}");
+        self.printed.push(line);
+    }
+
+    /// Rebuilds the bodies from the current choice and settings (reset, new body, new spacing). On
+    /// failure the current bodies stay and the error is shown.
+    pub fn rebuild(&mut self) {
+        match self.choice.build(&self.settings, CENTRE) {
+            Ok((world, settings)) => {
+                self.world = world;
+                self.settings = settings;
+                self.focus = focus_of(&self.world);
+                self.after_new_world();
+            }
+            Err(e) => self.complain(e),
+        }
+    }
+
+    /// Shows `choice` instead of the current body; on failure the current body stays.
+    pub fn choose(&mut self, choice: BodyChoice) {
+        match choice.build(&self.settings, CENTRE) {
+            Ok((world, settings)) => {
+                self.world = world;
+                self.settings = settings;
+                self.focus = focus_of(&self.world);
+                if let BodyChoice::Rectangle { width, height } = choice {
+                    self.rect_size = (width, height);
+                }
+                let label = choice.label();
+                self.choice = choice;
+                self.after_new_world();
+                self.say(format!("showing {label}"));
+            }
+            Err(e) => self.complain(e),
+        }
+    }
+
+    /// Opens a blueprint file (`.txt`) or a scene (`.json`); errors name the file and line and keep
+    /// the current body.
+    pub fn open_path(&mut self, path: &std::path::Path) {
+        let is_scene = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        if is_scene {
+            self.choose(BodyChoice::Scene(path.to_path_buf()));
+            return;
+        }
+        match BodyChoice::from_file(path) {
+            Ok(choice) => self.choose(choice),
+            Err(e) => self.complain(e),
+        }
+    }
+
+    fn after_new_world(&mut self) {
+        self.grab = None;
+        self.undo.clear();
+        self.settling_since = matches!(self.choice, BodyChoice::Scene(_)).then_some(0);
+        self.clock.reset();
+        let _ = self.clock.set_dt(self.world.dt());
+    }
+
+    /// Puts the settings into every body and the clock (after a slider moved).
+    pub fn apply_settings(&mut self) {
+        let mut error = None;
+        for body in self.world.bodies_mut() {
+            if let Err(e) = self.settings.apply(body) {
+                error = Some(e.to_string());
+            }
+        }
+        if let Err(e) = self.clock.set_dt(f64::from(self.settings.dt)) {
+            error = Some(e.to_string());
+        } else if let Err(e) = self.world.clock_mut().set_dt(f64::from(self.settings.dt)) {
+            error = Some(e.to_string());
+        }
+        if let Some(e) = error {
+            self.complain(e);
+        }
+    }
+
+    /// Switches between the thesis's deform-then-release mode and the live mode.
+    pub fn set_live(&mut self, live: bool) {
+        self.settings.live = live;
+        for body in self.world.bodies_mut() {
+            body.unpin();
+            body.set_mode(self.settings.mode());
+        }
+        self.grab = None;
+        self.settling_since = None;
+        self.say(if live {
+            "live mode: the body is simulated continuously; drag it around"
+        } else {
+            "deform mode: drag particles, then press s to release"
+        });
+    }
+
+    /// The thesis's `q`: toggles moving a single particle.
+    pub fn toggle_single(&mut self) {
+        self.settings.single = !self.settings.single;
+        self.say(if self.settings.single {
+            "single-particle mode (q): only the grabbed particle moves"
+        } else {
+            "falloff mode (q): nearby particles follow"
+        });
+    }
+
+    /// The thesis's `s`: fits the pose, fixes the goals, and lets the bodies settle back.
+    pub fn release(&mut self) {
+        if self.settings.live {
+            return;
+        }
+        for body in self.world.bodies_mut() {
+            body.release();
+        }
+        self.grab = None;
+        self.settling_since = Some(self.world.steps());
+        self.say("released: settling back");
+    }
+
+    /// Undoes the last drag (ctrl+z).
+    pub fn undo(&mut self) {
+        let Some(positions) = self.undo.pop() else {
+            self.say("nothing to undo");
+            return;
+        };
+        for (body, p) in self.world.bodies_mut().iter_mut().zip(&positions) {
+            if body.set_positions(p).is_err() {
+                continue;
+            }
+        }
+        self.grab = None;
+        self.settling_since = None;
+        self.say("undid the last drag");
+    }
+
+    /// One step now, paused or not (`.`).
+    pub fn step_once(&mut self) {
+        if let Err(e) = self.world.step() {
+            self.complain(e.to_string());
+        }
+        self.check_rest();
+    }
+
+    /// Advances the clock by `elapsed` seconds of wall time and runs the steps that are due.
+    pub fn advance(&mut self, elapsed: f64) {
+        if self.paused {
+            return;
+        }
+        let n = self.clock.advance(elapsed);
+        if n > 0
+            && let Err(e) = self.world.step_many(u64::from(n))
+        {
+            self.complain(e.to_string());
+        }
+        self.check_rest();
+    }
+
+    fn check_rest(&mut self) {
+        if let Some(since) = self.settling_since
+            && self.world.is_at_rest()
+        {
+            self.settling_since = None;
+            let steps = self.world.steps() - since;
+            let seconds = steps as f64 * self.world.dt();
+            self.print(format!("at rest: {steps} steps, {seconds:.2} s simulated"));
+            self.say(format!(
+                "at rest after {steps} steps ({seconds:.1} s simulated)"
+            ));
+        }
+    }
+
+    /// The particle nearest `world` within the pick radius (screen pixels at `scale` pixels per
+    /// world unit), as (body, particle).
+    pub fn pick(&self, world: Vec2, scale: f32) -> Option<(usize, usize)> {
+        let radius = self.settings.pick_radius / scale.max(1e-6);
+        let mut best: Option<(usize, usize, f32)> = None;
+        for (b, body) in self.world.bodies().iter().enumerate() {
+            if let Some(i) = body.pick(world, radius) {
+                let d = body.positions()[i].distance(world);
+                if best.is_none_or(|(_, _, bd)| d < bd) {
+                    best = Some((b, i, d));
+                }
+            }
+        }
+        best.map(|(b, i, _)| (b, i))
+    }
+
+    /// Pointer pressed at world point `at`: grabs the nearest particle within the pick radius.
+    /// Returns whether something was grabbed.
+    pub fn press(&mut self, at: Vec2, scale: f32) -> bool {
+        let Some((b, particle)) = self.pick(at, scale) else {
+            return false;
+        };
+        if !self.settings.live {
+            if self.undo.len() == UNDO_DEPTH {
+                self.undo.remove(0);
+            }
+            self.undo.push(
+                self.world
+                    .bodies()
+                    .iter()
+                    .map(|b| b.positions().to_vec())
+                    .collect(),
+            );
+            // Grabbing while a body settles stops the settle: a new deformation starts from here.
+            let body = &mut self.world.bodies_mut()[b];
+            if body.state() == BodyState::Moving {
+                let _ = body.drag(particle, Vec2::ZERO, Falloff::Individual);
+            }
+            self.settling_since = None;
+        } else {
+            let _ = self.world.bodies_mut()[b].pin(particle, at);
+        }
+        self.grab = Some(Grab {
+            body: b,
+            particle,
+            last: at,
+        });
+        true
+    }
+
+    /// Pointer moved to world point `at` while pressed: drags the grabbed particle.
+    pub fn drag_to(&mut self, at: Vec2) {
+        let Some(grab) = self.grab else { return };
+        let falloff = self.settings.falloff();
+        let live = self.settings.live;
+        let body = &mut self.world.bodies_mut()[grab.body];
+        let result = if live {
+            body.pin(grab.particle, at)
+        } else {
+            body.drag(grab.particle, at - grab.last, falloff)
+        };
+        if let Err(e) = result {
+            self.complain(e.to_string());
+        }
+        self.grab = Some(Grab { last: at, ..grab });
+    }
+
+    /// Pointer released: lets go.
+    pub fn let_go(&mut self) {
+        if let Some(grab) = self.grab.take() {
+            self.world.bodies_mut()[grab.body].unpin();
+        }
+    }
+
+    /// The grabbed particle, as (body, particle).
+    pub fn grabbed(&self) -> Option<(usize, usize)> {
+        self.grab.map(|g| (g.body, g.particle))
+    }
+
+    /// Whether the body's mode is the live (continuous) one.
+    pub fn is_live(&self) -> bool {
+        self.world
+            .bodies()
+            .first()
+            .is_some_and(|b| b.mode() == Mode::Continuous)
+    }
+}
+
+/// The middle of the bodies' rest shapes.
+fn focus_of(world: &World<Dim2>) -> Vec2 {
+    let n = world.bodies().len().max(1) as f32;
+    world
+        .bodies()
+        .iter()
+        .map(|b| b.rest().centre().as_vec2())
+        .sum::<Vec2>()
+        / n
+}

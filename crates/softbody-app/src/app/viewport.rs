@@ -1,0 +1,113 @@
+//! The drawing area: the bodies drawn on the CPU into a texture, the pointer, the HUD on top.
+
+use glam::Vec2;
+use softbody_render::{Canvas, Overlays, Style, View, draw_body};
+
+use super::hud;
+use super::state::SoftbodyApp;
+
+/// Converts a position in egui points to physical pixels inside `rect`.
+fn to_pixels(pos: egui::Pos2, rect: egui::Rect, ppp: f32) -> Vec2 {
+    Vec2::new((pos.x - rect.min.x) * ppp, (pos.y - rect.min.y) * ppp)
+}
+
+/// Shows the bodies in the space left in `ui`, handles the pointer on them, and advances the
+/// simulation by the frame's time.
+pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
+    let rect = ui.available_rect_before_wrap();
+    let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+    let ppp = ui.ctx().pixels_per_point();
+    let width = ((rect.width() * ppp).round() as u32).max(1);
+    let height = ((rect.height() * ppp).round() as u32).max(1);
+    // The view: the focus point at the centre, one world unit per point.
+    let scale = ppp;
+    let half = Vec2::new(width as f32, height as f32) * 0.5 / scale;
+    let view = View {
+        origin: app.focus - half,
+        scale,
+        height,
+    };
+    app.view = Some(view);
+    app.area = Some(rect);
+
+    // The pointer. Presses grab, drags drag, releases let go.
+    let pointer = response.interact_pointer_pos().or(response.hover_pos());
+    let world_at = |p: egui::Pos2| view.to_world(to_pixels(p, rect, ppp));
+    if response.drag_started_by(egui::PointerButton::Primary)
+        && let Some(p) = response.interact_pointer_pos()
+    {
+        // The press position, not where the pointer is once the drag threshold is passed.
+        let press = ui.input(|i| i.pointer.press_origin()).unwrap_or(p);
+        if app.press(world_at(press), scale) {
+            app.drag_to(world_at(p));
+        }
+    } else if response.dragged_by(egui::PointerButton::Primary)
+        && let Some(p) = response.interact_pointer_pos()
+    {
+        app.drag_to(world_at(p));
+    }
+    if response.drag_stopped() {
+        app.let_go();
+    }
+
+    // Simulation time: the frame's wall time through the fixed-step clock.
+    let elapsed = f64::from(ui.input(|i| i.unstable_dt)).clamp(0.0, 0.5);
+    app.advance(elapsed);
+
+    // Draw on the CPU, upload as one texture.
+    let hovered = if app.grab.is_none() {
+        pointer.and_then(|p| app.pick(world_at(p), scale))
+    } else {
+        app.grabbed()
+    };
+    let style = Style {
+        point_size: app.settings.point_size * ppp,
+        ..Style::default()
+    };
+    let canvas = match &mut app.canvas {
+        Some(c) if c.width() == width && c.height() == height => c,
+        slot => slot.insert(
+            Canvas::new(
+                width.min(softbody_render::MAX_SIDE),
+                height.min(softbody_render::MAX_SIDE),
+            )
+            .unwrap_or_else(|_| Canvas::new(1, 1).expect("a 1x1 canvas")),
+        ),
+    };
+    canvas.clear(style.background);
+    for (b, body) in app.world.bodies().iter().enumerate() {
+        let overlays = Overlays {
+            goals: app.settings.show_goals,
+            rest: app.settings.show_rest,
+            centre: app.settings.show_centre,
+            highlight: hovered.filter(|&(hb, _)| hb == b).map(|(_, i)| i),
+        };
+        draw_body(canvas, &view, body, &style, &overlays);
+    }
+    let image = egui::ColorImage::from_rgba_unmultiplied(
+        [canvas.width() as usize, canvas.height() as usize],
+        canvas.as_bytes(),
+    );
+    let texture = match &mut app.texture {
+        Some(t) => {
+            t.set(image, egui::TextureOptions::NEAREST);
+            t
+        }
+        None => app.texture.insert(ui.ctx().load_texture(
+            "softbody-bodies",
+            image,
+            egui::TextureOptions::NEAREST,
+        )),
+    };
+    let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+    ui.painter()
+        .image(texture.id(), rect, uv, egui::Color32::WHITE);
+    if hovered.is_some() {
+        ui.ctx().set_cursor_icon(if app.grab.is_some() {
+            egui::CursorIcon::Grabbing
+        } else {
+            egui::CursorIcon::Grab
+        });
+    }
+    hud::show(app, ui, rect);
+}

@@ -1,0 +1,225 @@
+//! The window: eframe around [`SoftbodyApp`], a frame's order of work, and starting up.
+
+use std::path::PathBuf;
+
+use super::body_choice::BodyChoice;
+use super::settings::Settings;
+use super::state::SoftbodyApp;
+use super::{controls, hud, viewport};
+
+/// How the window opens (the command line's options).
+#[derive(Clone, Debug, Default)]
+pub struct WindowOptions {
+    /// Open on this blueprint file.
+    pub blueprint: Option<PathBuf>,
+    /// Open on this scene file.
+    pub scene: Option<PathBuf>,
+    /// Run for this many seconds, print frame statistics, close.
+    pub measure_frames: Option<f64>,
+    /// With `measure_frames`: a rectangle of about this many particles, deformed and settling.
+    pub particles: Option<usize>,
+    /// Window size in points.
+    pub size: Option<(f32, f32)>,
+}
+
+impl SoftbodyApp {
+    /// The app as the command line asks for it.
+    ///
+    /// # Errors
+    /// A message for an unreadable or malformed blueprint or scene (naming the line).
+    pub fn from_options(options: &WindowOptions) -> Result<Self, String> {
+        let mut settings = Settings::default();
+        let choice = if let Some(path) = &options.scene {
+            BodyChoice::Scene(path.clone())
+        } else if let Some(path) = &options.blueprint {
+            BodyChoice::from_file(path)?
+        } else if let Some(n) = options.particles {
+            let side = ((n.max(1) as f64).sqrt().ceil() as usize).max(1);
+            // Fit the body in about 420 points whatever its size.
+            settings.spacing = (420.0 / side as f32).clamp(0.05, 32.0);
+            settings.point_size = settings.spacing.clamp(1.0, 4.0);
+            BodyChoice::Rectangle {
+                width: side,
+                height: n.max(1).div_ceil(side),
+            }
+        } else {
+            BodyChoice::default()
+        };
+        let mut app = SoftbodyApp::new(choice, settings)?;
+        if let Some(seconds) = options.measure_frames {
+            if options.particles.is_some() {
+                // Deform the body with a wide drag and release it: it settles during the measurement.
+                app.settings.falloff = super::settings::FalloffKind::Gaussian;
+                app.settings.gaussian_radius = 150.0;
+                app.settings.stiffness = 0.02;
+                app.settings.damping = 0.01;
+                app.apply_settings();
+                let corner = app.world.bodies()[0].positions()[0];
+                if app.press(corner, 1.0) {
+                    app.drag_to(corner + glam::Vec2::new(-60.0, 40.0));
+                    app.let_go();
+                }
+                app.release();
+            }
+            app.measure_frames(seconds);
+        }
+        Ok(app)
+    }
+
+    /// One frame: keys, dropped files, the panel, the drawing area (pointer, simulation, drawing,
+    /// HUD), the help overlay.
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        let now = std::time::Instant::now();
+        if let Some(last) = self.last_frame {
+            self.frames.push((now - last).as_secs_f64());
+        }
+        self.last_frame = Some(now);
+        self.keys(&ctx);
+        let dropped: Vec<PathBuf> = ctx.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .map(|f| f.path().to_path_buf())
+                .collect()
+        });
+        if let Some(path) = dropped.first() {
+            self.open_path(path);
+        }
+        if self.show_panel {
+            egui::Panel::left("softbody-controls")
+                .resizable(true)
+                .default_size(300.0)
+                .show(ui, |ui| controls::show(self, ui));
+        }
+        egui::CentralPanel::default()
+            .frame(egui::Frame::NONE)
+            .show(ui, |ui| viewport::show(self, ui));
+        if self.show_help {
+            hud::help(self, &ctx);
+        }
+        if let Some((limit, elapsed)) = self.measure {
+            let elapsed = elapsed + f64::from(ctx.input(|i| i.unstable_dt));
+            self.measure = Some((limit, elapsed));
+            if elapsed >= limit && !self.quit {
+                let particles: usize = self.world.bodies().iter().map(|b| b.len()).sum();
+                println!(
+                    "measure-frames: {particles} particles, {}",
+                    self.frames.summary()
+                );
+                self.quit = true;
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            }
+        }
+        // Animate while anything moves; otherwise a slow tick keeps the HUD fresh.
+        if self.paused || (self.world.is_at_rest() && self.grab.is_none() && self.measure.is_none())
+        {
+            ctx.request_repaint_after(std::time::Duration::from_millis(250));
+        } else {
+            ctx.request_repaint();
+        }
+    }
+
+    fn keys(&mut self, ctx: &egui::Context) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        use egui::Key;
+        let (pressed, undo) = ctx.input(|i| {
+            let keys = [
+                Key::Q,
+                Key::S,
+                Key::L,
+                Key::R,
+                Key::Space,
+                Key::Period,
+                Key::P,
+                Key::G,
+                Key::O,
+                Key::C,
+                Key::H,
+                Key::F1,
+                Key::Escape,
+            ];
+            let pressed: Vec<Key> = keys
+                .into_iter()
+                .filter(|&k| i.key_pressed(k) && !i.modifiers.command)
+                .collect();
+            (pressed, i.modifiers.command && i.key_pressed(Key::Z))
+        });
+        if undo {
+            self.undo();
+        }
+        for key in pressed {
+            match key {
+                Key::Q => self.toggle_single(),
+                Key::S => self.release(),
+                Key::L => self.set_live(!self.settings.live),
+                Key::R => {
+                    self.rebuild();
+                    self.say("reset to the rest shape");
+                }
+                Key::Space => self.paused = !self.paused,
+                Key::Period => self.step_once(),
+                Key::P => self.show_panel = !self.show_panel,
+                Key::G => self.settings.show_goals = !self.settings.show_goals,
+                Key::O => self.settings.show_rest = !self.settings.show_rest,
+                Key::C => self.settings.show_centre = !self.settings.show_centre,
+                Key::H | Key::F1 => self.show_help = !self.show_help,
+                Key::Escape => self.show_help = false,
+                _ => {}
+            }
+        }
+    }
+}
+
+struct EframeApp(SoftbodyApp);
+
+impl eframe::App for EframeApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.0.ui(ui);
+    }
+}
+
+/// The message for a machine with no display.
+pub const NO_DISPLAY: &str = "the window needs a display, and none was found (DISPLAY and WAYLAND_DISPLAY are unset).\n\
+The headless commands work without one:\n\
+  softbody simulate SCENE.json    run a scene, write the result as JSON\n\
+  softbody render SCENE.json --out FILE.png|.gif|DIR/    draw a run\n\
+  softbody bench                  the performance test\n\
+  softbody params                 every parameter\n\
+See softbody --help.";
+
+/// Opens the window and runs until it is closed.
+///
+/// # Errors
+/// A message when the body cannot be built, when there is no display (naming the headless
+/// subcommands), or when the window cannot be created.
+pub fn run_window(options: &WindowOptions) -> Result<(), String> {
+    if cfg!(target_os = "linux")
+        && std::env::var_os("DISPLAY").is_none()
+        && std::env::var_os("WAYLAND_DISPLAY").is_none()
+    {
+        return Err(NO_DISPLAY.into());
+    }
+    let app = SoftbodyApp::from_options(options)?;
+    let (w, h) = options.size.unwrap_or((512.0, 512.0));
+    let native = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("softbody")
+            .with_inner_size([w, h])
+            .with_drag_and_drop(true),
+        ..Default::default()
+    };
+    eframe::run_native(
+        "softbody",
+        native,
+        Box::new(move |_cc| Ok(Box::new(EframeApp(app)))),
+    )
+    .map_err(|e| {
+        format!(
+            "cannot open the window: {e}\n{}",
+            NO_DISPLAY.lines().skip(1).collect::<Vec<_>>().join("\n")
+        )
+    })
+}

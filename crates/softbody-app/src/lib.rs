@@ -1,0 +1,11 @@
+//! # softbody-app
+//!
+//! The `softbody` program: the desktop app (the thesis's program, interactive — [`app`]) and the
+//! headless subcommands (`simulate`, `render`, `bench`, `params`, `blueprint` — [`cli`]). The binary
+//! is a thin `main` over [`cli::run`]; everything is in this library so that the UI tests can drive
+//! the real app state.
+
+pub mod app;
+pub mod bench;
+pub mod cli;
+pub mod render;

@@ -1,0 +1,320 @@
+//! UI tests: the real app state driven with simulated input through egui_kittest.
+#![allow(clippy::unwrap_used)] // Test code: a failed unwrap is a failed test.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use glam::{DMat2, Vec2};
+use softbody::{Dim, Dim2};
+use softbody_app::app::{BodyChoice, Phase, Settings, SoftbodyApp};
+
+fn harness(app: SoftbodyApp) -> Harness<'static, SoftbodyApp> {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(512.0, 512.0))
+        .build_ui_state(|ui, app: &mut SoftbodyApp| app.ui(ui), app);
+    h.run_steps(2);
+    h
+}
+
+fn default_app() -> SoftbodyApp {
+    SoftbodyApp::new(BodyChoice::default(), Settings::default()).unwrap()
+}
+
+/// Where particle `i` of body 0 is on screen.
+fn screen_of(h: &Harness<'_, SoftbodyApp>, i: usize) -> egui::Pos2 {
+    let app = h.state();
+    app.screen_of(
+        app.world.bodies()[0].positions()[i],
+        h.ctx.pixels_per_point(),
+    )
+    .expect("drawn once")
+}
+
+fn slider<'a>(h: &'a Harness<'_, SoftbodyApp>, label: &'a str) -> egui_kittest::Node<'a> {
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, label)
+}
+
+/// Presses at `from`, moves to `to` in a few frames, releases.
+fn drag(h: &mut Harness<'_, SoftbodyApp>, from: egui::Pos2, to: egui::Pos2) {
+    h.hover_at(from);
+    h.step();
+    h.drag_at(from);
+    h.step();
+    for k in 1..=5 {
+        let t = k as f32 / 5.0;
+        h.hover_at(from + (to - from) * t);
+        h.step();
+    }
+    h.drop_at(to);
+    h.step();
+}
+
+fn positions(h: &Harness<'_, SoftbodyApp>) -> Vec<Vec2> {
+    h.state().world.bodies()[0].positions().to_vec()
+}
+
+/// Largest distance of the body from the best rigid transform of its rest shape.
+fn rigid_residual(app: &SoftbodyApp) -> f64 {
+    let body = &app.world.bodies()[0];
+    let rest = body.rest();
+    let c = body.centre_of_mass();
+    let mut apq = DMat2::ZERO;
+    for (&x, &q) in body.positions().iter().zip(rest.offsets()) {
+        apq += Dim2::outer(x.as_dvec2() - c, q.as_dvec2());
+    }
+    let r = DMat2::from_angle(f64::from(Dim2::optimal_rotation(apq, 0.0)));
+    body.positions()
+        .iter()
+        .zip(rest.offsets())
+        .map(|(&x, &q)| (x.as_dvec2() - (r * q.as_dvec2() + c)).length())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn dragging_a_particle_moves_it_by_the_drag_and_its_neighbours_less() {
+    let mut h = harness(default_app());
+    let corner = 29; // top row, last column of the 30 × 20 rectangle
+    let before = positions(&h);
+    let from = screen_of(&h, corner);
+    drag(&mut h, from, from + egui::vec2(40.0, 30.0));
+    let after = positions(&h);
+    let moved = after[corner] - before[corner];
+    // Screen y points down, world y up; one world unit per point.
+    assert!(
+        (moved - Vec2::new(40.0, -30.0)).length() < 1.0,
+        "the grabbed particle moved by {moved}"
+    );
+    let neighbour = after[corner - 1] - before[corner - 1];
+    assert!(neighbour.length() > 0.5, "a neighbour follows: {neighbour}");
+    assert!(
+        neighbour.length() < 0.5 * moved.length(),
+        "less than the grabbed one: {neighbour}"
+    );
+    let far = after[600 - 30] - before[600 - 30];
+    assert!(
+        far.length() < neighbour.length(),
+        "the far corner moves least: {far}"
+    );
+    assert_eq!(h.state().phase(), Phase::Deforming);
+}
+
+#[test]
+fn q_then_drag_moves_only_one_particle() {
+    let mut h = harness(default_app());
+    h.key_press(egui::Key::Q);
+    h.step();
+    assert!(h.state().settings.single);
+    let before = positions(&h);
+    let from = screen_of(&h, 100);
+    drag(&mut h, from, from + egui::vec2(-25.0, 20.0));
+    let after = positions(&h);
+    let moved: Vec<usize> = (0..before.len())
+        .filter(|&i| before[i] != after[i])
+        .collect();
+    assert_eq!(moved, vec![100]);
+    // q again: the falloff is back.
+    h.key_press(egui::Key::Q);
+    h.step();
+    assert!(!h.state().settings.single);
+}
+
+#[test]
+fn s_releases_and_the_body_comes_to_rest_at_a_rigid_pose() {
+    let mut h = harness(default_app());
+    let from = screen_of(&h, 0);
+    drag(&mut h, from, from + egui::vec2(-50.0, -40.0));
+    assert!(
+        rigid_residual(h.state()) > 5.0,
+        "the drag deformed the body"
+    );
+    h.key_press(egui::Key::S);
+    h.step();
+    assert_eq!(h.state().phase(), Phase::Settling);
+    let mut frames = 0;
+    while h.state().phase() != Phase::AtRest && frames < 2000 {
+        h.step();
+        frames += 1;
+    }
+    let app = h.state();
+    assert_eq!(app.phase(), Phase::AtRest, "at rest within {frames} frames");
+    assert!(
+        rigid_residual(app) < 0.02,
+        "back in its rest shape: {}",
+        rigid_residual(app)
+    );
+    assert!(
+        app.printed.iter().any(|l| l.starts_with("at rest: ")),
+        "{:?}",
+        app.printed
+    );
+    assert!(app.status().unwrap().starts_with("at rest after"));
+    // Deform again and release again.
+    let from = screen_of(&h, 300);
+    drag(&mut h, from, from + egui::vec2(30.0, 0.0));
+    assert_eq!(h.state().phase(), Phase::Deforming);
+    h.key_press(egui::Key::S);
+    for _ in 0..2000 {
+        h.step();
+        if h.state().phase() == Phase::AtRest {
+            break;
+        }
+    }
+    assert_eq!(h.state().printed.len(), 2);
+}
+
+#[test]
+fn grabbing_while_settling_stops_the_settle() {
+    let mut h = harness(default_app());
+    let from = screen_of(&h, 0);
+    drag(&mut h, from, from + egui::vec2(-50.0, -40.0));
+    h.key_press(egui::Key::S);
+    h.run_steps(3);
+    assert_eq!(h.state().phase(), Phase::Settling);
+    let from = screen_of(&h, 200);
+    h.hover_at(from);
+    h.step();
+    h.drag_at(from);
+    h.step();
+    h.hover_at(from + egui::vec2(15.0, 0.0));
+    h.step();
+    assert_eq!(h.state().phase(), Phase::Deforming);
+    let frozen = positions(&h);
+    h.hover_at(from + egui::vec2(15.0, 0.0));
+    h.step();
+    assert_eq!(positions(&h), frozen, "nothing moves while deforming");
+    h.drop_at(from + egui::vec2(15.0, 0.0));
+    h.step();
+}
+
+#[test]
+fn a_slider_change_reaches_the_core() {
+    let mut h = harness(default_app());
+    h.key_press(egui::Key::P);
+    h.run_steps(2);
+    assert!(h.state().show_panel);
+    slider(&h, "Stiffness α").set_value_accesskit(0.35);
+    h.run_steps(2);
+    let body = &h.state().world.bodies()[0];
+    assert!(
+        (body.stiffness() - 0.35).abs() < 1e-6,
+        "stiffness in the core: {}",
+        body.stiffness()
+    );
+    slider(&h, "Damping 1 per step").set_value_accesskit(0.4);
+    h.run_steps(2);
+    assert!((h.state().world.bodies()[0].damping() - 0.4).abs() < 1e-6);
+    // Spacing rebuilds the body at the new spacing.
+    slider(&h, "Particle spacing world units").set_value_accesskit(9.0);
+    h.run_steps(2);
+    let body = &h.state().world.bodies()[0];
+    assert_eq!(body.spacing(), 9.0);
+    let p = body.positions();
+    assert!((p[1] - p[0]).length() - 9.0 < 1e-3);
+}
+
+#[test]
+fn keys_pause_step_reset_undo_and_live_mode() {
+    let mut h = harness(default_app());
+    let rest = positions(&h);
+    let from = screen_of(&h, 0);
+    drag(&mut h, from, from + egui::vec2(-30.0, 0.0));
+    assert_ne!(positions(&h), rest);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.step();
+    assert_eq!(positions(&h), rest, "ctrl+z undid the drag");
+
+    drag(&mut h, from, from + egui::vec2(-30.0, 0.0));
+    h.key_press(egui::Key::Space);
+    h.step();
+    assert!(h.state().paused);
+    h.key_press(egui::Key::S);
+    h.step();
+    let paused = positions(&h);
+    h.run_steps(5);
+    assert_eq!(positions(&h), paused, "paused: nothing moves");
+    let steps = h.state().world.steps();
+    h.key_press(egui::Key::Period);
+    h.step();
+    assert_eq!(h.state().world.steps(), steps + 1, "one step");
+    assert_ne!(positions(&h), paused);
+    h.key_press(egui::Key::R);
+    h.step();
+    assert_eq!(positions(&h), rest, "reset");
+    h.key_press(egui::Key::Space);
+    h.step();
+
+    // Live mode: a dragged particle pulls the body along.
+    h.key_press(egui::Key::L);
+    h.step();
+    assert!(h.state().is_live());
+    let c0 = h.state().world.bodies()[0].centre_of_mass();
+    let middle = 10 * 30 + 15;
+    let from = screen_of(&h, middle);
+    h.hover_at(from);
+    h.step();
+    h.drag_at(from);
+    for k in 1..=20 {
+        h.hover_at(from + egui::vec2(4.0 * k as f32, 0.0));
+        h.step();
+    }
+    let moved = h.state().world.bodies()[0].centre_of_mass() - c0;
+    assert!(moved.x > 20.0, "the body followed: {moved:?}");
+    let held = h.state().world.bodies()[0].positions()[middle];
+    assert!(
+        (screen_of(&h, middle) - (from + egui::vec2(80.0, 0.0))).length() < 1.0,
+        "the particle is at the pointer: {held}"
+    );
+    h.drop_at(from + egui::vec2(80.0, 0.0));
+    h.step();
+    assert!(h.state().grabbed().is_none());
+
+    h.key_press(egui::Key::H);
+    h.step();
+    assert!(h.state().show_help);
+    h.get_by_label("release: fit the pose, fix the goals, settle back (the thesis's s)");
+}
+
+#[derive(Debug)]
+struct Dropped(PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+#[test]
+fn dropping_a_blueprint_opens_it_and_a_bad_one_names_the_line_and_keeps_the_body() {
+    let dir = std::env::temp_dir().join(format!("softbody-ui-drop-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let good = dir.join("cross.txt");
+    std::fs::write(&good, ".#.\n###\n.#.\n").unwrap();
+    let bad = dir.join("bad.txt");
+    std::fs::write(&bad, "###\n#z#\n").unwrap();
+    let mut h = harness(default_app());
+    h.input_mut()
+        .dropped_files
+        .push(Arc::new(Dropped(good.clone())));
+    h.run_steps(2);
+    assert_eq!(h.state().world.bodies()[0].len(), 5);
+    h.input_mut()
+        .dropped_files
+        .push(Arc::new(Dropped(bad.clone())));
+    h.run_steps(2);
+    assert_eq!(
+        h.state().world.bodies()[0].len(),
+        5,
+        "the current body stays"
+    );
+    let status = h.state().status().unwrap().to_string();
+    assert!(
+        status.contains("bad.txt") && status.contains("line 2"),
+        "{status}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
