@@ -8,7 +8,9 @@ use std::process::ExitCode;
 use glam::Vec2;
 use indicatif::{ProgressBar, ProgressStyle};
 use softbody::{Body, Dim2};
-use softbody_render::{Canvas, GifWriter, Overlays, Style, View, draw_body};
+use softbody_render::{
+    Canvas, GifWriter, Overlays, Style, View, draw_body, draw_rest_outline, rest_outline,
+};
 use softbody_scene::{Scene, Stop, write_atomic};
 
 /// Arguments of `softbody render`.
@@ -107,12 +109,17 @@ struct Painter {
     view: View,
     style: Style,
     overlays: Overlays,
+    /// Rest-shape outlines, one per body, with `--rest`.
+    outlines: Vec<Vec<(u32, u32)>>,
 }
 
 impl Painter {
     fn paint<'a>(&mut self, bodies: impl IntoIterator<Item = &'a Body<Dim2>>) -> &Canvas {
         self.canvas.clear(self.style.background);
-        for body in bodies {
+        for (i, body) in bodies.into_iter().enumerate() {
+            if let Some(edges) = self.outlines.get(i) {
+                draw_rest_outline(&mut self.canvas, &self.view, body, edges, &self.style);
+            }
             draw_body(
                 &mut self.canvas,
                 &self.view,
@@ -208,6 +215,11 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
             rest: args.rest,
             centre: args.centre,
             highlight: None,
+        },
+        outlines: if args.rest {
+            scene.bodies().iter().map(rest_outline).collect()
+        } else {
+            Vec::new()
         },
     };
     let mut sink = match &output {

@@ -318,3 +318,22 @@ fn dropping_a_blueprint_opens_it_and_a_bad_one_names_the_line_and_keeps_the_body
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn simulation_speed_does_not_depend_on_the_frame_rate() {
+    let steps_after_two_seconds = |fps: f32| {
+        let app = SoftbodyApp::new(BodyChoice::Human, Settings::default()).unwrap();
+        let mut h = Harness::builder()
+            .with_size(egui::vec2(512.0, 512.0))
+            .with_step_dt(1.0 / fps)
+            .build_ui_state(|ui, app: &mut SoftbodyApp| app.ui(ui), app);
+        let frames = (2.0 * fps).round() as usize;
+        h.run_steps(frames);
+        h.state().world.steps()
+    };
+    let at30 = steps_after_two_seconds(30.0);
+    let at144 = steps_after_two_seconds(144.0);
+    // dt = 0.1 s: 20 steps in 2 s, whatever the frame rate.
+    assert!(at30.abs_diff(20) <= 1, "30 fps: {at30} steps");
+    assert!(at144.abs_diff(20) <= 1, "144 fps: {at144} steps");
+}

@@ -22,11 +22,13 @@
 mod canvas;
 mod draw;
 mod encode;
+mod outline;
 mod style;
 mod view;
 
 pub use canvas::{Canvas, MAX_SIDE};
 pub use draw::{Overlays, draw_body};
 pub use encode::GifWriter;
+pub use outline::{draw_rest_outline, rest_outline};
 pub use style::{Rgba, Style};
 pub use view::View;

@@ -70,6 +70,38 @@ where
         .fold(0, |x, y| x | y)
 }
 
+/// Runs `f(chunk index, …)` on matching chunks of two mutable slices and one shared slice (all of
+/// one length) and stores its results, in chunk order, in `out` (reusing its allocation).
+pub(crate) fn zip3_map<A, B, C, T, F>(a: &mut [A], b: &mut [B], c: &[C], out: &mut Vec<T>, f: F)
+where
+    A: Send,
+    B: Send,
+    C: Sync,
+    T: Send,
+    F: Fn(usize, &mut [A], &mut [B], &[C]) -> T + Sync + Send,
+{
+    debug_assert!(a.len() == b.len() && b.len() == c.len());
+    out.clear();
+    #[cfg(feature = "parallel")]
+    if a.len() >= PARALLEL_MIN {
+        use rayon::prelude::*;
+        a.par_chunks_mut(CHUNK)
+            .zip(b.par_chunks_mut(CHUNK))
+            .zip(c.par_chunks(CHUNK))
+            .enumerate()
+            .map(|(k, ((a, b), c))| f(k, a, b, c))
+            .collect_into_vec(out);
+        return;
+    }
+    out.extend(
+        a.chunks_mut(CHUNK)
+            .zip(b.chunks_mut(CHUNK))
+            .zip(c.chunks(CHUNK))
+            .enumerate()
+            .map(|(k, ((a, b), c))| f(k, a, b, c)),
+    );
+}
+
 /// Runs `f` on matching chunks of three mutable slices and one shared slice (all of one length) and
 /// stores its results, in chunk order, in `out` (reusing its allocation).
 pub(crate) fn zip4_map<A, B, C, E, T, F>(

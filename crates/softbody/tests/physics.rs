@@ -672,9 +672,16 @@ fn a_pinned_particle_pulls_the_body_along_in_the_continuous_mode() {
         body.step(H).unwrap();
         assert_eq!(body.positions()[corner], target);
     }
-    // The body followed the pinned particle: its centre moved most of the way, and it is whole.
+    // The body followed the pinned particle and hangs off it whole: its centre is where the rest
+    // shape puts it relative to the held corner.
     let moved = body.centre_of_mass() - c0;
-    assert!(moved.x > 40.0, "the body did not follow: {moved:?}");
+    assert!(moved.length() > 15.0, "the body did not follow: {moved:?}");
+    let arm = body.rest().offsets()[corner].length();
+    let now = (body.centre_of_mass().as_vec2() - target).length();
+    assert!(
+        (now - arm).abs() < 0.05 * arm,
+        "centre {now} from the pin, rest arm {arm}"
+    );
     let (_, _, worst) = rigid_residual(&body);
     assert!(worst < 0.5 * f64::from(SPACING), "the body tore: {worst}");
     body.unpin();

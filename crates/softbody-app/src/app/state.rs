@@ -66,6 +66,8 @@ pub struct SoftbodyApp {
     pub(super) texture: Option<egui::TextureHandle>,
     pub(super) view: Option<View>,
     pub(super) area: Option<egui::Rect>,
+    /// Rest-shape outlines of the bodies, computed when the overlay is first shown.
+    pub(super) outlines: Option<Vec<Vec<(u32, u32)>>>,
     pub(super) frames: FrameStats,
     pub(super) last_frame: Option<std::time::Instant>,
     pub(super) file_field: String,
@@ -122,6 +124,7 @@ impl SoftbodyApp {
             texture: None,
             view: None,
             area: None,
+            outlines: None,
             frames: FrameStats::default(),
             last_frame: None,
             file_field,
@@ -249,6 +252,7 @@ impl SoftbodyApp {
     }
 
     fn after_new_world(&mut self) {
+        self.outlines = None;
         self.grab = None;
         self.undo.clear();
         self.settling_since = matches!(self.choice, BodyChoice::Scene(_)).then_some(0);

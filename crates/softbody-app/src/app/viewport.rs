@@ -1,7 +1,7 @@
 //! The drawing area: the bodies drawn on the CPU into a texture, the pointer, the HUD on top.
 
 use glam::Vec2;
-use softbody_render::{Canvas, Overlays, Style, View, draw_body};
+use softbody_render::{Canvas, Overlays, Style, View, draw_body, draw_rest_outline, rest_outline};
 
 use super::hud;
 use super::state::SoftbodyApp;
@@ -75,6 +75,14 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         ),
     };
     canvas.clear(style.background);
+    if app.settings.show_rest {
+        let outlines = app
+            .outlines
+            .get_or_insert_with(|| app.world.bodies().iter().map(rest_outline).collect());
+        for (body, edges) in app.world.bodies().iter().zip(outlines.iter()) {
+            draw_rest_outline(canvas, &view, body, edges, &style);
+        }
+    }
     for (b, body) in app.world.bodies().iter().enumerate() {
         let overlays = Overlays {
             goals: app.settings.show_goals,

@@ -88,9 +88,11 @@ pub struct Body<D: Dim> {
     steps: u64,
     stats: StepStats,
     scratch: FitScratch<D>,
-    /// Positions and velocities at the start of a batch of [`Body::step_many`], to redo the batch's
-    /// end one step at a time when the body comes to rest inside it.
-    snapshot: Vec<D::Vector>,
+    /// [`Body::step_many`]'s working space: a copy of one chunk (the witness), the chunk masks of
+    /// the last batch, and the chunk to witness the next one.
+    witness: (Vec<D::Vector>, Vec<D::Vector>),
+    chunk_masks: Vec<u64>,
+    next_witness: usize,
     /// Per-chunk results of the continuous mode's fused pass.
     chunk_sums: Vec<(u64, MomentSums)>,
     /// Moment sums of the current positions, left by the last continuous step for the next fit;
@@ -124,7 +126,9 @@ impl<D: Dim> Body<D> {
             steps: 0,
             stats: StepStats::default(),
             scratch: FitScratch::default(),
-            snapshot: Vec::new(),
+            witness: (Vec::new(), Vec::new()),
+            chunk_masks: Vec::new(),
+            next_witness: 0,
             chunk_sums: Vec::new(),
             fused: None,
             pin: None,
@@ -613,42 +617,44 @@ impl<D: Dim> Body<D> {
             let batch = left.min(64) as u32;
             let mut timer = StageTimer::start();
             let k = self.integrator(h);
-            self.snapshot.clear();
-            self.snapshot.extend_from_slice(&self.positions);
-            self.snapshot.extend_from_slice(&self.velocities);
-            let mask = integrate_many::<D>(
+            let batched = integrate_many::<D>(
                 &mut self.positions,
                 &mut self.velocities,
                 &self.goals,
                 &k,
                 batch,
+                self.next_witness,
+                &mut self.witness,
+                &mut self.chunk_masks,
             );
-            timer.end(Stage::Integrate);
-            let full = if batch == 64 {
-                u64::MAX
-            } else {
-                (1u64 << batch) - 1
-            };
-            if mask & full == full {
-                // Moving after every step of the batch.
-                self.steps += u64::from(batch);
+            if !batched {
+                // The body may come to rest inside this batch: one step at a time, which stops
+                // exactly where `step` does.
+                for _ in 0..batch {
+                    self.step(h)?;
+                }
                 left -= u64::from(batch);
-                let count = self.len();
-                timer.finish_many(&mut self.stats, count, u64::from(batch));
+                self.next_witness = 0;
                 continue;
             }
-            // At rest after step `first_rest` of the batch: go back and take the steps up to it
-            // one at a time, which leaves exactly the state `step` would.
-            let first_rest = (!mask & full).trailing_zeros();
-            let n_particles = self.len();
-            self.positions
-                .copy_from_slice(&self.snapshot[..n_particles]);
-            self.velocities
-                .copy_from_slice(&self.snapshot[n_particles..]);
-            for _ in 0..=first_rest {
-                self.step(h)?;
+            timer.end(Stage::Integrate);
+            // Next time, witness a chunk that was still moving at the end of this batch.
+            let last = 1u64 << (batch - 1);
+            if self
+                .chunk_masks
+                .get(self.next_witness)
+                .is_none_or(|m| m & last == 0)
+            {
+                self.next_witness = self
+                    .chunk_masks
+                    .iter()
+                    .position(|m| m & last != 0)
+                    .unwrap_or(0);
             }
-            left -= u64::from(first_rest) + 1;
+            self.steps += u64::from(batch);
+            left -= u64::from(batch);
+            let count = self.len();
+            timer.finish_many(&mut self.stats, count, u64::from(batch));
         }
         Ok(())
     }
@@ -694,10 +700,17 @@ impl<D: Dim> Body<D> {
         sum * (1.0 / self.rest.total_mass())
     }
 
-    /// Heap bytes held by the particle arrays (hot and warm).
+    /// Heap bytes held: the particle arrays (hot and warm) and every working buffer.
     pub fn heap_bytes(&self) -> usize {
         let v = std::mem::size_of::<D::Vector>();
-        (self.positions.capacity() + self.velocities.capacity() + self.goals.capacity()) * v
+        (self.positions.capacity()
+            + self.velocities.capacity()
+            + self.goals.capacity()
+            + self.witness.0.capacity()
+            + self.witness.1.capacity())
+            * v
+            + self.chunk_masks.capacity() * 8
+            + self.chunk_sums.capacity() * std::mem::size_of::<(u64, MomentSums)>()
             + self.rest.heap_bytes()
     }
 }

@@ -26,7 +26,8 @@
 //! [`integrate_many`] runs a batch of steps chunk by chunk (temporal blocking): a chunk's positions,
 //! velocities and goals stay in cache for the whole batch, and memory is touched once per batch
 //! rather than once per step. The arithmetic per particle is unchanged, so the results are the same
-//! bits as one step at a time.
+//! bits as one step at a time. A batch that might end the settle inside it is detected beforehand,
+//! on a copy of one chunk, and taken one step at a time instead; no copy of the body is kept.
 //!
 //! The rest test needs each particle's Euclidean distance to its goal and speed, which pairs floats
 //! up. The loop instead ORs one per-float flag: some component above `tolerance / √N`. Without it,
@@ -37,7 +38,7 @@
 
 use crate::dim::Dim;
 use crate::kernels::{GoalStep, MomentSums, W, W2, goals_step};
-use crate::parallel::{zip3_or, zip4_map};
+use crate::parallel::{CHUNK, zip3_map, zip3_or, zip4_map};
 
 /// Floats per block: a multiple of 2 and of 3, and of the SIMD widths in use.
 pub(crate) const BLOCK: usize = 48;
@@ -244,16 +245,51 @@ pub(crate) fn integrate_with_goals<D: Dim>(
 /// `steps` (at most 64) steps towards fixed goals (release mode), chunk by chunk: each chunk of
 /// particles takes all its steps while it is in cache, so memory is read and written once per batch
 /// instead of once per step. Each particle's arithmetic is exactly that of `steps` calls of
-/// [`integrate`]; bit `s` of the result is set when some particle is not at rest after step `s`.
+/// [`integrate`].
+///
+/// A batch must not run past the step at which the body comes to rest (the release mode stops
+/// there). So it first runs one *witness* chunk on a copy (`scratch`): if some particle of the
+/// witness is moving after every step of the batch, the body cannot come to rest inside it, the copy
+/// is written back and the other chunks run; the result is their per-chunk masks (bit `s` set when
+/// some particle of the chunk is moving after step `s`), in `masks`. Otherwise nothing is changed
+/// and `false` is returned: the caller takes these steps one at a time.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn integrate_many<D: Dim>(
     positions: &mut [D::Vector],
     velocities: &mut [D::Vector],
     goals: &[D::Vector],
     k: &Integrator,
     steps: u32,
-) -> u64 {
+    witness: usize,
+    scratch: &mut (Vec<D::Vector>, Vec<D::Vector>),
+    masks: &mut Vec<u64>,
+) -> bool {
     debug_assert!(steps <= 64 && k.transform.is_none());
-    zip3_or(positions, velocities, goals, |x, v, g| {
-        chunk_to_goals_many::<D>(x, v, g, k, steps)
-    })
+    let full = if steps == 64 {
+        u64::MAX
+    } else {
+        (1u64 << steps) - 1
+    };
+    let chunks = positions.len().div_ceil(CHUNK);
+    let w = witness.min(chunks - 1);
+    let (s, e) = (w * CHUNK, ((w + 1) * CHUNK).min(positions.len()));
+    scratch.0.clear();
+    scratch.0.extend_from_slice(&positions[s..e]);
+    scratch.1.clear();
+    scratch.1.extend_from_slice(&velocities[s..e]);
+    let witness_mask =
+        chunk_to_goals_many::<D>(&mut scratch.0, &mut scratch.1, &goals[s..e], k, steps);
+    if witness_mask & full != full {
+        return false;
+    }
+    positions[s..e].copy_from_slice(&scratch.0);
+    velocities[s..e].copy_from_slice(&scratch.1);
+    zip3_map(positions, velocities, goals, masks, |c, x, v, g| {
+        if c == w {
+            witness_mask
+        } else {
+            chunk_to_goals_many::<D>(x, v, g, k, steps)
+        }
+    });
+    true
 }

@@ -200,7 +200,7 @@ pub(crate) fn pose_from_moments<D: Dim>(
     };
     let r = D::rotation_matrix(rotation);
 
-    let pose = match deformation {
+    let mut pose = match deformation {
         Deformation::Rigid => Pose {
             centre,
             rotation,
@@ -259,6 +259,13 @@ pub(crate) fn pose_from_moments<D: Dim>(
             }
         }
     };
+    if pinned.is_some() {
+        // With the pin's weight the rest offsets are centred on the weighted rest centre
+        // q̄ = Σ w q / Σ w, not on the plain one: goals are T (q − q̄) + c, i.e. the centre moves by
+        // −T q̄. Then a rigid body hanging still off the pin is exactly at its goals.
+        let mean_q = sum_mq * (1.0 / total.mass);
+        pose.centre = pose.centre - pose.linear * mean_q;
+    }
     if pose.is_finite() {
         pose
     } else {
