@@ -26,7 +26,11 @@ pub struct BenchArgs {
     #[arg(long, value_delimiter = ',')]
     sizes: Vec<String>,
     /// Modes: release, continuous (rigid), linear, quadratic (continuous, β 0.5).
-    #[arg(long, value_delimiter = ',', default_value = "release,continuous")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "release,continuous,linear,quadratic"
+    )]
     modes: Vec<String>,
     /// Thread counts to measure, comma-separated; `all` is every core. Default: 1 and all.
     #[arg(long, value_delimiter = ',')]

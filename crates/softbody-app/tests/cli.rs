@@ -1,26 +1,11 @@
 //! The `softbody` binary end to end: simulate, its errors, params, bench's JSON.
 #![allow(clippy::unwrap_used)] // Test code: a failed unwrap is a failed test.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn softbody(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_softbody"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+mod common;
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("softbody-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use common::{repo, softbody, temp_dir};
 
 #[test]
 fn simulate_writes_a_result_with_every_field() {

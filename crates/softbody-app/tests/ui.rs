@@ -322,7 +322,11 @@ fn dropping_a_blueprint_opens_it_and_a_bad_one_names_the_line_and_keeps_the_body
 #[test]
 fn simulation_speed_does_not_depend_on_the_frame_rate() {
     let steps_after_two_seconds = |fps: f32| {
-        let app = SoftbodyApp::new(BodyChoice::Human, Settings::default()).unwrap();
+        let app = SoftbodyApp::new(
+            BodyChoice::Builtin(softbody::Builtin::Human),
+            Settings::default(),
+        )
+        .unwrap();
         let mut h = Harness::builder()
             .with_size(egui::vec2(512.0, 512.0))
             .with_step_dt(1.0 / fps)

@@ -11,19 +11,8 @@ use super::settings::Settings;
 /// The body (or scene) on screen.
 #[derive(Clone, Debug, PartialEq)]
 pub enum BodyChoice {
-    /// A filled rectangle of `width × height` particles.
-    Rectangle {
-        /// Columns.
-        width: usize,
-        /// Rows.
-        height: usize,
-    },
-    /// The thesis's human figure.
-    Human,
-    /// The solid wine glass.
-    Glass,
-    /// The hollow wine glass.
-    GlassHollow,
+    /// A built-in blueprint (a rectangle of any size, the human, the glasses).
+    Builtin(Builtin),
     /// A blueprint file, kept in memory once read.
     File {
         /// Where it came from.
@@ -37,10 +26,10 @@ pub enum BodyChoice {
 
 impl Default for BodyChoice {
     fn default() -> Self {
-        BodyChoice::Rectangle {
+        BodyChoice::Builtin(Builtin::Rectangle {
             width: 30,
             height: 20,
-        }
+        })
     }
 }
 
@@ -48,10 +37,10 @@ impl BodyChoice {
     /// A short name for the HUD.
     pub fn label(&self) -> String {
         match self {
-            BodyChoice::Rectangle { width, height } => format!("rectangle {width}×{height}"),
-            BodyChoice::Human => "human".into(),
-            BodyChoice::Glass => "glass".into(),
-            BodyChoice::GlassHollow => "hollow glass".into(),
+            BodyChoice::Builtin(Builtin::Rectangle { width, height }) => {
+                format!("rectangle {width}×{height}")
+            }
+            BodyChoice::Builtin(b) => b.name().replace('_', " "),
             BodyChoice::File { path, .. } | BodyChoice::Scene(path) => {
                 path.file_name().map_or_else(
                     || path.display().to_string(),
@@ -86,14 +75,7 @@ impl BodyChoice {
         centre: Vec2,
     ) -> Result<(World<Dim2>, Settings), String> {
         let blueprint = match self {
-            BodyChoice::Rectangle { width, height } => Builtin::Rectangle {
-                width: *width,
-                height: *height,
-            }
-            .blueprint(),
-            BodyChoice::Human => Builtin::Human.blueprint(),
-            BodyChoice::Glass => Builtin::Glass.blueprint(),
-            BodyChoice::GlassHollow => Builtin::GlassHollow.blueprint(),
+            BodyChoice::Builtin(builtin) => builtin.blueprint(),
             BodyChoice::File { blueprint, .. } => Ok(blueprint.clone()),
             BodyChoice::Scene(path) => {
                 let scene = Scene::load(path).map_err(|e| e.to_string())?;

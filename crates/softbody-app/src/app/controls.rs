@@ -1,11 +1,11 @@
 //! The side panel: the body picker, the mode, and every parameter of the core on a slider or
 //! picker, each with its unit and a tooltip from the parameter table.
 
-use softbody::RotationEstimator;
 use softbody::params::{
     BETA, Bound, DAMPING, DT, FALLOFF_LENGTH, GAUSSIAN_RADIUS, PICK_RADIUS, ParamSpec, SPACING,
     STIFFNESS,
 };
+use softbody::{Builtin, RotationEstimator};
 
 use super::body_choice::BodyChoice;
 use super::settings::{DeformationKind, FalloffKind};
@@ -166,20 +166,26 @@ fn body_picker(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     ui.horizontal_wrapped(|ui| {
         let current = app.choice.clone();
         let is = |c: &BodyChoice| std::mem::discriminant(c) == std::mem::discriminant(&current);
+        let current_builtin = match &current {
+            BodyChoice::Builtin(b) => Some(std::mem::discriminant(b)),
+            _ => None,
+        };
         let (w, h) = app.rect_size;
-        for (choice, name) in [
+        for (builtin, name) in [
             (
-                BodyChoice::Rectangle {
+                Builtin::Rectangle {
                     width: w,
                     height: h,
                 },
                 "rectangle",
             ),
-            (BodyChoice::Human, "human"),
-            (BodyChoice::Glass, "glass"),
-            (BodyChoice::GlassHollow, "hollow glass"),
+            (Builtin::Human, "human"),
+            (Builtin::Glass, "glass"),
+            (Builtin::GlassHollow, "hollow glass"),
         ] {
-            if ui.selectable_label(is(&choice), name).clicked() {
+            let choice = BodyChoice::Builtin(builtin);
+            let selected = is(&choice) && Some(std::mem::discriminant(&builtin)) == current_builtin;
+            if ui.selectable_label(selected, name).clicked() {
                 app.choose(choice);
             }
         }
@@ -192,10 +198,10 @@ fn body_picker(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         let b = ui.add(egui::DragValue::new(&mut h).range(1..=2048).suffix(" high"));
         if (a.changed() || b.changed()) && (w, h) != app.rect_size {
             app.rect_size = (w, h);
-            app.choose(BodyChoice::Rectangle {
+            app.choose(BodyChoice::Builtin(Builtin::Rectangle {
                 width: w,
                 height: h,
-            });
+            }));
         }
     });
     ui.horizontal(|ui| {

@@ -1,7 +1,7 @@
 //! The app's state and what happens in a frame, apart from drawing.
 
 use glam::Vec2;
-use softbody::{BodyState, Dim2, Falloff, FixedClock, Mode, World};
+use softbody::{BodyState, Builtin, Dim2, Falloff, FixedClock, Mode, World};
 use softbody_render::{Canvas, View};
 
 use super::body_choice::BodyChoice;
@@ -92,7 +92,7 @@ impl SoftbodyApp {
         let (world, settings) = choice.build(&settings, CENTRE)?;
         let focus = focus_of(&world);
         let rect_size = match choice {
-            BodyChoice::Rectangle { width, height } => (width, height),
+            BodyChoice::Builtin(Builtin::Rectangle { width, height }) => (width, height),
             _ => (30, 20),
         };
         let clock = FixedClock::new(
@@ -223,7 +223,7 @@ impl SoftbodyApp {
                 self.world = world;
                 self.settings = settings;
                 self.focus = focus_of(&self.world);
-                if let BodyChoice::Rectangle { width, height } = choice {
+                if let BodyChoice::Builtin(Builtin::Rectangle { width, height }) = choice {
                     self.rect_size = (width, height);
                 }
                 let label = choice.label();

@@ -38,10 +38,10 @@ impl SoftbodyApp {
             // Fit the body in about 420 points whatever its size.
             settings.spacing = (420.0 / side as f32).clamp(0.05, 32.0);
             settings.point_size = settings.spacing.clamp(1.0, 4.0);
-            BodyChoice::Rectangle {
+            BodyChoice::Builtin(softbody::Builtin::Rectangle {
                 width: side,
                 height: n.max(1).div_ceil(side),
-            }
+            })
         } else {
             BodyChoice::default()
         };
