@@ -68,6 +68,9 @@ const MAX_BENCH_PARTICLES: u64 = 1 << 24;
 struct Machine {
     cores: usize,
     cpu: String,
+    /// The last-level cache, as the kernel reports it (e.g. "480 MiB").
+    cache: Option<String>,
+    memory_bytes: Option<u64>,
     os: String,
 }
 
@@ -303,9 +306,19 @@ fn machine() -> Machine {
                 .map(|s| s.trim().to_string())
         })
         .unwrap_or_else(|| "unknown".into());
+    let cache = (0..8)
+        .rev()
+        .find_map(|i| std::fs::read_to_string(format!("/sys/devices/system/cpu/cpu0/cache/index{i}/size")).ok())
+        .map(|s| s.trim().to_string());
+    let memory_bytes = std::fs::read_to_string("/proc/meminfo").ok().and_then(|s| {
+        let line = s.lines().find(|l| l.starts_with("MemTotal:"))?;
+        line.split_whitespace().nth(1)?.parse::<u64>().ok().map(|kb| kb * 1024)
+    });
     Machine {
         cores: std::thread::available_parallelism().map_or(1, usize::from),
         cpu,
+        cache,
+        memory_bytes,
         os: std::env::consts::OS.to_string(),
     }
 }
@@ -495,9 +508,11 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
         print_summary(&report);
         let m = &report.machine;
         println!(
-            "\nmachine: {} cores, {}; peak memory {:.1} MiB",
+            "\nmachine: {} cores, {}, last-level cache {}, {:.1} GiB memory; peak memory of this run {:.1} MiB",
             m.cores,
             m.cpu,
+            m.cache.as_deref().unwrap_or("unknown"),
+            m.memory_bytes.unwrap_or(0) as f64 / 1073741824.0,
             report.peak_memory_bytes.unwrap_or(0) as f64 / 1048576.0
         );
         if let Some(why) = &report.seed_unavailable {
