@@ -308,11 +308,18 @@ fn machine() -> Machine {
         .unwrap_or_else(|| "unknown".into());
     let cache = (0..8)
         .rev()
-        .find_map(|i| std::fs::read_to_string(format!("/sys/devices/system/cpu/cpu0/cache/index{i}/size")).ok())
+        .find_map(|i| {
+            std::fs::read_to_string(format!("/sys/devices/system/cpu/cpu0/cache/index{i}/size"))
+                .ok()
+        })
         .map(|s| s.trim().to_string());
     let memory_bytes = std::fs::read_to_string("/proc/meminfo").ok().and_then(|s| {
         let line = s.lines().find(|l| l.starts_with("MemTotal:"))?;
-        line.split_whitespace().nth(1)?.parse::<u64>().ok().map(|kb| kb * 1024)
+        line.split_whitespace()
+            .nth(1)?
+            .parse::<u64>()
+            .ok()
+            .map(|kb| kb * 1024)
     });
     Machine {
         cores: std::thread::available_parallelism().map_or(1, usize::from),

@@ -106,6 +106,10 @@ impl SoftbodyApp {
         };
         // A scene's bodies are already released: their settle is running.
         let settling_since = matches!(choice, BodyChoice::Scene(_)).then_some(0);
+        let status = Some(Status {
+            text: "drag any particle with the mouse, then press s to release it".into(),
+            error: false,
+        });
         Ok(Self {
             world,
             settings,
@@ -118,7 +122,7 @@ impl SoftbodyApp {
             clock,
             grab: None,
             undo: Vec::new(),
-            status: None,
+            status,
             settling_since,
             canvas: None,
             texture: None,

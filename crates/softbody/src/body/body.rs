@@ -520,62 +520,16 @@ impl<D: Dim> Body<D> {
             timer.finish(&mut self.stats, n);
             return Ok(());
         }
-        let moving = if self.mode == Mode::Continuous {
-            let from_moments = fits_from_moments_alone(
-                self.rotation,
-                self.deformation,
-                self.rest.masses().is_none(),
-            );
-            self.pose = match fused {
-                Some(moments) if from_moments => pose_from_moments(
-                    moments,
-                    &self.positions,
-                    &self.rest,
-                    self.rotation,
-                    self.deformation,
-                    &self.pose,
-                    None,
-                    &mut self.scratch,
-                ),
-                _ => self.fit(),
-            };
-            timer.end(Stage::Fit);
-            if self.pose.quadratic.is_some() {
-                self.goal_bias =
-                    write_goals(&self.pose, &self.rest, &mut self.goals, &mut self.scratch);
-                timer.end(Stage::Goals);
+        let moving = match self.mode {
+            Mode::Release => {
                 let k = self.integrator(h);
                 integrate::<D>(&mut self.positions, &mut self.velocities, &self.goals, &k)
-            } else {
-                // Goals are computed inside the integration pass (see `dynamics::integrate`), which
-                // also sums the next fit's moments when that fit needs nothing else.
-                self.goal_bias = goal_bias(&self.pose, &self.rest);
-                let k = self
-                    .integrator(h)
-                    .with_goals::<D>(self.pose.linear, D::narrow(self.pose.centre));
-                let moving = integrate_with_goals::<D>(
-                    &mut self.positions,
-                    &mut self.velocities,
-                    self.rest.offsets(),
-                    &mut self.goals,
-                    &k,
-                    from_moments,
-                    &mut self.chunk_sums,
-                );
-                if from_moments {
-                    let mut total = Moments::<D>::zero();
-                    for (_, sums) in &self.chunk_sums {
-                        total.mx += D::dfrom_slice(&sums.sum_x);
-                        total.mxq += D::dmat_from_fn(|r, c| sums.sum_xq[r][c]);
-                    }
-                    total.mass = self.len() as f64;
-                    self.fused = Some(total);
-                }
-                moving
             }
-        } else {
-            let k = self.integrator(h);
-            integrate::<D>(&mut self.positions, &mut self.velocities, &self.goals, &k)
+            Mode::Continuous => {
+                self.fit_stage(fused);
+                timer.end(Stage::Fit);
+                self.goals_and_integrate_stage(h, &mut timer)
+            }
         };
         timer.end(Stage::Integrate);
         self.apply_pin();
@@ -591,6 +545,71 @@ impl<D: Dim> Body<D> {
         let n = self.len();
         timer.finish(&mut self.stats, n);
         Ok(())
+    }
+
+    /// The continuous mode's fit: from the moments the last step summed on the way, when they are
+    /// all the fit needs, else a pass of its own.
+    fn fit_stage(&mut self, fused: Option<Moments<D>>) {
+        let from_moments = self.fits_from_moments();
+        self.pose = match fused {
+            Some(moments) if from_moments => pose_from_moments(
+                moments,
+                &self.positions,
+                &self.rest,
+                self.rotation,
+                self.deformation,
+                &self.pose,
+                None,
+                &mut self.scratch,
+            ),
+            _ => self.fit(),
+        };
+    }
+
+    fn fits_from_moments(&self) -> bool {
+        fits_from_moments_alone(
+            self.rotation,
+            self.deformation,
+            self.rest.masses().is_none(),
+        )
+    }
+
+    /// The continuous mode's goals and integration. Rigid and linear goals are computed inside the
+    /// integration pass (see `dynamics::integrate`), which also sums the next fit's moments when that
+    /// fit needs nothing else; quadratic goals are written first. Returns whether some particle is
+    /// not at rest.
+    fn goals_and_integrate_stage(&mut self, h: f32, timer: &mut StageTimer) -> bool {
+        if self.pose.quadratic.is_some() {
+            self.goal_bias =
+                write_goals(&self.pose, &self.rest, &mut self.goals, &mut self.scratch);
+            timer.end(Stage::Goals);
+            let k = self.integrator(h);
+            return integrate::<D>(&mut self.positions, &mut self.velocities, &self.goals, &k);
+        }
+        self.goal_bias = goal_bias(&self.pose, &self.rest);
+        let sums = self.fits_from_moments();
+        let k = self
+            .integrator(h)
+            .with_goals::<D>(self.pose.linear, D::narrow(self.pose.centre));
+        let moving = integrate_with_goals::<D>(
+            &mut self.positions,
+            &mut self.velocities,
+            self.rest.offsets(),
+            &mut self.goals,
+            &k,
+            sums,
+            &mut self.chunk_sums,
+        );
+        if sums {
+            let mut total = Moments::<D>::zero();
+            for (_, chunk) in &self.chunk_sums {
+                total.mx += D::dfrom_slice(&chunk.sum_x);
+                total.mxq += D::dmat_from_fn(|r, c| chunk.sum_xq[r][c]);
+            }
+            total.mass = self.len() as f64;
+            self.fused = Some(total);
+        }
+        moving
     }
 
     /// Advances the body by `n` steps of `h` seconds: the same result, bit for bit, as `n` calls of
