@@ -56,7 +56,9 @@ import -window "$wid" "$out/screenshot.png"
 
 # The screenshot shows the body: many pixels of the particle colour (#f2b134), most of the
 # background (#16181e), and the body's pixels are not all in one place.
-count() { convert "$1" -fuzz 8% -fill black +opaque "$2" -fill white -opaque "$2" -format '%[fx:round(mean*w*h)]' info:; }
+magick=/usr/bin/convert
+[ -x "$magick" ] || magick=convert
+count() { "$magick" "$1" -fuzz 8% -fill black +opaque "$2" -fill white -opaque "$2" -format '%[fx:round(mean*w*h)]' info:; }
 particles=$(count "$out/screenshot.png" '#f2b134')
 background=$(count "$out/screenshot.png" '#16181e')
 deformed=$(count "$out/deformed.png" '#f2b134')

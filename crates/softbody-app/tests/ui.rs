@@ -341,3 +341,48 @@ fn simulation_speed_does_not_depend_on_the_frame_rate() {
     assert!(at30.abs_diff(20) <= 1, "30 fps: {at30} steps");
     assert!(at144.abs_diff(20) <= 1, "144 fps: {at144} steps");
 }
+
+#[test]
+fn the_particle_under_the_cursor_is_highlighted_before_a_click() {
+    let mut h = harness(default_app());
+    let target = 45;
+    let at = screen_of(&h, target);
+    let pixel = |h: &Harness<'_, SoftbodyApp>| {
+        let app = h.state();
+        let view = app.view().unwrap();
+        let p = view.to_pixel(app.world.bodies()[0].positions()[target]);
+        app.canvas().unwrap().get(p.x as u32, p.y as u32).unwrap()
+    };
+    let style = softbody_render::Style::default();
+    assert_eq!(pixel(&h), style.particle);
+    h.hover_at(at + egui::vec2(3.0, 2.0));
+    h.run_steps(2);
+    assert_eq!(pixel(&h), style.highlight, "highlighted under the cursor");
+    h.hover_at(egui::pos2(20.0, 500.0));
+    h.run_steps(2);
+    assert_eq!(pixel(&h), style.particle, "not highlighted once the cursor leaves");
+}
+
+#[test]
+fn open_reads_the_typed_path_and_a_bad_file_keeps_the_body() {
+    let dir = std::env::temp_dir().join(format!("softbody-ui-open-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let good = dir.join("bar.txt");
+    std::fs::write(&good, "; a bar\n########\n").unwrap();
+    let mut h = harness(default_app());
+    h.key_press(egui::Key::P);
+    h.run_steps(2);
+    let field = h.get_by_role(egui::accesskit::Role::TextInput);
+    field.focus();
+    field.type_text(good.to_str().unwrap());
+    h.run_steps(2);
+    h.get_by_label("Open…").click();
+    h.run_steps(2);
+    assert_eq!(h.state().world.bodies()[0].len(), 8, "{:?}", h.state().status());
+    // A missing file: an error on screen, the bar stays.
+    h.state_mut().open_path(&dir.join("missing.txt"));
+    h.run_steps(1);
+    assert_eq!(h.state().world.bodies()[0].len(), 8);
+    assert!(h.state().status().unwrap().contains("missing.txt"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

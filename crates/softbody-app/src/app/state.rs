@@ -159,6 +159,11 @@ impl SoftbodyApp {
         self.view
     }
 
+    /// The picture of the last frame (what the window shows, before egui's HUD text).
+    pub fn canvas(&self) -> Option<&Canvas> {
+        self.canvas.as_ref()
+    }
+
     /// The drawing area of the last frame, in egui points.
     pub fn area(&self) -> Option<egui::Rect> {
         self.area
