@@ -360,7 +360,11 @@ fn the_particle_under_the_cursor_is_highlighted_before_a_click() {
     assert_eq!(pixel(&h), style.highlight, "highlighted under the cursor");
     h.hover_at(egui::pos2(20.0, 500.0));
     h.run_steps(2);
-    assert_eq!(pixel(&h), style.particle, "not highlighted once the cursor leaves");
+    assert_eq!(
+        pixel(&h),
+        style.particle,
+        "not highlighted once the cursor leaves"
+    );
 }
 
 #[test]
@@ -378,7 +382,12 @@ fn open_reads_the_typed_path_and_a_bad_file_keeps_the_body() {
     h.run_steps(2);
     h.get_by_label("Open…").click();
     h.run_steps(2);
-    assert_eq!(h.state().world.bodies()[0].len(), 8, "{:?}", h.state().status());
+    assert_eq!(
+        h.state().world.bodies()[0].len(),
+        8,
+        "{:?}",
+        h.state().status()
+    );
     // A missing file: an error on screen, the bar stays.
     h.state_mut().open_path(&dir.join("missing.txt"));
     h.run_steps(1);
