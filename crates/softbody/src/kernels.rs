@@ -5,7 +5,8 @@
 //! Positions, velocities, goals and rest offsets are interleaved (`x0 y0 x1 y1 …`). Element-wise
 //! loops vectorise on that layout as they are (see `dynamics::integrate`); the loops here also mix a
 //! particle's components — `T q` for the goals, `Σ x qᵀ` for the fit. They work on blocks of
-//! [`W`] = 12 floats (6 particles in 2D, 4 in 3D) and never de-interleave: the component `s` places
+//! [`W2`] = 8 floats (4 particles) in 2D and [`W`] = 12 floats (4 particles) in 3D — small enough
+//! that every block array stays in SSE registers — and never de-interleave: the component `s` places
 //! further along in the same particle is a fixed permutation of the block, `partner(j, s)`, so
 //! `(T q)[j] = Σₛ Tₛ[j] · q[partner(j, s)]` with `Tₛ[j] = T[j mod N][(j + s) mod N]` spread into
 //! block-long patterns once per step. The blocks have constant size, the compiler unrolls the loops,

@@ -24,8 +24,8 @@ use crate::error::Error;
 use crate::kernels::MomentSums;
 use crate::params::{BETA, DAMPING, DT, STIFFNESS};
 use crate::shape::{
-    Deformation, FitScratch, Moments, Pose, RotationEstimator, fit_pose, fits_from_moments_alone,
-    goal_bias, pose_from_moments, write_goals,
+    Deformation, FitInput, FitScratch, Moments, Pose, RotationEstimator, fit_pose,
+    fits_from_moments_alone, goal_bias, pose_from_moments, write_goals,
 };
 use crate::stats::{Stage, StageTimer, StepStats};
 
@@ -478,15 +478,15 @@ impl<D: Dim> Body<D> {
 
     /// Fits the pose of the current positions without changing the body's goals or state.
     pub fn fit(&mut self) -> Pose<D> {
-        fit_pose(
-            &self.positions,
-            &self.rest,
-            self.rotation,
-            self.deformation,
-            &self.pose,
-            self.pin.map(|(i, _)| i),
-            &mut self.scratch,
-        )
+        let input = FitInput {
+            positions: &self.positions,
+            rest: &self.rest,
+            estimator: self.rotation,
+            deformation: self.deformation,
+            previous: &self.pose,
+            pinned: self.pin.map(|(i, _)| i),
+        };
+        fit_pose(&input, &mut self.scratch)
     }
 
     /// The thesis's `s`: fits the pose of the deformed body, fixes the goals, zeroes the velocities
@@ -552,16 +552,17 @@ impl<D: Dim> Body<D> {
     fn fit_stage(&mut self, fused: Option<Moments<D>>) {
         let from_moments = self.fits_from_moments();
         self.pose = match fused {
-            Some(moments) if from_moments => pose_from_moments(
-                moments,
-                &self.positions,
-                &self.rest,
-                self.rotation,
-                self.deformation,
-                &self.pose,
-                None,
-                &mut self.scratch,
-            ),
+            Some(moments) if from_moments => {
+                let input = FitInput {
+                    positions: &self.positions,
+                    rest: &self.rest,
+                    estimator: self.rotation,
+                    deformation: self.deformation,
+                    previous: &self.pose,
+                    pinned: None,
+                };
+                pose_from_moments(moments, &input, &mut self.scratch)
+            }
             _ => self.fit(),
         };
     }

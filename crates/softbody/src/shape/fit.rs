@@ -48,19 +48,32 @@ pub(crate) struct FitScratch<D: Dim> {
     goal_sums: Vec<D::DVector>,
 }
 
-/// Fits the pose of particles at `positions` to the rest shape.
-///
-/// `previous` supplies the rotation kept when the current one is undefined (a body collapsed to a
-/// point). The result is always finite when the positions are.
-pub(crate) fn fit_pose<D: Dim>(
-    positions: &[D::Vector],
-    rest: &RestShape<D>,
-    estimator: RotationEstimator,
-    deformation: Deformation,
-    previous: &Pose<D>,
-    pinned: Option<usize>,
-    scratch: &mut FitScratch<D>,
-) -> Pose<D> {
+/// What a fit looks at.
+pub(crate) struct FitInput<'a, D: Dim> {
+    /// The current positions.
+    pub positions: &'a [D::Vector],
+    /// The rest shape.
+    pub rest: &'a RestShape<D>,
+    /// How to estimate the rotation.
+    pub estimator: RotationEstimator,
+    /// What the goals may keep besides a rotation.
+    pub deformation: Deformation,
+    /// The last fit: its centre is the sums' reference point, and its rotation is kept when the
+    /// current one is undefined (a body collapsed to a point).
+    pub previous: &'a Pose<D>,
+    /// A particle held by [`Body::pin`](crate::Body::pin), which weighs more in the fit.
+    pub pinned: Option<usize>,
+}
+
+/// Fits the pose of the particles to the rest shape. The result is always finite when the positions
+/// are.
+pub(crate) fn fit_pose<D: Dim>(input: &FitInput<'_, D>, scratch: &mut FitScratch<D>) -> Pose<D> {
+    let FitInput {
+        positions,
+        rest,
+        previous,
+        ..
+    } = *input;
     let n = positions.len();
     let offsets = rest.offsets();
     let masses = rest.masses();
@@ -107,16 +120,7 @@ pub(crate) fn fit_pose<D: Dim>(
         total.mx += m.mx;
         total.mxq += m.mxq;
     }
-    pose_from_moments(
-        total,
-        positions,
-        rest,
-        estimator,
-        deformation,
-        previous,
-        pinned,
-        scratch,
-    )
+    pose_from_moments(total, input, scratch)
 }
 
 /// The extra weight of a pinned particle in a fit, as a multiple of the body's mass.
@@ -146,17 +150,19 @@ pub(crate) fn fits_from_moments_alone(
 /// [`PIN_WEIGHT`] × the body's mass in the centre and the moment matrix: the fitted pose then follows
 /// the held particle, so the body swings after it at the speed of its stiffness instead of creeping
 /// after one particle among thousands.
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn pose_from_moments<D: Dim>(
     mut total: Moments<D>,
-    positions: &[D::Vector],
-    rest: &RestShape<D>,
-    estimator: RotationEstimator,
-    deformation: Deformation,
-    previous: &Pose<D>,
-    pinned: Option<usize>,
+    input: &FitInput<'_, D>,
     scratch: &mut FitScratch<D>,
 ) -> Pose<D> {
+    let FitInput {
+        positions,
+        rest,
+        estimator,
+        deformation,
+        previous,
+        pinned,
+    } = *input;
     let n = positions.len();
     let offsets = rest.offsets();
     let masses = rest.masses();

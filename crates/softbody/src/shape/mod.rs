@@ -8,7 +8,7 @@ mod rotation_estimator;
 pub use deformation::Deformation;
 pub use fit::PIN_WEIGHT;
 pub(crate) use fit::{
-    FitScratch, Moments, fit_pose, fits_from_moments_alone, goal_bias, pose_from_moments,
+    FitInput, FitScratch, Moments, fit_pose, fits_from_moments_alone, goal_bias, pose_from_moments,
     write_goals,
 };
 pub use pose::Pose;
