@@ -395,3 +395,33 @@ fn open_reads_the_typed_path_and_a_bad_file_keeps_the_body() {
     assert!(h.state().status().unwrap().contains("missing.txt"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn the_panel_lists_the_example_scenes_and_opens_one() {
+    let mut h = harness(default_app());
+    h.key_press(egui::Key::P);
+    h.run_steps(2);
+    assert!(!h.state().scenes().is_empty(), "scenes/ found");
+    h.get_by_role(egui::accesskit::Role::ComboBox).click();
+    h.run_steps(2);
+    h.get_by_label("glass-hollow").click();
+    h.run_steps(2);
+    let app = h.state();
+    assert!(
+        matches!(&app.choice, BodyChoice::Scene(p) if p.ends_with("glass-hollow.json")),
+        "{:?}",
+        app.choice
+    );
+    assert_eq!(
+        app.world.bodies()[0].len(),
+        softbody::Builtin::GlassHollow
+            .blueprint()
+            .unwrap()
+            .particle_count()
+    );
+    assert_eq!(
+        app.phase(),
+        Phase::Settling,
+        "the scene's drag is released and settling"
+    );
+}

@@ -100,3 +100,30 @@ impl BodyChoice {
         Ok((world, settings.clone()))
     }
 }
+
+/// The example scenes shipped in `scenes/`, found beside or above the current folder (or the
+/// program), sorted by name.
+pub fn example_scenes() -> Vec<PathBuf> {
+    let mut roots: Vec<PathBuf> = Vec::new();
+    if let Ok(cwd) = std::env::current_dir() {
+        roots.extend(cwd.ancestors().take(5).map(Path::to_path_buf));
+    }
+    if let Ok(exe) = std::env::current_exe() {
+        roots.extend(exe.ancestors().skip(1).take(5).map(Path::to_path_buf));
+    }
+    for root in roots {
+        let dir = root.join("scenes");
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            continue;
+        };
+        let mut found: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|e| e == "json"))
+            .collect();
+        if !found.is_empty() {
+            found.sort();
+            return found;
+        }
+    }
+    Vec::new()
+}

@@ -204,6 +204,34 @@ fn body_picker(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
             }));
         }
     });
+    if !app.scenes.is_empty() {
+        let current = match &app.choice {
+            BodyChoice::Scene(p) => p.file_stem().map(|s| s.to_string_lossy().into_owned()),
+            _ => None,
+        };
+        let mut picked = None;
+        egui::ComboBox::from_label("example scene")
+            .selected_text(current.unwrap_or_else(|| "—".into()))
+            .show_ui(ui, |ui| {
+                for path in &app.scenes {
+                    let name = path
+                        .file_stem()
+                        .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+                    let selected = app.choice == BodyChoice::Scene(path.clone());
+                    if ui.selectable_label(selected, name).clicked() {
+                        picked = Some(path.clone());
+                    }
+                }
+            })
+            .response
+            .on_hover_text(
+                "The scenes in scenes/: their bodies, deformed as the scene says, released.",
+            );
+        if let Some(path) = picked {
+            app.file_field = path.display().to_string();
+            app.choose(BodyChoice::Scene(path));
+        }
+    }
     ui.horizontal(|ui| {
         ui.add(
             egui::TextEdit::singleline(&mut app.file_field)

@@ -75,6 +75,8 @@ pub struct SoftbodyApp {
     /// `--measure-frames`: stop after this many seconds and print the frame statistics.
     pub(super) measure: Option<(f64, f64)>,
     pub(super) quit: bool,
+    /// The example scenes for the panel's picker, found once.
+    pub(super) scenes: Vec<std::path::PathBuf>,
 }
 
 /// The default world point bodies are built around: the middle of a 512 × 512 window at zoom 1.
@@ -135,6 +137,7 @@ impl SoftbodyApp {
             rect_size,
             measure: None,
             quit: false,
+            scenes: super::body_choice::example_scenes(),
         })
     }
 
@@ -147,6 +150,11 @@ impl SoftbodyApp {
     /// Frame timing.
     pub fn frame_stats(&self) -> &FrameStats {
         &self.frames
+    }
+
+    /// The example scenes the panel offers.
+    pub fn scenes(&self) -> &[std::path::PathBuf] {
+        &self.scenes
     }
 
     /// The message on screen, if any.
