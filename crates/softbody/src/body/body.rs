@@ -241,13 +241,7 @@ impl<D: Dim> Body<D> {
     /// # Errors
     /// [`Error::InvalidValue`] for a non-finite vector; the body is unchanged.
     pub fn set_acceleration(&mut self, acceleration: D::Vector) -> Result<(), Error> {
-        if !D::is_finite(acceleration) {
-            return Err(Error::InvalidValue {
-                what: "acceleration".into(),
-                index: 0,
-                message: "not a finite vector".into(),
-            });
-        }
+        check_finite::<D>(acceleration, "acceleration")?;
         self.acceleration = acceleration;
         Ok(())
     }
@@ -385,19 +379,8 @@ impl<D: Dim> Body<D> {
         delta: D::Vector,
         falloff: Falloff,
     ) -> Result<(), Error> {
-        if particle >= self.len() {
-            return Err(Error::NoSuchParticle {
-                index: particle,
-                count: self.len(),
-            });
-        }
-        if !D::is_finite(delta) {
-            return Err(Error::InvalidValue {
-                what: "drag delta".into(),
-                index: 0,
-                message: "not a finite vector".into(),
-            });
-        }
+        self.check_particle(particle)?;
+        check_finite::<D>(delta, "drag delta")?;
         falloff.validate()?;
         let offsets = self.rest.offsets();
         let grabbed = offsets[particle];
@@ -412,6 +395,17 @@ impl<D: Dim> Body<D> {
         }
         self.touched();
         Ok(())
+    }
+
+    fn check_particle(&self, particle: usize) -> Result<(), Error> {
+        if particle < self.len() {
+            Ok(())
+        } else {
+            Err(Error::NoSuchParticle {
+                index: particle,
+                count: self.len(),
+            })
+        }
     }
 
     /// After particles were moved by hand: a release-mode body stops and deforms; a continuous one
@@ -437,19 +431,8 @@ impl<D: Dim> Body<D> {
     /// [`Error::NoSuchParticle`] or [`Error::InvalidValue`] for a non-finite target; the body is
     /// unchanged.
     pub fn pin(&mut self, particle: usize, target: D::Vector) -> Result<(), Error> {
-        if particle >= self.len() {
-            return Err(Error::NoSuchParticle {
-                index: particle,
-                count: self.len(),
-            });
-        }
-        if !D::is_finite(target) {
-            return Err(Error::InvalidValue {
-                what: "pin target".into(),
-                index: 0,
-                message: "not a finite point".into(),
-            });
-        }
+        self.check_particle(particle)?;
+        check_finite::<D>(target, "pin target")?;
         self.pin = Some((particle, target));
         self.apply_pin();
         if self.mode == Mode::Continuous {
@@ -732,5 +715,18 @@ impl<D: Dim> Body<D> {
             + self.chunk_masks.capacity() * 8
             + self.chunk_sums.capacity() * std::mem::size_of::<(u64, MomentSums)>()
             + self.rest.heap_bytes()
+    }
+}
+
+/// [`Error::InvalidValue`] naming `what` unless every component of `v` is finite.
+fn check_finite<D: Dim>(v: D::Vector, what: &str) -> Result<(), Error> {
+    if D::is_finite(v) {
+        Ok(())
+    } else {
+        Err(Error::InvalidValue {
+            what: what.into(),
+            index: 0,
+            message: "not a finite vector".into(),
+        })
     }
 }
