@@ -461,6 +461,11 @@ impl<D: Dim> Body<D> {
 
     /// Fits the pose of the current positions without changing the body's goals or state.
     pub fn fit(&mut self) -> Pose<D> {
+        self.fit_from(None)
+    }
+
+    /// A fit, from moment sums already taken when given, else with a pass of its own.
+    fn fit_from(&mut self, moments: Option<Moments<D>>) -> Pose<D> {
         let input = FitInput {
             positions: &self.positions,
             rest: &self.rest,
@@ -469,7 +474,10 @@ impl<D: Dim> Body<D> {
             previous: &self.pose,
             pinned: self.pin.map(|(i, _)| i),
         };
-        fit_pose(&input, &mut self.scratch)
+        match moments {
+            Some(moments) => pose_from_moments(moments, &input, &mut self.scratch),
+            None => fit_pose(&input, &mut self.scratch),
+        }
     }
 
     /// The thesis's `s`: fits the pose of the deformed body, fixes the goals, zeroes the velocities
@@ -533,21 +541,9 @@ impl<D: Dim> Body<D> {
     /// The continuous mode's fit: from the moments the last step summed on the way, when they are
     /// all the fit needs, else a pass of its own.
     fn fit_stage(&mut self, fused: Option<Moments<D>>) {
-        let from_moments = self.fits_from_moments();
-        self.pose = match fused {
-            Some(moments) if from_moments => {
-                let input = FitInput {
-                    positions: &self.positions,
-                    rest: &self.rest,
-                    estimator: self.rotation,
-                    deformation: self.deformation,
-                    previous: &self.pose,
-                    pinned: None,
-                };
-                pose_from_moments(moments, &input, &mut self.scratch)
-            }
-            _ => self.fit(),
-        };
+        // Fused sums exist only when nothing (a drag, a pin) touched the positions since.
+        let moments = fused.filter(|_| self.fits_from_moments());
+        self.pose = self.fit_from(moments);
     }
 
     fn fits_from_moments(&self) -> bool {
