@@ -7,9 +7,10 @@ use std::process::ExitCode;
 
 use glam::Vec2;
 use indicatif::{ProgressBar, ProgressStyle};
-use softbody::{Body, Dim2};
+use softbody::{Body, Dim2, World};
 use softbody_render::{
-    Canvas, GifWriter, Overlays, Style, View, draw_body, draw_rest_outline, rest_outline,
+    Canvas, GifWriter, Overlays, Style, View, draw_body, draw_rest_outline, draw_world,
+    rest_outline,
 };
 use softbody_scene::{Scene, Stop, write_atomic};
 
@@ -114,8 +115,14 @@ struct Painter {
 }
 
 impl Painter {
-    fn paint<'a>(&mut self, bodies: impl IntoIterator<Item = &'a Body<Dim2>>) -> &Canvas {
+    /// Draws `world`'s walls and obstacles, then `bodies` (the world's own, or copies of them).
+    fn paint<'a>(
+        &mut self,
+        world: &World<Dim2>,
+        bodies: impl IntoIterator<Item = &'a Body<Dim2>>,
+    ) -> &Canvas {
         self.canvas.clear(self.style.background);
+        draw_world(&mut self.canvas, &self.view, world, &self.style);
         for (i, body) in bodies.into_iter().enumerate() {
             if let Some(edges) = self.outlines.get(i) {
                 draw_rest_outline(&mut self.canvas, &self.view, body, edges, &self.style);
@@ -206,6 +213,10 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
         points.extend_from_slice(b.positions());
         points.extend_from_slice(b.goals());
     }
+    // A world with walls is shown whole.
+    if let Some(b) = scene.world.settings().bounds {
+        points.extend([b.min, b.max]);
+    }
     let mut painter = Painter {
         canvas: Canvas::new(width, height)?,
         view: View::for_points(&points, width, height),
@@ -263,7 +274,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
             if args.frames.is_some_and(|n| written >= n) {
                 break;
             }
-            sink.frame(painter.paint(scene.bodies()))?;
+            sink.frame(painter.paint(&scene.world, scene.world.bodies()))?;
             written += 1;
             bar.set_position(written);
             let done = match args.frames {
@@ -285,7 +296,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
         if args.frames.is_none()
             && let Sink::Gif(gif, _) = &mut sink
         {
-            gif.add(painter.paint(scene.bodies()), 150)?;
+            gif.add(painter.paint(&scene.world, scene.world.bodies()), 150)?;
         }
     } else {
         steps = run_to_end(&mut scene, limit, until_rest)?;
@@ -294,7 +305,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
 
     match (output, sink) {
         (Output::Png(path), _) => {
-            let canvas = painter.paint(scene.bodies());
+            let canvas = painter.paint(&scene.world, scene.world.bodies());
             write_atomic(&path, &canvas.to_png()?)?;
             eprintln!("{}: the last frame, after {steps} steps", path.display());
         }
@@ -356,7 +367,7 @@ fn intro(
         if !room(written) {
             return Ok(written);
         }
-        sink.frame(painter.paint(&bodies))?;
+        sink.frame(painter.paint(&scene.world, &bodies))?;
         written += 1;
     }
     for drag in &scene.drags {
@@ -368,7 +379,7 @@ fn intro(
             bodies[drag.body]
                 .drag(drag.particle, by, drag.falloff)
                 .map_err(|e| e.to_string())?;
-            sink.frame(painter.paint(&bodies))?;
+            sink.frame(painter.paint(&scene.world, &bodies))?;
             written += 1;
         }
     }

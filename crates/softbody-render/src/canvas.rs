@@ -89,6 +89,27 @@ impl Canvas {
         px[3] = ((a + f32::from(px[3]) / 255.0 * (1.0 - a)) * 255.0 + 0.5) as u8;
     }
 
+    /// Fills the pixels whose centres a signed distance function calls inside, anti-aliased over
+    /// one pixel: `distance(x, y)` is the distance in pixels from the pixel centre `(x, y)` to the
+    /// shape's edge, negative inside. Only the pixel box `x0..x1 × y0..y1` is looked at.
+    pub fn fill_sdf(
+        &mut self,
+        (x0, y0, x1, y1): (i64, i64, i64, i64),
+        color: Rgba,
+        distance: impl Fn(f32, f32) -> f32,
+    ) {
+        let x0 = x0.max(0);
+        let y0 = y0.max(0);
+        let x1 = x1.min(i64::from(self.width));
+        let y1 = y1.min(i64::from(self.height));
+        for y in y0..y1 {
+            for x in x0..x1 {
+                let d = distance(x as f32 + 0.5, y as f32 + 0.5);
+                self.blend(x, y, color, (0.5 - d).clamp(0.0, 1.0));
+            }
+        }
+    }
+
     /// An anti-aliased filled disc of diameter `diameter` pixels centred at pixel coordinates `c`.
     /// Discs smaller than one pixel are drawn with their area as coverage, so they fade rather than
     /// vanish.

@@ -25,6 +25,7 @@ mod encode;
 mod outline;
 mod style;
 mod view;
+mod world_draw;
 
 pub use canvas::{Canvas, MAX_SIDE};
 pub use draw::{Overlays, draw_body};
@@ -32,3 +33,4 @@ pub use encode::GifWriter;
 pub use outline::{draw_rest_outline, rest_outline};
 pub use style::{Rgba, Style};
 pub use view::View;
+pub use world_draw::draw_world;

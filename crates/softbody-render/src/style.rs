@@ -31,6 +31,10 @@ pub struct Style {
     pub rest: Rgba,
     /// Centre of mass overlay.
     pub centre: Rgba,
+    /// Rigid obstacles.
+    pub obstacle: Rgba,
+    /// The space outside the walls.
+    pub outside: Rgba,
     /// Particle diameter in pixels (the thesis drew enlarged points).
     pub point_size: f32,
     /// Bodies with more particles than this are drawn as plain squares, without anti-aliasing, to
@@ -47,6 +51,8 @@ impl Default for Style {
             goal: Rgba::rgb(90, 200, 250),
             rest: Rgba::rgb(140, 140, 165),
             centre: Rgba::rgb(255, 90, 90),
+            obstacle: Rgba::rgb(98, 108, 128),
+            outside: Rgba::rgb(40, 44, 54),
             point_size: 4.0,
             fast_points_above: 50_000,
         }

@@ -20,6 +20,7 @@
 
 mod atomic;
 mod error;
+mod physics;
 mod result;
 mod run;
 mod scene;
@@ -27,10 +28,13 @@ mod spec;
 
 pub use atomic::write_atomic;
 pub use error::SceneError;
-pub use result::{BodyResult, BodyTrace, RunResult};
+pub use result::{BodyResult, BodyTrace, ObstacleResult, RunResult};
 pub use run::RunOptions;
 pub use scene::{Drag, Scene, Stop, read_blueprint_file};
-pub use spec::{BlueprintSpec, BodySpec, DragSpec, FalloffSpec, SceneSpec};
+pub use spec::{
+    BlueprintSpec, BodySpec, BoundsSpec, DragSpec, FalloffSpec, KeySpec, MotionSpec, ObstacleSpec,
+    PlasticitySpec, RegionsSpec, SceneSpec, ShapeSpec,
+};
 
 /// The most steps one run may take (`steps` or `max_steps`).
 pub const MAX_STEPS: u64 = 100_000_000;

@@ -13,6 +13,18 @@ pub struct RunResult {
     pub at_rest: bool,
     /// One entry per body, in scene order.
     pub bodies: Vec<BodyResult>,
+    /// Where each obstacle ended, in scene order (absent when there are none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub obstacles: Vec<ObstacleResult>,
+}
+
+/// An obstacle at the end of a run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ObstacleResult {
+    /// Its centre.
+    pub position: [f32; 2],
+    /// Its turn, radians.
+    pub angle: f32,
 }
 
 /// One body's result.
@@ -23,6 +35,8 @@ pub struct BodyResult {
     /// Final positions `[x, y]`, in particle order (the blueprint read row by row from the top, or
     /// the order of `points`).
     pub positions: Vec<[f32; 2]>,
+    /// Final velocities `[vx, vy]`, world units/s, in particle order.
+    pub velocities: Vec<[f32; 2]>,
     /// Whether the body is at rest at the end.
     pub at_rest: bool,
     /// The step at which it came to rest (counted from 1 at the first step of the run), or null.
@@ -33,6 +47,10 @@ pub struct BodyResult {
     pub rotation: f64,
     /// The final centre of mass.
     pub centre_of_mass: [f64; 2],
+    /// The plastic state `Sp` (column-major `[a, b, c, d]`: the rest shape is `Sp q`), for plastic
+    /// bodies.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plastic: Option<[f64; 4]>,
     /// Per-step trace, with `--trace`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trace: Option<BodyTrace>,

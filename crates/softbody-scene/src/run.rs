@@ -2,7 +2,7 @@
 
 use softbody::{Dim, Dim2};
 
-use crate::result::{BodyResult, BodyTrace, RunResult};
+use crate::result::{BodyResult, BodyTrace, ObstacleResult, RunResult};
 use crate::scene::{Scene, Stop};
 
 /// Options of a headless run.
@@ -55,11 +55,15 @@ impl Scene {
             bodies.push(BodyResult {
                 particles: body.len(),
                 positions: body.positions().iter().map(|p| [p.x, p.y]).collect(),
+                velocities: body.velocities().iter().map(|v| [v.x, v.y]).collect(),
                 at_rest: body.is_at_rest(),
                 rest_step: body.rest_step(),
                 translation: [translation.x, translation.y],
                 rotation: Dim2::rotation_components(pose.rotation)[0],
                 centre_of_mass: [pose.centre.x, pose.centre.y],
+                plastic: body
+                    .plasticity()
+                    .map(|_| body.plastic_deformation().to_cols_array()),
                 trace: traces.get(i).cloned(),
             });
         }
@@ -68,6 +72,15 @@ impl Scene {
             simulated_seconds: steps as f64 * dt,
             at_rest: self.world.is_at_rest(),
             bodies,
+            obstacles: self
+                .world
+                .obstacles()
+                .iter()
+                .map(|o| ObstacleResult {
+                    position: [o.position().x, o.position().y],
+                    angle: o.angle(),
+                })
+                .collect(),
         }
     }
 }

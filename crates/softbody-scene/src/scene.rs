@@ -59,7 +59,7 @@ pub struct Scene {
 
 /// A core error at a scene field. The field path already names the parameter, so a range error
 /// says only what was wrong with the value.
-fn core(location: impl Into<String>, e: Error) -> SceneError {
+pub(crate) fn core(location: impl Into<String>, e: Error) -> SceneError {
     let message = match &e {
         Error::InvalidParameter {
             value, expected, ..
@@ -166,7 +166,21 @@ impl Scene {
         if spec.bodies.is_empty() {
             return Err(SceneError::at("bodies", "a scene needs at least one body"));
         }
+        if mode == Mode::Release
+            && let Some(field) = crate::physics::physical_field(spec)
+        {
+            return Err(SceneError::at(
+                field,
+                "acts only in the continuous mode: add `\"mode\": \"continuous\"` to the scene",
+            ));
+        }
         let mut world = World::new(dt).map_err(|e| core("dt", e))?;
+        world
+            .set_settings(crate::physics::world_settings(spec)?)
+            .map_err(|e| core("", e))?;
+        for (i, o) in spec.obstacles.iter().enumerate() {
+            world.add_obstacle(crate::physics::obstacle(o, &format!("obstacles[{i}]"))?);
+        }
         let mut drags = Vec::new();
         let mut start = Vec::new();
         for (index, body_spec) in spec.bodies.iter().enumerate() {
@@ -187,6 +201,7 @@ impl Scene {
                 });
             }
             body.release();
+            crate::physics::body_physics(&mut body, body_spec, &at)?;
             world.add(body);
         }
         Ok(Self {
@@ -227,7 +242,7 @@ fn finite(v: f64, location: &str) -> Result<f32, SceneError> {
     }
 }
 
-fn to_point(p: &[f64; 2], location: &str) -> Result<Vec2, SceneError> {
+pub(crate) fn to_point(p: &[f64; 2], location: &str) -> Result<Vec2, SceneError> {
     Ok(Vec2::new(finite(p[0], location)?, finite(p[1], location)?))
 }
 

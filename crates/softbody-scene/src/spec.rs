@@ -34,6 +34,140 @@ pub struct SceneSpec {
     /// A free-form description, ignored by the simulation.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub description: Option<String>,
+    /// Gravity `[gx, gy]`, world units/s² (default `[0, 0]`; falling is −y).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gravity: Option<[f64; 2]>,
+    /// The walls: an axis-aligned box particles stay inside.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bounds: Option<BoundsSpec>,
+    /// Rigid obstacles, static or moving.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub obstacles: Vec<ObstacleSpec>,
+    /// Whether particles of different bodies collide (default false).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub particle_collisions: Option<bool>,
+    /// Restitution of walls and obstacles in [0, 1] (default 0.2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub restitution: Option<f64>,
+    /// Friction of contacts in [0, 1] (default 0.3).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction: Option<f64>,
+    /// Substeps per step, 1 … 64 (default 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub substeps: Option<u64>,
+    /// Projection passes over particle contacts per substep, 1 … 32 (default 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub collision_iterations: Option<u64>,
+}
+
+/// The walls' box.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoundsSpec {
+    /// The lower-left corner, world units.
+    pub min: [f64; 2],
+    /// The upper-right corner, world units.
+    pub max: [f64; 2],
+}
+
+/// One obstacle.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleSpec {
+    /// Its shape.
+    pub shape: ShapeSpec,
+    /// Its centre (default `[0, 0]`); polygon vertices are relative to it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position: Option<[f64; 2]>,
+    /// Its turn, radians counter-clockwise (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angle: Option<f64>,
+    /// How it moves (default: it does not).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motion: Option<MotionSpec>,
+}
+
+/// A shape: `type` is `circle` (`radius`), `box` (`half_extents`), `capsule` (`half_length`,
+/// `radius`) or `polygon` (`vertices`, convex).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShapeSpec {
+    /// `circle`, `box`, `capsule` or `polygon`.
+    #[serde(rename = "type")]
+    pub kind: String,
+    /// Circle and capsule radius.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+    /// Box half-width and half-height.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub half_extents: Option<[f64; 2]>,
+    /// Capsule: half the length of its core segment (along its own x axis).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub half_length: Option<f64>,
+    /// Polygon corners relative to the position.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertices: Option<Vec<[f64; 2]>>,
+}
+
+/// A scripted motion: `type` is `line` (`to`, `period`), `circle` (`centre`, `period`) or
+/// `keyframes` (`keys`, `repeat`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotionSpec {
+    /// `line`, `circle` or `keyframes`.
+    #[serde(rename = "type")]
+    pub kind: String,
+    /// Line: the far end.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub to: Option<[f64; 2]>,
+    /// Circle: its centre.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub centre: Option<[f64; 2]>,
+    /// Line: seconds per round trip; circle: seconds per turn (negative: clockwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub period: Option<f64>,
+    /// Keyframes: the keys, times from 0 increasing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub keys: Option<Vec<KeySpec>>,
+    /// Keyframes: start again after the last key.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub repeat: Option<bool>,
+}
+
+/// One key of a keyframe path.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct KeySpec {
+    /// Seconds from the start.
+    pub time: f64,
+    /// The obstacle's centre.
+    pub position: [f64; 2],
+    /// Its turn, radians (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angle: Option<f64>,
+}
+
+/// Müller et al. 2005's plasticity constants.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlasticitySpec {
+    /// `c_yield` (default 0.05).
+    #[serde(default, rename = "yield", skip_serializing_if = "Option::is_none")]
+    pub yield_strain: Option<f64>,
+    /// `c_creep`, 1/s (default 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub creep: Option<f64>,
+    /// `c_max` (default 0.5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<f64>,
+}
+
+/// Lattice regions.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RegionsSpec {
+    /// Half-width `w` in lattice cells, 1 … 5.
+    pub width: u64,
 }
 
 /// One body.
@@ -78,6 +212,21 @@ pub struct BodySpec {
     /// Rest velocity tolerance, × spacing per second (default 1e-3).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rest_velocity_tolerance: Option<f64>,
+    /// Initial velocity of every particle `[vx, vy]`, world units/s (default `[0, 0]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<[f64; 2]>,
+    /// Collision radius, × spacing (default 0.5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub collision_radius: Option<f64>,
+    /// Whether the body's particles collide with each other (default false).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub self_collision: Option<bool>,
+    /// Plasticity, off when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plasticity: Option<PlasticitySpec>,
+    /// Lattice regions (FastLSM), off when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub regions: Option<RegionsSpec>,
 }
 
 /// Where a body's particles come from: exactly one of `builtin`, `grid`, `file`, `points`.

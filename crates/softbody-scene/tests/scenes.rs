@@ -23,10 +23,17 @@ fn all_scenes() -> Vec<PathBuf> {
     v
 }
 
+fn is_physical(scene: &Scene) -> bool {
+    scene.world.is_physical() || scene.bodies().iter().any(|b| b.needs_physical_step())
+}
+
 #[test]
 fn every_scene_runs_to_its_end_and_settles_at_a_rigid_pose() {
     for path in all_scenes() {
         let mut scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        if is_physical(&scene) {
+            continue; // see the physical world's tests below
+        }
         let rigid: Vec<bool> = scene
             .bodies()
             .iter()
@@ -68,6 +75,102 @@ fn every_scene_runs_to_its_end_and_settles_at_a_rigid_pose() {
             }
         }
     }
+}
+
+/// The physical scenes: every one runs; at the end no particle is past a wall or inside an
+/// obstacle beyond a tolerance, and bodies that collide do not overlap.
+#[test]
+fn every_physical_scene_keeps_particles_out_of_walls_obstacles_and_each_other() {
+    let mut seen = 0;
+    for path in all_scenes() {
+        let mut scene = Scene::load(&path).unwrap();
+        if !is_physical(&scene) {
+            continue;
+        }
+        seen += 1;
+        let name = path.display().to_string();
+        let result = scene.run(&RunOptions::default());
+        let world = &scene.world;
+        let tolerance = 0.05;
+        for (i, body) in world.bodies().iter().enumerate() {
+            let r = body.collision_radius();
+            assert_eq!(result.bodies[i].velocities.len(), body.len());
+            for &p in body.positions() {
+                assert!(p.is_finite(), "{name}");
+                if let Some(b) = world.settings().bounds {
+                    assert!(
+                        b.contains(p, r - tolerance),
+                        "{name} body {i}: {p} past a wall"
+                    );
+                }
+                for o in world.obstacles() {
+                    let d = o.distance(p).0;
+                    assert!(
+                        d >= r - tolerance,
+                        "{name} body {i}: {p} is {d} from an obstacle"
+                    );
+                }
+            }
+        }
+        if world.settings().particle_collisions {
+            let bodies = world.bodies();
+            for a in 0..bodies.len() {
+                for b in a + 1..bodies.len() {
+                    let reach = bodies[a].collision_radius() + bodies[b].collision_radius();
+                    for &p in bodies[a].positions() {
+                        for &q in bodies[b].positions() {
+                            assert!(
+                                p.distance(q) > 0.75 * reach,
+                                "{name}: bodies {a} and {b} overlap at {p} / {q}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(seen >= 6, "the six physical example scenes");
+}
+
+#[test]
+fn the_squeeze_scene_leaves_the_plastic_body_squeezed_and_the_elastic_one_not() {
+    let mut scene = Scene::load(&scenes_dir().join("squeeze.json")).unwrap();
+    let result = scene.run(&RunOptions::default());
+    let width = |i: usize| {
+        let xs = result.bodies[i].positions.iter().map(|p| p[0]);
+        xs.clone().fold(f32::MIN, f32::max) - xs.fold(f32::MAX, f32::min)
+    };
+    let rest_width = 19.0 * 6.0;
+    assert!((width(0) - rest_width).abs() < 2.0, "elastic: {}", width(0));
+    assert!(width(1) < 0.9 * rest_width, "plastic: {}", width(1));
+    assert!(result.bodies[0].plastic.is_none());
+    let sp = result.bodies[1].plastic.unwrap();
+    assert!(
+        sp[0] < 0.9 && sp[3] > 1.1,
+        "squeezed in x, taller in y: {sp:?}"
+    );
+}
+
+#[test]
+fn the_tower_scene_shows_small_regions_floppier_than_large_ones() {
+    let mut scene = Scene::load(&scenes_dir().join("tower.json")).unwrap();
+    assert_eq!(scene.bodies()[0].region_width(), Some(1));
+    assert_eq!(scene.bodies()[1].region_width(), Some(4));
+    let result = scene.run(&RunOptions::default());
+    let top = |i: usize| {
+        result.bodies[i]
+            .positions
+            .iter()
+            .map(|p| p[1])
+            .fold(f32::MIN, f32::max)
+    };
+    assert!(
+        top(0) < 0.5 * top(1),
+        "w = 1 topples ({}), w = 4 stands ({})",
+        top(0),
+        top(1)
+    );
+    assert!(top(1) > 150.0);
 }
 
 #[test]

@@ -66,9 +66,10 @@ pub use drag::Falloff;
 pub use dynamics::{Mode, RestTolerance};
 pub use error::Error;
 pub use params::{PARAMS, ParamSpec};
-pub use shape::{Deformation, Pose, RotationEstimator};
+pub use shape::{Deformation, Plasticity, Pose, RotationEstimator};
 pub use stats::{Stage, StepStats};
 pub use world::World;
+pub use world::{Bounds, Keyframe, Motion, Obstacle, Shape, WorldSettings};
 
 /// The README's Rust example, compiled and run as a doc-test.
 #[cfg(doctest)]

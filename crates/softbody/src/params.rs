@@ -310,6 +310,180 @@ pub const MAX_STEPS_PER_FRAME: ParamSpec = ParamSpec {
     thesis: "",
 };
 
+/// Gravity: the world's uniform acceleration, per component.
+pub const GRAVITY: ParamSpec = ParamSpec {
+    key: "gravity",
+    label: "Gravity",
+    unit: "world units/s²",
+    min: -1.0e5,
+    min_bound: Bound::Inclusive,
+    max: 1.0e5,
+    max_bound: Bound::Inclusive,
+    slider_max: 1000.0,
+    logarithmic: false,
+    default: 0.0,
+    effect: "Acceleration of every particle of every continuous-mode body, per component ([gx, gy] in \
+             scenes; y is up, so falling is negative y). The app's slider sets how hard bodies fall. \
+             Off in the thesis's scenes.",
+    thesis: "",
+};
+
+/// Restitution of walls and obstacles.
+pub const RESTITUTION: ParamSpec = ParamSpec {
+    key: "restitution",
+    label: "Restitution",
+    unit: "1",
+    min: 0.0,
+    min_bound: Bound::Inclusive,
+    max: 1.0,
+    max_bound: Bound::Inclusive,
+    slider_max: 1.0,
+    logarithmic: false,
+    default: 0.2,
+    effect: "How much of a particle's speed into a wall or obstacle comes back out of it: 0 stops it \
+             dead, 1 bounces it back as fast as it came. Slow contacts (resting on a floor) never \
+             bounce.",
+    thesis: "",
+};
+
+/// Friction of walls, obstacles and particle contacts.
+pub const FRICTION: ParamSpec = ParamSpec {
+    key: "friction",
+    label: "Friction",
+    unit: "1",
+    min: 0.0,
+    min_bound: Bound::Inclusive,
+    max: 1.0,
+    max_bound: Bound::Inclusive,
+    slider_max: 1.0,
+    logarithmic: false,
+    default: 0.3,
+    effect: "Coulomb friction of a contact: the sliding of a particle along a surface is cut by up to \
+             this times its push out of the surface per step. 0 is ice; 1 holds bodies on slopes.",
+    thesis: "",
+};
+
+/// Collision radius of a particle, relative to the spacing.
+pub const COLLISION_RADIUS: ParamSpec = ParamSpec {
+    key: "collision_radius",
+    label: "Collision radius",
+    unit: "× spacing",
+    min: 0.0,
+    min_bound: Bound::Exclusive,
+    max: 4.0,
+    max_bound: Bound::Inclusive,
+    slider_max: 1.0,
+    logarithmic: false,
+    default: 0.5,
+    effect: "Particles collide as discs of this radius: with walls, obstacles and other bodies' \
+             particles. 0.5 makes neighbours of a lattice just touch.",
+    thesis: "",
+};
+
+/// Substeps of a world step.
+pub const SUBSTEPS: ParamSpec = ParamSpec {
+    key: "substeps",
+    label: "Substeps",
+    unit: "steps",
+    min: 1.0,
+    min_bound: Bound::Inclusive,
+    max: 64.0,
+    max_bound: Bound::Inclusive,
+    slider_max: 16.0,
+    logarithmic: false,
+    default: 1.0,
+    effect: "Each step of a physical world is split into this many substeps of dt/substeps. More \
+             substeps let bodies move faster before the per-step travel limit (the collision radius) \
+             slows them, and make stacks stiffer. Fast kinematic obstacles add substeps of their own.",
+    thesis: "",
+};
+
+/// Collision projection passes per substep.
+pub const COLLISION_ITERATIONS: ParamSpec = ParamSpec {
+    key: "collision_iterations",
+    label: "Collision iterations",
+    unit: "passes",
+    min: 1.0,
+    min_bound: Bound::Inclusive,
+    max: 32.0,
+    max_bound: Bound::Inclusive,
+    slider_max: 8.0,
+    logarithmic: false,
+    default: 2.0,
+    effect: "Passes over the particle contacts per substep. More passes push piled-up particles \
+             apart more completely, at a cost per pass.",
+    thesis: "",
+};
+
+/// Plastic yield: the elastic strain a body takes before it starts to flow.
+pub const PLASTIC_YIELD: ParamSpec = ParamSpec {
+    key: "plasticity.yield",
+    label: "Plastic yield",
+    unit: "1 (strain)",
+    min: 0.0,
+    min_bound: Bound::Inclusive,
+    max: 10.0,
+    max_bound: Bound::Inclusive,
+    slider_max: 1.0,
+    logarithmic: false,
+    default: 0.05,
+    effect: "Müller et al. 2005's c_yield: while the body's strain ‖S − I‖ (S its stretch, free of \
+             rotation) is below this it is elastic and comes back; above it the rest shape creeps.",
+    thesis: "the thesis's elastic limit",
+};
+
+/// Plastic creep: how fast the rest shape follows a deformation past the yield.
+pub const PLASTIC_CREEP: ParamSpec = ParamSpec {
+    key: "plasticity.creep",
+    label: "Plastic creep",
+    unit: "1/s",
+    min: 0.0,
+    min_bound: Bound::Inclusive,
+    max: 1000.0,
+    max_bound: Bound::Inclusive,
+    slider_max: 20.0,
+    logarithmic: false,
+    default: 2.0,
+    effect: "Müller et al. 2005's c_creep: past the yield the plastic state moves towards the current \
+             stretch by h·creep of the way per step. 0 is perfectly elastic.",
+    thesis: "",
+};
+
+/// Plastic maximum: the largest plastic deformation.
+pub const PLASTIC_MAX: ParamSpec = ParamSpec {
+    key: "plasticity.max",
+    label: "Plastic max",
+    unit: "1 (strain)",
+    min: 0.0,
+    min_bound: Bound::Inclusive,
+    max: 10.0,
+    max_bound: Bound::Inclusive,
+    slider_max: 2.0,
+    logarithmic: false,
+    default: 0.5,
+    effect: "Müller et al. 2005's c_max: the plastic state's distance from the original shape \
+             ‖Sp − I‖ is capped here, so a body can be squashed only so far for good.",
+    thesis: "",
+};
+
+/// Half-width of a lattice region (FastLSM).
+pub const REGION_WIDTH: ParamSpec = ParamSpec {
+    key: "regions.width",
+    label: "Region half-width w",
+    unit: "lattice cells",
+    min: 1.0,
+    min_bound: Bound::Inclusive,
+    max: 5.0,
+    max_bound: Bound::Inclusive,
+    slider_max: 5.0,
+    logarithmic: false,
+    default: 1.0,
+    effect: "Each particle's region spans w lattice cells each way ((2w+1)² cells in 2D); goals \
+             average the regions' rigid fits. Small w: a floppy body that bends locally; large w: \
+             stiffer, closer to one rigid piece. The cost per step does not grow with w.",
+    thesis: "",
+};
+
 /// Every parameter, in the order a UI lists them.
 pub const PARAMS: &[&ParamSpec] = &[
     &STIFFNESS,
@@ -323,6 +497,16 @@ pub const PARAMS: &[&ParamSpec] = &[
     &REST_POSITION_TOLERANCE,
     &REST_VELOCITY_TOLERANCE,
     &MAX_STEPS_PER_FRAME,
+    &GRAVITY,
+    &RESTITUTION,
+    &FRICTION,
+    &COLLISION_RADIUS,
+    &SUBSTEPS,
+    &COLLISION_ITERATIONS,
+    &PLASTIC_YIELD,
+    &PLASTIC_CREEP,
+    &PLASTIC_MAX,
+    &REGION_WIDTH,
 ];
 
 /// Looks a parameter up by its key.

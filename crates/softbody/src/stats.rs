@@ -2,16 +2,32 @@
 
 use std::time::Instant;
 
-/// The named stages of [`Body::step`](crate::Body::step), in the order they run.
+/// The named stages of a step, in the order they run.
+///
+/// A body alone in the void in the release mode or the plain continuous mode runs only *fit*,
+/// *goals* and *integrate* ([`Body::step`](crate::Body::step)); a body in a physical world
+/// ([`World`](crate::World) with gravity, walls, obstacles or collisions, or a body with plasticity or
+/// lattice regions) runs all seven.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Stage {
+    /// External forces: gravity and the body's own acceleration are added to the velocities, which
+    /// are then capped at the per-step travel limit (see [`World`](crate::World)).
+    Forces,
+    /// Prediction: every particle moves by `h v` to a predicted position.
+    Predict,
+    /// Collisions: predicted positions are pushed out of walls, obstacles and other particles, with
+    /// restitution and friction.
+    Collide,
     /// Shape matching, part one: centre of mass, moment matrices, rotation and deformation fit.
     /// Runs every step in the continuous mode, once per release in the release mode.
     Fit,
-    /// Shape matching, part two: goal positions `g = T q + c` from the fitted pose. In the continuous
-    /// rigid and linear modes the goals are computed inside the integration pass (one pass over the
-    /// particles instead of two), and their time is counted there.
+    /// Shape matching, part two: goal positions `g = T q + c` from the fitted pose (or the average of
+    /// the lattice regions' fits). In the plain continuous rigid and linear modes the goals are
+    /// computed inside the integration pass (one pass over the particles instead of two), and their
+    /// time is counted there.
     Goals,
+    /// Plasticity: the rest shape creeps towards the current deformation past the yield limit.
+    Plasticity,
     /// Semi-implicit Euler: velocities pulled towards the goals, damped and accelerated, then
     /// positions advanced; the rest test is counted in the same pass.
     Integrate,
@@ -19,15 +35,27 @@ pub enum Stage {
 
 impl Stage {
     /// Every stage, in order.
-    pub const ALL: [Stage; 3] = [Stage::Fit, Stage::Goals, Stage::Integrate];
+    pub const ALL: [Stage; 7] = [
+        Stage::Forces,
+        Stage::Predict,
+        Stage::Collide,
+        Stage::Fit,
+        Stage::Goals,
+        Stage::Plasticity,
+        Stage::Integrate,
+    ];
     /// Number of stages.
     pub const COUNT: usize = Self::ALL.len();
 
     /// A short lower-case name.
     pub fn name(&self) -> &'static str {
         match self {
+            Stage::Forces => "forces",
+            Stage::Predict => "predict",
+            Stage::Collide => "collide",
             Stage::Fit => "fit",
             Stage::Goals => "goals",
+            Stage::Plasticity => "plasticity",
             Stage::Integrate => "integrate",
         }
     }
@@ -74,6 +102,24 @@ impl StepStats {
         self.last[stage as usize]
     }
 
+    /// Charges `seconds` to `stage` in the last step and the total (time spent outside any one
+    /// body, such as the world's collision stage).
+    pub fn charge(&mut self, stage: Stage, seconds: f64) {
+        self.last[stage as usize] += seconds;
+        self.total[stage as usize] += seconds;
+    }
+
+    /// Records `steps` steps that took `times` per stage.
+    pub(crate) fn record(&mut self, times: [f64; Stage::COUNT], particles: usize, steps: u64) {
+        let share = 1.0 / steps.max(1) as f64;
+        self.last = times.map(|t| t * share);
+        for (total, t) in self.total.iter_mut().zip(times) {
+            *total += t;
+        }
+        self.steps += steps;
+        self.particles = particles;
+    }
+
     /// Adds another body's stats of the same step (for a world of several bodies).
     pub fn merge(&mut self, other: &StepStats) {
         for i in 0..Stage::COUNT {
@@ -115,6 +161,13 @@ impl StageTimer {
         }
         stats.steps += steps;
         stats.particles = particles;
+    }
+
+    /// Adds the stage times so far to `acc` (a step whose stages run in several calls).
+    pub(crate) fn add_to(self, acc: &mut [f64; Stage::COUNT]) {
+        for (a, t) in acc.iter_mut().zip(self.last) {
+            *a += t;
+        }
     }
 
     /// Folds this step into `stats`.

@@ -14,7 +14,7 @@
 //! [`Mode::Release`]), then *integrate*, which also counts the particles not yet at rest. A step
 //! allocates nothing once the body has stepped once.
 
-use crate::body::RestShape;
+use crate::body::{Lattice, RestShape};
 use crate::dim::Dim;
 use crate::drag::Falloff;
 use crate::dynamics::{
@@ -22,10 +22,10 @@ use crate::dynamics::{
 };
 use crate::error::Error;
 use crate::kernels::MomentSums;
-use crate::params::{BETA, DAMPING, DT, STIFFNESS};
+use crate::params::{BETA, COLLISION_RADIUS, DAMPING, DT, STIFFNESS};
 use crate::shape::{
-    Deformation, FitInput, FitScratch, Moments, Pose, RotationEstimator, fit_pose,
-    fits_from_moments_alone, goal_bias, pose_from_moments, write_goals,
+    Deformation, FitInput, FitScratch, Moments, Plasticity, Pose, Regions, RotationEstimator,
+    fit_pose, fits_from_moments_alone, goal_bias, pose_from_moments, write_goals,
 };
 use crate::stats::{Stage, StageTimer, StepStats};
 
@@ -100,10 +100,35 @@ pub struct Body<D: Dim> {
     fused: Option<Moments<D>>,
     /// A particle held at a point (live dragging), see [`Body::pin`].
     pin: Option<(usize, D::Vector)>,
+    // The physical step (see `World`).
+    /// Where a blueprint body's particles sit on its grid.
+    lattice: Option<Lattice>,
+    /// Collision radius, world units.
+    collision_radius: f32,
+    self_collision: bool,
+    plasticity: Option<Plasticity>,
+    /// The plastic state `Sp` (identity when the body never yielded).
+    plastic: D::DMatrix,
+    regions: Option<Box<Regions<D>>>,
+    /// Positions at the start of the current physical step.
+    previous: Vec<D::Vector>,
+    /// Stage times of the physical step so far.
+    pending: [f64; Stage::COUNT],
+    /// Consecutive physical steps with every particle slower than the rest tolerance.
+    still: u32,
 }
 
+/// A physical body is at rest after this many steps in a row with every particle slower than the
+/// velocity tolerance (a single slow step is only the turning point of a swing).
+pub const REST_HOLD_STEPS: u32 = 8;
+
 impl<D: Dim> Body<D> {
-    pub(crate) fn from_rest(rest: RestShape<D>, spacing: f32, tolerance: RestTolerance) -> Self {
+    pub(crate) fn from_rest(
+        rest: RestShape<D>,
+        spacing: f32,
+        tolerance: RestTolerance,
+        lattice: Option<Lattice>,
+    ) -> Self {
         let n = rest.len();
         let positions: Vec<D::Vector> = (0..n).map(|i| rest.position(i)).collect();
         let pose = Pose::identity(rest.centre());
@@ -132,6 +157,15 @@ impl<D: Dim> Body<D> {
             chunk_sums: Vec::new(),
             fused: None,
             pin: None,
+            lattice,
+            collision_radius: spacing * COLLISION_RADIUS.default_f32(),
+            self_collision: false,
+            plasticity: None,
+            plastic: D::dmat_identity(),
+            regions: None,
+            previous: Vec::new(),
+            pending: [0.0; Stage::COUNT],
+            still: 0,
         }
     }
 
@@ -257,6 +291,9 @@ impl<D: Dim> Body<D> {
     /// [`Error::InvalidParameter`] for β outside [0, 1]; the body is unchanged.
     pub fn set_deformation(&mut self, deformation: Deformation) -> Result<(), Error> {
         BETA.check(f64::from(deformation.beta()))?;
+        if self.plasticity.is_some() && matches!(deformation, Deformation::Quadratic { .. }) {
+            return Err(plastic_quadratic());
+        }
         self.deformation = deformation;
         Ok(())
     }
@@ -339,6 +376,36 @@ impl<D: Dim> Body<D> {
         Ok(())
     }
 
+    /// Replaces the current velocities (world units per second), keeping positions. A body at rest
+    /// starts moving.
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`] or [`Error::InvalidValue`] (a non-finite velocity, named by
+    /// index); the body is unchanged.
+    pub fn set_velocities(&mut self, velocities: &[D::Vector]) -> Result<(), Error> {
+        if velocities.len() != self.len() {
+            return Err(Error::LengthMismatch {
+                what: "velocities".into(),
+                expected: self.len(),
+                got: velocities.len(),
+            });
+        }
+        if let Some(i) = velocities.iter().position(|&p| !D::is_finite(p)) {
+            return Err(Error::InvalidValue {
+                what: "velocities".into(),
+                index: i,
+                message: "not a finite velocity".into(),
+            });
+        }
+        self.velocities.copy_from_slice(velocities);
+        self.fused = None;
+        self.still = 0;
+        if self.state != BodyState::Deforming {
+            self.state = BodyState::Moving;
+        }
+        Ok(())
+    }
+
     /// Puts every particle back at its rest position with zero velocity: the body as built.
     pub fn reset(&mut self) {
         for (i, p) in self.positions.iter_mut().enumerate() {
@@ -349,6 +416,8 @@ impl<D: Dim> Body<D> {
         self.pose = Pose::identity(self.rest.centre());
         self.goal_bias = D::zero();
         self.fused = None;
+        self.plastic = D::dmat_identity();
+        self.still = 0;
         self.state = BodyState::AtRest { step: self.steps };
     }
 
@@ -473,6 +542,7 @@ impl<D: Dim> Body<D> {
             deformation: self.deformation,
             previous: &self.pose,
             pinned: self.pin.map(|(i, _)| i),
+            plastic: self.plasticity.map(|_| self.plastic),
         };
         match moments {
             Some(moments) => pose_from_moments(moments, &input, &mut self.scratch),
@@ -509,6 +579,13 @@ impl<D: Dim> Body<D> {
         if !active {
             let n = self.len();
             timer.finish(&mut self.stats, n);
+            return Ok(());
+        }
+        if self.mode == Mode::Continuous && self.needs_physical_step() {
+            self.steps -= 1;
+            let _ = timer;
+            self.begin_physical(h, D::zero(), None);
+            self.finish_physical(h, None, true);
             return Ok(());
         }
         let moving = match self.mode {
@@ -711,6 +788,30 @@ impl<D: Dim> Body<D> {
             + self.chunk_masks.capacity() * 8
             + self.chunk_sums.capacity() * std::mem::size_of::<(u64, MomentSums)>()
             + self.rest.heap_bytes()
+            + self.previous.capacity() * v
+            + self.lattice.as_ref().map_or(0, Lattice::heap_bytes)
+            + self.regions.as_ref().map_or(0, |r| r.heap_bytes())
+    }
+}
+
+/// Positions, start-of-step positions, rest offsets and masses, for the collision stage.
+pub(crate) type RestView<'a, D> = (
+    &'a [<D as Dim>::Vector],
+    &'a [<D as Dim>::Vector],
+    &'a [<D as Dim>::Vector],
+    Option<&'a [f32]>,
+);
+
+/// Pushes positions (with their start-of-step positions and a radius) out of walls and obstacles.
+pub(crate) type Clamp<'a, D> =
+    dyn Fn(&mut [<D as Dim>::Vector], &[<D as Dim>::Vector], f32) + Sync + 'a;
+
+fn plastic_quadratic() -> Error {
+    Error::InvalidValue {
+        what: "plasticity".into(),
+        index: 0,
+        message: "plasticity works with the rigid and linear deformation modes, not quadratic"
+            .into(),
     }
 }
 
@@ -724,5 +825,273 @@ fn check_finite<D: Dim>(v: D::Vector, what: &str) -> Result<(), Error> {
             index: 0,
             message: "not a finite vector".into(),
         })
+    }
+}
+
+/// The physical step: collisions, plasticity and lattice regions.
+///
+/// A body in a [`World`](crate::World) with gravity, walls, obstacles or particle collisions, or a
+/// body with plasticity or regions, steps in the continuous mode through all the stages of
+/// [`Stage`], position-based:
+///
+/// ```text
+/// forces      v ← v + h (g + a), capped at the travel limit
+/// predict     x₀ ← x,  x ← x + h v
+/// collide     x pushed out of walls, obstacles, other particles (world)
+/// fit, goals  the pose (or the regions' fits) of the predicted x, goals g
+/// plasticity  the plastic state creeps (past the yield)
+/// integrate   x ← x + α (g − x), pushed out of walls and obstacles again,
+///             v ← (1 − δ)(x − x₀)/h (taken as v + (x − x̂)/h from the prediction x̂)
+/// ```
+///
+/// With no collisions this is the semi-implicit Euler step of [`Body::step`] with the goals taken
+/// at the predicted rather than the current positions, which is as stable and lets contacts act
+/// before the shape springs back. The release mode never takes it.
+impl<D: Dim> Body<D> {
+    /// The lattice of a blueprint body (`None` for a point set).
+    pub fn lattice(&self) -> Option<&Lattice> {
+        self.lattice.as_ref()
+    }
+
+    /// Collision radius, world units: particles collide as discs (balls) of this radius.
+    pub fn collision_radius(&self) -> f32 {
+        self.collision_radius
+    }
+
+    /// Sets the collision radius in world units (the scene format gives it in spacings,
+    /// [`COLLISION_RADIUS`]).
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] unless positive, finite and at most [`COLLISION_RADIUS`]'s maximum
+    /// times the spacing.
+    pub fn set_collision_radius(&mut self, radius: f32) -> Result<(), Error> {
+        let max = self.spacing * COLLISION_RADIUS.max as f32;
+        if !(radius.is_finite() && radius > 0.0 && radius <= max) {
+            return Err(Error::InvalidValue {
+                what: "collision_radius".into(),
+                index: 0,
+                message: format!("{radius} is not a radius in (0, {max}] world units"),
+            });
+        }
+        self.collision_radius = radius;
+        Ok(())
+    }
+
+    /// Whether the body's particles collide with each other (parts folding onto other parts).
+    pub fn self_collision(&self) -> bool {
+        self.self_collision
+    }
+
+    /// Turns collisions of the body with itself on or off (off by default: a solid lattice is held
+    /// by shape matching). Pairs that are neighbours in the rest shape never collide.
+    pub fn set_self_collision(&mut self, on: bool) {
+        self.self_collision = on;
+    }
+
+    /// The plasticity constants, if the body is plastic.
+    pub fn plasticity(&self) -> Option<Plasticity> {
+        self.plasticity
+    }
+
+    /// Makes the body plastic (`Some`) or purely elastic (`None`). Turning plasticity off forgets
+    /// the plastic state: the body springs back to its original shape.
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] in the quadratic deformation mode; the constants' own errors.
+    pub fn set_plasticity(&mut self, plasticity: Option<Plasticity>) -> Result<(), Error> {
+        if let Some(p) = plasticity {
+            Plasticity::new(p.yield_strain, p.creep, p.max)?;
+            if matches!(self.deformation, Deformation::Quadratic { .. }) {
+                return Err(plastic_quadratic());
+            }
+        } else {
+            self.plastic = D::dmat_identity();
+        }
+        self.plasticity = plasticity;
+        Ok(())
+    }
+
+    /// The plastic state `Sp`: the rest shape is `Sp q`. The identity for an elastic body.
+    pub fn plastic_deformation(&self) -> D::DMatrix {
+        self.plastic
+    }
+
+    /// The half-width of the body's lattice regions, if it has them.
+    pub fn region_width(&self) -> Option<usize> {
+        self.regions.as_ref().map(|r| r.width())
+    }
+
+    /// Whether the regions are lattice boxes summed separably (`Some(true)`), overlapping clusters
+    /// (`Some(false)`, a point-set body) or absent.
+    pub fn regions_on_lattice(&self) -> Option<bool> {
+        self.regions.as_ref().map(|r| r.is_lattice())
+    }
+
+    /// Number of regions (one per particle on a lattice).
+    pub fn region_count(&self) -> usize {
+        self.regions.as_ref().map_or(0, |r| r.count())
+    }
+
+    /// Gives the body lattice regions of half-width `width` ([`REGION_WIDTH`](crate::params::REGION_WIDTH);
+    /// FastLSM), or takes them away (`None`). A blueprint body uses its lattice; a point set gets
+    /// overlapping clusters. With regions, the continuous mode's goals are the mean of the regions'
+    /// rigid fits (the deformation mode then only shapes the body-wide [`Body::pose`]).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a width outside 1…5 or one that spans the whole body; the
+    /// body is unchanged.
+    pub fn set_regions(&mut self, width: Option<usize>) -> Result<(), Error> {
+        self.regions = match width {
+            None => None,
+            Some(w) => Some(Box::new(match &self.lattice {
+                Some(l) => Regions::on_lattice(&self.rest, l, w)?,
+                None => Regions::clusters(&self.rest, self.spacing, w)?,
+            })),
+        };
+        self.fused = None;
+        Ok(())
+    }
+
+    /// Whether a continuous step must take the physical path even alone in the void.
+    pub fn needs_physical_step(&self) -> bool {
+        self.plasticity.is_some() || self.regions.is_some()
+    }
+
+    /// Stages *forces* and *predict* of a physical step of `h`: gravity and the body's acceleration,
+    /// the travel limit (`travel` world units per step), the predicted positions.
+    pub(crate) fn begin_physical(&mut self, h: f32, gravity: D::Vector, travel: Option<f32>) {
+        let mut timer = StageTimer::start();
+        self.fused = None;
+        let dv = (gravity + self.acceleration) * h;
+        let cap2 = travel.map(|t| (t / h) * (t / h));
+        for v in &mut self.velocities {
+            *v += dv;
+            if let Some(c2) = cap2 {
+                let l2 = D::length_squared(*v);
+                if l2 > c2 {
+                    *v = *v * (c2 / l2).sqrt();
+                }
+            }
+        }
+        timer.end(Stage::Forces);
+        self.previous.clear();
+        self.previous.extend_from_slice(&self.positions);
+        for (x, &v) in self.positions.iter_mut().zip(&self.velocities) {
+            *x += v * h;
+        }
+        timer.end(Stage::Predict);
+        timer.add_to(&mut self.pending);
+    }
+
+    /// The predicted positions and where the step started, for the collision stage.
+    pub(crate) fn collision_view(&mut self) -> (&mut [D::Vector], &[D::Vector]) {
+        (&mut self.positions, &self.previous)
+    }
+
+    /// The rest offsets and masses, for the collision stage.
+    pub(crate) fn rest_view(&self) -> RestView<'_, D> {
+        (
+            &self.positions,
+            &self.previous,
+            self.rest.offsets(),
+            self.rest.masses(),
+        )
+    }
+
+    /// Writes gathered particle positions back (the particle collision stage).
+    pub(crate) fn positions_mut(&mut self) -> &mut [D::Vector] {
+        &mut self.positions
+    }
+
+    /// Stages *fit*, *goals*, *plasticity* and *integrate* of a physical step:
+    /// [`Body::pull_to_goals`] then [`Body::end_physical`].
+    pub(crate) fn finish_physical(
+        &mut self,
+        h: f32,
+        clamp: Option<&Clamp<'_, D>>,
+        count_step: bool,
+    ) {
+        self.pull_to_goals(h);
+        self.end_physical(h, clamp, count_step);
+    }
+
+    /// Stages *fit*, *goals*, *plasticity*, and the first half of *integrate*: the predicted
+    /// positions are pulled towards the goals, `x ← x + α (g − x)`.
+    pub(crate) fn pull_to_goals(&mut self, h: f32) {
+        let mut timer = StageTimer::start();
+        self.pose = self.fit_from(None);
+        timer.end(Stage::Fit);
+        let bias = match self.regions.as_mut() {
+            Some(regions) => regions.write_goals(
+                &self.positions,
+                &self.rest,
+                self.plasticity.map(|_| self.plastic),
+                D::narrow(self.pose.centre),
+                &mut self.goals,
+            ),
+            None => write_goals(&self.pose, &self.rest, &mut self.goals, &mut self.scratch),
+        };
+        self.goal_bias = bias;
+        timer.end(Stage::Goals);
+        if let (Some(p), Some(elastic)) = (self.plasticity, self.scratch.elastic) {
+            self.plastic = p.update::<D>(
+                self.plastic,
+                elastic,
+                D::rotation_matrix(self.pose.rotation),
+                h,
+            );
+        }
+        timer.end(Stage::Plasticity);
+        let alpha = self.stiffness;
+        for (x, &g) in self.positions.iter_mut().zip(&self.goals) {
+            *x += (g + bias - *x) * alpha;
+        }
+        timer.end(Stage::Integrate);
+        timer.add_to(&mut self.pending);
+    }
+
+    /// The second half of *integrate*: `clamp` pushes the positions out of walls and obstacles
+    /// again, then velocities follow from the positions and the rest test runs. `count_step` is
+    /// false for all but the last substep of a world step.
+    pub(crate) fn end_physical(&mut self, h: f32, clamp: Option<&Clamp<'_, D>>, count_step: bool) {
+        let mut timer = StageTimer::start();
+        if let Some(clamp) = clamp {
+            clamp(&mut self.positions, &self.previous, self.collision_radius);
+        }
+        // v ← (1 − δ)(v + (x − x̂)/h), x̂ = x₀ + h v the prediction: the same as (x − x₀)/h, but
+        // from the small correction rather than the difference of two large coordinates, so a
+        // velocity far below an f32 step of the positions still decays.
+        let keep = 1.0 - self.damping;
+        let inv_h = 1.0 / h;
+        let tol2 = self.tolerance.velocity * self.tolerance.velocity;
+        let mut moving = false;
+        for ((v, &x), &x0) in self
+            .velocities
+            .iter_mut()
+            .zip(&self.positions)
+            .zip(&self.previous)
+        {
+            let predicted = x0 + *v * h;
+            *v = (*v + (x - predicted) * inv_h) * keep;
+            moving |= D::length_squared(*v) > tol2;
+        }
+        self.apply_pin();
+        timer.end(Stage::Integrate);
+        timer.add_to(&mut self.pending);
+        if !count_step {
+            return;
+        }
+        self.steps += 1;
+        self.still = if moving { 0 } else { self.still + 1 };
+        self.state = match self.state {
+            BodyState::AtRest { step } if self.still >= REST_HOLD_STEPS => {
+                BodyState::AtRest { step }
+            }
+            _ if self.still >= REST_HOLD_STEPS => BodyState::AtRest { step: self.steps },
+            _ => BodyState::Moving,
+        };
+        let n = self.len();
+        let pending = std::mem::take(&mut self.pending);
+        self.stats.record(pending, n, 1);
     }
 }

@@ -1,6 +1,6 @@
 //! Building bodies from blueprints or point sets.
 
-use crate::body::{Blueprint, Body, Builtin, MAX_PARTICLES, RestShape};
+use crate::body::{Blueprint, Body, Builtin, Lattice, MAX_PARTICLES, RestShape};
 use crate::dim::{Dim, Dim2};
 use crate::dynamics::{Mode, RestTolerance};
 use crate::error::Error;
@@ -36,8 +36,9 @@ pub struct BodyBuilder<D: Dim> {
 
 #[derive(Clone, Debug)]
 enum Source<D: Dim> {
-    /// Grid points around the grid centre, scaled by the spacing at build time.
-    Grid(Vec<[f32; 2]>),
+    /// Grid points around the grid centre, scaled by the spacing at build time, and the lattice
+    /// they sit on.
+    Grid(Vec<[f32; 2]>, Lattice),
     /// Explicit rest positions in world units.
     Points(Vec<D::Vector>),
 }
@@ -46,7 +47,20 @@ impl BodyBuilder<Dim2> {
     /// A 2D body from a blueprint: one particle per set cell, `spacing` apart, rows going down the
     /// screen (world y up; see [`Blueprint::points`]).
     pub fn blueprint(blueprint: &Blueprint) -> Self {
-        Self::with_source(Source::Grid(blueprint.points(1.0)))
+        let (w, h) = (blueprint.width(), blueprint.height());
+        let mut cells = Vec::with_capacity(blueprint.particle_count());
+        for r in 0..h {
+            for c in 0..w {
+                if blueprint.get(r, c) {
+                    // Lattice y goes up the page like world y: row 0 is the top row.
+                    cells.push(((h - 1 - r) * w + c) as u32);
+                }
+            }
+        }
+        Self::with_source(Source::Grid(
+            blueprint.points(1.0),
+            Lattice::new([w, h, 1], cells),
+        ))
     }
 
     /// A 2D body from a built-in blueprint.
@@ -143,17 +157,21 @@ impl<D: Dim> BodyBuilder<D> {
     /// [`Error::TooLarge`] past [`MAX_PARTICLES`], or the errors of [`RestShape::new`].
     pub fn build(self) -> Result<Body<D>, Error> {
         let spacing = SPACING.check(f64::from(self.spacing))?;
-        let is_grid = matches!(self.source, Source::Grid(_));
+        let is_grid = matches!(self.source, Source::Grid(..));
+        let mut lattice = None;
         let mut positions: Vec<D::Vector> = match self.source {
-            Source::Grid(points) => points
-                .iter()
-                .map(|p| {
-                    let mut c = [0.0f32; 3];
-                    c[0] = p[0] * spacing;
-                    c[1] = p[1] * spacing;
-                    D::from_slice(&c)
-                })
-                .collect(),
+            Source::Grid(points, l) => {
+                lattice = Some(l);
+                points
+                    .iter()
+                    .map(|p| {
+                        let mut c = [0.0f32; 3];
+                        c[0] = p[0] * spacing;
+                        c[1] = p[1] * spacing;
+                        D::from_slice(&c)
+                    })
+                    .collect()
+            }
             Source::Points(points) => points,
         };
         if positions.is_empty() {
@@ -192,7 +210,7 @@ impl<D: Dim> BodyBuilder<D> {
         let tolerance = self
             .tolerance
             .unwrap_or_else(|| RestTolerance::for_spacing(spacing));
-        let mut body = Body::from_rest(rest, spacing, tolerance);
+        let mut body = Body::from_rest(rest, spacing, tolerance, lattice);
         body.set_stiffness(self.stiffness)?;
         body.set_damping(self.damping)?;
         body.set_deformation(self.deformation)?;

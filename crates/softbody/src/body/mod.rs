@@ -4,10 +4,13 @@ mod blueprint;
 mod body;
 mod body_builder;
 mod builtin;
+mod lattice;
 mod rest_shape;
 
 pub use blueprint::{Blueprint, MAX_BLUEPRINT_BYTES, MAX_BLUEPRINT_SIDE, MAX_PARTICLES};
-pub use body::{Body, BodyState};
+pub(crate) use body::Clamp;
+pub use body::{Body, BodyState, REST_HOLD_STEPS};
 pub use body_builder::BodyBuilder;
 pub use builtin::{BUILTIN_NAMES, Builtin};
+pub use lattice::Lattice;
 pub use rest_shape::RestShape;

@@ -82,6 +82,16 @@ impl Dim for Dim2 {
     fn determinant(m: DMat2) -> f64 {
         m.determinant()
     }
+    fn dmat_transpose(m: DMat2) -> DMat2 {
+        m.transpose()
+    }
+    fn dmat_inverse_unchecked(m: DMat2) -> DMat2 {
+        m.inverse()
+    }
+    fn rotation_z(angle: f32) -> (Mat2, Mat2) {
+        let r = Mat2::from_angle(angle);
+        (r, r.transpose())
+    }
 
     fn optimal_rotation(apq: DMat2, previous: f32) -> f32 {
         // With p = x − c, Apq = Σ m p qᵀ. The best angle θ maximises Σ m p·(R q), which is

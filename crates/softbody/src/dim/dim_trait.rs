@@ -114,6 +114,44 @@ pub trait Dim: Copy + Clone + Debug + Default + PartialEq + Send + Sync + 'stati
     fn outer(a: Self::DVector, b: Self::DVector) -> Self::DMatrix;
     /// The determinant.
     fn determinant(m: Self::DMatrix) -> f64;
+    /// The transpose.
+    fn dmat_transpose(m: Self::DMatrix) -> Self::DMatrix;
+    /// The inverse, or `None` when the matrix is singular or not finite.
+    fn dmat_inverse(m: Self::DMatrix) -> Option<Self::DMatrix> {
+        let det = Self::determinant(m);
+        if !det.is_finite() || det.abs() < 1e-300 {
+            return None;
+        }
+        let inv = Self::dmat_inverse_unchecked(m);
+        (0..Self::N)
+            .all(|r| (0..Self::N).all(|c| Self::dmat_get(inv, r, c).is_finite()))
+            .then_some(inv)
+    }
+    /// The inverse of a matrix known to be invertible.
+    fn dmat_inverse_unchecked(m: Self::DMatrix) -> Self::DMatrix;
+    /// The largest absolute entry (a cheap matrix norm).
+    fn dmat_max_abs(m: Self::DMatrix) -> f64 {
+        let mut a = 0.0f64;
+        for r in 0..Self::N {
+            for c in 0..Self::N {
+                a = a.max(Self::dmat_get(m, r, c).abs());
+            }
+        }
+        a
+    }
+    /// The Frobenius norm.
+    fn dmat_norm(m: Self::DMatrix) -> f64 {
+        let mut a = 0.0f64;
+        for r in 0..Self::N {
+            for c in 0..Self::N {
+                a += Self::dmat_get(m, r, c).powi(2);
+            }
+        }
+        a.sqrt()
+    }
+    /// The rotation by `angle` radians about the z axis (the plane's only rotation in 2D; in 3D the
+    /// turn of an obstacle about the axis out of the screen), as an f32 matrix and its transpose.
+    fn rotation_z(angle: f32) -> (Self::Matrix, Self::Matrix);
 
     /// The least-squares rotation of the moment matrix `Apq = Σ m (x − c) qᵀ`: the rotation `R`
     /// minimising `Σ m |R q − (x − c)|²`.

@@ -40,12 +40,27 @@ impl<D: Dim> Moments<D> {
 }
 
 /// Reusable buffers for the per-chunk partial sums of a fit, so that a step allocates nothing.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub(crate) struct FitScratch<D: Dim> {
     moments: Vec<Moments<D>>,
     rotations: Vec<D::RotationSum>,
     quadratic: Vec<SmallMatrix>,
     goal_sums: Vec<D::DVector>,
+    /// The last fit's elastic deformation `A'` relative to the plastic rest shape (only fits with a
+    /// plastic state set it).
+    pub(crate) elastic: Option<D::DMatrix>,
+}
+
+impl<D: Dim> Default for FitScratch<D> {
+    fn default() -> Self {
+        Self {
+            moments: Vec::new(),
+            rotations: Vec::new(),
+            quadratic: Vec::new(),
+            goal_sums: Vec::new(),
+            elastic: None,
+        }
+    }
 }
 
 /// What a fit looks at.
@@ -63,6 +78,9 @@ pub(crate) struct FitInput<'a, D: Dim> {
     pub previous: &'a Pose<D>,
     /// A particle held by [`Body::pin`](crate::Body::pin), which weighs more in the fit.
     pub pinned: Option<usize>,
+    /// The plastic state `Sp` (see [`super::plasticity`]): the rest shape is `Sp q`. `None` for a
+    /// body without plasticity.
+    pub plastic: Option<D::DMatrix>,
 }
 
 /// Fits the pose of the particles to the rest shape. The result is always finite when the positions
@@ -162,6 +180,7 @@ pub(crate) fn pose_from_moments<D: Dim>(
         deformation,
         previous,
         pinned,
+        plastic,
     } = *input;
     let n = positions.len();
     let offsets = rest.offsets();
@@ -182,6 +201,13 @@ pub(crate) fn pose_from_moments<D: Dim>(
     let relative_centre = total.mx * (1.0 / total.mass);
     let centre = reference + relative_centre;
     let apq = total.mxq - D::outer(relative_centre, sum_mq);
+    // With a plastic state the rest shape is q' = Sp q: Apq' = Apq Spᵀ, A' = Apq Aqq⁻¹ Sp⁻¹.
+    let plastic = plastic.and_then(|sp| D::dmat_inverse(sp).map(|inv| (sp, inv)));
+    let (apq, deformation_of) = match plastic {
+        Some((sp, sp_inv)) => (apq * D::dmat_transpose(sp), apq * rest.aqq_inv() * sp_inv),
+        None => (apq, apq * rest.aqq_inv()),
+    };
+    scratch.elastic = plastic.map(|_| deformation_of);
 
     let weight = |i: usize| masses.map_or(1.0, |m| f64::from(m[i]));
     let rotation = match estimator {
@@ -191,7 +217,9 @@ pub(crate) fn pose_from_moments<D: Dim>(
                 let mut sum = D::RotationSum::default();
                 for i in s..e {
                     let p = D::widen(positions[i]) - centre;
-                    if let Some(r) = D::arc_rotation(D::widen(offsets[i]), p, weight(i)) {
+                    let q = D::widen(offsets[i]);
+                    let q = plastic.map_or(q, |(sp, _)| sp * q);
+                    if let Some(r) = D::arc_rotation(q, p, weight(i)) {
                         sum += r;
                     }
                 }
@@ -214,8 +242,7 @@ pub(crate) fn pose_from_moments<D: Dim>(
             quadratic: None,
         },
         Deformation::Linear { beta } => {
-            let a = apq * rest.aqq_inv();
-            let a = volume_preserving::<D>(a).unwrap_or(r);
+            let a = volume_preserving::<D>(deformation_of).unwrap_or(r);
             let beta = f64::from(beta);
             Pose {
                 centre,
@@ -265,6 +292,10 @@ pub(crate) fn pose_from_moments<D: Dim>(
             }
         }
     };
+    if let Some((sp, _)) = plastic {
+        // Goals are T' (Sp q) + c.
+        pose.linear = pose.linear * sp;
+    }
     if pinned.is_some() {
         // With the pin's weight the rest offsets are centred on the weighted rest centre
         // q̄ = Σ w q / Σ w, not on the plain one: goals are T (q − q̄) + c, i.e. the centre moves by

@@ -2,7 +2,9 @@
 
 mod deformation;
 mod fit;
+mod plasticity;
 mod pose;
+mod regions;
 mod rotation_estimator;
 
 pub use deformation::Deformation;
@@ -11,5 +13,7 @@ pub(crate) use fit::{
     FitInput, FitScratch, Moments, fit_pose, fits_from_moments_alone, goal_bias, pose_from_moments,
     write_goals,
 };
+pub use plasticity::Plasticity;
 pub use pose::Pose;
+pub(crate) use regions::Regions;
 pub use rotation_estimator::RotationEstimator;

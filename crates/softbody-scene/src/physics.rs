@@ -1,0 +1,294 @@
+//! The physical parts of a scene: the world's settings, obstacles, and each body's collision,
+//! plasticity and region settings.
+
+use glam::Vec2;
+use softbody::params::{
+    COLLISION_ITERATIONS, COLLISION_RADIUS, FRICTION, GRAVITY, PLASTIC_CREEP, PLASTIC_MAX,
+    PLASTIC_YIELD, REGION_WIDTH, RESTITUTION, SUBSTEPS,
+};
+use softbody::world::{Bounds, Keyframe, Motion, Obstacle, Shape, WorldSettings};
+use softbody::{Body, Dim2, Error, Plasticity};
+
+use crate::error::SceneError;
+use crate::scene::{core, to_point};
+use crate::spec::{BodySpec, MotionSpec, ObstacleSpec, SceneSpec, ShapeSpec};
+
+/// True when the scene asks for anything that only the continuous mode does.
+pub(crate) fn physical_field(spec: &SceneSpec) -> Option<String> {
+    let scene = [
+        ("gravity", spec.gravity.is_some()),
+        ("bounds", spec.bounds.is_some()),
+        ("obstacles", !spec.obstacles.is_empty()),
+        (
+            "particle_collisions",
+            spec.particle_collisions == Some(true),
+        ),
+    ];
+    if let Some((field, _)) = scene.iter().find(|(_, on)| *on) {
+        return Some((*field).to_string());
+    }
+    spec.bodies.iter().enumerate().find_map(|(i, b)| {
+        if b.plasticity.is_some() {
+            Some(format!("bodies[{i}].plasticity"))
+        } else if b.regions.is_some() {
+            Some(format!("bodies[{i}].regions"))
+        } else {
+            None
+        }
+    })
+}
+
+/// The world's settings from the scene.
+pub(crate) fn world_settings(spec: &SceneSpec) -> Result<WorldSettings<Dim2>, SceneError> {
+    let mut s = WorldSettings::<Dim2>::default();
+    if let Some(g) = spec.gravity {
+        let mut v = [0.0f32; 2];
+        for (k, c) in g.iter().enumerate() {
+            v[k] = GRAVITY
+                .check(*c)
+                .map_err(|e| core(format!("gravity[{k}]"), e))?;
+        }
+        s.gravity = Vec2::from(v);
+    }
+    if let Some(b) = &spec.bounds {
+        let min = to_point(&b.min, "bounds.min")?;
+        let max = to_point(&b.max, "bounds.max")?;
+        s.bounds = Some(Bounds::new(min, max).map_err(|e| located(e, "bounds"))?);
+    }
+    if let Some(r) = spec.restitution {
+        s.restitution = RESTITUTION.check(r).map_err(|e| core("restitution", e))?;
+    }
+    if let Some(f) = spec.friction {
+        s.friction = FRICTION.check(f).map_err(|e| core("friction", e))?;
+    }
+    if let Some(n) = spec.substeps {
+        s.substeps = SUBSTEPS.check(n as f64).map_err(|e| core("substeps", e))? as u32;
+    }
+    if let Some(n) = spec.collision_iterations {
+        s.collision_iterations = COLLISION_ITERATIONS
+            .check(n as f64)
+            .map_err(|e| core("collision_iterations", e))? as u32;
+    }
+    s.particle_collisions = spec.particle_collisions.unwrap_or(false);
+    Ok(s)
+}
+
+/// An error from the core whose `what` is a field under `at` (`shape.radius` → `at.shape.radius`).
+fn located(e: Error, at: &str) -> SceneError {
+    match &e {
+        Error::InvalidValue {
+            what,
+            index,
+            message,
+        } => {
+            let field = what.rsplit('.').next().unwrap_or(what);
+            let list = what.ends_with("vertices")
+                || what.ends_with("keys")
+                || what.ends_with("half_extents")
+                || what.ends_with("min")
+                || what.ends_with("max");
+            let place = if list {
+                format!("{at}.{field}[{index}]")
+            } else {
+                format!("{at}.{field}")
+            };
+            SceneError::at(place, message.clone())
+        }
+        _ => core(at, e),
+    }
+}
+
+/// A required finite number (ranges are the core's to check).
+fn number(v: Option<f64>, at: &str, what: &str) -> Result<f32, SceneError> {
+    let v = v.ok_or_else(|| SceneError::at(at, format!("a {what} needs this field")))?;
+    if v.is_finite() {
+        Ok(v as f32)
+    } else {
+        Err(SceneError::at(at, format!("{v} is not a finite number")))
+    }
+}
+
+fn shape(spec: &ShapeSpec, at: &str) -> Result<Shape<Dim2>, SceneError> {
+    let allowed: &[&str] = match spec.kind.as_str() {
+        "circle" => &["radius"],
+        "box" => &["half_extents"],
+        "capsule" => &["half_length", "radius"],
+        "polygon" => &["vertices"],
+        other => {
+            return Err(SceneError::at(
+                format!("{at}.type"),
+                format!("unknown shape {other:?} (known: circle, box, capsule, polygon)"),
+            ));
+        }
+    };
+    for (field, given) in [
+        ("radius", spec.radius.is_some()),
+        ("half_extents", spec.half_extents.is_some()),
+        ("half_length", spec.half_length.is_some()),
+        ("vertices", spec.vertices.is_some()),
+    ] {
+        if given && !allowed.contains(&field) {
+            return Err(SceneError::at(
+                format!("{at}.{field}"),
+                format!("a {} has no `{field}`", spec.kind),
+            ));
+        }
+    }
+    let s = match spec.kind.as_str() {
+        "circle" => Shape::ball(number(spec.radius, &format!("{at}.radius"), "circle")?),
+        "box" => {
+            let h = spec.half_extents.ok_or_else(|| {
+                SceneError::at(format!("{at}.half_extents"), "a box needs this field")
+            })?;
+            Shape::cuboid(Vec2::new(h[0] as f32, h[1] as f32))
+        }
+        "capsule" => Shape::capsule(
+            number(spec.half_length, &format!("{at}.half_length"), "capsule")?,
+            number(spec.radius, &format!("{at}.radius"), "capsule")?,
+        ),
+        _ => {
+            let v = spec.vertices.as_ref().ok_or_else(|| {
+                SceneError::at(format!("{at}.vertices"), "a polygon needs this field")
+            })?;
+            let mut points = Vec::with_capacity(v.len());
+            for (i, p) in v.iter().enumerate() {
+                points.push(to_point(p, &format!("{at}.vertices[{i}]"))?);
+            }
+            Shape::convex_polygon(points)
+        }
+    };
+    s.map_err(|e| located(e, at))
+}
+
+fn motion(spec: &MotionSpec, at: &str) -> Result<Motion<Dim2>, SceneError> {
+    let allowed: &[&str] = match spec.kind.as_str() {
+        "line" => &["to", "period"],
+        "circle" => &["centre", "period"],
+        "keyframes" => &["keys", "repeat"],
+        other => {
+            return Err(SceneError::at(
+                format!("{at}.type"),
+                format!("unknown motion {other:?} (known: line, circle, keyframes)"),
+            ));
+        }
+    };
+    for (field, given) in [
+        ("to", spec.to.is_some()),
+        ("centre", spec.centre.is_some()),
+        ("period", spec.period.is_some()),
+        ("keys", spec.keys.is_some()),
+        ("repeat", spec.repeat.is_some()),
+    ] {
+        if given && !allowed.contains(&field) {
+            return Err(SceneError::at(
+                format!("{at}.{field}"),
+                format!("a {} motion has no `{field}`", spec.kind),
+            ));
+        }
+    }
+    let need = |v: Option<[f64; 2]>, field: &str| {
+        v.ok_or_else(|| SceneError::at(format!("{at}.{field}"), "this motion needs this field"))
+            .and_then(|p| to_point(&p, &format!("{at}.{field}")))
+    };
+    let period = || number(spec.period, &format!("{at}.period"), "motion");
+    let m = match spec.kind.as_str() {
+        "line" => Motion::Line {
+            to: need(spec.to, "to")?,
+            period: period()?,
+        },
+        "circle" => Motion::Circle {
+            centre: need(spec.centre, "centre")?,
+            period: period()?,
+        },
+        _ => {
+            let keys = spec
+                .keys
+                .as_ref()
+                .ok_or_else(|| SceneError::at(format!("{at}.keys"), "keyframes need `keys`"))?;
+            let mut out = Vec::with_capacity(keys.len());
+            for (i, k) in keys.iter().enumerate() {
+                let here = format!("{at}.keys[{i}]");
+                out.push(Keyframe {
+                    time: number(Some(k.time), &format!("{here}.time"), "key")?,
+                    position: to_point(&k.position, &format!("{here}.position"))?,
+                    angle: number(
+                        Some(k.angle.unwrap_or(0.0)),
+                        &format!("{here}.angle"),
+                        "key",
+                    )?,
+                });
+            }
+            Motion::Keyframes {
+                keys: out,
+                repeat: spec.repeat.unwrap_or(false),
+            }
+        }
+    };
+    m.validate().map_err(|e| located(e, at))?;
+    Ok(m)
+}
+
+/// One obstacle from the scene.
+pub(crate) fn obstacle(spec: &ObstacleSpec, at: &str) -> Result<Obstacle<Dim2>, SceneError> {
+    let shape = shape(&spec.shape, &format!("{at}.shape"))?;
+    let position = to_point(
+        &spec.position.unwrap_or([0.0, 0.0]),
+        &format!("{at}.position"),
+    )?;
+    let mut o = Obstacle::new(shape, position).map_err(|e| located(e, at))?;
+    if let Some(a) = spec.angle {
+        o = o
+            .with_angle(number(Some(a), &format!("{at}.angle"), "obstacle")?)
+            .map_err(|e| located(e, at))?;
+    }
+    if let Some(m) = &spec.motion {
+        let m = motion(m, &format!("{at}.motion"))?;
+        o = o.with_motion(m).map_err(|e| located(e, at))?;
+    }
+    Ok(o)
+}
+
+/// A body's collision, plasticity and region settings, and its initial velocity.
+pub(crate) fn body_physics(
+    body: &mut Body<Dim2>,
+    spec: &BodySpec,
+    at: &str,
+) -> Result<(), SceneError> {
+    if let Some(r) = spec.collision_radius {
+        let r = COLLISION_RADIUS
+            .check(r)
+            .map_err(|e| core(format!("{at}.collision_radius"), e))?;
+        body.set_collision_radius(r * body.spacing())
+            .map_err(|e| core(format!("{at}.collision_radius"), e))?;
+    }
+    body.set_self_collision(spec.self_collision.unwrap_or(false));
+    if let Some(p) = &spec.plasticity {
+        let here = format!("{at}.plasticity");
+        let yield_strain = PLASTIC_YIELD
+            .check(p.yield_strain.unwrap_or(PLASTIC_YIELD.default))
+            .map_err(|e| core(format!("{here}.yield"), e))?;
+        let creep = PLASTIC_CREEP
+            .check(p.creep.unwrap_or(PLASTIC_CREEP.default))
+            .map_err(|e| core(format!("{here}.creep"), e))?;
+        let max = PLASTIC_MAX
+            .check(p.max.unwrap_or(PLASTIC_MAX.default))
+            .map_err(|e| core(format!("{here}.max"), e))?;
+        let plasticity = Plasticity::new(yield_strain, creep, max).map_err(|e| core(&here, e))?;
+        body.set_plasticity(Some(plasticity))
+            .map_err(|e| core(&here, e))?;
+    }
+    if let Some(r) = &spec.regions {
+        let here = format!("{at}.regions.width");
+        REGION_WIDTH
+            .check(r.width as f64)
+            .map_err(|e| core(&here, e))?;
+        body.set_regions(Some(r.width as usize))
+            .map_err(|e| core(&here, e))?;
+    }
+    if let Some(v) = spec.velocity {
+        let v = to_point(&v, &format!("{at}.velocity"))?;
+        body.set_velocities(&vec![v; body.len()])
+            .map_err(|e| core(format!("{at}.velocity"), e))?;
+    }
+    Ok(())
+}

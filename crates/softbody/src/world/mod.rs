@@ -1,0 +1,13 @@
+//! A world: bodies on one clock, with gravity, walls, rigid obstacles and particle collisions.
+
+mod contact;
+mod motion;
+mod obstacle;
+mod particle_contacts;
+mod settings;
+mod world;
+
+pub use motion::{Keyframe, Motion};
+pub use obstacle::{Obstacle, Shape};
+pub use settings::{Bounds, WorldSettings};
+pub use world::World;

@@ -1,0 +1,323 @@
+//! Particle–particle collisions: a spatial hash grid rebuilt every substep, and position-based
+//! projection of the contacts it finds.
+//!
+//! # Design
+//!
+//! Only particles that could touch another body are looked at: each body's box (its particles'
+//! bounds, grown by the contact reach) is intersected with every other body's, and a particle takes
+//! part when it lies in one of its body's overlaps — or always, for a body with self-collision. For
+//! two bodies resting on each other that is a thin band along the contact, not the bodies.
+//!
+//! The chosen particles are copied into flat arrays, hashed into a uniform grid of cells as wide as
+//! the largest contact distance, and sorted by cell (a counting sort, stable in particle order).
+//! Each particle then looks at the 3ᴺ cells around it for partners of a higher index; the list of
+//! pairs is built in chunks, possibly in parallel, and joined in chunk order, so it is the same list
+//! on any number of threads. Contacts are then projected Gauss–Seidel style, pair by pair in list
+//! order: the two particles are pushed apart along their axis in inverse proportion to their masses,
+//! and their relative sliding is cut by Coulomb friction. Each pair's two pushes are equal and
+//! opposite, so momentum is conserved. Particle contacts do not bounce.
+//!
+//! Within one body, pairs that are close in the rest shape are never contacts (they are the body's
+//! own lattice, held by shape matching); self-collision is for parts of a body folding onto others.
+
+use crate::dim::Dim;
+use crate::parallel::map_chunks;
+
+/// Extra reach of the pair search beyond touching, as a fraction of the largest radius: pairs that
+/// come into contact during the projection passes are still found.
+const SEARCH_MARGIN: f32 = 0.5;
+
+/// Within a body, pairs closer than this many contact distances at rest never collide.
+const SELF_EXCLUSION: f32 = 1.5;
+
+/// One body's view for the collision stage.
+pub(crate) struct BodyView<'a, D: Dim> {
+    pub positions: &'a [D::Vector],
+    pub previous: &'a [D::Vector],
+    pub offsets: &'a [D::Vector],
+    pub masses: Option<&'a [f32]>,
+    pub radius: f32,
+    pub self_collision: bool,
+}
+
+/// The working arrays of the particle collision stage, kept between steps.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ParticleContacts<D: Dim> {
+    pos: Vec<D::Vector>,
+    prev: Vec<D::Vector>,
+    rest: Vec<D::Vector>,
+    weight: Vec<f32>,
+    radius: Vec<f32>,
+    body: Vec<u32>,
+    /// `(body, particle)` of each gathered particle.
+    pub(crate) origin: Vec<(u32, u32)>,
+    cells: Vec<[i32; 3]>,
+    keys: Vec<u32>,
+    starts: Vec<u32>,
+    sorted: Vec<u32>,
+    chunk_pairs: Vec<Vec<(u32, u32)>>,
+    pairs: Vec<(u32, u32)>,
+}
+
+type Aabb = ([f32; 3], [f32; 3]);
+
+impl<D: Dim> ParticleContacts<D> {
+    /// Number of contact pairs found in the last substep.
+    pub(crate) fn pair_count(&self) -> usize {
+        self.pairs.len()
+    }
+
+    /// Particles looked at in the last substep.
+    pub(crate) fn candidate_count(&self) -> usize {
+        self.pos.len()
+    }
+
+    /// Heap bytes held.
+    pub(crate) fn heap_bytes(&self) -> usize {
+        let v = std::mem::size_of::<D::Vector>();
+        (self.pos.capacity() + self.prev.capacity() + self.rest.capacity()) * v
+            + (self.weight.capacity() + self.radius.capacity() + self.body.capacity()) * 4
+            + self.origin.capacity() * 8
+            + self.cells.capacity() * 12
+            + (self.keys.capacity() + self.starts.capacity() + self.sorted.capacity()) * 4
+            + self.pairs.capacity() * 8
+            + self
+                .chunk_pairs
+                .iter()
+                .map(|c| c.capacity() * 8)
+                .sum::<usize>()
+    }
+
+    /// Gathers the particles that may touch another body (or their own, with self-collision).
+    /// Returns whether there is anything to do.
+    pub(crate) fn gather(&mut self, bodies: &[BodyView<'_, D>]) -> bool {
+        self.pairs.clear();
+        self.pos.clear();
+        self.prev.clear();
+        self.rest.clear();
+        self.weight.clear();
+        self.radius.clear();
+        self.body.clear();
+        self.origin.clear();
+        let r_max = bodies.iter().map(|b| b.radius).fold(0.0f32, f32::max);
+        let reach = r_max * (1.0 + SEARCH_MARGIN);
+        let boxes: Vec<Aabb> = bodies
+            .iter()
+            .map(|b| {
+                let mut lo = [f32::INFINITY; 3];
+                let mut hi = [f32::NEG_INFINITY; 3];
+                for &p in b.positions {
+                    for k in 0..D::N {
+                        let c = D::component(p, k);
+                        lo[k] = lo[k].min(c);
+                        hi[k] = hi[k].max(c);
+                    }
+                }
+                for k in 0..D::N {
+                    lo[k] -= reach;
+                    hi[k] += reach;
+                }
+                (lo, hi)
+            })
+            .collect();
+        let mut overlaps: Vec<Aabb> = Vec::new();
+        for (bi, b) in bodies.iter().enumerate() {
+            overlaps.clear();
+            for (ci, c) in boxes.iter().enumerate() {
+                if ci == bi {
+                    continue;
+                }
+                let a = &boxes[bi];
+                let mut lo = [0.0f32; 3];
+                let mut hi = [0.0f32; 3];
+                let mut empty = false;
+                for k in 0..D::N {
+                    lo[k] = a.0[k].max(c.0[k]);
+                    hi[k] = a.1[k].min(c.1[k]);
+                    empty |= lo[k] > hi[k];
+                }
+                if !empty {
+                    overlaps.push((lo, hi));
+                }
+            }
+            if overlaps.is_empty() && !b.self_collision {
+                continue;
+            }
+            for (i, &p) in b.positions.iter().enumerate() {
+                let take = b.self_collision
+                    || overlaps.iter().any(|(lo, hi)| {
+                        (0..D::N).all(|k| {
+                            let c = D::component(p, k);
+                            c >= lo[k] && c <= hi[k]
+                        })
+                    });
+                if take {
+                    self.pos.push(p);
+                    self.prev.push(b.previous[i]);
+                    self.rest.push(b.offsets[i]);
+                    self.weight.push(1.0 / b.masses.map_or(1.0, |m| m[i]));
+                    self.radius.push(b.radius);
+                    self.body.push(bi as u32 * 2 + u32::from(b.self_collision));
+                    self.origin.push((bi as u32, i as u32));
+                }
+            }
+        }
+        self.pos.len() >= 2
+    }
+
+    /// Builds the grid and the list of pairs within reach.
+    pub(crate) fn find_pairs(&mut self) {
+        let n = self.pos.len();
+        let r_max = self.radius.iter().copied().fold(0.0f32, f32::max);
+        let cell = 2.0 * r_max + r_max * SEARCH_MARGIN;
+        let inv = 1.0 / cell;
+        let table = (2 * n).next_power_of_two();
+        let mask = (table - 1) as u32;
+        self.cells.clear();
+        self.keys.clear();
+        for &p in &self.pos {
+            let mut c = [0i32; 3];
+            for (k, ck) in c.iter_mut().enumerate().take(D::N) {
+                *ck = (D::component(p, k) * inv).floor() as i32;
+            }
+            self.cells.push(c);
+            self.keys.push(hash(c) & mask);
+        }
+        self.starts.clear();
+        self.starts.resize(table + 1, 0);
+        for &k in &self.keys {
+            self.starts[k as usize + 1] += 1;
+        }
+        for i in 0..table {
+            self.starts[i + 1] += self.starts[i];
+        }
+        self.sorted.clear();
+        self.sorted.resize(n, 0);
+        let mut fill = self.starts.clone();
+        for (i, &k) in self.keys.iter().enumerate() {
+            self.sorted[fill[k as usize] as usize] = i as u32;
+            fill[k as usize] += 1;
+        }
+
+        let mut chunk_pairs = std::mem::take(&mut self.chunk_pairs);
+        let this = &*self;
+        map_chunks(n, &mut chunk_pairs, |s, e| {
+            let mut out = Vec::new();
+            let offsets: &[[i32; 3]] = if D::N == 2 {
+                &NEIGHBOURS_2D
+            } else {
+                &NEIGHBOURS_3D
+            };
+            for i in s..e {
+                let ci = this.cells[i];
+                let (pi, ri, bi) = (this.pos[i], this.radius[i], this.body[i]);
+                for o in offsets {
+                    let c = [ci[0] + o[0], ci[1] + o[1], ci[2] + o[2]];
+                    let key = hash(c) & mask;
+                    let (a, b) = (this.starts[key as usize], this.starts[key as usize + 1]);
+                    for &j in &this.sorted[a as usize..b as usize] {
+                        let ju = j as usize;
+                        if ju <= i || this.cells[ju] != c {
+                            continue;
+                        }
+                        let bj = this.body[ju];
+                        let reach = ri + this.radius[ju];
+                        if bi == bj {
+                            // The same body: only with self-collision, and never lattice neighbours.
+                            if bi & 1 == 0 {
+                                continue;
+                            }
+                            let lim = reach * SELF_EXCLUSION;
+                            if D::length_squared(this.rest[i] - this.rest[ju]) < lim * lim {
+                                continue;
+                            }
+                        }
+                        let lim = reach + r_max * SEARCH_MARGIN;
+                        if D::length_squared(pi - this.pos[ju]) < lim * lim {
+                            out.push((i as u32, j));
+                        }
+                    }
+                }
+            }
+            out
+        });
+        self.pairs.clear();
+        for c in &chunk_pairs {
+            self.pairs.extend_from_slice(c);
+        }
+        self.chunk_pairs = chunk_pairs;
+    }
+
+    /// One projection pass over the pairs, in list order.
+    pub(crate) fn project(&mut self, friction: f32) {
+        for &(a, b) in &self.pairs {
+            let (a, b) = (a as usize, b as usize);
+            let d = self.pos[a] - self.pos[b];
+            let reach = self.radius[a] + self.radius[b];
+            let l2 = D::length_squared(d);
+            if l2 >= reach * reach || l2 <= 0.0 {
+                continue;
+            }
+            let l = l2.sqrt();
+            let n = d * (1.0 / l);
+            let pen = reach - l;
+            let (wa, wb) = (self.weight[a], self.weight[b]);
+            let (sa, sb) = (wa / (wa + wb), wb / (wa + wb));
+            self.pos[a] += n * (pen * sa);
+            self.pos[b] -= n * (pen * sb);
+            let rel = (self.pos[a] - self.prev[a]) - (self.pos[b] - self.prev[b]);
+            let tangent = rel - n * D::dot(rel, n);
+            let slide = D::length_squared(tangent).sqrt();
+            if slide > 0.0 {
+                let cut = tangent * (friction * pen / slide).min(1.0);
+                self.pos[a] -= cut * sa;
+                self.pos[b] += cut * sb;
+            }
+        }
+    }
+
+    /// Reloads the gathered particles' positions (`position(body, particle)`), keeping the pairs.
+    pub(crate) fn refresh(&mut self, position: impl Fn(u32, u32) -> D::Vector) {
+        for (p, &(b, i)) in self.pos.iter_mut().zip(&self.origin) {
+            *p = position(b, i);
+        }
+    }
+
+    /// The gathered particles' positions, in gathering order (see `origin`).
+    pub(crate) fn positions(&self) -> &[D::Vector] {
+        &self.pos
+    }
+}
+
+const NEIGHBOURS_2D: [[i32; 3]; 9] = [
+    [-1, -1, 0],
+    [0, -1, 0],
+    [1, -1, 0],
+    [-1, 0, 0],
+    [0, 0, 0],
+    [1, 0, 0],
+    [-1, 1, 0],
+    [0, 1, 0],
+    [1, 1, 0],
+];
+
+const NEIGHBOURS_3D: [[i32; 3]; 27] = {
+    let mut out = [[0i32; 3]; 27];
+    let mut i = 0;
+    while i < 27 {
+        out[i] = [
+            (i % 3) as i32 - 1,
+            ((i / 3) % 3) as i32 - 1,
+            (i / 9) as i32 - 1,
+        ];
+        i += 1;
+    }
+    out
+};
+
+#[inline]
+fn hash(c: [i32; 3]) -> u32 {
+    (c[0] as u32).wrapping_mul(73_856_093)
+        ^ (c[1] as u32).wrapping_mul(19_349_663)
+        ^ (c[2] as u32).wrapping_mul(83_492_791)
+}
