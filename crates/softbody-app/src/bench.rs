@@ -50,6 +50,12 @@ pub struct BenchArgs {
     /// Skip the headless renderer's frame rate.
     #[arg(long)]
     no_render: bool,
+    /// Skip the physical world's rows (lattice regions, 20 colliding bodies).
+    #[arg(long)]
+    no_world: bool,
+    /// Only the physical world's rows.
+    #[arg(long, conflicts_with = "no_world")]
+    world_only: bool,
     /// Print JSON instead of the table.
     #[arg(long)]
     json: bool,
@@ -126,6 +132,10 @@ struct Report {
     seed: Vec<SeedMeasurement>,
     #[serde(skip_serializing_if = "Option::is_none")]
     seed_unavailable: Option<String>,
+    /// Lattice regions at w = 1, 2, 4.
+    regions: Vec<crate::bench_world::RegionMeasurement>,
+    /// 100 000 particles in 20 colliding bodies.
+    world: Vec<crate::bench_world::WorldMeasurement>,
     peak_memory_bytes: Option<u64>,
 }
 
@@ -420,6 +430,7 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
                 .map_err(|e| format!("cannot start {t} threads: {e}"))
         })
         .collect::<Result<Vec<_>, _>>()?;
+    let sizes = if args.world_only { Vec::new() } else { sizes };
     for &n in &sizes {
         let steps = steps_for(n);
         // Every configuration at this size, measured in turns: one repetition of each (the seed loop
@@ -497,6 +508,50 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
     if let Some(exe) = &seed_exe {
         let _ = std::fs::remove_file(exe);
     }
+    let mut regions = Vec::new();
+    let mut world = Vec::new();
+    if !args.no_world {
+        for (t, pool) in &pools {
+            let rows = crate::bench_world::measure_regions(pool, *t, args.repeats)?;
+            let w = crate::bench_world::measure_world(pool, *t, args.repeats)?;
+            if !args.json {
+                for r in &rows {
+                    println!(
+                        "regions   {:>7} particles  w {}  {:>2} thr  {:>8.1} steps/s ({:.1}–{:.1})  cost {:.2}× w=1",
+                        r.particles,
+                        r.width,
+                        r.threads,
+                        r.steps_per_second,
+                        r.min_steps_per_second,
+                        r.max_steps_per_second,
+                        r.cost_vs_w1
+                    );
+                }
+                println!(
+                    "world     {:>7} particles in {} bodies, collisions, {:>2} thr  {:>8.1} steps/s ({:.1}–{:.1}); {} substep(s), {} particles in the collision stage, {} contact pairs",
+                    w.particles,
+                    w.bodies,
+                    w.threads,
+                    w.steps_per_second,
+                    w.min_steps_per_second,
+                    w.max_steps_per_second,
+                    w.substeps,
+                    w.contact_candidates,
+                    w.contact_pairs
+                );
+                println!(
+                    "          per step (summed over bodies): {}",
+                    w.stage_seconds
+                        .iter()
+                        .map(|(name, s)| format!("{name} {:.2} ms", s * 1e3))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                );
+            }
+            regions.extend(rows);
+            world.push(w);
+        }
+    }
     let report = Report {
         machine: machine(),
         alpha: ALPHA,
@@ -506,6 +561,8 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
         render,
         seed,
         seed_unavailable,
+        regions,
+        world,
         peak_memory_bytes: peak_memory(),
     };
     let json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())? + "\n";

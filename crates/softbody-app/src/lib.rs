@@ -7,5 +7,6 @@
 
 pub mod app;
 pub mod bench;
+mod bench_world;
 pub mod cli;
 pub mod render;

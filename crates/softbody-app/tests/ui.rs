@@ -425,3 +425,157 @@ fn the_panel_lists_the_example_scenes_and_opens_one() {
         "the scene's drag is released and settling"
     );
 }
+
+#[test]
+fn w_drops_the_body_onto_the_bottom_edge_and_the_walls_hold_it() {
+    let mut h = harness(default_app());
+    h.key_press(egui::Key::W);
+    h.step();
+    assert!(
+        h.state().is_live(),
+        "the physical world runs in the live mode"
+    );
+    assert!(h.state().is_physical());
+    let bounds = h.state().world.settings().bounds.expect("walls");
+    let top = h.state().world.bodies()[0]
+        .positions()
+        .iter()
+        .map(|p| p.y)
+        .fold(f32::MIN, f32::max);
+    h.run_steps(200);
+    let body = &h.state().world.bodies()[0];
+    let r = body.collision_radius();
+    let lowest = body
+        .positions()
+        .iter()
+        .map(|p| p.y)
+        .fold(f32::MAX, f32::min);
+    assert!(
+        lowest >= bounds.min.y + r - 0.05,
+        "not through the floor: {lowest}"
+    );
+    assert!(
+        lowest < bounds.min.y + r + 1.0,
+        "it fell to the floor: {lowest}"
+    );
+    for &p in body.positions() {
+        assert!(bounds.contains(p, r - 0.05), "{p} outside the window");
+    }
+    let now_top = body
+        .positions()
+        .iter()
+        .map(|p| p.y)
+        .fold(f32::MIN, f32::max);
+    assert!(now_top < top - 50.0, "{now_top} vs {top}");
+    // The window's edges are the walls.
+    let view = h.state().view().unwrap();
+    assert!((bounds.min - view.origin).length() < 1e-3);
+}
+
+#[test]
+fn the_obstacle_tool_places_moves_and_deletes_obstacles() {
+    let mut h = harness(default_app());
+    h.key_press(egui::Key::T);
+    h.step();
+    assert!(h.state().obstacle_tool);
+    let spot = egui::pos2(80.0, 80.0);
+    h.hover_at(spot);
+    h.step();
+    h.drag_at(spot);
+    h.step();
+    h.drop_at(spot);
+    h.run_steps(2);
+    assert_eq!(h.state().world.obstacles().len(), 1, "placed by a click");
+    assert!(h.state().is_live(), "obstacles need the live mode");
+    let at = h.state().world.obstacles()[0].position();
+    let shown = h.state().screen_of(at, h.ctx.pixels_per_point()).unwrap();
+    assert!(
+        (shown - spot).length() < 1.0,
+        "under the pointer: {shown:?} vs {spot:?}"
+    );
+    // Drag it onto the body: it moves, and pushes the body's particles out of its way.
+    let target = screen_of(&h, 10 * 30 + 15);
+    drag(&mut h, spot, target);
+    h.run_steps(5);
+    let o = &h.state().world.obstacles()[0];
+    let moved = o.position() - at;
+    assert!(moved.length() > 100.0, "moved by the drag: {moved}");
+    for &p in h.state().world.bodies()[0].positions() {
+        assert!(o.distance(p).0 > 0.0, "a particle inside the obstacle: {p}");
+    }
+    // A right-click on it deletes it.
+    let on = h
+        .state()
+        .screen_of(o.position(), h.ctx.pixels_per_point())
+        .unwrap();
+    h.hover_at(on);
+    h.step();
+    h.input_mut().events.push(egui::Event::PointerButton {
+        pos: on,
+        button: egui::PointerButton::Secondary,
+        pressed: true,
+        modifiers: egui::Modifiers::NONE,
+    });
+    h.step();
+    h.input_mut().events.push(egui::Event::PointerButton {
+        pos: on,
+        button: egui::PointerButton::Secondary,
+        pressed: false,
+        modifiers: egui::Modifiers::NONE,
+    });
+    h.run_steps(2);
+    assert!(h.state().world.obstacles().is_empty(), "deleted");
+}
+
+#[test]
+fn the_world_panel_reaches_the_core() {
+    // Tall enough that the whole panel is on screen.
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(512.0, 1600.0))
+        .build_ui_state(|ui, app: &mut SoftbodyApp| app.ui(ui), default_app());
+    h.run_steps(2);
+    h.key_press(egui::Key::P);
+    h.run_steps(2);
+    h.get_by_label("lattice regions").click();
+    h.run_steps(2);
+    slider(&h, "Region half-width w lattice cells").set_value_accesskit(3.0);
+    h.run_steps(2);
+    assert_eq!(h.state().world.bodies()[0].region_width(), Some(3));
+    assert!(h.state().is_live());
+    h.get_by_label("plasticity").click();
+    h.run_steps(2);
+    slider(&h, "Plastic creep 1/s").set_value_accesskit(7.0);
+    h.run_steps(2);
+    let p = h.state().world.bodies()[0].plasticity().expect("plastic");
+    assert!((p.creep - 7.0).abs() < 1e-4);
+    h.get_by_label("gravity").click();
+    h.run_steps(2);
+    slider(&h, "Gravity (down) world units/s²").set_value_accesskit(250.0);
+    h.run_steps(2);
+    assert_eq!(h.state().world.settings().gravity, Vec2::new(0.0, -250.0));
+    slider(&h, "Friction").set_value_accesskit(0.8);
+    h.run_steps(2);
+    assert!((h.state().world.settings().friction - 0.8).abs() < 1e-6);
+}
+
+#[test]
+fn a_physical_example_scene_opens_with_its_walls_and_obstacles() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/paddle.json");
+    let mut h = harness(SoftbodyApp::new(BodyChoice::Scene(path), Settings::default()).unwrap());
+    let app = h.state();
+    assert_eq!(app.world.obstacles().len(), 3);
+    assert!(app.settings.walls && app.settings.gravity_on && app.settings.particle_collisions);
+    let bounds = app.world.settings().bounds.unwrap();
+    assert_eq!((bounds.min, bounds.max), (Vec2::ZERO, Vec2::splat(512.0)));
+    let x0 = app.world.obstacles()[0].position().x;
+    h.run_steps(20);
+    assert!(
+        h.state().world.obstacles()[0].position().x > x0,
+        "the paddle moves"
+    );
+    assert_eq!(
+        h.state().world.settings().bounds.unwrap().max,
+        Vec2::splat(512.0),
+        "the scene's walls stay, not the window's"
+    );
+}

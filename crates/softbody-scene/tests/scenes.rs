@@ -214,6 +214,13 @@ fn body_with(extra: &str) -> String {
     format!(r#"{{"bodies": [{{"blueprint": {RECT}{extra}}}], "until_rest": true}}"#)
 }
 
+/// A continuous scene with `extra` at the scene level and `body` in its one body.
+fn world_with(extra: &str, body: &str) -> String {
+    format!(
+        r#"{{"bodies": [{{"blueprint": {RECT}{body}}}], "steps": 5, "mode": "continuous"{extra}}}"#
+    )
+}
+
 #[test]
 fn bad_scenes_name_the_file_and_the_field() {
     let cases: Vec<(String, &str, &str)> = vec![
@@ -254,6 +261,36 @@ fn bad_scenes_name_the_file_and_the_field() {
         (format!(r#"{{"bodies": [{{"blueprint": {RECT}}}], "steps": 5, "mode": "fast"}}"#), "mode", "unknown mode"),
         (format!(r#"{{"bodies": [{{"blueprint": {RECT}}}], "steps": -5}}"#), "line 1", "invalid value"),
         (format!(r#"{{"bodies": [{{"blueprint": {RECT}}}], "steps": 5, "dt": NaN}}"#), "line 1", "expected value"),
+        // The physical world.
+        (format!(r#"{{"bodies": [{{"blueprint": {RECT}}}], "steps": 5, "gravity": [0, -10]}}"#), "gravity", "continuous mode"),
+        (body_with(r#", "plasticity": {}"#), "bodies[0].plasticity", "continuous mode"),
+        (world_with(r#", "gravity": [0, 1e9]"#, ""), "gravity[1]", "[-100000, 100000]"),
+        (world_with(r#", "bounds": {"min": [0, 0], "max": [10, -5]}"#, ""), "bounds.max[1]", "greater than"),
+        (world_with(r#", "bounds": {"min": [0, 0]}"#, ""), "line 1", "missing field `max`"),
+        (world_with(r#", "restitution": 2"#, ""), "restitution", "[0, 1]"),
+        (world_with(r#", "friction": -1"#, ""), "friction", "[0, 1]"),
+        (world_with(r#", "substeps": 0"#, ""), "substeps", "[1, 64]"),
+        (world_with(r#", "collision_iterations": 100"#, ""), "collision_iterations", "[1, 32]"),
+        (world_with(r#", "obstacles": [{"shape": {"type": "circle", "radius": -4}}]"#, ""), "obstacles[0].shape.radius", "not a valid size"),
+        (world_with(r#", "obstacles": [{"shape": {"type": "box", "half_extents": [3, 0]}}]"#, ""), "obstacles[0].shape.half_extents[1]", "not a valid size"),
+        (world_with(r#", "obstacles": [{"shape": {"type": "capsule", "radius": 2}}]"#, ""), "obstacles[0].shape.half_length", "needs this field"),
+        (world_with(r#", "obstacles": [{"shape": {"type": "circle", "radius": 2, "vertices": []}}]"#, ""), "obstacles[0].shape.vertices", "no `vertices`"),
+        (world_with(r#", "obstacles": [{"shape": {"type": "polygon", "vertices": [[0, 0], [1, 0]]}}]"#, ""), "obstacles[0].shape.vertices[2]", "at least 3"),
+        (world_with(r#", "obstacles": [{"shape": {"type": "polygon", "vertices": [[0, 0], [10, 0], [2, 2], [0, 10]]}}]"#, ""), "obstacles[0].shape.vertices", "not convex"),
+        (world_with(r#", "obstacles": [{"shape": {"type": "star", "radius": 2}}]"#, ""), "obstacles[0].shape.type", "unknown shape"),
+        (world_with(r#", "obstacles": [{"shape": {"type": "circle", "radius": 2}, "position": [1e40, 0]}]"#, ""), "obstacles[0].position", "not a finite"),
+        (world_with(r#", "obstacles": [{"shape": {"type": "circle", "radius": 2}, "motion": {"type": "line", "to": [5, 5], "period": 0}}]"#, ""), "obstacles[0].motion.period", "positive"),
+        (world_with(r#", "obstacles": [{"shape": {"type": "circle", "radius": 2}, "motion": {"type": "line", "to": [5, 5]}}]"#, ""), "obstacles[0].motion.period", "needs this field"),
+        (world_with(r#", "obstacles": [{"shape": {"type": "circle", "radius": 2}, "motion": {"type": "keyframes", "keys": [{"time": 1, "position": [0, 0]}, {"time": 0.5, "position": [1, 1]}]}}]"#, ""), "obstacles[0].motion.keys[1]", "never decrease"),
+        (world_with(r#", "obstacles": [{"shape": {"type": "circle", "radius": 2}, "motion": {"type": "spin"}}]"#, ""), "obstacles[0].motion.type", "unknown motion"),
+        (world_with("", r#", "regions": {"width": 0}"#), "bodies[0].regions.width", "[1, 5]"),
+        (world_with("", r#", "regions": {"width": 4}"#), "bodies[0].regions.width", "covers the whole body"),
+        (world_with("", r#", "plasticity": {"yield": -1}"#), "bodies[0].plasticity.yield", "[0, 10]"),
+        (world_with("", r#", "plasticity": {"creep": 1e9}"#), "bodies[0].plasticity.creep", "[0, 1000]"),
+        (world_with("", r#", "plasticity": {"max": NaN}"#), "line 1", "expected value"),
+        (world_with("", r#", "deformation": "quadratic", "plasticity": {}"#), "bodies[0].plasticity", "not quadratic"),
+        (world_with("", r#", "collision_radius": 0"#), "bodies[0].collision_radius", "(0, 4]"),
+        (world_with("", r#", "velocity": [1e40, 0]"#), "bodies[0].velocity", "not a finite"),
     ];
     for (json, place, what) in cases {
         let e = err(&json).to_string();

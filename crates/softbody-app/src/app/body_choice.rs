@@ -85,6 +85,7 @@ impl BodyChoice {
                     .first()
                     .map_or_else(|| settings.clone(), |b| Settings::from_body(b, settings));
                 shown.dt = world.dt() as f32;
+                let shown = shown.with_world(&world);
                 return Ok((world, shown));
             }
         }

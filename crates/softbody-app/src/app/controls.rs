@@ -2,13 +2,15 @@
 //! picker, each with its unit and a tooltip from the parameter table.
 
 use softbody::params::{
-    BETA, Bound, DAMPING, DT, FALLOFF_LENGTH, GAUSSIAN_RADIUS, PICK_RADIUS, ParamSpec, SPACING,
-    STIFFNESS,
+    BETA, Bound, DAMPING, DT, FALLOFF_LENGTH, FRICTION, GAUSSIAN_RADIUS, GRAVITY, PICK_RADIUS,
+    PLASTIC_CREEP, PLASTIC_MAX, PLASTIC_YIELD, ParamSpec, REGION_WIDTH, RESTITUTION, SPACING,
+    STIFFNESS, SUBSTEPS,
 };
 use softbody::{Builtin, RotationEstimator};
 
 use super::body_choice::BodyChoice;
-use super::settings::{DeformationKind, FalloffKind};
+use super::obstacle_tool::ObstacleKind;
+use super::settings::{DeformationKind, FalloffKind, PHYSICS_DT};
 use super::state::SoftbodyApp;
 
 /// A slider over `spec`'s slider range, labelled with its unit, with the table's text as tooltip.
@@ -155,11 +157,115 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         }
         ui.separator();
 
+        world_section(app, ui);
+        ui.separator();
+
         ui.heading("Show");
         ui.checkbox(&mut app.settings.show_goals, "goal positions (g)");
         ui.checkbox(&mut app.settings.show_rest, "rest shape at the fitted pose (o)");
         ui.checkbox(&mut app.settings.show_centre, "centre of mass (c)");
     });
+}
+
+/// The physical world: gravity, walls, contacts, plasticity, regions, the obstacle tool.
+fn world_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
+    ui.heading("World");
+    let mut physical = app.settings.gravity_on && app.settings.walls;
+    if ui
+        .checkbox(&mut physical, "physical world (w)")
+        .on_hover_text(
+            "Gravity and walls at the window's edges, in the live mode, at 1/60 s steps.",
+        )
+        .changed()
+    {
+        app.toggle_physics();
+    }
+    let mut changed = false;
+    ui.horizontal(|ui| {
+        changed |= ui
+            .checkbox(&mut app.settings.gravity_on, "gravity")
+            .on_hover_text(GRAVITY.effect)
+            .changed();
+        changed |= ui
+            .checkbox(&mut app.settings.walls, "walls")
+            .on_hover_text("Particles stay inside the window (or the scene's bounds).")
+            .changed();
+        changed |= ui
+            .checkbox(&mut app.settings.particle_collisions, "collisions")
+            .on_hover_text("Particles of different bodies collide as discs of half the spacing.")
+            .changed();
+    });
+    if app.settings.gravity_on {
+        let mut g = GRAVITY;
+        g.min = 0.0;
+        g.label = "Gravity (down)";
+        changed |= param_slider(ui, &g, &mut app.settings.gravity);
+    }
+    changed |= param_slider(ui, &RESTITUTION, &mut app.settings.restitution);
+    changed |= param_slider(ui, &FRICTION, &mut app.settings.friction);
+    changed |= param_slider(ui, &SUBSTEPS, &mut app.settings.substeps);
+    changed |= ui
+        .checkbox(&mut app.settings.plastic, "plasticity")
+        .on_hover_text("Past the yield, the rest shape creeps towards the deformation (Müller et al. 2005). Rigid and linear modes.")
+        .changed();
+    if app.settings.plastic {
+        changed |= param_slider(ui, &PLASTIC_YIELD, &mut app.settings.plastic_yield);
+        changed |= param_slider(ui, &PLASTIC_CREEP, &mut app.settings.plastic_creep);
+        changed |= param_slider(ui, &PLASTIC_MAX, &mut app.settings.plastic_max);
+    }
+    changed |= ui
+        .checkbox(&mut app.settings.regions, "lattice regions")
+        .on_hover_text(REGION_WIDTH.effect)
+        .changed();
+    if app.settings.regions {
+        let before = app.settings.region_width;
+        param_slider(ui, &REGION_WIDTH, &mut app.settings.region_width);
+        app.settings.region_width = app.settings.region_width.round();
+        changed |= app.settings.region_width != before;
+    }
+    if changed {
+        if app.settings.is_physical() && app.settings.dt > PHYSICS_DT * 2.0 {
+            // Thesis-sized steps are too coarse for falling bodies.
+            app.settings.dt = PHYSICS_DT;
+            app.apply_settings();
+        }
+        app.apply_physics();
+    }
+    ui.horizontal(|ui| {
+        let mut tool = app.obstacle_tool;
+        if ui
+            .checkbox(&mut tool, "obstacle tool (t)")
+            .on_hover_text("Click to place an obstacle, drag one to move it (it pushes bodies), right-click or Delete to remove it.")
+            .changed()
+        {
+            app.toggle_obstacle_tool();
+        }
+        if ui.button("clear obstacles").clicked() {
+            app.clear_obstacles();
+        }
+    });
+    if app.obstacle_tool {
+        ui.horizontal_wrapped(|ui| {
+            for kind in ObstacleKind::ALL {
+                ui.radio_value(&mut app.obstacle_kind, kind, kind.name());
+            }
+        });
+        let size = ParamSpec {
+            key: "obstacle_size",
+            label: "Obstacle size",
+            unit: "world units",
+            min: 1.0,
+            min_bound: Bound::Inclusive,
+            max: 1000.0,
+            max_bound: Bound::Inclusive,
+            slider_max: 150.0,
+            logarithmic: true,
+            default: 30.0,
+            effect: "The radius (circle), half-side (box) or half-length (plank, capsule) of the next obstacle placed.",
+            thesis: "",
+        };
+        param_slider(ui, &size, &mut app.obstacle_size);
+    }
 }
 
 fn body_picker(app: &mut SoftbodyApp, ui: &mut egui::Ui) {

@@ -26,6 +26,14 @@ pub const KEYS: &[(&str, &str)] = &[
     ("ctrl+z", "undo the last drag"),
     ("p", "show / hide the parameter panel"),
     (
+        "w",
+        "physical world on/off: gravity and walls at the window's edges (live mode)",
+    ),
+    (
+        "t",
+        "obstacle tool on/off: click to place, drag to move, right-click or Delete to remove",
+    ),
+    (
         "g / o / c",
         "overlays: goal positions / rest shape at the fitted pose / centre of mass",
     ),
@@ -64,7 +72,27 @@ pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
             stats.last_seconds() * 1e3,
         )
     };
-    let line2 = format!("{mode} · {phase}");
+    let mut line2 = format!("{mode} · {phase}");
+    if app.is_physical() {
+        line2.push_str(" · physics");
+    }
+    if app.obstacle_tool {
+        line2.push_str(" · obstacle tool (t)");
+    }
+    // The stages of the step, where more than the thesis's three run, in µs.
+    let line3: Vec<String> = if app.is_physical() {
+        let stage = |s: &[softbody::Stage]| {
+            s.iter()
+                .map(|s| format!("{} {:.0}", s.name(), stats.stage(*s) * 1e6))
+                .collect::<Vec<_>>()
+                .join(" · ")
+                + " µs"
+        };
+        let all = softbody::Stage::ALL;
+        vec![stage(&all[..4]), stage(&all[4..])]
+    } else {
+        Vec::new()
+    };
     let font = egui::FontId::monospace(12.0);
     let text = egui::Color32::from_rgb(230, 230, 235);
     let dim = egui::Color32::from_rgb(150, 150, 160);
@@ -77,6 +105,15 @@ pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
         font.clone(),
         text,
     );
+    for (k, line) in line3.into_iter().enumerate() {
+        painter.text(
+            at + egui::vec2(0.0, 32.0 + 16.0 * k as f32),
+            egui::Align2::LEFT_TOP,
+            line,
+            font.clone(),
+            dim,
+        );
+    }
     if let Some(status) = &app.status {
         let colour = if status.error {
             egui::Color32::from_rgb(255, 110, 110)

@@ -4,7 +4,9 @@
 //! particles follow with the falloff; `q` moves one particle alone; `s` releases the body, which
 //! settles back at the fixed step interval and says so when it is at rest. Beside that deform-then-
 //! release mode is a live mode (`l`), simulated continuously, where a grabbed particle pulls the body
-//! along. The side panel (`p`) holds every parameter; `h` lists every key.
+//! along. `w` turns on the physical world — gravity, walls at the window's edges — and `t` the
+//! obstacle tool, which places, moves and deletes rigid obstacles. The side panel (`p`) holds every
+//! parameter; `h` lists every key.
 //!
 //! [`SoftbodyApp`] is the whole state and [`SoftbodyApp::ui`] draws and handles one frame; it has
 //! no window of its own, so the UI tests drive it through `egui_kittest` exactly as the window does.
@@ -14,6 +16,8 @@ mod body_choice;
 mod controls;
 mod frame_stats;
 mod hud;
+mod obstacle_tool;
+mod physics;
 mod settings;
 mod state;
 mod viewport;
@@ -21,6 +25,7 @@ mod window;
 
 pub use body_choice::BodyChoice;
 pub use frame_stats::FrameStats;
+pub use obstacle_tool::ObstacleKind;
 pub use settings::{FalloffKind, Settings};
 pub use state::{Phase, SoftbodyApp};
 pub use window::{WindowOptions, run_window};

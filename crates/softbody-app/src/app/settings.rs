@@ -1,9 +1,12 @@
 //! The app's settings: every parameter the panel shows, in one place.
 
 use softbody::params::{
-    BETA, DAMPING, DT, FALLOFF_LENGTH, GAUSSIAN_RADIUS, PICK_RADIUS, SPACING, STIFFNESS,
+    BETA, DAMPING, DT, FALLOFF_LENGTH, FRICTION, GAUSSIAN_RADIUS, PICK_RADIUS, PLASTIC_CREEP,
+    PLASTIC_MAX, PLASTIC_YIELD, REGION_WIDTH, RESTITUTION, SPACING, STIFFNESS, SUBSTEPS,
 };
-use softbody::{Body, Deformation, Dim2, Error, Falloff, Mode, RotationEstimator};
+use softbody::{
+    Body, Deformation, Dim2, Error, Falloff, Mode, Plasticity, RotationEstimator, World,
+};
 
 /// The falloff kernel of a drag when not in single-particle mode.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -62,7 +65,39 @@ pub struct Settings {
     pub show_rest: bool,
     /// Show the centre of mass.
     pub show_centre: bool,
+    /// Gravity on.
+    pub gravity_on: bool,
+    /// How hard bodies fall, world units/s² (downwards).
+    pub gravity: f32,
+    /// Walls on: the scene's bounds, or the window's edges.
+    pub walls: bool,
+    /// Restitution of walls and obstacles.
+    pub restitution: f32,
+    /// Friction of contacts.
+    pub friction: f32,
+    /// Particles of different bodies collide.
+    pub particle_collisions: bool,
+    /// Substeps per step.
+    pub substeps: f32,
+    /// Plasticity on.
+    pub plastic: bool,
+    /// Plastic yield.
+    pub plastic_yield: f32,
+    /// Plastic creep, 1/s.
+    pub plastic_creep: f32,
+    /// Plastic maximum.
+    pub plastic_max: f32,
+    /// Lattice regions on.
+    pub regions: bool,
+    /// Region half-width w.
+    pub region_width: f32,
 }
+
+/// The gravity the app turns on (world units/s², about a window height fallen in 1.6 s).
+pub const APP_GRAVITY: f32 = 400.0;
+
+/// The step the app switches to for a physical world: 1/60 s.
+pub const PHYSICS_DT: f32 = 1.0 / 60.0;
 
 impl Default for Settings {
     fn default() -> Self {
@@ -84,6 +119,19 @@ impl Default for Settings {
             show_goals: false,
             show_rest: false,
             show_centre: false,
+            gravity_on: false,
+            gravity: APP_GRAVITY,
+            walls: false,
+            restitution: RESTITUTION.default_f32(),
+            friction: FRICTION.default_f32(),
+            particle_collisions: false,
+            substeps: 2.0,
+            plastic: false,
+            plastic_yield: PLASTIC_YIELD.default_f32(),
+            plastic_creep: PLASTIC_CREEP.default_f32(),
+            plastic_max: PLASTIC_MAX.default_f32(),
+            regions: false,
+            region_width: REGION_WIDTH.default_f32(),
         }
     }
 }
@@ -123,17 +171,98 @@ impl Settings {
         }
     }
 
-    /// Puts the body parameters into `body`.
+    /// Puts every body parameter into `body`: [`Settings::apply_basic`] and
+    /// [`Settings::apply_body_physics`].
     ///
     /// # Errors
-    /// A parameter out of range (the sliders keep them in range; a scene's values were checked).
+    /// As those two.
     pub fn apply(&self, body: &mut Body<Dim2>) -> Result<(), Error> {
+        self.apply_basic(body)?;
+        self.apply_body_physics(body)
+    }
+
+    /// Puts stiffness, damping, deformation, rotation and mode into `body`.
+    ///
+    /// # Errors
+    /// A parameter out of range (the sliders keep them in range; a scene's values were checked),
+    /// or the quadratic mode for a plastic body.
+    pub fn apply_basic(&self, body: &mut Body<Dim2>) -> Result<(), Error> {
         body.set_stiffness(self.stiffness)?;
         body.set_damping(self.damping)?;
         body.set_deformation(self.deformation_mode())?;
         body.set_rotation_estimator(self.rotation);
         body.set_mode(self.mode());
         Ok(())
+    }
+
+    /// Puts the plasticity and the lattice regions into `body` (where they differ).
+    ///
+    /// # Errors
+    /// Plasticity with the quadratic mode, or a region width that spans the whole body.
+    pub fn apply_body_physics(&self, body: &mut Body<Dim2>) -> Result<(), Error> {
+        let plasticity = if self.plastic {
+            Some(Plasticity::new(
+                self.plastic_yield,
+                self.plastic_creep,
+                self.plastic_max,
+            )?)
+        } else {
+            None
+        };
+        if plasticity != body.plasticity() {
+            body.set_plasticity(plasticity)?;
+        }
+        let width = self
+            .regions
+            .then(|| self.region_width.round().clamp(1.0, 5.0) as usize);
+        if width != body.region_width() {
+            body.set_regions(width)?;
+        }
+        Ok(())
+    }
+
+    /// Whether anything of the physical world is on (which needs the live mode).
+    pub fn is_physical(&self) -> bool {
+        self.gravity_on || self.walls || self.particle_collisions || self.plastic || self.regions
+    }
+
+    /// Turns the physical world on or off at once (the `w` key): gravity and walls, the live mode
+    /// and a step of 1/60 s; off takes gravity and walls away again.
+    pub fn set_physical(&mut self, on: bool) {
+        self.gravity_on = on;
+        self.walls = on;
+        if on {
+            self.live = true;
+            self.dt = PHYSICS_DT;
+            self.substeps = SUBSTEPS.check(f64::from(self.substeps)).unwrap_or(2.0);
+        }
+    }
+
+    /// Settings that match a world's physical settings and its first body (for a scene).
+    pub fn with_world(mut self, world: &World<Dim2>) -> Self {
+        let s = world.settings();
+        self.gravity_on = s.gravity.length() > 0.0;
+        if self.gravity_on {
+            self.gravity = s.gravity.length();
+        }
+        self.walls = s.bounds.is_some();
+        self.restitution = s.restitution;
+        self.friction = s.friction;
+        self.particle_collisions = s.particle_collisions;
+        self.substeps = s.substeps as f32;
+        if let Some(body) = world.bodies().first() {
+            self.plastic = body.plasticity().is_some();
+            if let Some(p) = body.plasticity() {
+                self.plastic_yield = p.yield_strain;
+                self.plastic_creep = p.creep;
+                self.plastic_max = p.max;
+            }
+            self.regions = body.region_width().is_some();
+            if let Some(w) = body.region_width() {
+                self.region_width = w as f32;
+            }
+        }
+        self
     }
 
     /// Settings that match a body's parameters (for a body from a scene).

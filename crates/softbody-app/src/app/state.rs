@@ -1,11 +1,13 @@
 //! The app's state and what happens in a frame, apart from drawing.
 
 use glam::Vec2;
+use softbody::world::Bounds;
 use softbody::{BodyState, Builtin, Dim2, Falloff, FixedClock, Mode, World};
 use softbody_render::{Canvas, View};
 
 use super::body_choice::BodyChoice;
 use super::frame_stats::FrameStats;
+use super::obstacle_tool::{HeldObstacle, ObstacleKind};
 use super::settings::Settings;
 
 /// What the user sees the body doing.
@@ -77,6 +79,17 @@ pub struct SoftbodyApp {
     pub(super) quit: bool,
     /// The example scenes for the panel's picker, found once.
     pub(super) scenes: Vec<std::path::PathBuf>,
+    /// The walls a scene brought (kept when the walls are toggled).
+    pub(super) scene_bounds: Option<Bounds<Dim2>>,
+    /// The window's edges in world units, the walls when no scene brought its own.
+    pub(super) window_bounds: Option<Bounds<Dim2>>,
+    /// The obstacle tool is on (`t`): the pointer places, moves and deletes obstacles.
+    pub obstacle_tool: bool,
+    /// What the obstacle tool places.
+    pub obstacle_kind: ObstacleKind,
+    /// Its size, world units.
+    pub obstacle_size: f32,
+    pub(super) held_obstacle: Option<HeldObstacle>,
 }
 
 /// The default world point bodies are built around: the middle of a 512 × 512 window at zoom 1.
@@ -108,8 +121,13 @@ impl SoftbodyApp {
         };
         // A scene's bodies are already released: their settle is running.
         let settling_since = matches!(choice, BodyChoice::Scene(_)).then_some(0);
+        let text = if world.is_physical() {
+            "drag a body to throw it around · t: obstacle tool · p: parameters"
+        } else {
+            "drag any particle with the mouse, then press s to release it"
+        };
         let status = Some(Status {
-            text: "drag any particle with the mouse, then press s to release it".into(),
+            text: text.into(),
             error: false,
         });
         Ok(Self {
@@ -138,6 +156,16 @@ impl SoftbodyApp {
             measure: None,
             quit: false,
             scenes: super::body_choice::example_scenes(),
+            scene_bounds: None,
+            window_bounds: None,
+            obstacle_tool: false,
+            obstacle_kind: ObstacleKind::Circle,
+            obstacle_size: 30.0,
+            held_obstacle: None,
+        })
+        .map(|mut app: Self| {
+            app.after_new_world();
+            app
         })
     }
 
@@ -271,6 +299,15 @@ impl SoftbodyApp {
     fn after_new_world(&mut self) {
         self.outlines = None;
         self.grab = None;
+        self.held_obstacle = None;
+        self.scene_bounds = match self.choice {
+            BodyChoice::Scene(_) => self.world.settings().bounds,
+            _ => None,
+        };
+        if !matches!(self.choice, BodyChoice::Scene(_)) {
+            // A built-in or file body enters the world the panel describes.
+            self.apply_physics();
+        }
         self.undo.clear();
         self.settling_since = matches!(self.choice, BodyChoice::Scene(_)).then_some(0);
         self.clock.reset();
@@ -281,7 +318,7 @@ impl SoftbodyApp {
     pub fn apply_settings(&mut self) {
         let mut error = None;
         for body in self.world.bodies_mut() {
-            if let Err(e) = self.settings.apply(body) {
+            if let Err(e) = self.settings.apply_basic(body) {
                 error = Some(e.to_string());
             }
         }
@@ -474,8 +511,11 @@ impl SoftbodyApp {
     }
 }
 
-/// The middle of the bodies' rest shapes.
+/// The middle of the walls, or of the bodies' rest shapes.
 fn focus_of(world: &World<Dim2>) -> Vec2 {
+    if let Some(b) = world.settings().bounds {
+        return (b.min + b.max) * 0.5;
+    }
     let n = world.bodies().len().max(1) as f32;
     world
         .bodies()

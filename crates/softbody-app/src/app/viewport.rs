@@ -1,7 +1,9 @@
 //! The drawing area: the bodies drawn on the CPU into a texture, the pointer, the HUD on top.
 
 use glam::Vec2;
-use softbody_render::{Canvas, Overlays, Style, View, draw_body, draw_rest_outline, rest_outline};
+use softbody_render::{
+    Canvas, Overlays, Style, View, draw_body, draw_rest_outline, draw_world, rest_outline,
+};
 
 use super::hud;
 use super::state::SoftbodyApp;
@@ -30,24 +32,60 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     app.view = Some(view);
     app.area = Some(rect);
 
-    // The pointer. Presses grab, drags drag, releases let go.
+    // The walls follow the window's edges.
+    app.follow_window(view.origin, view.to_world(Vec2::new(width as f32, 0.0)));
+
+    // The pointer. Presses grab, drags drag, releases let go; with the obstacle tool they place
+    // and move obstacles, and a right-click deletes one.
     let pointer = response.interact_pointer_pos().or(response.hover_pos());
     let world_at = |p: egui::Pos2| view.to_world(to_pixels(p, rect, ppp));
-    if response.drag_started_by(egui::PointerButton::Primary)
-        && let Some(p) = response.interact_pointer_pos()
-    {
-        // The press position, not where the pointer is once the drag threshold is passed.
-        let press = ui.input(|i| i.pointer.press_origin()).unwrap_or(p);
-        if app.press(world_at(press), scale) {
+    if app.obstacle_tool {
+        if response.drag_started_by(egui::PointerButton::Primary)
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            let press = ui.input(|i| i.pointer.press_origin()).unwrap_or(p);
+            app.tool_press(world_at(press), scale);
+            app.tool_drag(world_at(p));
+        } else if response.dragged_by(egui::PointerButton::Primary)
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            app.tool_drag(world_at(p));
+        } else if response.clicked()
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            app.tool_press(world_at(p), scale);
+            app.tool_release();
+        }
+        if response.drag_stopped() {
+            app.tool_release();
+        }
+        if response.secondary_clicked()
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            app.delete_obstacle_at(world_at(p), scale);
+        }
+        let delete =
+            ui.input(|i| i.key_pressed(egui::Key::Delete) || i.key_pressed(egui::Key::Backspace));
+        if delete && let Some(p) = pointer {
+            app.delete_obstacle_at(world_at(p), scale);
+        }
+    } else {
+        if response.drag_started_by(egui::PointerButton::Primary)
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            // The press position, not where the pointer is once the drag threshold is passed.
+            let press = ui.input(|i| i.pointer.press_origin()).unwrap_or(p);
+            if app.press(world_at(press), scale) {
+                app.drag_to(world_at(p));
+            }
+        } else if response.dragged_by(egui::PointerButton::Primary)
+            && let Some(p) = response.interact_pointer_pos()
+        {
             app.drag_to(world_at(p));
         }
-    } else if response.dragged_by(egui::PointerButton::Primary)
-        && let Some(p) = response.interact_pointer_pos()
-    {
-        app.drag_to(world_at(p));
-    }
-    if response.drag_stopped() {
-        app.let_go();
+        if response.drag_stopped() {
+            app.let_go();
+        }
     }
 
     // Simulation time: the frame's wall time through the fixed-step clock.
@@ -55,7 +93,9 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     app.advance(elapsed);
 
     // Draw on the CPU, upload as one texture.
-    let hovered = if app.grab.is_none() {
+    let hovered = if app.obstacle_tool {
+        None
+    } else if app.grab.is_none() {
         pointer.and_then(|p| app.pick(world_at(p), scale))
     } else {
         app.grabbed()
@@ -75,6 +115,7 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         ),
     };
     canvas.clear(style.background);
+    draw_world(canvas, &view, &app.world, &style);
     if app.settings.show_rest {
         let outlines = app
             .outlines
@@ -110,7 +151,14 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
     ui.painter()
         .image(texture.id(), rect, uv, egui::Color32::WHITE);
-    if hovered.is_some() {
+    if app.obstacle_tool {
+        let over = pointer.and_then(|p| app.obstacle_at(world_at(p), 3.0 / scale));
+        ui.ctx().set_cursor_icon(match (over, app.held_obstacle) {
+            (_, Some(_)) => egui::CursorIcon::Grabbing,
+            (Some(_), None) => egui::CursorIcon::Grab,
+            _ => egui::CursorIcon::Crosshair,
+        });
+    } else if hovered.is_some() {
         ui.ctx().set_cursor_icon(if app.grab.is_some() {
             egui::CursorIcon::Grabbing
         } else {

@@ -112,7 +112,13 @@ impl SoftbodyApp {
             }
         }
         // Animate while anything moves; otherwise a slow tick keeps the HUD fresh.
-        if self.paused || (self.world.is_at_rest() && self.grab.is_none() && self.measure.is_none())
+        let scripted = self.world.obstacles().iter().any(|o| o.is_scripted());
+        if self.paused
+            || (self.world.is_at_rest()
+                && self.grab.is_none()
+                && self.held_obstacle.is_none()
+                && !scripted
+                && self.measure.is_none())
         {
             ctx.request_repaint_after(std::time::Duration::from_millis(250));
         } else {
@@ -138,6 +144,8 @@ impl SoftbodyApp {
                 Key::O,
                 Key::C,
                 Key::H,
+                Key::W,
+                Key::T,
                 Key::F1,
                 Key::Escape,
             ];
@@ -166,6 +174,8 @@ impl SoftbodyApp {
                 Key::O => self.settings.show_rest = !self.settings.show_rest,
                 Key::C => self.settings.show_centre = !self.settings.show_centre,
                 Key::H | Key::F1 => self.show_help = !self.show_help,
+                Key::W => self.toggle_physics(),
+                Key::T => self.toggle_obstacle_tool(),
                 Key::Escape => self.show_help = false,
                 _ => {}
             }

@@ -10,7 +10,8 @@
 //!
 //! The chosen particles are copied into flat arrays, hashed into a uniform grid of cells as wide as
 //! the largest contact distance, and sorted by cell (a counting sort, stable in particle order).
-//! Each particle then looks at the 3ᴺ cells around it for partners of a higher index; the list of
+//! Each particle then looks at its own cell (for partners of a higher index) and at half of the
+//! cells around it (5 of 9 in 2D, 14 of 27 in 3D), so that every pair is found once; the list of
 //! pairs is built in chunks, possibly in parallel, and joined in chunk order, so it is the same list
 //! on any number of threads. Contacts are then projected Gauss–Seidel style, pair by pair in list
 //! order: the two particles are pushed apart along their axis in inverse proportion to their masses,
@@ -25,7 +26,7 @@ use crate::parallel::map_chunks;
 
 /// Extra reach of the pair search beyond touching, as a fraction of the largest radius: pairs that
 /// come into contact during the projection passes are still found.
-const SEARCH_MARGIN: f32 = 0.5;
+const SEARCH_MARGIN: f32 = 0.25;
 
 /// Within a body, pairs closer than this many contact distances at rest never collide.
 const SELF_EXCLUSION: f32 = 1.5;
@@ -99,8 +100,11 @@ impl<D: Dim> ParticleContacts<D> {
         self.radius.clear();
         self.body.clear();
         self.origin.clear();
+        // A particle can touch another body when it is within the largest contact distance of
+        // that body's box: grow every box by it, and a particle inside its own box lies in an
+        // overlap exactly when it is that close to the other box.
         let r_max = bodies.iter().map(|b| b.radius).fold(0.0f32, f32::max);
-        let reach = r_max * (1.0 + SEARCH_MARGIN);
+        let reach = r_max * (2.0 + SEARCH_MARGIN);
         let boxes: Vec<Aabb> = bodies
             .iter()
             .map(|b| {
@@ -215,9 +219,12 @@ impl<D: Dim> ParticleContacts<D> {
                     let c = [ci[0] + o[0], ci[1] + o[1], ci[2] + o[2]];
                     let key = hash(c) & mask;
                     let (a, b) = (this.starts[key as usize], this.starts[key as usize + 1]);
+                    let own = o == &[0, 0, 0];
                     for &j in &this.sorted[a as usize..b as usize] {
                         let ju = j as usize;
-                        if ju <= i || this.cells[ju] != c {
+                        // In its own cell a pair is taken once, from its lower index; a pair across
+                        // two cells once, from the first of them.
+                        if (own && ju <= i) || this.cells[ju] != c {
                             continue;
                         }
                         let bj = this.body[ju];
@@ -289,27 +296,22 @@ impl<D: Dim> ParticleContacts<D> {
     }
 }
 
-const NEIGHBOURS_2D: [[i32; 3]; 9] = [
-    [-1, -1, 0],
-    [0, -1, 0],
-    [1, -1, 0],
-    [-1, 0, 0],
-    [0, 0, 0],
-    [1, 0, 0],
-    [-1, 1, 0],
-    [0, 1, 0],
-    [1, 1, 0],
-];
+/// The cell itself and the 4 cells "after" it in 2D: every pair of neighbouring cells is looked at
+/// from exactly one side.
+const NEIGHBOURS_2D: [[i32; 3]; 5] = [[0, 0, 0], [1, 0, 0], [-1, 1, 0], [0, 1, 0], [1, 1, 0]];
 
-const NEIGHBOURS_3D: [[i32; 3]; 27] = {
-    let mut out = [[0i32; 3]; 27];
-    let mut i = 0;
+/// The cell itself and the 13 cells after it in 3D.
+const NEIGHBOURS_3D: [[i32; 3]; 14] = {
+    let mut out = [[0i32; 3]; 14];
+    let mut i: i32 = 0;
+    let mut k = 0;
     while i < 27 {
-        out[i] = [
-            (i % 3) as i32 - 1,
-            ((i / 3) % 3) as i32 - 1,
-            (i / 9) as i32 - 1,
-        ];
+        let o = [i % 3 - 1, (i / 3) % 3 - 1, i / 9 - 1];
+        let after = o[2] > 0 || (o[2] == 0 && (o[1] > 0 || (o[1] == 0 && o[0] >= 0)));
+        if after {
+            out[k] = o;
+            k += 1;
+        }
         i += 1;
     }
     out

@@ -1,0 +1,225 @@
+//! `softbody bench`'s physical-world rows: lattice regions at several widths, and a world of many
+//! colliding bodies.
+//!
+//! *Regions*: a 256 × 256 lattice body (65 536 particles) in the continuous mode, deformed, with
+//! FastLSM regions of half-width w = 1, 2, 4; the cost per step is reported for each and as a ratio
+//! to w = 1 (fast summation makes it independent of w). *World*: 100 000 particles in 20 bodies of
+//! 100 × 50, dropped in a 5 × 4 pile inside walls under gravity with particle collisions on; after
+//! they have landed on each other, steps per second. Repetitions of the configurations take turns,
+//! as the other rows do.
+
+use std::time::Instant;
+
+use glam::Vec2;
+use serde::Serialize;
+use softbody::world::{Bounds, WorldSettings};
+use softbody::{Body, BodyBuilder, Builtin, Dim2, Falloff, Mode, World};
+
+/// One region width's cost.
+#[derive(Debug, Serialize)]
+pub(crate) struct RegionMeasurement {
+    pub particles: usize,
+    pub width: usize,
+    pub threads: usize,
+    pub steps: u64,
+    /// Median steps per second.
+    pub steps_per_second: f64,
+    pub min_steps_per_second: f64,
+    pub max_steps_per_second: f64,
+    /// Seconds per step divided by those of w = 1.
+    pub cost_vs_w1: f64,
+}
+
+/// The colliding world's speed.
+#[derive(Debug, Serialize)]
+pub(crate) struct WorldMeasurement {
+    pub particles: usize,
+    pub bodies: usize,
+    pub threads: usize,
+    pub substeps: u32,
+    pub steps: u64,
+    /// Median steps per second.
+    pub steps_per_second: f64,
+    pub min_steps_per_second: f64,
+    pub max_steps_per_second: f64,
+    /// Particles the collision stage looked at, and contact pairs, in the last step.
+    pub contact_candidates: usize,
+    pub contact_pairs: usize,
+    /// Median seconds per step in each stage, in the order of `softbody::Stage::ALL`.
+    pub stage_seconds: Vec<(String, f64)>,
+}
+
+fn region_body(width: usize) -> Result<Body<Dim2>, String> {
+    let mut body = BodyBuilder::builtin(Builtin::Rectangle {
+        width: 256,
+        height: 256,
+    })
+    .map_err(|e| e.to_string())?
+    .spacing(2.0)
+    .stiffness(0.3)
+    .mode(Mode::Continuous)
+    .build()
+    .map_err(|e| e.to_string())?;
+    body.set_regions(Some(width)).map_err(|e| e.to_string())?;
+    Ok(body)
+}
+
+fn deform(body: &mut Body<Dim2>) -> Result<(), String> {
+    body.reset();
+    let corner = body.len() - 1;
+    body.drag(
+        corner,
+        Vec2::new(60.0, 40.0),
+        Falloff::Gaussian { radius: 200.0 },
+    )
+    .map_err(|e| e.to_string())
+}
+
+fn median_and_spread(mut v: Vec<f64>) -> (f64, f64, f64) {
+    v.sort_by(f64::total_cmp);
+    let mid = v.len() / 2;
+    let median = if v.len() % 2 == 1 {
+        v[mid]
+    } else {
+        0.5 * (v[mid - 1] + v[mid])
+    };
+    (median, v[0], v[v.len() - 1])
+}
+
+/// The region rows, each width measured in turns with the others.
+pub(crate) fn measure_regions(
+    pool: &rayon::ThreadPool,
+    threads: usize,
+    repeats: usize,
+) -> Result<Vec<RegionMeasurement>, String> {
+    let widths = [1usize, 2, 4];
+    let steps = 20u64;
+    let mut bodies = widths
+        .iter()
+        .map(|&w| region_body(w))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut rates: Vec<Vec<f64>> = vec![Vec::new(); widths.len()];
+    for round in 0..=repeats {
+        for (body, rates) in bodies.iter_mut().zip(&mut rates) {
+            deform(body)?;
+            let t0 = Instant::now();
+            pool.install(|| body.step_many(1.0 / 60.0, steps))
+                .map_err(|e| e.to_string())?;
+            let rate = steps as f64 / t0.elapsed().as_secs_f64().max(1e-9);
+            if round > 0 {
+                rates.push(rate);
+            }
+        }
+    }
+    let medians: Vec<(f64, f64, f64)> = rates.into_iter().map(median_and_spread).collect();
+    let base = medians[0].0;
+    Ok(widths
+        .iter()
+        .zip(&medians)
+        .map(|(&w, &(median, min, max))| RegionMeasurement {
+            particles: bodies[0].len(),
+            width: w,
+            threads,
+            steps,
+            steps_per_second: median,
+            min_steps_per_second: min,
+            max_steps_per_second: max,
+            cost_vs_w1: base / median,
+        })
+        .collect())
+}
+
+/// The 20-body world, dropped and landed, ready to time.
+fn pile() -> Result<World<Dim2>, String> {
+    let mut world = World::<Dim2>::new(1.0 / 60.0).map_err(|e| e.to_string())?;
+    let spacing = 2.0;
+    let (w, h) = (100usize, 50usize);
+    let (bw, bh) = (w as f32 * spacing, h as f32 * spacing);
+    let gap = 4.0;
+    let cols = 5;
+    let rows = 4;
+    let width = cols as f32 * (bw + gap) + gap + 0.25 * bw;
+    world
+        .set_settings(WorldSettings {
+            gravity: Vec2::new(0.0, -400.0),
+            bounds: Some(
+                Bounds::new(Vec2::ZERO, Vec2::new(width, 4.0 * rows as f32 * bh))
+                    .map_err(|e| e.to_string())?,
+            ),
+            particle_collisions: true,
+            friction: 0.5,
+            ..WorldSettings::default()
+        })
+        .map_err(|e| e.to_string())?;
+    for r in 0..rows {
+        for c in 0..cols {
+            // Alternate rows are shifted by a quarter of a body, so the bodies land across the
+            // gaps of the row below.
+            let shift = if r % 2 == 1 { 0.25 * bw } else { 0.0 };
+            let x = gap + bw * 0.5 + c as f32 * (bw + gap) + shift;
+            let y = bh * 0.5 + 2.0 + r as f32 * (bh + 30.0);
+            let body = BodyBuilder::builtin(Builtin::Rectangle {
+                width: w,
+                height: h,
+            })
+            .map_err(|e| e.to_string())?
+            .spacing(spacing)
+            .origin([x, y])
+            .stiffness(0.5)
+            .damping(0.05)
+            .mode(Mode::Continuous)
+            .build()
+            .map_err(|e| e.to_string())?;
+            world.add(body);
+        }
+    }
+    // Let them fall onto each other.
+    for _ in 0..90 {
+        world.step().map_err(|e| e.to_string())?;
+    }
+    Ok(world)
+}
+
+/// The world row.
+pub(crate) fn measure_world(
+    pool: &rayon::ThreadPool,
+    threads: usize,
+    repeats: usize,
+) -> Result<WorldMeasurement, String> {
+    let mut world = pool.install(pile)?;
+    let steps = 30u64;
+    let mut rates = Vec::new();
+    let mut stages: Vec<Vec<f64>> = vec![Vec::new(); softbody::Stage::COUNT];
+    for round in 0..=repeats {
+        let before = world.stats().total;
+        let t0 = Instant::now();
+        pool.install(|| world.step_many(steps))
+            .map_err(|e| e.to_string())?;
+        let rate = steps as f64 / t0.elapsed().as_secs_f64().max(1e-9);
+        if round > 0 {
+            rates.push(rate);
+            let after = world.stats().total;
+            for (k, s) in stages.iter_mut().enumerate() {
+                s.push((after[k] - before[k]) / steps as f64);
+            }
+        }
+    }
+    let (median, min, max) = median_and_spread(rates);
+    Ok(WorldMeasurement {
+        particles: world.bodies().iter().map(Body::len).sum(),
+        bodies: world.bodies().len(),
+        threads,
+        substeps: world.last_substeps(),
+        steps,
+        steps_per_second: median,
+        min_steps_per_second: min,
+        max_steps_per_second: max,
+        contact_candidates: world.contact_candidates(),
+        contact_pairs: world.contact_pairs(),
+        stage_seconds: softbody::Stage::ALL
+            .iter()
+            .zip(stages)
+            .map(|(s, v)| (s.name().to_string(), median_and_spread(v).0))
+            .collect(),
+    })
+}
