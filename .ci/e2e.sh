@@ -66,4 +66,25 @@ echo "e2e: particle-coloured pixels $particles (while deformed $deformed), backg
 [ "$particles" -gt 3000 ] || { echo "e2e: the screenshot does not show the body"; exit 1; }
 [ "$background" -gt 150000 ] || { echo "e2e: the screenshot is not the app's background"; exit 1; }
 [ "$deformed" -gt 3000 ] || { echo "e2e: the deformed screenshot does not show the body"; exit 1; }
+
+# The physical world: w drops the body onto the bottom edge of the window; t, then a click, places
+# an obstacle (#626c80) there.
+xdotool key --window "$wid" w
+sleep 3
+import -window "$wid" "$out/fallen.png"
+low=$("$magick" "$out/fallen.png" -crop 512x128+0+384 +repage -fuzz 8% -fill black +opaque '#f2b134' -fill white -opaque '#f2b134' -format '%[fx:round(mean*w*h)]' info:)
+high=$("$magick" "$out/fallen.png" -crop 512x256+0+0 +repage -fuzz 8% -fill black +opaque '#f2b134' -fill white -opaque '#f2b134' -format '%[fx:round(mean*w*h)]' info:)
+echo "e2e: after w, particle pixels in the bottom quarter $low, in the top half $high"
+[ "$low" -gt 3000 ] || { echo "e2e: the body did not fall to the bottom edge"; exit 1; }
+[ "$high" -lt 500 ] || { echo "e2e: the body is still in the top half"; exit 1; }
+xdotool key --window "$wid" t
+sleep 0.3
+xdotool mousemove --window "$wid" 120 150
+sleep 0.2
+xdotool click 1
+sleep 1
+import -window "$wid" "$out/obstacle.png"
+obstacle=$(count "$out/obstacle.png" '#626c80')
+echo "e2e: obstacle pixels $obstacle"
+[ "$obstacle" -gt 1500 ] || { echo "e2e: no obstacle was placed"; exit 1; }
 echo "e2e: ok (screenshots in $out/)"

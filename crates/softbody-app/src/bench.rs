@@ -627,6 +627,9 @@ fn measure_render(n: usize, repeats: usize) -> Result<RenderMeasurement, String>
 
 /// The thesis's table: particles → steps per second (release, all threads) and frames per second.
 fn print_summary(report: &Report) {
+    if report.measurements.is_empty() {
+        return;
+    }
     let max_threads = report
         .measurements
         .iter()

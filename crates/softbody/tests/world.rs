@@ -445,26 +445,39 @@ fn world_results_are_bit_identical_for_any_thread_count() {
             .build()
             .unwrap();
         pool.install(|| {
-            let mut w = world(-200.0, Some(([-300.0, 0.0], [300.0, 800.0])), true);
+            let mut w = world(-200.0, Some(([-800.0, 0.0], [800.0, 2000.0])), true);
+            // Enough particles (and, with self-collision, contact candidates) that the per-body
+            // stages and the pair search run on the thread pool.
             for k in 0..6 {
-                let mut b = block(
-                    30,
-                    40,
-                    [-150.0 + 60.0 * k as f32, 150.0 + 90.0 * (k % 2) as f32],
-                );
+                let x = -600.0 + 240.0 * k as f32;
+                let y = 230.0 + 120.0 * (k % 2) as f32;
+                let mut b = BodyBuilder::builtin(Builtin::Rectangle {
+                    width: 80,
+                    height: 70,
+                })
+                .unwrap()
+                .spacing(3.0)
+                .origin([x, y])
+                .stiffness(0.5)
+                .mode(Mode::Continuous)
+                .build()
+                .unwrap();
+                b.set_self_collision(true);
                 if k == 2 {
                     b.set_regions(Some(2)).unwrap();
-                    b.set_self_collision(true);
                 }
                 if k == 3 {
                     b.set_plasticity(Some(Plasticity::default())).unwrap();
                 }
                 w.add(b);
             }
+            let total: usize = w.bodies().iter().map(Body::len).sum();
+            assert!(total >= softbody::parallel::PARALLEL_MIN);
             w.add_obstacle(
                 Obstacle::new(Shape::ball(30.0).unwrap(), Vec2::new(0.0, 40.0)).unwrap(),
             );
             run(&mut w, 40);
+            assert!(w.contact_candidates() >= softbody::parallel::PARALLEL_MIN);
             w.bodies()
                 .iter()
                 .flat_map(|b| {

@@ -457,7 +457,26 @@ fn box_sum(
     line: &mut Vec<f64>,
 ) {
     debug_assert!(k <= MAX_CHANNELS);
+    // A fixed channel count lets every cell's channels move as one array, in registers.
+    match k {
+        1 => box_sum_k::<1>(data, dims, ndim, w, line),
+        3 => box_sum_k::<3>(data, dims, ndim, w, line),
+        4 => box_sum_k::<4>(data, dims, ndim, w, line),
+        6 => box_sum_k::<6>(data, dims, ndim, w, line),
+        12 => box_sum_k::<12>(data, dims, ndim, w, line),
+        _ => box_sum_k::<MAX_CHANNELS>(data, dims, ndim, w, line),
+    }
+}
+
+fn box_sum_k<const K: usize>(
+    data: &mut [f64],
+    dims: [usize; 3],
+    ndim: usize,
+    w: usize,
+    line: &mut Vec<f64>,
+) {
     let total: usize = dims.iter().product();
+    let cells: &mut [[f64; K]] = bytemuck::cast_slice_mut(&mut data[..total * K]);
     for axis in 0..ndim {
         let len = dims[axis];
         if len == 0 {
@@ -466,31 +485,30 @@ fn box_sum(
         let stride: usize = dims[..axis].iter().product();
         let outer = total / (stride * len);
         line.clear();
-        line.resize(len * k, 0.0);
+        line.resize(len * K, 0.0);
+        let buf: &mut [[f64; K]] = bytemuck::cast_slice_mut(&mut line[..]);
         for o in 0..outer {
             for inner in 0..stride {
                 let base = o * stride * len + inner;
-                for t in 0..len {
-                    let src = (base + t * stride) * k;
-                    line[t * k..(t + 1) * k].copy_from_slice(&data[src..src + k]);
+                for (t, b) in buf.iter_mut().enumerate() {
+                    *b = cells[base + t * stride];
                 }
-                let mut acc = [0.0f64; MAX_CHANNELS];
-                for t in 0..=w.min(len - 1) {
-                    for c in 0..k {
-                        acc[c] += line[t * k + c];
+                let mut acc = [0.0f64; K];
+                for b in &buf[..=w.min(len - 1)] {
+                    for c in 0..K {
+                        acc[c] += b[c];
                     }
                 }
                 for t in 0..len {
-                    let dst = (base + t * stride) * k;
-                    data[dst..dst + k].copy_from_slice(&acc[..k]);
+                    cells[base + t * stride] = acc;
                     if t + w + 1 < len {
-                        for c in 0..k {
-                            acc[c] += line[(t + w + 1) * k + c];
+                        for c in 0..K {
+                            acc[c] += buf[t + w + 1][c];
                         }
                     }
                     if t >= w {
-                        for c in 0..k {
-                            acc[c] -= line[(t - w) * k + c];
+                        for c in 0..K {
+                            acc[c] -= buf[t - w][c];
                         }
                     }
                 }

@@ -336,7 +336,7 @@ impl<D: Dim> World<D> {
             }
         });
         if settings.particle_collisions && self.contacts.pair_count() > 0 {
-            // The goals' pull may push contacts back together: one more round of projection on the
+            // The goals' pull may push contacts back together: one more projection pass on the
             // same pairs, so that bodies pressed together do not end a step overlapping.
             let start = Instant::now();
             reproject_particles(&mut self.bodies, &mut self.contacts, &settings);
@@ -459,9 +459,7 @@ fn reproject_particles<D: Dim>(
         .map(|(i, _)| i)
         .collect();
     contacts.refresh(|b, i| bodies[index[b as usize]].positions()[i as usize]);
-    for _ in 0..settings.collision_iterations.max(1) {
-        contacts.project(settings.friction);
-    }
+    contacts.project(settings.friction);
     for (&(b, i), &p) in contacts.origin.iter().zip(contacts.positions()) {
         bodies[index[b as usize]].positions_mut()[i as usize] = p;
     }
