@@ -144,9 +144,10 @@ fn after_settling_no_particle_is_inside_an_obstacle() {
 
 #[test]
 fn two_dropped_bodies_do_not_interpenetrate() {
-    let mut w = world(-200.0, Some(([-80.0, 0.0], [80.0, 400.0])), true);
+    // Walls just wider than the bodies, so the upper one cannot slide off the lower one.
+    let mut w = world(-200.0, Some(([-30.0, 0.0], [30.0, 400.0])), true);
     w.add(block(8, 4, [0.0, 40.0]));
-    w.add(block(8, 4, [10.0, 120.0]));
+    w.add(block(8, 4, [2.0, 120.0]));
     run(&mut w, 800);
     let (a, b) = (&w.bodies()[0], &w.bodies()[1]);
     let mut closest = f32::MAX;
@@ -274,8 +275,10 @@ fn bodies_with_lattice_regions_recover_their_shape() {
         }
         let (_, c, worst) = rigid_residual(&b);
         assert!(worst < 0.02 * f64::from(SPACING), "w {w}: residual {worst}");
+        // Nothing pulls the body anywhere; damping calms only the wobble, so what is left is f32
+        // rounding of the positions over 3000 steps: well under 1 % of the spacing.
         assert!(
-            (c - c0).length() < 1e-3,
+            (c - c0).length() < 0.01 * f64::from(SPACING),
             "w {w}: the centre of mass moved {}",
             (c - c0).length()
         );

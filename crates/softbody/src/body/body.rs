@@ -841,7 +841,8 @@ fn check_finite<D: Dim>(v: D::Vector, what: &str) -> Result<(), Error> {
 /// fit, goals  the pose (or the regions' fits) of the predicted x, goals g
 /// plasticity  the plastic state creeps (past the yield)
 /// integrate   x ← x + α (g − x), pushed out of walls and obstacles again,
-///             v ← (1 − δ)(x − x₀)/h (taken as v + (x − x̂)/h from the prediction x̂)
+///             v ← (x − x₀)/h (taken as v + (x − x̂)/h from the prediction x̂), then damped:
+///             v ← v̄ + (1 − δ)(v − v̄) with v̄ the body's mean velocity
 /// ```
 ///
 /// With no collisions this is the semi-implicit Euler step of [`Body::step`] with the goals taken
@@ -1012,7 +1013,7 @@ impl<D: Dim> Body<D> {
         count_step: bool,
     ) {
         self.pull_to_goals(h);
-        self.end_physical(h, clamp, count_step);
+        self.end_physical(h, clamp, count_step, 1);
     }
 
     /// Stages *fit*, *goals*, *plasticity*, and the first half of *integrate*: the predicted
@@ -1051,28 +1052,44 @@ impl<D: Dim> Body<D> {
     }
 
     /// The second half of *integrate*: `clamp` pushes the positions out of walls and obstacles
-    /// again, then velocities follow from the positions and the rest test runs. `count_step` is
-    /// false for all but the last substep of a world step.
-    pub(crate) fn end_physical(&mut self, h: f32, clamp: Option<&Clamp<'_, D>>, count_step: bool) {
+    /// again, then velocities follow from the positions, are damped, and the rest test runs.
+    /// `count_step` is false for all but the last of the step's `substeps`.
+    pub(crate) fn end_physical(
+        &mut self,
+        h: f32,
+        clamp: Option<&Clamp<'_, D>>,
+        count_step: bool,
+        substeps: u32,
+    ) {
         let mut timer = StageTimer::start();
         if let Some(clamp) = clamp {
             clamp(&mut self.positions, &self.previous, self.collision_radius);
         }
-        // v ← (1 − δ)(v + (x − x̂)/h), x̂ = x₀ + h v the prediction: the same as (x − x₀)/h, but
-        // from the small correction rather than the difference of two large coordinates, so a
-        // velocity far below an f32 step of the positions still decays.
-        let keep = 1.0 - self.damping;
+        // v ← v + (x − x̂)/h, x̂ = x₀ + h v the prediction: the same as (x − x₀)/h, but from the
+        // small correction rather than the difference of two large coordinates, so a velocity far
+        // below an f32 step of the positions still decays.
         let inv_h = 1.0 / h;
-        let tol2 = self.tolerance.velocity * self.tolerance.velocity;
-        let mut moving = false;
-        for ((v, &x), &x0) in self
+        let mut momentum = D::DVector::default();
+        for (i, ((v, &x), &x0)) in self
             .velocities
             .iter_mut()
             .zip(&self.positions)
             .zip(&self.previous)
+            .enumerate()
         {
             let predicted = x0 + *v * h;
-            *v = (*v + (x - predicted) * inv_h) * keep;
+            *v += (x - predicted) * inv_h;
+            momentum += D::widen(*v) * f64::from(self.rest.mass(i));
+        }
+        // Damping takes δ per step (shared out over the substeps) from each particle's velocity
+        // relative to the body's mean velocity: it calms the wobble, not the flight, and leaves the
+        // momentum alone.
+        let mean = D::narrow(momentum * (1.0 / self.rest.total_mass()));
+        let keep = (1.0 - self.damping).powf(1.0 / substeps.max(1) as f32);
+        let tol2 = self.tolerance.velocity * self.tolerance.velocity;
+        let mut moving = false;
+        for v in &mut self.velocities {
+            *v = mean + (*v - mean) * keep;
             moving |= D::length_squared(*v) > tol2;
         }
         self.apply_pin();

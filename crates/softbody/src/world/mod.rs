@@ -8,6 +8,6 @@ mod settings;
 mod world;
 
 pub use motion::{Keyframe, Motion};
-pub use obstacle::{Obstacle, Shape};
+pub use obstacle::{MAX_OBSTACLE_SIZE, Obstacle, Shape};
 pub use settings::{Bounds, WorldSettings};
-pub use world::World;
+pub use world::{MAX_AUTO_SUBSTEPS, World};

@@ -233,7 +233,7 @@ impl<D: Dim> World<D> {
                     }
                 }
             }
-            self.substep(hs, substeps - s, s + 1 == substeps);
+            self.substep(hs, substeps - s, s + 1 == substeps, substeps);
         }
         self.steps += 1;
         Ok(())
@@ -270,7 +270,7 @@ impl<D: Dim> World<D> {
         }
     }
 
-    fn substep(&mut self, h: f32, left: u32, last: bool) {
+    fn substep(&mut self, h: f32, left: u32, last: bool, substeps: u32) {
         let t1 = self.time + f64::from(h);
         let settings = self.settings;
         let collides =
@@ -346,7 +346,7 @@ impl<D: Dim> World<D> {
         }
         for_bodies(&mut self.bodies, parallel, |b| {
             if b.mode() == Mode::Continuous {
-                b.end_physical(h, clamp.map(|c| c as _), last);
+                b.end_physical(h, clamp.map(|c| c as _), last, substeps);
             }
         });
         self.time = t1;
