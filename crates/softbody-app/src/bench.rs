@@ -211,7 +211,8 @@ fn bench_body(n: usize, mode: &str) -> Result<(Body<Dim2>, Vec<Vec2>), String> {
     Ok((body, displaced))
 }
 
-fn median_and_spread(mut v: Vec<f64>) -> (f64, f64, f64) {
+/// The median, smallest and largest of `v` (not empty).
+pub(crate) fn median_and_spread(mut v: Vec<f64>) -> (f64, f64, f64) {
     v.sort_by(f64::total_cmp);
     let mid = v.len() / 2;
     let median = if v.len() % 2 == 1 {

@@ -15,6 +15,8 @@ use serde::Serialize;
 use softbody::world::{Bounds, WorldSettings};
 use softbody::{Body, BodyBuilder, Builtin, Dim2, Falloff, Mode, World};
 
+use crate::bench::median_and_spread;
+
 /// One region width's cost.
 #[derive(Debug, Serialize)]
 pub(crate) struct RegionMeasurement {
@@ -73,17 +75,6 @@ fn deform(body: &mut Body<Dim2>) -> Result<(), String> {
         Falloff::Gaussian { radius: 200.0 },
     )
     .map_err(|e| e.to_string())
-}
-
-fn median_and_spread(mut v: Vec<f64>) -> (f64, f64, f64) {
-    v.sort_by(f64::total_cmp);
-    let mid = v.len() / 2;
-    let median = if v.len() % 2 == 1 {
-        v[mid]
-    } else {
-        0.5 * (v[mid - 1] + v[mid])
-    };
-    (median, v[0], v[v.len() - 1])
 }
 
 /// The region rows, each width measured in turns with the others.

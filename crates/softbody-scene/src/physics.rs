@@ -108,6 +108,25 @@ fn number(v: Option<f64>, at: &str, what: &str) -> Result<f32, SceneError> {
     }
 }
 
+/// An error naming the first field that is `given` but not `allowed` for `what` ("a circle").
+fn only_fields(
+    what: &str,
+    at: &str,
+    allowed: &[&str],
+    given: &[(&str, bool)],
+) -> Result<(), SceneError> {
+    match given
+        .iter()
+        .find(|(field, is)| *is && !allowed.contains(field))
+    {
+        Some((field, _)) => Err(SceneError::at(
+            format!("{at}.{field}"),
+            format!("{what} has no `{field}`"),
+        )),
+        None => Ok(()),
+    }
+}
+
 fn shape(spec: &ShapeSpec, at: &str) -> Result<Shape<Dim2>, SceneError> {
     let allowed: &[&str] = match spec.kind.as_str() {
         "circle" => &["radius"],
@@ -121,19 +140,17 @@ fn shape(spec: &ShapeSpec, at: &str) -> Result<Shape<Dim2>, SceneError> {
             ));
         }
     };
-    for (field, given) in [
-        ("radius", spec.radius.is_some()),
-        ("half_extents", spec.half_extents.is_some()),
-        ("half_length", spec.half_length.is_some()),
-        ("vertices", spec.vertices.is_some()),
-    ] {
-        if given && !allowed.contains(&field) {
-            return Err(SceneError::at(
-                format!("{at}.{field}"),
-                format!("a {} has no `{field}`", spec.kind),
-            ));
-        }
-    }
+    only_fields(
+        &format!("a {}", spec.kind),
+        at,
+        allowed,
+        &[
+            ("radius", spec.radius.is_some()),
+            ("half_extents", spec.half_extents.is_some()),
+            ("half_length", spec.half_length.is_some()),
+            ("vertices", spec.vertices.is_some()),
+        ],
+    )?;
     let s = match spec.kind.as_str() {
         "circle" => Shape::ball(number(spec.radius, &format!("{at}.radius"), "circle")?),
         "box" => {
@@ -172,20 +189,18 @@ fn motion(spec: &MotionSpec, at: &str) -> Result<Motion<Dim2>, SceneError> {
             ));
         }
     };
-    for (field, given) in [
-        ("to", spec.to.is_some()),
-        ("centre", spec.centre.is_some()),
-        ("period", spec.period.is_some()),
-        ("keys", spec.keys.is_some()),
-        ("repeat", spec.repeat.is_some()),
-    ] {
-        if given && !allowed.contains(&field) {
-            return Err(SceneError::at(
-                format!("{at}.{field}"),
-                format!("a {} motion has no `{field}`", spec.kind),
-            ));
-        }
-    }
+    only_fields(
+        &format!("a {} motion", spec.kind),
+        at,
+        allowed,
+        &[
+            ("to", spec.to.is_some()),
+            ("centre", spec.centre.is_some()),
+            ("period", spec.period.is_some()),
+            ("keys", spec.keys.is_some()),
+            ("repeat", spec.repeat.is_some()),
+        ],
+    )?;
     let need = |v: Option<[f64; 2]>, field: &str| {
         v.ok_or_else(|| SceneError::at(format!("{at}.{field}"), "this motion needs this field"))
             .and_then(|p| to_point(&p, &format!("{at}.{field}")))

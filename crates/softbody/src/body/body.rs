@@ -357,20 +357,7 @@ impl<D: Dim> Body<D> {
     /// [`Error::LengthMismatch`] or [`Error::InvalidValue`] (a non-finite point, named by index);
     /// the body is unchanged.
     pub fn set_positions(&mut self, positions: &[D::Vector]) -> Result<(), Error> {
-        if positions.len() != self.len() {
-            return Err(Error::LengthMismatch {
-                what: "positions".into(),
-                expected: self.len(),
-                got: positions.len(),
-            });
-        }
-        if let Some(i) = positions.iter().position(|&p| !D::is_finite(p)) {
-            return Err(Error::InvalidValue {
-                what: "positions".into(),
-                index: i,
-                message: "not a finite point".into(),
-            });
-        }
+        self.check_per_particle(positions, "positions", "not a finite point")?;
         self.positions.copy_from_slice(positions);
         self.touched();
         Ok(())
@@ -383,20 +370,7 @@ impl<D: Dim> Body<D> {
     /// [`Error::LengthMismatch`] or [`Error::InvalidValue`] (a non-finite velocity, named by
     /// index); the body is unchanged.
     pub fn set_velocities(&mut self, velocities: &[D::Vector]) -> Result<(), Error> {
-        if velocities.len() != self.len() {
-            return Err(Error::LengthMismatch {
-                what: "velocities".into(),
-                expected: self.len(),
-                got: velocities.len(),
-            });
-        }
-        if let Some(i) = velocities.iter().position(|&p| !D::is_finite(p)) {
-            return Err(Error::InvalidValue {
-                what: "velocities".into(),
-                index: i,
-                message: "not a finite velocity".into(),
-            });
-        }
+        self.check_per_particle(velocities, "velocities", "not a finite velocity")?;
         self.velocities.copy_from_slice(velocities);
         self.fused = None;
         self.still = 0;
@@ -404,6 +378,31 @@ impl<D: Dim> Body<D> {
             self.state = BodyState::Moving;
         }
         Ok(())
+    }
+
+    /// [`Error::LengthMismatch`] unless `values` has one entry per particle, [`Error::InvalidValue`]
+    /// naming the first non-finite one.
+    fn check_per_particle(
+        &self,
+        values: &[D::Vector],
+        what: &str,
+        message: &str,
+    ) -> Result<(), Error> {
+        if values.len() != self.len() {
+            return Err(Error::LengthMismatch {
+                what: what.into(),
+                expected: self.len(),
+                got: values.len(),
+            });
+        }
+        match values.iter().position(|&p| !D::is_finite(p)) {
+            Some(i) => Err(Error::InvalidValue {
+                what: what.into(),
+                index: i,
+                message: message.into(),
+            }),
+            None => Ok(()),
+        }
     }
 
     /// Puts every particle back at its rest position with zero velocity: the body as built.

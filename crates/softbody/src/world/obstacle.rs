@@ -265,6 +265,19 @@ fn axis<D: Dim>(k: usize, s: f32) -> D::Vector {
     D::from_slice(&c)
 }
 
+/// `Ok` when `finite`, else [`Error::InvalidValue`] naming `what`.
+fn finite_or(what: &str, finite: bool, message: &str) -> Result<(), Error> {
+    if finite {
+        Ok(())
+    } else {
+        Err(Error::InvalidValue {
+            what: what.into(),
+            index: 0,
+            message: message.into(),
+        })
+    }
+}
+
 fn check_size(what: &str, index: usize, v: f32, zero_ok: bool) -> Result<(), Error> {
     let ok = v.is_finite() && v <= MAX_OBSTACLE_SIZE && if zero_ok { v >= 0.0 } else { v > 0.0 };
     if ok {
@@ -309,13 +322,7 @@ impl<D: Dim> Obstacle<D> {
     /// # Errors
     /// [`Error::InvalidValue`] for a non-finite position.
     pub fn new(shape: Shape<D>, position: D::Vector) -> Result<Self, Error> {
-        if !D::is_finite(position) {
-            return Err(Error::InvalidValue {
-                what: "position".into(),
-                index: 0,
-                message: "not a finite point".into(),
-            });
-        }
+        finite_or("position", D::is_finite(position), "not a finite point")?;
         Ok(Self {
             shape,
             start: (position, 0.0),
@@ -331,13 +338,7 @@ impl<D: Dim> Obstacle<D> {
     /// # Errors
     /// [`Error::InvalidValue`] for a non-finite angle.
     pub fn with_angle(mut self, angle: f32) -> Result<Self, Error> {
-        if !angle.is_finite() {
-            return Err(Error::InvalidValue {
-                what: "angle".into(),
-                index: 0,
-                message: "not a finite angle".into(),
-            });
-        }
+        finite_or("angle", angle.is_finite(), "not a finite angle")?;
         self.angle = angle;
         self.start.1 = angle;
         self.simulated.1 = angle;
@@ -386,13 +387,7 @@ impl<D: Dim> Obstacle<D> {
     /// # Errors
     /// [`Error::InvalidValue`] for a non-finite position; the obstacle is unchanged.
     pub fn move_to(&mut self, position: D::Vector) -> Result<(), Error> {
-        if !D::is_finite(position) {
-            return Err(Error::InvalidValue {
-                what: "position".into(),
-                index: 0,
-                message: "not a finite point".into(),
-            });
-        }
+        finite_or("position", D::is_finite(position), "not a finite point")?;
         self.motion = Motion::Static;
         self.position = position;
         Ok(())
@@ -437,13 +432,7 @@ impl<D: Dim> Obstacle<D> {
     /// # Errors
     /// [`Error::InvalidValue`] for a non-finite angle; the obstacle is unchanged.
     pub fn turn_to(&mut self, angle: f32) -> Result<(), Error> {
-        if !angle.is_finite() {
-            return Err(Error::InvalidValue {
-                what: "angle".into(),
-                index: 0,
-                message: "not a finite angle".into(),
-            });
-        }
+        finite_or("angle", angle.is_finite(), "not a finite angle")?;
         self.motion = Motion::Static;
         self.angle = angle;
         Ok(())
