@@ -75,17 +75,9 @@ enum Command {
         #[arg(long)]
         markdown: bool,
     },
-    /// Print a built-in blueprint in the text format.
-    Blueprint {
-        /// `rectangle`, `human`, `glass` or `glass_hollow`.
-        name: String,
-        /// Rectangle columns.
-        #[arg(long, default_value_t = 16)]
-        width: usize,
-        /// Rectangle rows.
-        #[arg(long, default_value_t = 16)]
-        height: usize,
-    },
+    /// Print a built-in blueprint in the text format, or make one from an outline
+    /// (`from-outline`) or an image (`from-image`).
+    Blueprint(crate::blueprint_cli::BlueprintArgs),
 }
 
 /// Parses the command line and runs the window or a subcommand; returns the exit code, or the one
@@ -174,24 +166,7 @@ pub fn run(args: Vec<OsString>) -> Result<ExitCode, String> {
             }
             Ok(ExitCode::SUCCESS)
         }
-        Some(Command::Blueprint {
-            name,
-            width,
-            height,
-        }) => {
-            let builtin =
-                softbody::Builtin::from_name(&name, width, height).map_err(|e| e.to_string())?;
-            let bp = builtin.blueprint().map_err(|e| e.to_string())?;
-            print!(
-                "; {} ({} × {}, {} particles)\n{}",
-                name,
-                bp.width(),
-                bp.height(),
-                bp.particle_count(),
-                bp.to_text()
-            );
-            Ok(ExitCode::SUCCESS)
-        }
+        Some(Command::Blueprint(args)) => crate::blueprint_cli::run(&args),
     }
 }
 

@@ -8,5 +8,6 @@
 pub mod app;
 pub mod bench;
 mod bench_world;
+pub mod blueprint_cli;
 pub mod cli;
 pub mod render;

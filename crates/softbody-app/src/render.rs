@@ -9,10 +9,11 @@ use glam::Vec2;
 use indicatif::{ProgressBar, ProgressStyle};
 use softbody::{Body, Dim2, World};
 use softbody_render::{
-    Canvas, GifWriter, Overlays, Style, View, draw_body, draw_rest_outline, draw_world,
+    BUILTIN_TEXTURES, Canvas, GifWriter, Look, MAX_SUBDIVISIONS, Mesh, Overlays, Style, Texture,
+    View, draw_body, draw_mesh, draw_rest_outline, draw_textured, draw_world, load_image,
     rest_outline,
 };
-use softbody_scene::{Scene, Stop, write_atomic};
+use softbody_scene::{Scene, Stop, TextureSource, write_atomic};
 
 /// Arguments of `softbody render`.
 #[derive(Debug, clap::Args)]
@@ -51,6 +52,45 @@ pub struct RenderArgs {
     /// Particle diameter in pixels.
     #[arg(long)]
     point_size: Option<f32>,
+    /// How bodies are drawn: `points`, `mesh` (the triangle mesh) or `texture` (the mesh filled
+    /// with each body's texture). Default: `texture` when the scene or `--texture` gives one, else
+    /// `points`.
+    #[arg(long)]
+    look: Option<String>,
+    /// A texture for every body: `checker`, `face`, or a PNG / JPEG file (implies `--look texture`).
+    #[arg(long)]
+    texture: Option<String>,
+    /// Each lattice square of a textured body is drawn as this many × this many bilinear pieces
+    /// (1 … 16): higher is smoother.
+    #[arg(long, default_value_t = 4)]
+    subdivisions: u32,
+}
+
+/// The texture a source names.
+///
+/// # Errors
+/// A message for an unknown built-in or an unreadable image, naming the file.
+pub fn load_texture(source: &TextureSource) -> Result<Texture, String> {
+    match source {
+        TextureSource::Builtin(name) => Texture::builtin(name).ok_or_else(|| {
+            format!(
+                "unknown texture {name:?} (known: {})",
+                BUILTIN_TEXTURES.join(", ")
+            )
+        }),
+        TextureSource::File(path) => load_image(path)
+            .map(Texture::from_image)
+            .map_err(|e| format!("{}: {e}", path.display())),
+    }
+}
+
+/// The texture `--texture` names: a built-in, or a file.
+fn texture_arg(name: &str) -> TextureSource {
+    if BUILTIN_TEXTURES.contains(&name) {
+        TextureSource::Builtin(name.to_string())
+    } else {
+        TextureSource::File(PathBuf::from(name))
+    }
 }
 
 enum Output {
@@ -112,6 +152,12 @@ struct Painter {
     overlays: Overlays,
     /// Rest-shape outlines, one per body, with `--rest`.
     outlines: Vec<Vec<(u32, u32)>>,
+    look: Look,
+    /// One mesh per body, for the mesh and texture looks.
+    meshes: Vec<Mesh>,
+    /// One texture per body (the checker where a body has none), for the texture look.
+    textures: Vec<Texture>,
+    subdivisions: u32,
 }
 
 impl Painter {
@@ -127,13 +173,33 @@ impl Painter {
             if let Some(edges) = self.outlines.get(i) {
                 draw_rest_outline(&mut self.canvas, &self.view, body, edges, &self.style);
             }
-            draw_body(
-                &mut self.canvas,
-                &self.view,
-                body,
-                &self.style,
-                &self.overlays,
-            );
+            match (self.look, self.meshes.get(i), self.textures.get(i)) {
+                (Look::Texture, Some(mesh), Some(texture)) => {
+                    draw_textured(
+                        &mut self.canvas,
+                        &self.view,
+                        body,
+                        mesh,
+                        texture,
+                        self.subdivisions,
+                    );
+                }
+                (Look::Mesh, Some(mesh), _) => {
+                    draw_mesh(&mut self.canvas, &self.view, body, mesh, &self.style);
+                }
+                _ => {}
+            }
+            let overlays = Overlays {
+                // Over a mesh or a texture the particles are drawn small, or not at all.
+                ..self.overlays
+            };
+            if self.look == Look::Points {
+                draw_body(&mut self.canvas, &self.view, body, &self.style, &overlays);
+            } else if self.overlays.goals || self.overlays.rest || self.overlays.centre {
+                let mut style = self.style;
+                style.particle = style.particle.with_alpha(0);
+                draw_body(&mut self.canvas, &self.view, body, &style, &overlays);
+            }
         }
         &self.canvas
     }
@@ -184,6 +250,21 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
             "--fps: {fps} is not a frame rate (above 0, at most 100)"
         ));
     }
+    if !(1..=MAX_SUBDIVISIONS).contains(&args.subdivisions) {
+        return Err(format!(
+            "--subdivisions: {} is not in 1 … {MAX_SUBDIVISIONS}",
+            args.subdivisions
+        ));
+    }
+    let look_arg = args
+        .look
+        .as_deref()
+        .map(|name| {
+            Look::from_name(name).ok_or_else(|| {
+                format!("--look: unknown look {name:?} (known: points, mesh, texture)")
+            })
+        })
+        .transpose()?;
     if let Some(p) = args.point_size
         && !(p.is_finite() && p > 0.0 && p <= 256.0)
     {
@@ -197,6 +278,31 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
             .map_err(|e| format!("{}: cannot create the folder: {e}", dir.display()))?,
     }
     let mut scene = Scene::load(&args.scene).map_err(|e| e.to_string())?;
+    let sources: Vec<Option<TextureSource>> = match &args.texture {
+        Some(name) => vec![Some(texture_arg(name)); scene.bodies().len()],
+        None => scene.textures.clone(),
+    };
+    let look = look_arg.unwrap_or(if sources.iter().any(Option::is_some) {
+        Look::Texture
+    } else {
+        Look::Points
+    });
+    let textures = if look == Look::Texture {
+        sources
+            .iter()
+            .map(|s| match s {
+                Some(s) => load_texture(s),
+                None => Ok(Texture::checker(8)),
+            })
+            .collect::<Result<Vec<_>, _>>()?
+    } else {
+        Vec::new()
+    };
+    let meshes = if look == Look::Points {
+        Vec::new()
+    } else {
+        scene.bodies().iter().map(Mesh::of).collect()
+    };
 
     let dt = scene.world.dt();
     let fps = args
@@ -232,6 +338,10 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
         } else {
             Vec::new()
         },
+        look,
+        meshes,
+        textures,
+        subdivisions: args.subdivisions,
     };
     let mut sink = match &output {
         Output::Png(_) => Sink::Last,

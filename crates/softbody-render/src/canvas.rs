@@ -71,7 +71,7 @@ impl Canvas {
     }
 
     #[inline]
-    fn blend(&mut self, x: i64, y: i64, color: Rgba, coverage: f32) {
+    pub(crate) fn blend(&mut self, x: i64, y: i64, color: Rgba, coverage: f32) {
         if x < 0
             || y < 0
             || x >= i64::from(self.width)

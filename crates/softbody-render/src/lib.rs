@@ -22,8 +22,12 @@
 mod canvas;
 mod draw;
 mod encode;
+mod image_io;
+mod mesh;
 mod outline;
 mod style;
+mod texture;
+mod textured;
 mod view;
 mod world_draw;
 
@@ -32,5 +36,11 @@ pub use draw::{Overlays, draw_body};
 pub use encode::GifWriter;
 pub use outline::{draw_rest_outline, rest_outline};
 pub use style::{Rgba, Style};
+pub use image_io::{
+    Coverage, Image, MAX_IMAGE_COLUMNS, MAX_IMAGE_SIDE, blueprint_from_image, decode_image, load_image,
+};
+pub use mesh::{Mesh, TRIM_EDGE};
+pub use texture::{BUILTIN_TEXTURES, Texture};
+pub use textured::{Look, MAX_SUBDIVISIONS, draw_mesh, draw_textured};
 pub use view::View;
 pub use world_draw::draw_world;

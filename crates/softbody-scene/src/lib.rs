@@ -30,7 +30,7 @@ pub use atomic::write_atomic;
 pub use error::SceneError;
 pub use result::{BodyResult, BodyTrace, ObstacleResult, RunResult};
 pub use run::RunOptions;
-pub use scene::{Drag, Scene, Stop, read_blueprint_file};
+pub use scene::{BUILTIN_TEXTURES, Drag, Scene, Stop, TextureSource, read_blueprint_file};
 pub use spec::{
     BlueprintSpec, BodySpec, BoundsSpec, DragSpec, FalloffSpec, KeySpec, MotionSpec, ObstacleSpec,
     PlasticitySpec, RegionsSpec, SceneSpec, ShapeSpec,

@@ -55,6 +55,37 @@ pub struct Scene {
     pub start: Vec<Vec<Vec2>>,
     /// The scene's description, if any.
     pub description: Option<String>,
+    /// Each body's texture, if it has one.
+    pub textures: Vec<Option<TextureSource>>,
+}
+
+/// Where a body's texture comes from.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum TextureSource {
+    /// A built-in texture by name (`checker`, `face`).
+    Builtin(String),
+    /// An image file.
+    File(PathBuf),
+}
+
+/// The built-in textures a scene may name.
+pub const BUILTIN_TEXTURES: [&str; 2] = ["checker", "face"];
+
+fn texture_source(name: &str, base: &Path, at: &str) -> Result<TextureSource, SceneError> {
+    if BUILTIN_TEXTURES.contains(&name) {
+        return Ok(TextureSource::Builtin(name.to_string()));
+    }
+    let path = base.join(name);
+    if !path.is_file() {
+        return Err(SceneError::at(
+            at,
+            format!(
+                "{name:?} is neither a built-in texture ({}) nor a file beside the scene",
+                BUILTIN_TEXTURES.join(", ")
+            ),
+        ));
+    }
+    Ok(TextureSource::File(path))
 }
 
 /// A core error at a scene field. The field path already names the parameter, so a range error
@@ -183,6 +214,7 @@ impl Scene {
         }
         let mut drags = Vec::new();
         let mut start = Vec::new();
+        let mut textures = Vec::new();
         for (index, body_spec) in spec.bodies.iter().enumerate() {
             let at = format!("bodies[{index}]");
             let mut body = build_body(body_spec, mode, base, &at)?;
@@ -202,6 +234,13 @@ impl Scene {
             }
             body.release();
             crate::physics::body_physics(&mut body, body_spec, &at)?;
+            textures.push(
+                body_spec
+                    .texture
+                    .as_deref()
+                    .map(|t| texture_source(t, base, &format!("{at}.texture")))
+                    .transpose()?,
+            );
             world.add(body);
         }
         Ok(Self {
@@ -211,6 +250,7 @@ impl Scene {
             drags,
             start,
             description: spec.description.clone(),
+            textures,
         })
     }
 

@@ -227,6 +227,9 @@ pub struct BodySpec {
     /// Lattice regions (FastLSM), off when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub regions: Option<RegionsSpec>,
+    /// A texture over the body: `checker`, `face`, or a PNG / JPEG file relative to the scene.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub texture: Option<String>,
 }
 
 /// Where a body's particles come from: exactly one of `builtin`, `grid`, `file`, `points`.

@@ -5,6 +5,7 @@ mod body;
 mod body_builder;
 mod builtin;
 mod lattice;
+mod outline;
 mod rest_shape;
 
 pub use blueprint::{Blueprint, MAX_BLUEPRINT_BYTES, MAX_BLUEPRINT_SIDE, MAX_PARTICLES};
@@ -13,4 +14,5 @@ pub use body::{Body, BodyState, REST_HOLD_STEPS};
 pub use body_builder::BodyBuilder;
 pub use builtin::{BUILTIN_NAMES, Builtin};
 pub use lattice::Lattice;
+pub use outline::{DrawnBlueprint, MAX_OUTLINE_POINTS, Outline};
 pub use rest_shape::RestShape;

@@ -1,0 +1,187 @@
+//! `softbody blueprint`: print a built-in blueprint, or make one from a drawn outline or an image.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use serde::Deserialize;
+use softbody::Blueprint;
+use softbody::body::Outline;
+use softbody_render::{Coverage, blueprint_from_image, load_image};
+use softbody_scene::write_atomic;
+
+/// Arguments of `softbody blueprint`.
+#[derive(Debug, clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct BlueprintArgs {
+    #[command(subcommand)]
+    from: Option<BlueprintFrom>,
+    /// A built-in to print: `rectangle`, `human`, `glass` or `glass_hollow`.
+    #[arg(required = true)]
+    name: Option<String>,
+    /// Rectangle columns.
+    #[arg(long, default_value_t = 16)]
+    width: usize,
+    /// Rectangle rows.
+    #[arg(long, default_value_t = 16)]
+    height: usize,
+}
+
+#[derive(Debug, clap::Subcommand)]
+enum BlueprintFrom {
+    /// A blueprint from a drawn outline: a JSON file `{"outlines": [[[x, y], …], …]}` of closed
+    /// loops in world units (a loop inside another cuts a hole).
+    FromOutline {
+        /// The outline file.
+        outline: PathBuf,
+        /// Fill the inside (default: hollow, particles along the outline only).
+        #[arg(long)]
+        filled: bool,
+        /// Particle spacing in the outline's units.
+        #[arg(long, default_value_t = 6.0)]
+        spacing: f32,
+        /// Write the blueprint here (atomically) instead of to standard output.
+        #[arg(long, short)]
+        out: Option<PathBuf>,
+    },
+    /// A blueprint from a PNG or JPEG image: its opaque (or dark) pixels become particles.
+    FromImage {
+        /// The image file.
+        image: PathBuf,
+        /// Blueprint columns (rows follow the image's aspect).
+        #[arg(long, default_value_t = 64)]
+        width: usize,
+        /// The coverage a cell needs to be a particle, 0 … 1.
+        #[arg(long, default_value_t = 0.5)]
+        threshold: f32,
+        /// What counts: `alpha` (opaque pixels), `dark` (dark pixels), or `auto` (alpha when the
+        /// image has transparency, else dark).
+        #[arg(long, default_value = "auto")]
+        coverage: String,
+        /// Write the blueprint here (atomically) instead of to standard output.
+        #[arg(long, short)]
+        out: Option<PathBuf>,
+    },
+}
+
+/// The outline file's format.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct OutlineFile {
+    outlines: Vec<Vec<[f64; 2]>>,
+}
+
+/// The largest outline file read, in bytes.
+const MAX_OUTLINE_BYTES: u64 = 64 << 20;
+
+/// Reads an outline file.
+///
+/// # Errors
+/// A message naming the file and the place: unreadable, too large, bad JSON, or an outline the core
+/// rejects (fewer than 3 points in a loop, a point that is not finite).
+pub fn read_outline(path: &Path) -> Result<Outline, String> {
+    let shown = path.display();
+    let meta = std::fs::metadata(path).map_err(|e| format!("{shown}: cannot read: {e}"))?;
+    if meta.len() > MAX_OUTLINE_BYTES {
+        return Err(format!(
+            "{shown}: the file is {} bytes, over the limit of {MAX_OUTLINE_BYTES}",
+            meta.len()
+        ));
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{shown}: cannot read: {e}"))?;
+    let file: OutlineFile =
+        serde_json::from_str(&text).map_err(|e| format!("{shown}: {e}"))?;
+    let loops = file
+        .outlines
+        .iter()
+        .map(|lp| lp.iter().map(|p| [p[0] as f32, p[1] as f32]).collect())
+        .collect();
+    Outline::new(loops).map_err(|e| format!("{shown}: {e}"))
+}
+
+fn emit(bp: &Blueprint, header: &str, out: Option<&Path>) -> Result<(), String> {
+    let text = format!(
+        "; {header} ({} × {}, {} particles)\n{}",
+        bp.width(),
+        bp.height(),
+        bp.particle_count(),
+        bp.to_text()
+    );
+    match out {
+        Some(path) => {
+            crate::cli::check_writable(path)?;
+            write_atomic(path, text.as_bytes())?;
+            eprintln!(
+                "{}: {} × {} blueprint, {} particles",
+                path.display(),
+                bp.width(),
+                bp.height(),
+                bp.particle_count()
+            );
+        }
+        None => print!("{text}"),
+    }
+    Ok(())
+}
+
+/// Runs `softbody blueprint`.
+///
+/// # Errors
+/// A message for an unknown built-in, an unreadable or malformed outline or image, or an unwritable
+/// output; nothing is written then.
+pub fn run(args: &BlueprintArgs) -> Result<ExitCode, String> {
+    match &args.from {
+        None => {
+            let name = args.name.as_deref().unwrap_or_default();
+            let builtin = softbody::Builtin::from_name(name, args.width, args.height)
+                .map_err(|e| e.to_string())?;
+            let bp = builtin.blueprint().map_err(|e| e.to_string())?;
+            emit(&bp, name, None)?;
+        }
+        Some(BlueprintFrom::FromOutline {
+            outline,
+            filled,
+            spacing,
+            out,
+        }) => {
+            if let Some(out) = out {
+                crate::cli::check_writable(out)?;
+            }
+            let o = read_outline(outline)?;
+            let drawn = o
+                .to_blueprint(*spacing, *filled)
+                .map_err(|e| format!("{}: {e}", outline.display()))?;
+            let kind = if *filled { "filled" } else { "hollow" };
+            emit(
+                &drawn.blueprint,
+                &format!("{kind} outline of {}, spacing {spacing}", outline.display()),
+                out.as_deref(),
+            )?;
+        }
+        Some(BlueprintFrom::FromImage {
+            image,
+            width,
+            threshold,
+            coverage,
+            out,
+        }) => {
+            if let Some(out) = out {
+                crate::cli::check_writable(out)?;
+            }
+            let cov = Coverage::from_name(coverage).ok_or_else(|| {
+                format!(
+                    "--coverage: unknown {coverage:?} (known: {})",
+                    Coverage::NAMES.join(", ")
+                )
+            })?;
+            let img = load_image(image).map_err(|e| format!("{}: {e}", image.display()))?;
+            let bp = blueprint_from_image(&img, *width, *threshold, cov)
+                .map_err(|e| format!("{}: {e}", image.display()))?;
+            emit(
+                &bp,
+                &format!("{} at {width} columns", image.display()),
+                out.as_deref(),
+            )?;
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

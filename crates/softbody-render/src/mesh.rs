@@ -1,0 +1,124 @@
+//! A triangle mesh over a body's particles, for texturing.
+//!
+//! # Design
+//!
+//! A blueprint body has a lattice: every lattice square with all four corners set is a *quad*, and a
+//! square with three is a triangle, so the mesh follows the blueprint's outline cell for cell. A
+//! point-set body gets a Delaunay triangulation of its rest positions (spade), trimmed to its shape:
+//! triangles with an edge longer than [`TRIM_EDGE`] spacings are dropped. Texture coordinates come
+//! from the rest positions, over the rest shape's bounds grown by half a spacing (so an image body's
+//! texture fits the image exactly).
+//!
+//! Quads are drawn bilinearly: a quad is cut into `n × n` smaller quads whose corners follow the four
+//! particles with bilinear weights — a render mesh finer than the lattice, embedded in it, so a coarse
+//! body bends smoothly instead of showing its triangles.
+
+use softbody::{Body, Dim2};
+use spade::{DelaunayTriangulation, Point2, Triangulation};
+
+/// Point-set triangles with an edge longer than this many spacings are trimmed away.
+pub const TRIM_EDGE: f32 = 2.5;
+
+/// The triangles and quads over a body's particles, and every particle's texture coordinates.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    /// Particle triples, counter-clockwise at rest.
+    pub triangles: Vec<[u32; 3]>,
+    /// Particle quadruples of lattice squares, counter-clockwise at rest.
+    pub quads: Vec<[u32; 4]>,
+    /// `(u, v)` of every particle, `v` down.
+    pub uv: Vec<[f32; 2]>,
+}
+
+impl Mesh {
+    /// The mesh of `body`.
+    pub fn of(body: &Body<Dim2>) -> Self {
+        let rest = body.rest();
+        let offsets = rest.offsets();
+        let s = body.spacing();
+        let (mut lo, mut hi) = ([f32::INFINITY; 2], [f32::NEG_INFINITY; 2]);
+        for q in offsets {
+            lo = [lo[0].min(q.x), lo[1].min(q.y)];
+            hi = [hi[0].max(q.x), hi[1].max(q.y)];
+        }
+        let (w, h) = ((hi[0] - lo[0] + s).max(1e-6), (hi[1] - lo[1] + s).max(1e-6));
+        let uv = offsets
+            .iter()
+            .map(|q| {
+                [
+                    (q.x - lo[0] + 0.5 * s) / w,
+                    1.0 - (q.y - lo[1] + 0.5 * s) / h,
+                ]
+            })
+            .collect();
+        let mut mesh = Mesh {
+            uv,
+            ..Mesh::default()
+        };
+        match body.lattice() {
+            Some(lattice) => {
+                let [cw, ch, _] = lattice.dims();
+                let mut at = vec![u32::MAX; lattice.cell_count()];
+                for (i, &c) in lattice.cells().iter().enumerate() {
+                    at[c as usize] = i as u32;
+                }
+                for y in 0..ch.saturating_sub(1) {
+                    for x in 0..cw.saturating_sub(1) {
+                        // Counter-clockwise with y up: (x, y), (x+1, y), (x+1, y+1), (x, y+1).
+                        let corners = [
+                            at[y * cw + x],
+                            at[y * cw + x + 1],
+                            at[(y + 1) * cw + x + 1],
+                            at[(y + 1) * cw + x],
+                        ];
+                        let set: Vec<u32> =
+                            corners.iter().copied().filter(|&c| c != u32::MAX).collect();
+                        match set.len() {
+                            4 => mesh.quads.push(corners),
+                            3 => mesh.triangles.push([set[0], set[1], set[2]]),
+                            _ => {}
+                        }
+                    }
+                }
+            }
+            None => {
+                let mut dt: DelaunayTriangulation<Point2<f64>> = DelaunayTriangulation::new();
+                for q in offsets {
+                    // Repeated points are inserted once; a point spade cannot take is left out.
+                    let _ = dt.insert(Point2::new(f64::from(q.x), f64::from(q.y)));
+                }
+                // Map triangulation vertices back to particles by position.
+                let index: std::collections::HashMap<(u32, u32), u32> = offsets
+                    .iter()
+                    .enumerate()
+                    .rev()
+                    .map(|(i, q)| ((q.x.to_bits(), q.y.to_bits()), i as u32))
+                    .collect();
+                let limit = TRIM_EDGE * s;
+                for face in dt.inner_faces() {
+                    let v = face.vertices();
+                    let ids: Vec<u32> = v
+                        .iter()
+                        .map(|h| {
+                            let p = h.position();
+                            index[&((p.x as f32).to_bits(), (p.y as f32).to_bits())]
+                        })
+                        .collect();
+                    let long = (0..3).any(|k| {
+                        let (a, b) = (offsets[ids[k] as usize], offsets[ids[(k + 1) % 3] as usize]);
+                        a.distance(b) > limit
+                    });
+                    if !long {
+                        mesh.triangles.push([ids[0], ids[1], ids[2]]);
+                    }
+                }
+            }
+        }
+        mesh
+    }
+
+    /// Number of triangles drawn at `subdivisions` (each quad is `2 n²`).
+    pub fn triangle_count(&self, subdivisions: u32) -> usize {
+        self.triangles.len() + self.quads.len() * 2 * (subdivisions.max(1) as usize).pow(2)
+    }
+}

@@ -1,0 +1,288 @@
+//! Drawn outlines: closed polygons turned into blueprints, hollow or filled.
+//!
+//! # Design
+//!
+//! An [`Outline`] is one or more closed loops of points in world units. Inside is decided by the
+//! even–odd rule — a point is inside when a ray from it crosses the loops an odd number of times —
+//! so a second loop inside the first cuts a hole, a loop inside that hole is an island again, and a
+//! loop that crosses itself still encloses something sensible (its lobes alternate). A blueprint is
+//! made on a lattice of the particle spacing laid over the outline's bounds. A hollow body sets the
+//! cells whose centres lie within half a spacing of a loop — the outline row, particles along the
+//! outline at the spacing; a filled body sets the cells inside and those on a loop, so that its
+//! particle count times the spacing squared is the outline's area. Everything stays on the lattice, so a drawn
+//! body gets lattice regions and a lattice mesh like any other blueprint body.
+
+use crate::body::{Blueprint, MAX_BLUEPRINT_SIDE};
+use crate::error::Error;
+
+/// The most corners an outline may have, over all its loops.
+pub const MAX_OUTLINE_POINTS: usize = 1 << 20;
+
+/// Closed loops of points (world units, y up), combined by the even–odd rule.
+///
+/// ```
+/// use softbody::body::Outline;
+/// // A 60 × 40 rectangle with a 20 × 20 hole.
+/// let outline = Outline::new(vec![
+///     vec![[0.0, 0.0], [60.0, 0.0], [60.0, 40.0], [0.0, 40.0]],
+///     vec![[20.0, 10.0], [40.0, 10.0], [40.0, 30.0], [20.0, 30.0]],
+/// ]).unwrap();
+/// assert!(outline.contains([10.0, 20.0]) && !outline.contains([30.0, 20.0]));
+/// assert_eq!(outline.area(), 60.0 * 40.0 - 20.0 * 20.0);
+/// let drawn = outline.to_blueprint(5.0, true).unwrap();
+/// assert!(drawn.blueprint.particle_count() > 60);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outline {
+    loops: Vec<Vec<[f32; 2]>>,
+}
+
+/// A blueprint made from an outline, and where it goes in the world.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DrawnBlueprint {
+    /// The cells.
+    pub blueprint: Blueprint,
+    /// The world position of the blueprint's set cells' centre (pass it to
+    /// [`BodyBuilder::origin`](crate::BodyBuilder::origin) to build the body where it was drawn).
+    pub centre: [f32; 2],
+}
+
+impl Outline {
+    /// An outline from its loops. Each loop is closed (its last point joins its first) and needs
+    /// at least 3 points; repeated consecutive points are dropped.
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] naming the loop and point: no loops, a loop with fewer than 3
+    /// distinct points, or a point that is not finite; [`Error::TooLarge`] past
+    /// [`MAX_OUTLINE_POINTS`].
+    pub fn new(loops: Vec<Vec<[f32; 2]>>) -> Result<Self, Error> {
+        if loops.is_empty() {
+            return Err(Error::InvalidValue {
+                what: "outline".into(),
+                index: 0,
+                message: "no loops: an outline needs at least one closed loop of 3 points".into(),
+            });
+        }
+        let total: usize = loops.iter().map(Vec::len).sum();
+        if total > MAX_OUTLINE_POINTS {
+            return Err(Error::TooLarge {
+                what: "outline point count".into(),
+                size: total,
+                limit: MAX_OUTLINE_POINTS,
+            });
+        }
+        let mut clean = Vec::with_capacity(loops.len());
+        for (k, lp) in loops.into_iter().enumerate() {
+            if let Some(i) = lp
+                .iter()
+                .position(|p| !(p[0].is_finite() && p[1].is_finite()))
+            {
+                return Err(Error::InvalidValue {
+                    what: format!("outline[{k}]"),
+                    index: i,
+                    message: "not a finite point".into(),
+                });
+            }
+            let mut out: Vec<[f32; 2]> = Vec::with_capacity(lp.len());
+            for p in lp {
+                if out.last() != Some(&p) {
+                    out.push(p);
+                }
+            }
+            while out.len() > 1 && out.first() == out.last() {
+                out.pop();
+            }
+            if out.len() < 3 {
+                return Err(Error::InvalidValue {
+                    what: format!("outline[{k}]"),
+                    index: out.len(),
+                    message: "a loop needs at least 3 distinct points".into(),
+                });
+            }
+            clean.push(out);
+        }
+        Ok(Self { loops: clean })
+    }
+
+    /// The loops.
+    pub fn loops(&self) -> &[Vec<[f32; 2]>] {
+        &self.loops
+    }
+
+    /// Whether `p` is inside (even–odd rule).
+    pub fn contains(&self, p: [f32; 2]) -> bool {
+        let mut inside = false;
+        for lp in &self.loops {
+            let n = lp.len();
+            for i in 0..n {
+                let (a, b) = (lp[i], lp[(i + 1) % n]);
+                if (a[1] > p[1]) != (b[1] > p[1]) {
+                    let x = a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+                    if p[0] < x {
+                        inside = !inside;
+                    }
+                }
+            }
+        }
+        inside
+    }
+
+    /// The distance from `p` to the nearest loop edge.
+    pub fn distance_to_edge(&self, p: [f32; 2]) -> f32 {
+        let mut best = f32::INFINITY;
+        for lp in &self.loops {
+            let n = lp.len();
+            for i in 0..n {
+                best = best.min(segment_distance(p, lp[i], lp[(i + 1) % n]));
+            }
+        }
+        best
+    }
+
+    /// The enclosed area (even–odd), world units². Exact for loops that do not cross each other
+    /// or themselves: each loop's area counts with the sign of how deeply it is nested.
+    pub fn area(&self) -> f32 {
+        let mut total = 0.0f64;
+        for (k, lp) in self.loops.iter().enumerate() {
+            let n = lp.len();
+            let mut a = 0.0f64;
+            for i in 0..n {
+                let (p, q) = (lp[i], lp[(i + 1) % n]);
+                a += f64::from(p[0]) * f64::from(q[1]) - f64::from(q[0]) * f64::from(p[1]);
+            }
+            let depth = self
+                .loops
+                .iter()
+                .enumerate()
+                .filter(|&(j, other)| j != k && Self::loop_contains(other, lp[0]))
+                .count();
+            let a = 0.5 * a.abs();
+            total += if depth % 2 == 0 { a } else { -a };
+        }
+        total as f32
+    }
+
+    fn loop_contains(lp: &[[f32; 2]], p: [f32; 2]) -> bool {
+        Outline {
+            loops: vec![lp.to_vec()],
+        }
+        .contains(p)
+    }
+
+    /// The smallest and largest corner.
+    pub fn bounds(&self) -> ([f32; 2], [f32; 2]) {
+        let mut lo = [f32::INFINITY; 2];
+        let mut hi = [f32::NEG_INFINITY; 2];
+        for p in self.loops.iter().flatten() {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        (lo, hi)
+    }
+
+    /// The blueprint of this outline at particle `spacing`. Hollow: the outline row, every cell
+    /// within half a spacing of a loop. Filled: every cell inside, and those on a loop (within a
+    /// quarter spacing), so the body's area matches the outline's.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a spacing that is not positive and finite;
+    /// [`Error::TooLarge`] when the lattice would be wider or taller than
+    /// [`MAX_BLUEPRINT_SIDE`] cells; [`Error::InvalidValue`] when no cell is set (an outline
+    /// smaller than one particle at this spacing).
+    pub fn to_blueprint(&self, spacing: f32, filled: bool) -> Result<DrawnBlueprint, Error> {
+        if !(spacing.is_finite() && spacing > 0.0) {
+            return Err(Error::InvalidParameter {
+                name: "spacing".into(),
+                value: f64::from(spacing),
+                expected: "(0, ∞)".into(),
+            });
+        }
+        let (lo, hi) = self.bounds();
+        let side = |k: usize| f64::from(hi[k] - lo[k]) / f64::from(spacing);
+        for (k, what) in [(0, "outline width"), (1, "outline height")] {
+            let cells = side(k).floor() + 2.0;
+            if cells.is_nan() || cells >= MAX_BLUEPRINT_SIDE as f64 {
+                return Err(Error::TooLarge {
+                    what: format!("{what} in cells of {spacing}"),
+                    size: if cells.is_finite() {
+                        cells as usize
+                    } else {
+                        usize::MAX
+                    },
+                    limit: MAX_BLUEPRINT_SIDE,
+                });
+            }
+        }
+        let width = side(0).floor() as usize + 2;
+        let height = side(1).floor() as usize + 2;
+        // Centre the lattice on the bounds, so that a symmetric outline gives a symmetric body.
+        let x0 = 0.5 * (lo[0] + hi[0]) - 0.5 * (width - 1) as f32 * spacing;
+        let y0 = 0.5 * (lo[1] + hi[1]) + 0.5 * (height - 1) as f32 * spacing;
+        let half = 0.5 * spacing;
+        let mut cells = vec![false; width * height];
+        let mut sum = [0.0f64; 2];
+        let mut count = 0usize;
+        for r in 0..height {
+            for c in 0..width {
+                let p = [x0 + c as f32 * spacing, y0 - r as f32 * spacing];
+                let on = if filled {
+                    // Inside, or on the line itself: the lattice's own outline row.
+                    self.contains(p) || self.distance_to_edge(p) <= 0.25 * spacing
+                } else {
+                    self.distance_to_edge(p) <= half
+                };
+                if on {
+                    cells[r * width + c] = true;
+                    sum[0] += f64::from(p[0]);
+                    sum[1] += f64::from(p[1]);
+                    count += 1;
+                }
+            }
+        }
+        if count == 0 {
+            return Err(Error::InvalidValue {
+                what: "outline".into(),
+                index: 0,
+                message: format!(
+                    "smaller than one particle at spacing {spacing}: no lattice point lies on or inside it"
+                ),
+            });
+        }
+        // Crop to the set cells.
+        let rows: Vec<usize> = (0..height)
+            .filter(|&r| cells[r * width..(r + 1) * width].iter().any(|&c| c))
+            .collect();
+        let cols: Vec<usize> = (0..width)
+            .filter(|&c| (0..height).any(|r| cells[r * width + c]))
+            .collect();
+        let (r0, r1) = (rows[0], rows[rows.len() - 1]);
+        let (c0, c1) = (cols[0], cols[cols.len() - 1]);
+        let cropped: Vec<bool> = (r0..=r1)
+            .flat_map(|r| cells[r * width + c0..=r * width + c1].iter().copied())
+            .collect();
+        let blueprint = Blueprint::from_cells(c1 - c0 + 1, r1 - r0 + 1, cropped)?;
+        Ok(DrawnBlueprint {
+            blueprint,
+            centre: [
+                (sum[0] / count as f64) as f32,
+                (sum[1] / count as f64) as f32,
+            ],
+        })
+    }
+}
+
+/// The distance from `p` to the segment `a b`.
+fn segment_distance(p: [f32; 2], a: [f32; 2], b: [f32; 2]) -> f32 {
+    let e = [b[0] - a[0], b[1] - a[1]];
+    let d = [p[0] - a[0], p[1] - a[1]];
+    let len2 = e[0] * e[0] + e[1] * e[1];
+    let t = if len2 > 0.0 {
+        ((d[0] * e[0] + d[1] * e[1]) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let q = [d[0] - t * e[0], d[1] - t * e[1]];
+    (q[0] * q[0] + q[1] * q[1]).sqrt()
+}
