@@ -7,7 +7,9 @@ cd "$(dirname "$0")/.."
 bin=${1:-target/debug/softbody}
 out=target/e2e
 mkdir -p "$out"
-rm -f "$out"/*.png "$out"/app.log
+rm -f "$out"/*.png "$out"/app.log "$out"/state.json
+# A fresh session: the app restores nothing and keeps its state here.
+export SOFTBODY_STATE="$PWD/$out/state.json"
 
 packages="xvfb xauth xdotool imagemagick libgl1 libgl1-mesa-dri libglx-mesa0 libegl1 libegl-mesa0 \
 libx11-6 libx11-xcb1 libxcursor1 libxi6 libxrandr2 libxkbcommon0 libxkbcommon-x11-0"

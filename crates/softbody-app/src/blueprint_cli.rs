@@ -88,8 +88,7 @@ pub fn read_outline(path: &Path) -> Result<Outline, String> {
         ));
     }
     let text = std::fs::read_to_string(path).map_err(|e| format!("{shown}: cannot read: {e}"))?;
-    let file: OutlineFile =
-        serde_json::from_str(&text).map_err(|e| format!("{shown}: {e}"))?;
+    let file: OutlineFile = serde_json::from_str(&text).map_err(|e| format!("{shown}: {e}"))?;
     let loops = file
         .outlines
         .iter()

@@ -376,7 +376,11 @@ fn open_reads_the_typed_path_and_a_bad_file_keeps_the_body() {
     let mut h = harness(default_app());
     h.key_press(egui::Key::P);
     h.run_steps(2);
-    let field = h.get_by_role(egui::accesskit::Role::TextInput);
+    // The first text field is the one beside Open… (the Save field comes later in the panel).
+    let field = h
+        .get_all_by_role(egui::accesskit::Role::TextInput)
+        .next()
+        .unwrap();
     field.focus();
     field.type_text(good.to_str().unwrap());
     h.run_steps(2);
@@ -578,4 +582,60 @@ fn a_physical_example_scene_opens_with_its_walls_and_obstacles() {
         Vec2::splat(512.0),
         "the scene's walls stay, not the window's"
     );
+}
+
+#[test]
+fn d_then_a_drawn_loop_and_enter_make_a_body_and_v_cycles_the_look() {
+    let mut h = harness(default_app());
+    h.key_press(egui::Key::D);
+    h.step();
+    assert!(h.state().draw_tool);
+    // A freehand loop: a circle of radius 60 points around (256, 120) on screen.
+    let centre = egui::pos2(256.0, 120.0);
+    let at = |k: usize| {
+        let t = k as f32 / 48.0 * std::f32::consts::TAU;
+        centre + egui::vec2(t.cos(), t.sin()) * 60.0
+    };
+    h.hover_at(at(0));
+    h.step();
+    h.drag_at(at(0));
+    h.step();
+    for k in 1..=48 {
+        h.hover_at(at(k));
+        h.step();
+    }
+    h.drop_at(at(48));
+    h.step();
+    assert_eq!(
+        h.state().drawing().loops.len(),
+        1,
+        "the stroke closed into a loop"
+    );
+    h.key_press(egui::Key::Enter);
+    h.run_steps(2);
+    let app = h.state();
+    assert!(
+        matches!(app.choice, BodyChoice::Drawn { .. }),
+        "{:?}",
+        app.status()
+    );
+    assert!(!app.draw_tool);
+    let body = &app.world.bodies()[0];
+    let s = app.settings.spacing;
+    let expected = std::f32::consts::PI * 3600.0 / (s * s);
+    assert!(
+        (body.len() as f32 - expected).abs() < 0.15 * expected,
+        "{} vs {expected}",
+        body.len()
+    );
+    // Where it was drawn: the body's centre is under the loop's centre.
+    let c = app
+        .screen_of(body.centre_of_mass().as_vec2(), h.ctx.pixels_per_point())
+        .unwrap();
+    assert!((c - centre).length() < 4.0, "{c:?}");
+    for look in ["mesh", "texture", "points"] {
+        h.key_press(egui::Key::V);
+        h.step();
+        assert_eq!(h.state().settings.look.name(), look);
+    }
 }

@@ -140,7 +140,8 @@ pub fn blueprint_from_image(
         match coverage {
             Coverage::Alpha => f32::from(p[3]) / 255.0,
             _ => {
-                let lum = 0.2126 * f32::from(p[0]) + 0.7152 * f32::from(p[1]) + 0.0722 * f32::from(p[2]);
+                let lum =
+                    0.2126 * f32::from(p[0]) + 0.7152 * f32::from(p[1]) + 0.0722 * f32::from(p[2]);
                 (1.0 - lum / 255.0) * f32::from(p[3]) / 255.0
             }
         }

@@ -34,12 +34,13 @@ mod world_draw;
 pub use canvas::{Canvas, MAX_SIDE};
 pub use draw::{Overlays, draw_body};
 pub use encode::GifWriter;
-pub use outline::{draw_rest_outline, rest_outline};
-pub use style::{Rgba, Style};
 pub use image_io::{
-    Coverage, Image, MAX_IMAGE_COLUMNS, MAX_IMAGE_SIDE, blueprint_from_image, decode_image, load_image,
+    Coverage, Image, MAX_IMAGE_COLUMNS, MAX_IMAGE_SIDE, blueprint_from_image, decode_image,
+    load_image,
 };
 pub use mesh::{Mesh, TRIM_EDGE};
+pub use outline::{draw_rest_outline, rest_outline};
+pub use style::{Rgba, Style};
 pub use texture::{BUILTIN_TEXTURES, Texture};
 pub use textured::{Look, MAX_SUBDIVISIONS, draw_mesh, draw_textured};
 pub use view::View;

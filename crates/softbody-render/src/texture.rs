@@ -52,7 +52,10 @@ impl Texture {
         let mut pixels = Vec::with_capacity((side * side) as usize);
         for y in 0..side {
             for x in 0..side {
-                let (u, v) = ((x as f32 + 0.5) / side as f32, (y as f32 + 0.5) / side as f32);
+                let (u, v) = (
+                    (x as f32 + 0.5) / side as f32,
+                    (y as f32 + 0.5) / side as f32,
+                );
                 pixels.push(face_pixel(u, v));
             }
         }
@@ -126,9 +129,5 @@ fn face_pixel(u: f32, v: f32) -> [u8; 4] {
         // Hair and neck around the head.
         return [96, 64, 44, 255];
     }
-    if v < 0.62 {
-        shirt
-    } else {
-        trousers
-    }
+    if v < 0.62 { shirt } else { trousers }
 }

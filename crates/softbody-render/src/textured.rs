@@ -73,7 +73,10 @@ pub fn draw_textured(
         let p = [px(q[0]), px(q[1]), px(q[2]), px(q[3])];
         let t = [uv(q[0]), uv(q[1]), uv(q[2]), uv(q[3])];
         let bilinear = |c: &[Vec2; 4], s: f32, r: f32| {
-            c[0] * ((1.0 - s) * (1.0 - r)) + c[1] * (s * (1.0 - r)) + c[2] * (s * r) + c[3] * ((1.0 - s) * r)
+            c[0] * ((1.0 - s) * (1.0 - r))
+                + c[1] * (s * (1.0 - r))
+                + c[2] * (s * r)
+                + c[3] * ((1.0 - s) * r)
         };
         for j in 0..n {
             for i in 0..n {
@@ -82,8 +85,18 @@ pub fn draw_textured(
                 let corners = [(s0, r0), (s1, r0), (s1, r1), (s0, r1)];
                 let cp = corners.map(|(s, r)| bilinear(&p, s, r));
                 let ct = corners.map(|(s, r)| bilinear(&t, s, r));
-                fill_triangle(canvas, [cp[0], cp[1], cp[2]], [ct[0], ct[1], ct[2]], texture);
-                fill_triangle(canvas, [cp[0], cp[2], cp[3]], [ct[0], ct[2], ct[3]], texture);
+                fill_triangle(
+                    canvas,
+                    [cp[0], cp[1], cp[2]],
+                    [ct[0], ct[1], ct[2]],
+                    texture,
+                );
+                fill_triangle(
+                    canvas,
+                    [cp[0], cp[2], cp[3]],
+                    [ct[0], ct[2], ct[3]],
+                    texture,
+                );
             }
         }
     }

@@ -21,6 +21,7 @@
 mod atomic;
 mod error;
 mod physics;
+pub use physics::{obstacle_spec, put_world};
 mod result;
 mod run;
 mod scene;

@@ -307,3 +307,94 @@ pub(crate) fn body_physics(
     }
     Ok(())
 }
+
+/// The scene-file form of an obstacle: its shape, its starting place and its motion (a moved
+/// static obstacle is saved where it is now).
+pub fn obstacle_spec(o: &Obstacle<Dim2>) -> ObstacleSpec {
+    let p2 = |v: Vec2| [f64::from(v.x), f64::from(v.y)];
+    let shape = match o.shape() {
+        Shape::Ball { radius } => ShapeSpec {
+            kind: "circle".into(),
+            radius: Some(f64::from(*radius)),
+            ..ShapeSpec::default()
+        },
+        Shape::Cuboid { half } => ShapeSpec {
+            kind: "box".into(),
+            half_extents: Some(p2(*half)),
+            ..ShapeSpec::default()
+        },
+        Shape::Capsule {
+            half_length,
+            radius,
+        } => ShapeSpec {
+            kind: "capsule".into(),
+            half_length: Some(f64::from(*half_length)),
+            radius: Some(f64::from(*radius)),
+            ..ShapeSpec::default()
+        },
+        Shape::Convex { vertices, .. } => ShapeSpec {
+            kind: "polygon".into(),
+            vertices: Some(vertices.iter().map(|&v| p2(v)).collect()),
+            ..ShapeSpec::default()
+        },
+    };
+    let (position, angle) = if o.is_scripted() {
+        o.start()
+    } else {
+        (o.position(), o.angle())
+    };
+    let motion = match o.motion() {
+        Motion::Static => None,
+        Motion::Line { to, period } => Some(MotionSpec {
+            kind: "line".into(),
+            to: Some(p2(*to)),
+            period: Some(f64::from(*period)),
+            ..MotionSpec::default()
+        }),
+        Motion::Circle { centre, period } => Some(MotionSpec {
+            kind: "circle".into(),
+            centre: Some(p2(*centre)),
+            period: Some(f64::from(*period)),
+            ..MotionSpec::default()
+        }),
+        Motion::Keyframes { keys, repeat } => Some(MotionSpec {
+            kind: "keyframes".into(),
+            keys: Some(
+                keys.iter()
+                    .map(|k| crate::spec::KeySpec {
+                        time: f64::from(k.time),
+                        position: p2(k.position),
+                        angle: Some(f64::from(k.angle)),
+                    })
+                    .collect(),
+            ),
+            repeat: Some(*repeat),
+            ..MotionSpec::default()
+        }),
+    };
+    ObstacleSpec {
+        shape,
+        position: Some(p2(position)),
+        angle: (angle != 0.0).then_some(f64::from(angle)),
+        motion,
+    }
+}
+
+/// Writes a world's physical settings and obstacles into a scene spec.
+pub fn put_world(spec: &mut SceneSpec, world: &softbody::World<Dim2>) {
+    let s = world.settings();
+    let d = WorldSettings::<Dim2>::default();
+    let p2 = |v: Vec2| [f64::from(v.x), f64::from(v.y)];
+    spec.gravity = (s.gravity != Vec2::ZERO).then_some(p2(s.gravity));
+    spec.bounds = s.bounds.map(|b| crate::spec::BoundsSpec {
+        min: p2(b.min),
+        max: p2(b.max),
+    });
+    spec.obstacles = world.obstacles().iter().map(obstacle_spec).collect();
+    spec.particle_collisions = s.particle_collisions.then_some(true);
+    spec.restitution = (s.restitution != d.restitution).then_some(f64::from(s.restitution));
+    spec.friction = (s.friction != d.friction).then_some(f64::from(s.friction));
+    spec.substeps = (s.substeps != d.substeps).then_some(u64::from(s.substeps));
+    spec.collision_iterations = (s.collision_iterations != d.collision_iterations)
+        .then_some(u64::from(s.collision_iterations));
+}

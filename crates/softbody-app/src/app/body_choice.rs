@@ -22,6 +22,20 @@ pub enum BodyChoice {
     },
     /// A scene file: its bodies, deformed and released as the scene says.
     Scene(PathBuf),
+    /// A body drawn with the drawing tool (or read from an outline).
+    Drawn {
+        /// Its cells.
+        blueprint: Blueprint,
+        /// Where its centre goes, world units.
+        centre: Vec2,
+    },
+    /// A body made from an image, which is also its texture.
+    Image {
+        /// The image file.
+        path: PathBuf,
+        /// Its cells, from the image at the chosen resolution.
+        blueprint: Blueprint,
+    },
 }
 
 impl Default for BodyChoice {
@@ -41,13 +55,48 @@ impl BodyChoice {
                 format!("rectangle {width}×{height}")
             }
             BodyChoice::Builtin(b) => b.name().replace('_', " "),
-            BodyChoice::File { path, .. } | BodyChoice::Scene(path) => {
-                path.file_name().map_or_else(
-                    || path.display().to_string(),
-                    |n| n.to_string_lossy().into_owned(),
-                )
+            BodyChoice::Drawn { blueprint, .. } => {
+                format!("drawn body ({} particles)", blueprint.particle_count())
             }
+            BodyChoice::File { path, .. }
+            | BodyChoice::Scene(path)
+            | BodyChoice::Image { path, .. } => path.file_name().map_or_else(
+                || path.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            ),
         }
+    }
+
+    /// The blueprint this choice builds its one body from (`None` for a scene).
+    pub fn blueprint(&self) -> Option<Blueprint> {
+        match self {
+            BodyChoice::Builtin(b) => b.blueprint().ok(),
+            BodyChoice::File { blueprint, .. }
+            | BodyChoice::Drawn { blueprint, .. }
+            | BodyChoice::Image { blueprint, .. } => Some(blueprint.clone()),
+            BodyChoice::Scene(_) => None,
+        }
+    }
+
+    /// Reads an image into a choice: its coverage at `columns` cells across becomes the blueprint.
+    ///
+    /// # Errors
+    /// A message naming the file: unreadable, not PNG or JPEG, truncated, too large, or with no
+    /// cell above the threshold.
+    pub fn from_image(path: &Path, columns: usize, threshold: f32) -> Result<Self, String> {
+        let image =
+            softbody_render::load_image(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let blueprint = softbody_render::blueprint_from_image(
+            &image,
+            columns,
+            threshold,
+            softbody_render::Coverage::Auto,
+        )
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(BodyChoice::Image {
+            path: path.to_path_buf(),
+            blueprint,
+        })
     }
 
     /// Reads a blueprint file into a choice.
@@ -74,9 +123,19 @@ impl BodyChoice {
         settings: &Settings,
         centre: Vec2,
     ) -> Result<(World<Dim2>, Settings), String> {
+        let mut centre = centre;
         let blueprint = match self {
             BodyChoice::Builtin(builtin) => builtin.blueprint(),
-            BodyChoice::File { blueprint, .. } => Ok(blueprint.clone()),
+            BodyChoice::File { blueprint, .. } | BodyChoice::Image { blueprint, .. } => {
+                Ok(blueprint.clone())
+            }
+            BodyChoice::Drawn {
+                blueprint,
+                centre: at,
+            } => {
+                centre = *at;
+                Ok(blueprint.clone())
+            }
             BodyChoice::Scene(path) => {
                 let scene = Scene::load(path).map_err(|e| e.to_string())?;
                 let world = scene.world;

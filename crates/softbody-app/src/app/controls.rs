@@ -7,8 +7,10 @@ use softbody::params::{
     STIFFNESS, SUBSTEPS,
 };
 use softbody::{Builtin, RotationEstimator};
+use softbody_render::{Look, MAX_SUBDIVISIONS};
 
 use super::body_choice::BodyChoice;
+use super::look::TextureChoice;
 use super::obstacle_tool::ObstacleKind;
 use super::settings::{DeformationKind, FalloffKind, PHYSICS_DT};
 use super::state::SoftbodyApp;
@@ -160,11 +162,151 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         world_section(app, ui);
         ui.separator();
 
+        look_section(app, ui);
+        ui.separator();
+        authoring_section(app, ui);
+        ui.separator();
+
         ui.heading("Show");
         ui.checkbox(&mut app.settings.show_goals, "goal positions (g)");
         ui.checkbox(&mut app.settings.show_rest, "rest shape at the fitted pose (o)");
         ui.checkbox(&mut app.settings.show_centre, "centre of mass (c)");
     });
+}
+
+/// How bodies are drawn.
+fn look_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
+    ui.heading("Look");
+    ui.horizontal(|ui| {
+        for look in Look::ALL {
+            if ui
+                .radio(app.settings.look == look, look.name())
+                .on_hover_text(
+                    "v cycles: points (the thesis), the triangle mesh, the textured mesh",
+                )
+                .clicked()
+            {
+                app.set_look(look);
+            }
+        }
+    });
+    if app.settings.look == Look::Texture {
+        ui.horizontal(|ui| {
+            ui.label("texture");
+            for t in TextureChoice::ALL {
+                if ui.radio(app.settings.texture == t, t.name()).clicked()
+                    && app.settings.texture != t
+                {
+                    app.settings.texture = t;
+                    app.forget_looks();
+                }
+            }
+        });
+        let spec = ParamSpec {
+            key: "subdivisions",
+            label: "Render subdivisions",
+            unit: "per side",
+            min: 1.0,
+            min_bound: Bound::Inclusive,
+            max: f64::from(MAX_SUBDIVISIONS),
+            max_bound: Bound::Inclusive,
+            slider_max: f64::from(MAX_SUBDIVISIONS),
+            logarithmic: false,
+            default: 4.0,
+            effect: "Each lattice square is drawn as n × n bilinear pieces that follow its four particles: higher is smoother, 1 is the bare mesh. Drawing only.",
+            thesis: "the thesis's compromise between quality and speed",
+        };
+        param_slider(ui, &spec, &mut app.settings.subdivisions);
+    }
+}
+
+/// Drawing a body, bodies from images, saving.
+fn authoring_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
+    ui.heading("Make and save");
+    ui.horizontal(|ui| {
+        let mut on = app.draw_tool;
+        if ui
+            .checkbox(&mut on, "draw a body (d)")
+            .on_hover_text("Drag to draw a loop, or click corners (click the first to close). A loop inside another cuts a hole. Enter makes the body, Backspace takes a corner back, Escape cancels.")
+            .changed()
+        {
+            app.toggle_draw_tool();
+        }
+        ui.radio_value(&mut app.settings.draw_filled, true, "filled");
+        ui.radio_value(&mut app.settings.draw_filled, false, "hollow")
+            .on_hover_text("Particles along the outline only, at the spacing.");
+    });
+    if app.draw_tool {
+        ui.horizontal(|ui| {
+            if ui.button("make the body (Enter)").clicked() {
+                app.make_drawn_body();
+            }
+            if ui.button("clear (Escape)").clicked() {
+                app.draw_cancel();
+            }
+        });
+    }
+    let columns = ParamSpec {
+        key: "image_columns",
+        label: "Image columns",
+        unit: "cells",
+        min: 1.0,
+        min_bound: Bound::Inclusive,
+        max: 4096.0,
+        max_bound: Bound::Inclusive,
+        slider_max: 200.0,
+        logarithmic: true,
+        default: 48.0,
+        effect: "An opened PNG or JPEG becomes a blueprint this many cells across (rows keep its aspect); the image is the body's texture.",
+        thesis: "",
+    };
+    let threshold = ParamSpec {
+        key: "image_threshold",
+        label: "Image threshold",
+        unit: "1",
+        min: 0.0,
+        min_bound: Bound::Inclusive,
+        max: 1.0,
+        max_bound: Bound::Inclusive,
+        slider_max: 1.0,
+        logarithmic: false,
+        default: 0.5,
+        effect: "The coverage (opacity, or darkness for an opaque image) a cell needs to become a particle.",
+        thesis: "",
+    };
+    let a = param_slider(ui, &columns, &mut app.settings.image_columns);
+    let b = param_slider(ui, &threshold, &mut app.settings.image_threshold);
+    if (a || b)
+        && let BodyChoice::Image { path, .. } = &app.choice
+    {
+        let path = path.clone();
+        app.open_path(&path);
+    }
+    ui.horizontal(|ui| {
+        ui.add(
+            egui::TextEdit::singleline(&mut app.save_field)
+                .hint_text("file to save to")
+                .desired_width(140.0),
+        );
+        if ui
+            .button("save scene")
+            .on_hover_text("The scene as JSON (softbody simulate reads it).")
+            .clicked()
+        {
+            let path = std::path::PathBuf::from(app.save_field.trim());
+            let deformed = app.save_deformed;
+            let _ = app.save_scene(&path, deformed);
+        }
+        if ui
+            .button("save blueprint")
+            .on_hover_text("The body's blueprint in the text format.")
+            .clicked()
+        {
+            let path = std::path::PathBuf::from(app.save_field.trim());
+            let _ = app.save_blueprint(&path);
+        }
+    });
+    ui.checkbox(&mut app.save_deformed, "save the current deformed state");
 }
 
 /// The physical world: gravity, walls, contacts, plasticity, regions, the obstacle tool.
@@ -341,13 +483,13 @@ fn body_picker(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     ui.horizontal(|ui| {
         ui.add(
             egui::TextEdit::singleline(&mut app.file_field)
-                .hint_text("blueprint .txt or scene .json")
+                .hint_text("blueprint .txt, scene .json, image .png")
                 .desired_width(170.0),
         );
         if ui
             .button("Open…")
             .on_hover_text(
-                "Open the blueprint or scene file at this path; or drop a file onto the window.",
+                "Open the blueprint, scene or image (PNG, JPEG) at this path; or drop a file onto the window.",
             )
             .clicked()
         {

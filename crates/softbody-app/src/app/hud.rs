@@ -37,6 +37,11 @@ pub const KEYS: &[(&str, &str)] = &[
         "g / o / c",
         "overlays: goal positions / rest shape at the fitted pose / centre of mass",
     ),
+    (
+        "d",
+        "drawing tool on/off: drag or click an outline, Enter makes the body, Escape cancels",
+    ),
+    ("v", "look: points / mesh / textured mesh"),
     ("h, F1", "this help"),
 ];
 
@@ -78,6 +83,13 @@ pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
     }
     if app.obstacle_tool {
         line2.push_str(" · obstacle tool (t)");
+    }
+    if app.draw_tool {
+        line2.push_str(if app.settings.draw_filled {
+            " · drawing a filled body (d)"
+        } else {
+            " · drawing a hollow body (d)"
+        });
     }
     // The stages of the step, where more than the thesis's three run, in µs.
     let line3: Vec<String> = if app.is_physical() {

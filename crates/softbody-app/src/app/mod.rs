@@ -14,18 +14,25 @@
 
 mod body_choice;
 mod controls;
+mod draw_tool;
 mod frame_stats;
 mod hud;
+mod look;
 mod obstacle_tool;
+mod persist;
 mod physics;
+mod save;
 mod settings;
 mod state;
 mod viewport;
 mod window;
 
 pub use body_choice::BodyChoice;
+pub use draw_tool::Drawing;
 pub use frame_stats::FrameStats;
+pub use look::TextureChoice;
 pub use obstacle_tool::ObstacleKind;
+pub use persist::state_path;
 pub use settings::{FalloffKind, Settings};
 pub use state::{Phase, SoftbodyApp};
 pub use window::{WindowOptions, run_window};

@@ -91,6 +91,18 @@ pub struct Settings {
     pub regions: bool,
     /// Region half-width w.
     pub region_width: f32,
+    /// How bodies are drawn (`v`).
+    pub look: softbody_render::Look,
+    /// Which texture a textured body wears.
+    pub texture: super::look::TextureChoice,
+    /// Bilinear pieces per lattice square along each side, for the texture look.
+    pub subdivisions: f32,
+    /// Drawn bodies are filled (else hollow: particles along the outline).
+    pub draw_filled: bool,
+    /// Columns of the blueprint made from an opened image.
+    pub image_columns: f32,
+    /// The coverage an image cell needs to become a particle.
+    pub image_threshold: f32,
 }
 
 /// The gravity the app turns on (world units/s², about a window height fallen in 1.6 s).
@@ -132,6 +144,12 @@ impl Default for Settings {
             plastic_max: PLASTIC_MAX.default_f32(),
             regions: false,
             region_width: REGION_WIDTH.default_f32(),
+            look: softbody_render::Look::Points,
+            texture: super::look::TextureChoice::Own,
+            subdivisions: 4.0,
+            draw_filled: true,
+            image_columns: 48.0,
+            image_threshold: 0.5,
         }
     }
 }

@@ -90,6 +90,19 @@ pub struct SoftbodyApp {
     /// Its size, world units.
     pub obstacle_size: f32,
     pub(super) held_obstacle: Option<HeldObstacle>,
+    /// Each body's mesh, made when first drawn as a mesh or a texture.
+    pub(super) meshes: Option<Vec<softbody_render::Mesh>>,
+    /// Each body's texture, made when first drawn textured.
+    pub(super) textures: Option<Vec<softbody_render::Texture>>,
+    /// A scene's textures, by body.
+    pub(super) scene_textures: Vec<Option<softbody_scene::TextureSource>>,
+    /// The drawing tool is on (`d`).
+    pub draw_tool: bool,
+    pub(super) drawing: super::draw_tool::Drawing,
+    /// Where the panel's Save buttons write.
+    pub save_field: String,
+    /// Save scenes with the current deformed positions.
+    pub save_deformed: bool,
 }
 
 /// The default world point bodies are built around: the middle of a 512 × 512 window at zoom 1.
@@ -116,7 +129,9 @@ impl SoftbodyApp {
         )
         .map_err(|e| e.to_string())?;
         let file_field = match &choice {
-            BodyChoice::File { path, .. } | BodyChoice::Scene(path) => path.display().to_string(),
+            BodyChoice::File { path, .. }
+            | BodyChoice::Scene(path)
+            | BodyChoice::Image { path, .. } => path.display().to_string(),
             _ => String::new(),
         };
         // A scene's bodies are already released: their settle is running.
@@ -162,6 +177,13 @@ impl SoftbodyApp {
             obstacle_kind: ObstacleKind::Circle,
             obstacle_size: 30.0,
             held_obstacle: None,
+            meshes: None,
+            textures: None,
+            scene_textures: Vec::new(),
+            draw_tool: false,
+            drawing: super::draw_tool::Drawing::default(),
+            save_field: "saved.json".into(),
+            save_deformed: true,
         })
         .map(|mut app: Self| {
             app.after_new_world();
@@ -283,11 +305,20 @@ impl SoftbodyApp {
     /// Opens a blueprint file (`.txt`) or a scene (`.json`); errors name the file and line and keep
     /// the current body.
     pub fn open_path(&mut self, path: &std::path::Path) {
-        let is_scene = path
+        let ext = path
             .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
-        if is_scene {
+            .map(|e| e.to_string_lossy().to_ascii_lowercase())
+            .unwrap_or_default();
+        if ext == "json" {
             self.choose(BodyChoice::Scene(path.to_path_buf()));
+            return;
+        }
+        if matches!(ext.as_str(), "png" | "jpg" | "jpeg") {
+            let columns = self.settings.image_columns.round().max(1.0) as usize;
+            match BodyChoice::from_image(path, columns, self.settings.image_threshold) {
+                Ok(choice) => self.choose(choice),
+                Err(e) => self.complain(e),
+            }
             return;
         }
         match BodyChoice::from_file(path) {
@@ -298,6 +329,18 @@ impl SoftbodyApp {
 
     fn after_new_world(&mut self) {
         self.outlines = None;
+        self.forget_looks();
+        self.scene_textures = match &self.choice {
+            BodyChoice::Scene(path) => softbody_scene::Scene::load(path)
+                .map(|s| s.textures)
+                .unwrap_or_default(),
+            _ => Vec::new(),
+        };
+        if self.scene_textures.iter().any(Option::is_some)
+            || matches!(self.choice, BodyChoice::Image { .. })
+        {
+            self.settings.look = softbody_render::Look::Texture;
+        }
         self.grab = None;
         self.held_obstacle = None;
         self.scene_bounds = match self.choice {

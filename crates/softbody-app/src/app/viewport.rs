@@ -1,9 +1,7 @@
 //! The drawing area: the bodies drawn on the CPU into a texture, the pointer, the HUD on top.
 
 use glam::Vec2;
-use softbody_render::{
-    Canvas, Overlays, Style, View, draw_body, draw_rest_outline, draw_world, rest_outline,
-};
+use softbody_render::{Canvas, Style, View, draw_world};
 
 use super::hud;
 use super::state::SoftbodyApp;
@@ -39,7 +37,26 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     // and move obstacles, and a right-click deletes one.
     let pointer = response.interact_pointer_pos().or(response.hover_pos());
     let world_at = |p: egui::Pos2| view.to_world(to_pixels(p, rect, ppp));
-    if app.obstacle_tool {
+    if app.draw_tool {
+        if response.drag_started_by(egui::PointerButton::Primary)
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            let press = ui.input(|i| i.pointer.press_origin()).unwrap_or(p);
+            app.draw_start(world_at(press));
+            app.draw_move(world_at(p), scale);
+        } else if response.dragged_by(egui::PointerButton::Primary)
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            app.draw_move(world_at(p), scale);
+        } else if response.clicked()
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            app.draw_click(world_at(p), scale);
+        }
+        if response.drag_stopped() {
+            app.draw_end();
+        }
+    } else if app.obstacle_tool {
         if response.drag_started_by(egui::PointerButton::Primary)
             && let Some(p) = response.interact_pointer_pos()
         {
@@ -93,7 +110,7 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     app.advance(elapsed);
 
     // Draw on the CPU, upload as one texture.
-    let hovered = if app.obstacle_tool {
+    let hovered = if app.obstacle_tool || app.draw_tool {
         None
     } else if app.grab.is_none() {
         pointer.and_then(|p| app.pick(world_at(p), scale))
@@ -116,23 +133,9 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     };
     canvas.clear(style.background);
     draw_world(canvas, &view, &app.world, &style);
-    if app.settings.show_rest {
-        let outlines = app
-            .outlines
-            .get_or_insert_with(|| app.world.bodies().iter().map(rest_outline).collect());
-        for (body, edges) in app.world.bodies().iter().zip(outlines.iter()) {
-            draw_rest_outline(canvas, &view, body, edges, &style);
-        }
-    }
-    for (b, body) in app.world.bodies().iter().enumerate() {
-        let overlays = Overlays {
-            goals: app.settings.show_goals,
-            rest: app.settings.show_rest,
-            centre: app.settings.show_centre,
-            highlight: hovered.filter(|&(hb, _)| hb == b).map(|(_, i)| i),
-        };
-        draw_body(canvas, &view, body, &style, &overlays);
-    }
+    let mut owned = app.canvas.take().expect("the canvas was made above");
+    app.draw_bodies(&mut owned, &view, &style, hovered);
+    let canvas = app.canvas.insert(owned);
     let image = egui::ColorImage::from_rgba_unmultiplied(
         [canvas.width() as usize, canvas.height() as usize],
         canvas.as_bytes(),
@@ -151,7 +154,10 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
     ui.painter()
         .image(texture.id(), rect, uv, egui::Color32::WHITE);
-    if app.obstacle_tool {
+    if app.draw_tool {
+        draw_outline(app, ui, &view, rect, ppp, pointer);
+        ui.ctx().set_cursor_icon(egui::CursorIcon::Crosshair);
+    } else if app.obstacle_tool {
         let over = pointer.and_then(|p| app.obstacle_at(world_at(p), 3.0 / scale));
         ui.ctx().set_cursor_icon(match (over, app.held_obstacle) {
             (_, Some(_)) => egui::CursorIcon::Grabbing,
@@ -166,4 +172,49 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         });
     }
     hud::show(app, ui, rect);
+}
+
+/// The outline being drawn, over the bodies: closed loops white, the open one yellow, with a line
+/// to the pointer and a ring on the first corner where a click closes it.
+fn draw_outline(
+    app: &SoftbodyApp,
+    ui: &egui::Ui,
+    view: &View,
+    rect: egui::Rect,
+    ppp: f32,
+    pointer: Option<egui::Pos2>,
+) {
+    let painter = ui.painter();
+    let screen = |p: Vec2| {
+        let q = view.to_pixel(p) / ppp;
+        rect.min + egui::vec2(q.x, q.y)
+    };
+    let drawing = app.drawing();
+    let closed = egui::Stroke::new(2.0, egui::Color32::WHITE);
+    for lp in &drawing.loops {
+        let mut pts: Vec<egui::Pos2> = lp.iter().map(|&p| screen(p)).collect();
+        if let Some(&first) = pts.first() {
+            pts.push(first);
+        }
+        painter.add(egui::Shape::line(pts, closed));
+    }
+    let open = egui::Stroke::new(2.0, egui::Color32::from_rgb(255, 220, 90));
+    let mut pts: Vec<egui::Pos2> = drawing.current.iter().map(|&p| screen(p)).collect();
+    if let (Some(&p), false) = (pointer.as_ref(), drawing.stroke)
+        && !pts.is_empty()
+    {
+        pts.push(p);
+    }
+    if pts.len() >= 2 {
+        painter.add(egui::Shape::line(pts, open));
+    }
+    for &p in &drawing.current {
+        painter.circle_filled(screen(p), 2.5, open.color);
+    }
+    if let Some(&first) = drawing.current.first()
+        && drawing.current.len() >= 3
+        && !drawing.stroke
+    {
+        painter.circle_stroke(screen(first), 8.0, open);
+    }
 }

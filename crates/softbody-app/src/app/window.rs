@@ -43,6 +43,17 @@ impl SoftbodyApp {
                 height: n.max(1).div_ceil(side),
             })
         } else {
+            // No arguments: the last session, when there is one.
+            if let Some(path) = super::persist::state_path().filter(|p| p.is_file()) {
+                match SoftbodyApp::restore(&path) {
+                    Ok(app) => return Ok(app),
+                    Err(e) => {
+                        let mut app = SoftbodyApp::new(BodyChoice::default(), settings)?;
+                        app.complain(format!("could not restore the last session: {e}"));
+                        return Ok(app);
+                    }
+                }
+            }
             BodyChoice::default()
         };
         let mut app = SoftbodyApp::new(choice, settings)?;
@@ -146,6 +157,10 @@ impl SoftbodyApp {
                 Key::H,
                 Key::W,
                 Key::T,
+                Key::D,
+                Key::V,
+                Key::Enter,
+                Key::Backspace,
                 Key::F1,
                 Key::Escape,
             ];
@@ -175,8 +190,22 @@ impl SoftbodyApp {
                 Key::C => self.settings.show_centre = !self.settings.show_centre,
                 Key::H | Key::F1 => self.show_help = !self.show_help,
                 Key::W => self.toggle_physics(),
-                Key::T => self.toggle_obstacle_tool(),
-                Key::Escape => self.show_help = false,
+                Key::T => {
+                    if self.draw_tool {
+                        self.toggle_draw_tool();
+                    }
+                    self.toggle_obstacle_tool();
+                }
+                Key::D => self.toggle_draw_tool(),
+                Key::V => self.cycle_look(),
+                Key::Enter if self.draw_tool => self.make_drawn_body(),
+                Key::Backspace if self.draw_tool => self.draw_undo(),
+                Key::Escape => {
+                    self.show_help = false;
+                    if self.draw_tool {
+                        self.draw_cancel();
+                    }
+                }
                 _ => {}
             }
         }
@@ -188,6 +217,13 @@ struct EframeApp(SoftbodyApp);
 impl eframe::App for EframeApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         self.0.ui(ui);
+    }
+
+    fn on_exit(&mut self, _gl: Option<&eframe::glow::Context>) {
+        // The body on screen (a drawn one too) and the settings, for the next start.
+        if self.0.measure.is_none() {
+            self.0.save_state_quietly();
+        }
     }
 }
 

@@ -355,6 +355,11 @@ impl<D: Dim> Obstacle<D> {
         Ok(self)
     }
 
+    /// Where its motion starts: the position and angle it was made with.
+    pub fn start(&self) -> (D::Vector, f32) {
+        self.start
+    }
+
     /// The shape.
     pub fn shape(&self) -> &Shape<D> {
         &self.shape

@@ -1,0 +1,284 @@
+//! The last session, kept for the next start: the body on screen (a drawn one included) and the
+//! settings, in one JSON file written atomically.
+//!
+//! The file is `$SOFTBODY_STATE` when set, else `$XDG_CONFIG_HOME/softbody/state.json`, else
+//! `~/.config/softbody/state.json`. The window writes it when it closes and whenever a body is
+//! drawn; `softbody` with no arguments reads it. A file that cannot be read or makes no sense is
+//! reported and the default body is shown; the file is left as it is.
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec2;
+use serde_json::{Map, Value, json};
+use softbody::params::{
+    BETA, DAMPING, DT, FALLOFF_LENGTH, FRICTION, GAUSSIAN_RADIUS, PICK_RADIUS, PLASTIC_CREEP,
+    PLASTIC_MAX, PLASTIC_YIELD, ParamSpec, REGION_WIDTH, RESTITUTION, SPACING, STIFFNESS, SUBSTEPS,
+};
+use softbody::{Blueprint, Builtin, RotationEstimator};
+use softbody_render::Look;
+
+use super::body_choice::BodyChoice;
+use super::settings::{DeformationKind, FalloffKind, Settings};
+use super::state::SoftbodyApp;
+
+/// The version of the state file's layout.
+const VERSION: u64 = 1;
+
+/// Where the last session is kept.
+pub fn state_path() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("SOFTBODY_STATE") {
+        return Some(PathBuf::from(p));
+    }
+    let base = std::env::var_os("XDG_CONFIG_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".config")))?;
+    Some(base.join("softbody").join("state.json"))
+}
+
+fn choice_json(choice: &BodyChoice) -> Value {
+    match choice {
+        BodyChoice::Builtin(Builtin::Rectangle { width, height }) => {
+            json!({"kind": "builtin", "name": "rectangle", "width": width, "height": height})
+        }
+        BodyChoice::Builtin(b) => json!({"kind": "builtin", "name": b.name()}),
+        BodyChoice::File { path, .. } => json!({"kind": "file", "path": path}),
+        BodyChoice::Scene(path) => json!({"kind": "scene", "path": path}),
+        BodyChoice::Drawn { blueprint, centre } => json!({
+            "kind": "drawn",
+            "grid": blueprint.to_text().lines().collect::<Vec<_>>(),
+            "centre": [centre.x, centre.y],
+        }),
+        BodyChoice::Image { path, .. } => json!({"kind": "image", "path": path}),
+    }
+}
+
+fn choice_from(v: &Value, settings: &Settings) -> Result<BodyChoice, String> {
+    let text = |k: &str| {
+        v.get(k)
+            .and_then(Value::as_str)
+            .ok_or(format!("body.{k} is missing"))
+    };
+    let path = |k: &str| text(k).map(PathBuf::from);
+    match text("kind")? {
+        "builtin" => {
+            let size = |k: &str| v.get(k).and_then(Value::as_u64).unwrap_or(16) as usize;
+            Builtin::from_name(text("name")?, size("width"), size("height"))
+                .map(BodyChoice::Builtin)
+                .map_err(|e| format!("body.name: {e}"))
+        }
+        "file" => BodyChoice::from_file(&path("path")?),
+        "scene" => Ok(BodyChoice::Scene(path("path")?)),
+        "image" => BodyChoice::from_image(
+            &path("path")?,
+            settings.image_columns.round() as usize,
+            settings.image_threshold,
+        ),
+        "drawn" => {
+            let rows: Vec<&str> = v
+                .get("grid")
+                .and_then(Value::as_array)
+                .ok_or("body.grid is missing")?
+                .iter()
+                .map(|r| r.as_str().unwrap_or_default())
+                .collect();
+            let blueprint = Blueprint::parse_lines(rows).map_err(|e| format!("body.grid: {e}"))?;
+            let c = v
+                .get("centre")
+                .and_then(Value::as_array)
+                .ok_or("body.centre is missing")?;
+            let coord = |i: usize| {
+                c.get(i)
+                    .and_then(Value::as_f64)
+                    .filter(|x| x.is_finite())
+                    .ok_or(format!("body.centre[{i}] is not a number"))
+            };
+            Ok(BodyChoice::Drawn {
+                blueprint,
+                centre: Vec2::new(coord(0)? as f32, coord(1)? as f32),
+            })
+        }
+        other => Err(format!("body.kind: unknown {other:?}")),
+    }
+}
+
+/// The numbers of the settings, each with the parameter that checks it.
+fn numbers(s: &mut Settings) -> Vec<(&'static str, &mut f32, Option<&'static ParamSpec>)> {
+    vec![
+        ("stiffness", &mut s.stiffness, Some(&STIFFNESS)),
+        ("damping", &mut s.damping, Some(&DAMPING)),
+        ("dt", &mut s.dt, Some(&DT)),
+        ("beta", &mut s.beta, Some(&BETA)),
+        (
+            "falloff_length",
+            &mut s.falloff_length,
+            Some(&FALLOFF_LENGTH),
+        ),
+        (
+            "gaussian_radius",
+            &mut s.gaussian_radius,
+            Some(&GAUSSIAN_RADIUS),
+        ),
+        ("pick_radius", &mut s.pick_radius, Some(&PICK_RADIUS)),
+        ("point_size", &mut s.point_size, None),
+        ("spacing", &mut s.spacing, Some(&SPACING)),
+        ("gravity", &mut s.gravity, None),
+        ("restitution", &mut s.restitution, Some(&RESTITUTION)),
+        ("friction", &mut s.friction, Some(&FRICTION)),
+        ("substeps", &mut s.substeps, Some(&SUBSTEPS)),
+        ("plastic_yield", &mut s.plastic_yield, Some(&PLASTIC_YIELD)),
+        ("plastic_creep", &mut s.plastic_creep, Some(&PLASTIC_CREEP)),
+        ("plastic_max", &mut s.plastic_max, Some(&PLASTIC_MAX)),
+        ("region_width", &mut s.region_width, Some(&REGION_WIDTH)),
+        ("subdivisions", &mut s.subdivisions, None),
+        ("image_columns", &mut s.image_columns, None),
+        ("image_threshold", &mut s.image_threshold, None),
+    ]
+}
+
+fn flags(s: &mut Settings) -> Vec<(&'static str, &mut bool)> {
+    vec![
+        ("single", &mut s.single),
+        ("live", &mut s.live),
+        ("show_goals", &mut s.show_goals),
+        ("show_rest", &mut s.show_rest),
+        ("show_centre", &mut s.show_centre),
+        ("gravity_on", &mut s.gravity_on),
+        ("walls", &mut s.walls),
+        ("particle_collisions", &mut s.particle_collisions),
+        ("plastic", &mut s.plastic),
+        ("regions", &mut s.regions),
+        ("draw_filled", &mut s.draw_filled),
+    ]
+}
+
+fn settings_json(settings: &Settings) -> Value {
+    let mut s = settings.clone();
+    let mut m = Map::new();
+    for (k, v, _) in numbers(&mut s) {
+        m.insert(k.into(), json!(*v));
+    }
+    for (k, v) in flags(&mut s) {
+        m.insert(k.into(), json!(*v));
+    }
+    let deformation = match s.deformation {
+        DeformationKind::Rigid => "rigid",
+        DeformationKind::Linear => "linear",
+        DeformationKind::Quadratic => "quadratic",
+    };
+    m.insert("deformation".into(), json!(deformation));
+    m.insert("rotation".into(), json!(s.rotation.name()));
+    let falloff = match s.falloff {
+        FalloffKind::InverseDistance => "inverse_distance",
+        FalloffKind::Gaussian => "gaussian",
+    };
+    m.insert("falloff".into(), json!(falloff));
+    m.insert("look".into(), json!(s.look.name()));
+    Value::Object(m)
+}
+
+fn settings_from(v: &Value) -> Result<Settings, String> {
+    let mut s = Settings::default();
+    for (k, slot, spec) in numbers(&mut s) {
+        if let Some(x) = v.get(k) {
+            let x = x.as_f64().ok_or(format!("settings.{k} is not a number"))?;
+            let ok = x.is_finite() && spec.is_none_or(|p| p.contains(x)) && x.abs() < 1e7;
+            if !ok {
+                return Err(format!("settings.{k}: {x} is out of range"));
+            }
+            *slot = x as f32;
+        }
+    }
+    for (k, slot) in flags(&mut s) {
+        if let Some(x) = v.get(k) {
+            *slot = x
+                .as_bool()
+                .ok_or(format!("settings.{k} is not true or false"))?;
+        }
+    }
+    let name = |k: &str| v.get(k).and_then(Value::as_str);
+    if let Some(d) = name("deformation") {
+        s.deformation = match d {
+            "rigid" => DeformationKind::Rigid,
+            "linear" => DeformationKind::Linear,
+            "quadratic" => DeformationKind::Quadratic,
+            other => return Err(format!("settings.deformation: unknown {other:?}")),
+        };
+    }
+    if let Some(r) = name("rotation") {
+        s.rotation =
+            RotationEstimator::from_name(r).ok_or(format!("settings.rotation: unknown {r:?}"))?;
+    }
+    if let Some(f) = name("falloff") {
+        s.falloff = match f {
+            "inverse_distance" => FalloffKind::InverseDistance,
+            "gaussian" => FalloffKind::Gaussian,
+            other => return Err(format!("settings.falloff: unknown {other:?}")),
+        };
+    }
+    if let Some(l) = name("look") {
+        s.look = Look::from_name(l).ok_or(format!("settings.look: unknown {l:?}"))?;
+    }
+    Ok(s)
+}
+
+impl SoftbodyApp {
+    /// The session as the state file keeps it.
+    pub fn state_json(&self) -> String {
+        let v = json!({
+            "version": VERSION,
+            "body": choice_json(&self.choice),
+            "settings": settings_json(&self.settings),
+        });
+        serde_json::to_string_pretty(&v).expect("a state always serialises") + "\n"
+    }
+
+    /// Writes the session to `path` (atomically; the folder is made when missing).
+    ///
+    /// # Errors
+    /// A message naming the path when it cannot be written; an earlier file stays as it was.
+    pub fn save_state(&self, path: &Path) -> Result<(), String> {
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir)
+                .map_err(|e| format!("{}: cannot make the folder: {e}", dir.display()))?;
+        }
+        softbody_scene::write_atomic(path, self.state_json().as_bytes())
+    }
+
+    /// Writes the session to [`state_path`], saying so on screen only when it fails.
+    pub fn save_state_quietly(&mut self) {
+        if let Some(path) = state_path()
+            && let Err(e) = self.save_state(&path)
+        {
+            self.complain(format!("could not keep the session: {e}"));
+        }
+    }
+
+    /// The app as a state file left it.
+    ///
+    /// # Errors
+    /// A message naming the file and the field at fault.
+    pub fn restore(path: &Path) -> Result<Self, String> {
+        let shown = path.display();
+        let text =
+            std::fs::read_to_string(path).map_err(|e| format!("{shown}: cannot read: {e}"))?;
+        if text.len() > 64 << 20 {
+            return Err(format!("{shown}: too large for a state file"));
+        }
+        let v: Value = serde_json::from_str(&text).map_err(|e| format!("{shown}: {e}"))?;
+        if v.get("version").and_then(Value::as_u64) != Some(VERSION) {
+            return Err(format!(
+                "{shown}: not a softbody state file of version {VERSION}"
+            ));
+        }
+        let settings = settings_from(v.get("settings").unwrap_or(&Value::Null))
+            .map_err(|e| format!("{shown}: {e}"))?;
+        let choice = choice_from(
+            v.get("body").ok_or(format!("{shown}: body is missing"))?,
+            &settings,
+        )
+        .map_err(|e| format!("{shown}: {e}"))?;
+        let mut app = Self::new(choice, settings).map_err(|e| format!("{shown}: {e}"))?;
+        app.apply_settings();
+        Ok(app)
+    }
+}
