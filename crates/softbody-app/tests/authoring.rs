@@ -421,3 +421,27 @@ fn an_opened_image_becomes_a_textured_body() {
     assert!(a.status().unwrap().contains("broken.png"));
     assert_eq!(a.world.bodies()[0].len(), before);
 }
+
+#[test]
+fn any_loaded_image_can_be_worn_as_a_texture() {
+    let dir = temp_dir("wear");
+    let path = dir.join("stripes.png");
+    write_png(&path, 32, 32, |x, _| {
+        if x % 8 < 4 {
+            [255, 0, 0, 255]
+        } else {
+            [0, 0, 255, 255]
+        }
+    });
+    let mut a = app();
+    let e = a.use_texture_image(&dir.join("missing.png")).unwrap_err();
+    assert!(e.contains("missing.png"));
+    assert_eq!(
+        a.settings.look,
+        softbody_render::Look::Points,
+        "unchanged after a bad image"
+    );
+    a.use_texture_image(&path).unwrap();
+    assert_eq!(a.settings.look, softbody_render::Look::Texture);
+    assert_eq!(a.settings.texture, softbody_app::app::TextureChoice::Image);
+}

@@ -18,6 +18,8 @@ pub enum TextureChoice {
     Checker,
     /// The face.
     Face,
+    /// An image file (PNG, JPEG).
+    Image,
 }
 
 impl TextureChoice {
@@ -34,6 +36,7 @@ impl TextureChoice {
             TextureChoice::Own => "its own",
             TextureChoice::Checker => "checker",
             TextureChoice::Face => "face",
+            TextureChoice::Image => "image…",
         }
     }
 }
@@ -53,6 +56,29 @@ impl SoftbodyApp {
     pub fn set_look(&mut self, look: Look) {
         self.settings.look = look;
         self.say(format!("look (v): {}", look.name()));
+    }
+
+    /// Wears the image at `path` as every body's texture.
+    ///
+    /// # Errors
+    /// A message naming the file when it cannot be read as an image; the texture stays.
+    pub fn use_texture_image(&mut self, path: &std::path::Path) -> Result<(), String> {
+        match softbody_render::load_image(path) {
+            Ok(image) => {
+                let texture = Texture::from_image(image);
+                self.textures = Some(vec![texture; self.world.bodies().len()]);
+                self.texture_image = Some(path.to_path_buf());
+                self.settings.texture = TextureChoice::Image;
+                self.settings.look = softbody_render::Look::Texture;
+                self.say(format!("texture: {}", path.display()));
+                Ok(())
+            }
+            Err(e) => {
+                let e = format!("{}: {e}", path.display());
+                self.complain(e.clone());
+                Err(e)
+            }
+        }
     }
 
     /// Forgets the meshes and textures (a new body, or a new texture choice).
@@ -96,6 +122,11 @@ impl SoftbodyApp {
                     TextureChoice::Own => self.own_texture(b),
                     TextureChoice::Checker => Texture::checker(8),
                     TextureChoice::Face => Texture::face(),
+                    TextureChoice::Image => self
+                        .texture_image
+                        .as_ref()
+                        .and_then(|p| softbody_render::load_image(p).ok())
+                        .map_or_else(|| Texture::checker(8), Texture::from_image),
                 })
                 .collect();
             self.textures = Some(textures);

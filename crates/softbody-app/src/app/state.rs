@@ -103,6 +103,8 @@ pub struct SoftbodyApp {
     pub save_field: String,
     /// Save scenes with the current deformed positions.
     pub save_deformed: bool,
+    /// The image worn as a texture, when the texture choice is an image.
+    pub(super) texture_image: Option<std::path::PathBuf>,
 }
 
 /// The default world point bodies are built around: the middle of a 512 × 512 window at zoom 1.
@@ -184,6 +186,7 @@ impl SoftbodyApp {
             drawing: super::draw_tool::Drawing::default(),
             save_field: "saved.json".into(),
             save_deformed: true,
+            texture_image: None,
         })
         .map(|mut app: Self| {
             app.after_new_world();
