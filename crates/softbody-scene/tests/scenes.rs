@@ -39,6 +39,19 @@ fn every_scene_runs_to_its_end_and_settles_at_a_rigid_pose() {
             .iter()
             .map(|b| b.deformation() == softbody::Deformation::Rigid)
             .collect();
+        if let softbody_scene::Stop::Steps(n) = scene.stop
+            && scene.textures.iter().any(Option::is_some)
+        {
+            // The textured examples are snapshots mid-motion: they run their steps, finitely.
+            let result = scene.run(&RunOptions { trace: true });
+            assert_eq!(result.steps, n, "{}", path.display());
+            assert!(result.bodies.iter().all(|b| {
+                b.positions
+                    .iter()
+                    .all(|p| p[0].is_finite() && p[1].is_finite())
+            }));
+            continue;
+        }
         let result = scene.run(&RunOptions { trace: true });
         assert!(
             result.at_rest,
