@@ -61,7 +61,7 @@ pub mod world;
 
 pub use body::{Blueprint, Body, BodyBuilder, BodyState, Builtin, RestShape};
 pub use clock::FixedClock;
-pub use dim::{Dim, Dim2};
+pub use dim::{Dim, Dim2, Dim3};
 pub use drag::Falloff;
 pub use dynamics::{Mode, RestTolerance};
 pub use error::Error;

@@ -1,7 +1,7 @@
 //! Building bodies from blueprints or point sets.
 
-use crate::body::{Blueprint, Body, Builtin, Lattice, MAX_PARTICLES, RestShape};
-use crate::dim::{Dim, Dim2};
+use crate::body::{Blueprint, Body, Builtin, Lattice, MAX_PARTICLES, RestShape, VoxelBlueprint};
+use crate::dim::{Dim, Dim2, Dim3};
 use crate::dynamics::{Mode, RestTolerance};
 use crate::error::Error;
 use crate::params::{DAMPING, SPACING, STIFFNESS};
@@ -39,6 +39,8 @@ enum Source<D: Dim> {
     /// Grid points around the grid centre, scaled by the spacing at build time, and the lattice
     /// they sit on.
     Grid(Vec<[f32; 2]>, Lattice),
+    /// Voxel grid points, likewise.
+    Voxels(Vec<[f32; 3]>, Lattice),
     /// Explicit rest positions in world units.
     Points(Vec<D::Vector>),
 }
@@ -69,6 +71,17 @@ impl BodyBuilder<Dim2> {
     /// As [`Builtin::blueprint`].
     pub fn builtin(builtin: Builtin) -> Result<Self, Error> {
         Ok(Self::blueprint(&builtin.blueprint()?))
+    }
+}
+
+impl BodyBuilder<Dim3> {
+    /// A 3D body from a voxel blueprint: one particle per set cell, `spacing` apart, y up, layer 0 in
+    /// front (see [`VoxelBlueprint::points`]).
+    pub fn voxels(voxels: &VoxelBlueprint) -> Self {
+        Self::with_source(Source::Voxels(
+            voxels.points(),
+            Lattice::new(voxels.dims(), voxels.lattice_cells()),
+        ))
     }
 }
 
@@ -157,7 +170,7 @@ impl<D: Dim> BodyBuilder<D> {
     /// [`Error::TooLarge`] past [`MAX_PARTICLES`], or the errors of [`RestShape::new`].
     pub fn build(self) -> Result<Body<D>, Error> {
         let spacing = SPACING.check(f64::from(self.spacing))?;
-        let is_grid = matches!(self.source, Source::Grid(..));
+        let is_grid = matches!(self.source, Source::Grid(..) | Source::Voxels(..));
         let mut lattice = None;
         let mut positions: Vec<D::Vector> = match self.source {
             Source::Grid(points, l) => {
@@ -168,6 +181,16 @@ impl<D: Dim> BodyBuilder<D> {
                         let mut c = [0.0f32; 3];
                         c[0] = p[0] * spacing;
                         c[1] = p[1] * spacing;
+                        D::from_slice(&c)
+                    })
+                    .collect()
+            }
+            Source::Voxels(points, l) => {
+                lattice = Some(l);
+                points
+                    .iter()
+                    .map(|p| {
+                        let c = [p[0] * spacing, p[1] * spacing, p[2] * spacing];
                         D::from_slice(&c)
                     })
                     .collect()

@@ -7,6 +7,7 @@ mod builtin;
 mod lattice;
 mod outline;
 mod rest_shape;
+mod voxels;
 
 pub use blueprint::{Blueprint, MAX_BLUEPRINT_BYTES, MAX_BLUEPRINT_SIDE, MAX_PARTICLES};
 pub(crate) use body::Clamp;
@@ -16,3 +17,4 @@ pub use builtin::{BUILTIN_NAMES, Builtin};
 pub use lattice::Lattice;
 pub use outline::{DrawnBlueprint, MAX_OUTLINE_POINTS, Outline};
 pub use rest_shape::RestShape;
+pub use voxels::VoxelBlueprint;

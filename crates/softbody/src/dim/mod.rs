@@ -4,7 +4,9 @@
 //! this module name concrete glam types such as `Vec2`.
 
 mod dim2;
+mod dim3;
 mod dim_trait;
 
 pub use dim_trait::{Dim, MAX_QUAD_TERMS};
 pub use dim2::Dim2;
+pub use dim3::Dim3;

@@ -137,7 +137,7 @@ impl SmallMatrix {
     }
 
     /// Eigenvalues and eigenvectors (as columns) of a symmetric matrix, by cyclic Jacobi rotations.
-    fn jacobi_eigen(&self) -> ([f64; CAP], Self) {
+    pub(crate) fn jacobi_eigen(&self) -> ([f64; CAP], Self) {
         let n = self.rows;
         let mut a = *self;
         let mut v = Self::zeros(n, n);

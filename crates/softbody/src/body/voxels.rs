@@ -1,0 +1,274 @@
+//! Voxel blueprints: the 0/1 grids of 3D bodies.
+//!
+//! The text format is the 2D one (`docs/blueprint-format.md`) layer by layer: the rows of a layer,
+//! then a line `---` before the next layer. Layer 0 is the front (largest z), rows go down the page
+//! (y up in the world) and columns to the right, so a single layer reads exactly like a 2D blueprint
+//! and is that blueprint extruded to a depth of one.
+
+use crate::body::{Blueprint, MAX_BLUEPRINT_SIDE, MAX_PARTICLES};
+use crate::error::Error;
+
+/// A `width × height × depth` grid of cells, each a particle or empty.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct VoxelBlueprint {
+    dims: [usize; 3],
+    cells: Vec<bool>,
+}
+
+impl VoxelBlueprint {
+    /// A blueprint from explicit cells: layer by layer from the front, each layer row-major from the
+    /// top row.
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`], [`Error::TooLarge`] past [`MAX_BLUEPRINT_SIDE`] on a side or
+    /// [`MAX_PARTICLES`] in all, [`Error::EmptyBody`] when no cell is set.
+    pub fn from_cells(
+        width: usize,
+        height: usize,
+        depth: usize,
+        cells: Vec<bool>,
+    ) -> Result<Self, Error> {
+        for (what, side) in [
+            ("voxel width", width),
+            ("voxel height", height),
+            ("voxel depth", depth),
+        ] {
+            if side == 0 {
+                return Err(Error::EmptyBody);
+            }
+            if side > MAX_BLUEPRINT_SIDE {
+                return Err(Error::TooLarge {
+                    what: what.into(),
+                    size: side,
+                    limit: MAX_BLUEPRINT_SIDE,
+                });
+            }
+        }
+        let total = width.checked_mul(height).and_then(|a| a.checked_mul(depth));
+        match total {
+            Some(n) if n <= MAX_PARTICLES.saturating_mul(8) => {}
+            _ => {
+                return Err(Error::TooLarge {
+                    what: "voxel cell count".into(),
+                    size: total.unwrap_or(usize::MAX),
+                    limit: MAX_PARTICLES * 8,
+                });
+            }
+        }
+        if cells.len() != width * height * depth {
+            return Err(Error::LengthMismatch {
+                what: "voxel cells".into(),
+                expected: width * height * depth,
+                got: cells.len(),
+            });
+        }
+        let count = cells.iter().filter(|&&c| c).count();
+        if count == 0 {
+            return Err(Error::EmptyBody);
+        }
+        if count > MAX_PARTICLES {
+            return Err(Error::TooLarge {
+                what: "voxel particle count".into(),
+                size: count,
+                limit: MAX_PARTICLES,
+            });
+        }
+        Ok(Self {
+            dims: [width, height, depth],
+            cells,
+        })
+    }
+
+    /// A solid box of `width × height × depth` cells.
+    ///
+    /// # Errors
+    /// As [`VoxelBlueprint::from_cells`].
+    pub fn cuboid(width: usize, height: usize, depth: usize) -> Result<Self, Error> {
+        let n = width
+            .checked_mul(height)
+            .and_then(|a| a.checked_mul(depth))
+            .unwrap_or(usize::MAX);
+        if n > MAX_PARTICLES {
+            return Err(Error::TooLarge {
+                what: "voxel particle count".into(),
+                size: n,
+                limit: MAX_PARTICLES,
+            });
+        }
+        Self::from_cells(width, height, depth, vec![true; n])
+    }
+
+    /// A ball of `radius` cells: the cells whose centres lie within `radius` of the grid's centre.
+    ///
+    /// # Errors
+    /// As [`VoxelBlueprint::from_cells`] (a radius under 0.5 has no cell).
+    pub fn sphere(radius: f32) -> Result<Self, Error> {
+        let side = ((2.0 * radius).ceil().max(1.0) as usize) | 1;
+        let c = (side - 1) as f32 * 0.5;
+        Self::from_fn(side, side, side, |x, y, z| {
+            let d = [x as f32 - c, y as f32 - c, z as f32 - c];
+            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() <= radius
+        })
+    }
+
+    /// A 2D blueprint extruded `depth` cells deep.
+    ///
+    /// # Errors
+    /// As [`VoxelBlueprint::from_cells`].
+    pub fn extrude(blueprint: &Blueprint, depth: usize) -> Result<Self, Error> {
+        Self::from_fn(blueprint.width(), blueprint.height(), depth, |x, y, _| {
+            blueprint.get(y, x)
+        })
+    }
+
+    /// A 2D blueprint turned about its vertical centre line: the solid of revolution whose profile is
+    /// the blueprint's right half (each row's cells at a distance from the axis become rings).
+    ///
+    /// # Errors
+    /// As [`VoxelBlueprint::from_cells`].
+    pub fn revolve(blueprint: &Blueprint) -> Result<Self, Error> {
+        let w = blueprint.width();
+        let axis = (w as f32 - 1.0) * 0.5;
+        Self::from_fn(w, blueprint.height(), w, |x, y, z| {
+            let r = ((x as f32 - axis).powi(2) + (z as f32 - axis).powi(2)).sqrt();
+            // The profile cell at this distance on the right of the axis.
+            let col = (axis + r).round() as usize;
+            col < w && blueprint.get(y, col)
+        })
+    }
+
+    fn from_fn(
+        width: usize,
+        height: usize,
+        depth: usize,
+        f: impl Fn(usize, usize, usize) -> bool,
+    ) -> Result<Self, Error> {
+        let mut cells = Vec::with_capacity(width * height * depth);
+        for z in 0..depth {
+            for y in 0..height {
+                for x in 0..width {
+                    cells.push(f(x, y, z));
+                }
+            }
+        }
+        Self::from_cells(width, height, depth, cells)
+    }
+
+    /// Reads the text format: 2D layers separated by lines `---`.
+    ///
+    /// # Errors
+    /// [`Error::Blueprint`] naming the line of a bad cell, or layers of different sizes.
+    pub fn parse(text: &str) -> Result<Self, Error> {
+        let mut layers: Vec<(usize, Vec<&str>)> = vec![(1, Vec::new())];
+        for (i, line) in text.lines().enumerate() {
+            if line.trim() == "---" {
+                layers.push((i + 2, Vec::new()));
+            } else {
+                layers.last_mut().expect("one layer at least").1.push(line);
+            }
+        }
+        let mut parsed = Vec::with_capacity(layers.len());
+        for (first_line, rows) in &layers {
+            let bp = Blueprint::parse_lines(rows.iter().copied()).map_err(|e| match e {
+                Error::Blueprint {
+                    line: Some(l),
+                    message,
+                } => Error::Blueprint {
+                    line: Some(first_line + l - 1),
+                    message,
+                },
+                other => other,
+            })?;
+            parsed.push((first_line, bp));
+        }
+        let (w, h) = (parsed[0].1.width(), parsed[0].1.height());
+        if let Some((line, bp)) = parsed
+            .iter()
+            .find(|(_, b)| (b.width(), b.height()) != (w, h))
+        {
+            return Err(Error::Blueprint {
+                line: Some(**line),
+                message: format!(
+                    "this layer is {} × {}, the first is {w} × {h}: every layer has the same size",
+                    bp.width(),
+                    bp.height()
+                ),
+            });
+        }
+        let d = parsed.len();
+        Self::from_fn(w, h, d, |x, y, z| parsed[z].1.get(y, x))
+    }
+
+    /// Cells along x, y (rows) and z (layers).
+    pub fn dims(&self) -> [usize; 3] {
+        self.dims
+    }
+
+    /// Whether the cell at column `x`, row `y` (from the top), layer `z` (from the front) is set.
+    pub fn get(&self, x: usize, y: usize, z: usize) -> bool {
+        let [w, h, d] = self.dims;
+        x < w && y < h && z < d && self.cells[(z * h + y) * w + x]
+    }
+
+    /// Number of particle cells.
+    pub fn particle_count(&self) -> usize {
+        self.cells.iter().filter(|&&c| c).count()
+    }
+
+    /// Particle positions for spacing 1, centred on the grid's centre, y up, z towards the viewer
+    /// (layer 0 in front); in particle order: layer by layer, row by row from the top, left to right.
+    pub fn points(&self) -> Vec<[f32; 3]> {
+        let [w, h, d] = self.dims;
+        let c = [
+            (w as f32 - 1.0) * 0.5,
+            (h as f32 - 1.0) * 0.5,
+            (d as f32 - 1.0) * 0.5,
+        ];
+        let mut out = Vec::with_capacity(self.particle_count());
+        for z in 0..d {
+            for y in 0..h {
+                for x in 0..w {
+                    if self.get(x, y, z) {
+                        out.push([x as f32 - c[0], c[1] - y as f32, c[2] - z as f32]);
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The lattice cell of every particle, in particle order (`x + w (y' + h z')` with `y'` counted
+    /// from the bottom row and `z'` from the back layer, so lattice axes point along the world's).
+    pub(crate) fn lattice_cells(&self) -> Vec<u32> {
+        let [w, h, d] = self.dims;
+        let mut out = Vec::with_capacity(self.particle_count());
+        for z in 0..d {
+            for y in 0..h {
+                for x in 0..w {
+                    if self.get(x, y, z) {
+                        out.push((x + w * ((h - 1 - y) + h * (d - 1 - z))) as u32);
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The text format.
+    pub fn to_text(&self) -> String {
+        let [w, h, d] = self.dims;
+        let mut s = String::new();
+        for z in 0..d {
+            if z > 0 {
+                s.push_str("---\n");
+            }
+            for y in 0..h {
+                for x in 0..w {
+                    s.push(if self.get(x, y, z) { '#' } else { '.' });
+                }
+                s.push('\n');
+            }
+        }
+        s
+    }
+}
