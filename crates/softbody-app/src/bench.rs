@@ -15,7 +15,8 @@ use std::time::Instant;
 
 use glam::Vec2;
 use serde::Serialize;
-use softbody::{Body, BodyBuilder, Deformation, Dim2, Mode, RestTolerance};
+use glam::Vec3;
+use softbody::{Body, BodyBuilder, Deformation, Dim, Dim2, Dim3, Mode, RestTolerance};
 use softbody_render::{Canvas, Overlays, Style, View, draw_body};
 use softbody_scene::write_atomic;
 
@@ -25,11 +26,12 @@ pub struct BenchArgs {
     /// Particle counts, comma-separated; `2^k` is accepted. Default: 2^10, 2^11, …, 2^20.
     #[arg(long, value_delimiter = ',')]
     sizes: Vec<String>,
-    /// Modes: release, continuous (rigid), linear, quadratic (continuous, β 0.5).
+    /// Modes: release, continuous (rigid), linear, quadratic (continuous, β 0.5); each with `-3d`
+    /// for a 3D body (a cubic lattice).
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "release,continuous,linear,quadratic"
+        default_value = "release,continuous,linear,quadratic,release-3d,continuous-3d"
     )]
     modes: Vec<String>,
     /// Thread counts to measure, comma-separated; `all` is every core. Default: 1 and all.
@@ -183,20 +185,65 @@ fn seed_lattice(n: usize) -> (Vec<Vec2>, Vec<Vec2>) {
     (goals, displaced)
 }
 
-fn bench_body(n: usize, mode: &str) -> Result<(Body<Dim2>, Vec<Vec2>), String> {
-    let (goals, displaced) = seed_lattice(n);
-    let (sim_mode, deformation) = match mode {
+/// The seed's body in 3D: a cubic lattice of `n` goals, each displaced by the same LCG offsets in
+/// three components.
+fn seed_lattice_3d(n: usize) -> (Vec<Vec3>, Vec<Vec3>) {
+    let side = (n as f64).cbrt().ceil() as usize;
+    let mut seed: u32 = 12345;
+    let mut next = || {
+        seed = seed.wrapping_mul(1_103_515_245).wrapping_add(12345);
+        ((seed >> 16) % 1000) as f32 / 50.0 - 10.0
+    };
+    let mut goals = Vec::with_capacity(n);
+    let mut displaced = Vec::with_capacity(n);
+    for i in 0..n {
+        let g = Vec3::new(
+            (i % side) as f32,
+            ((i / side) % side) as f32,
+            (i / (side * side)) as f32,
+        ) * LATTICE;
+        let d = Vec3::new(next(), next(), next());
+        goals.push(g);
+        displaced.push(g + d);
+    }
+    (goals, displaced)
+}
+
+/// The modes `--modes` knows: the 2D ones, and each with `-3d` for a 3D body.
+const MODES: &str = "release, continuous, linear, quadratic, release-3d, continuous-3d, linear-3d, quadratic-3d";
+
+/// A benchmark body in 2D or 3D, with its displaced starting positions.
+enum BenchBody {
+    Flat(Body<Dim2>, Vec<Vec2>),
+    Deep(Body<Dim3>, Vec<Vec3>),
+}
+
+impl BenchBody {
+    fn heap_bytes(&self) -> usize {
+        match self {
+            BenchBody::Flat(b, _) => b.heap_bytes(),
+            BenchBody::Deep(b, _) => b.heap_bytes(),
+        }
+    }
+
+    /// One timed repetition; see [`repetition`].
+    fn repetition(&mut self, steps: u64, mode: &str) -> Result<f64, String> {
+        match self {
+            BenchBody::Flat(b, d) => repetition(b, d, steps, mode),
+            BenchBody::Deep(b, d) => repetition(b, d, steps, mode),
+        }
+    }
+}
+
+fn builder<D: Dim>(goals: Vec<D::Vector>, mode: &str) -> Result<BodyBuilder<D>, String> {
+    let (sim_mode, deformation) = match mode.trim_end_matches("-3d") {
         "release" => (Mode::Release, Deformation::Rigid),
         "continuous" => (Mode::Continuous, Deformation::Rigid),
         "linear" => (Mode::Continuous, Deformation::Linear { beta: 0.5 }),
         "quadratic" => (Mode::Continuous, Deformation::Quadratic { beta: 0.5 }),
-        other => {
-            return Err(format!(
-                "--modes: unknown mode {other:?} (known: release, continuous, linear, quadratic)"
-            ));
-        }
+        _ => return Err(format!("--modes: unknown mode {mode:?} (known: {MODES})")),
     };
-    let body = BodyBuilder::points(goals)
+    Ok(BodyBuilder::points(goals)
         .spacing(LATTICE)
         .stiffness(ALPHA)
         .damping(DAMPING)
@@ -205,10 +252,18 @@ fn bench_body(n: usize, mode: &str) -> Result<(Body<Dim2>, Vec<Vec2>), String> {
         .rest_tolerance(RestTolerance {
             position: 1e-4,
             velocity: 1e-4,
-        })
-        .build()
-        .map_err(|e| e.to_string())?;
-    Ok((body, displaced))
+        }))
+}
+
+fn bench_body(n: usize, mode: &str) -> Result<BenchBody, String> {
+    if mode.ends_with("-3d") {
+        let (goals, displaced) = seed_lattice_3d(n);
+        let body = builder::<Dim3>(goals, mode)?.build().map_err(|e| e.to_string())?;
+        return Ok(BenchBody::Deep(body, displaced));
+    }
+    let (goals, displaced) = seed_lattice(n);
+    let body = builder::<Dim2>(goals, mode)?.build().map_err(|e| e.to_string())?;
+    Ok(BenchBody::Flat(body, displaced))
 }
 
 /// The median, smallest and largest of `v` (not empty).
@@ -225,9 +280,9 @@ pub(crate) fn median_and_spread(mut v: Vec<f64>) -> (f64, f64, f64) {
 
 /// One timed repetition: reset the body to the displaced lattice, release, step. Returns
 /// particle-steps per second.
-fn repetition(
-    body: &mut Body<Dim2>,
-    displaced: &[Vec2],
+fn repetition<D: Dim>(
+    body: &mut Body<D>,
+    displaced: &[D::Vector],
     steps: u64,
     mode: &str,
 ) -> Result<f64, String> {
@@ -439,14 +494,8 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
         let mut configs = Vec::new();
         for (t, _) in &pools {
             for mode in &args.modes {
-                let (body, displaced) = bench_body(n, mode)?;
-                configs.push((
-                    *t,
-                    mode.clone(),
-                    body,
-                    displaced,
-                    Vec::with_capacity(args.repeats),
-                ));
+                let body = bench_body(n, mode)?;
+                configs.push((*t, mode.clone(), body, Vec::with_capacity(args.repeats)));
             }
         }
         let mut seed_rates = Vec::with_capacity(args.repeats);
@@ -457,13 +506,13 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
                     seed_rates.push(rate);
                 }
             }
-            for (t, mode, body, displaced, rates) in &mut configs {
+            for (t, mode, body, rates) in &mut configs {
                 let pool = &pools
                     .iter()
                     .find(|(pt, _)| pt == t)
                     .expect("pool per thread count")
                     .1;
-                let rate = pool.install(|| repetition(body, displaced, steps, mode))?;
+                let rate = pool.install(|| body.repetition(steps, mode))?;
                 if round > 0 {
                     rates.push(rate);
                 }
@@ -482,7 +531,7 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
             });
             Some(median)
         };
-        for (t, mode, body, _, rates) in configs {
+        for (t, mode, body, rates) in configs {
             let (median, min, max) = median_and_spread(rates);
             let m = Measurement {
                 particles: n,
@@ -593,7 +642,10 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
 /// Frames per second of the headless renderer drawing the `n`-particle bench body at 512 × 512.
 fn measure_render(n: usize, repeats: usize) -> Result<RenderMeasurement, String> {
     let (width, height) = (512, 512);
-    let (mut body, displaced) = bench_body(n, "release")?;
+    let (goals, displaced) = seed_lattice(n);
+    let mut body = builder::<Dim2>(goals, "release")?
+        .build()
+        .map_err(|e| e.to_string())?;
     body.set_positions(&displaced).map_err(|e| e.to_string())?;
     let mut canvas = Canvas::new(width, height)?;
     let style = Style::default();
@@ -671,7 +723,7 @@ fn print_summary(report: &Report) {
 fn print_row(m: &Measurement, seed: Option<f64>, header: bool) {
     if header {
         println!(
-            "{:>9}  {:<10} {:>3}  {:>6}  {:>12}  {:>14}  {:>19}  {:>6}  {:>12}  {:>7}",
+            "{:>9}  {:<13} {:>3}  {:>6}  {:>12}  {:>14}  {:>19}  {:>6}  {:>12}  {:>7}",
             "particles",
             "mode",
             "thr",
@@ -685,7 +737,7 @@ fn print_row(m: &Measurement, seed: Option<f64>, header: bool) {
         );
     }
     println!(
-        "{:>9}  {:<10} {:>3}  {:>6}  {:>12.1}  {:>14}  {:>19}  {:>6.1}  {:>12}  {:>7}",
+        "{:>9}  {:<13} {:>3}  {:>6}  {:>12.1}  {:>14}  {:>19}  {:>6.1}  {:>12}  {:>7}",
         m.particles,
         m.mode,
         m.threads,
