@@ -214,8 +214,8 @@ const MODES: &str = "release, continuous, linear, quadratic, release-3d, continu
 
 /// A benchmark body in 2D or 3D, with its displaced starting positions.
 enum BenchBody {
-    Flat(Body<Dim2>, Vec<Vec2>),
-    Deep(Body<Dim3>, Vec<Vec3>),
+    Flat(Box<Body<Dim2>>, Vec<Vec2>),
+    Deep(Box<Body<Dim3>>, Vec<Vec3>),
 }
 
 impl BenchBody {
@@ -259,11 +259,11 @@ fn bench_body(n: usize, mode: &str) -> Result<BenchBody, String> {
     if mode.ends_with("-3d") {
         let (goals, displaced) = seed_lattice_3d(n);
         let body = builder::<Dim3>(goals, mode)?.build().map_err(|e| e.to_string())?;
-        return Ok(BenchBody::Deep(body, displaced));
+        return Ok(BenchBody::Deep(Box::new(body), displaced));
     }
     let (goals, displaced) = seed_lattice(n);
     let body = builder::<Dim2>(goals, mode)?.build().map_err(|e| e.to_string())?;
-    Ok(BenchBody::Flat(body, displaced))
+    Ok(BenchBody::Flat(Box::new(body), displaced))
 }
 
 /// The median, smallest and largest of `v` (not empty).
