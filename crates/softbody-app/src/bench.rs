@@ -14,8 +14,8 @@ use std::process::{Command, ExitCode};
 use std::time::Instant;
 
 use glam::Vec2;
-use serde::Serialize;
 use glam::Vec3;
+use serde::Serialize;
 use softbody::{Body, BodyBuilder, Deformation, Dim, Dim2, Dim3, Mode, RestTolerance};
 use softbody_render::{Canvas, Overlays, Style, View, draw_body};
 use softbody_scene::write_atomic;
@@ -210,7 +210,8 @@ fn seed_lattice_3d(n: usize) -> (Vec<Vec3>, Vec<Vec3>) {
 }
 
 /// The modes `--modes` knows: the 2D ones, and each with `-3d` for a 3D body.
-const MODES: &str = "release, continuous, linear, quadratic, release-3d, continuous-3d, linear-3d, quadratic-3d";
+const MODES: &str =
+    "release, continuous, linear, quadratic, release-3d, continuous-3d, linear-3d, quadratic-3d";
 
 /// A benchmark body in 2D or 3D, with its displaced starting positions.
 enum BenchBody {
@@ -258,11 +259,15 @@ fn builder<D: Dim>(goals: Vec<D::Vector>, mode: &str) -> Result<BodyBuilder<D>, 
 fn bench_body(n: usize, mode: &str) -> Result<BenchBody, String> {
     if mode.ends_with("-3d") {
         let (goals, displaced) = seed_lattice_3d(n);
-        let body = builder::<Dim3>(goals, mode)?.build().map_err(|e| e.to_string())?;
+        let body = builder::<Dim3>(goals, mode)?
+            .build()
+            .map_err(|e| e.to_string())?;
         return Ok(BenchBody::Deep(Box::new(body), displaced));
     }
     let (goals, displaced) = seed_lattice(n);
-    let body = builder::<Dim2>(goals, mode)?.build().map_err(|e| e.to_string())?;
+    let body = builder::<Dim2>(goals, mode)?
+        .build()
+        .map_err(|e| e.to_string())?;
     Ok(BenchBody::Flat(Box::new(body), displaced))
 }
 

@@ -36,6 +36,23 @@ const fn partner(j: usize, s: usize, n: usize) -> usize {
     j - j % n + (j % n + s) % n
 }
 
+/// `partner(j, s, N)` for every lane `j` of a block of `B` and shift `s`, as a table: the loops index
+/// it with constants, so no lane index needs a division by `N` at run time (which for `N = 3` the
+/// compiler would otherwise emit in the hot loop).
+const fn partners<const N: usize, const B: usize>() -> [[usize; B]; 3] {
+    let mut out = [[0usize; B]; 3];
+    let mut s = 0;
+    while s < 3 {
+        let mut j = 0;
+        while j < B {
+            out[s][j] = partner(j, s % N, N);
+            j += 1;
+        }
+        s += 1;
+    }
+    out
+}
+
 /// What the goal-and-integrate kernel needs, spread into block patterns.
 #[derive(Copy, Clone, Debug)]
 pub(crate) struct GoalStep {
@@ -95,10 +112,11 @@ pub(crate) struct MomentSums {
 #[inline(always)]
 fn transform<const N: usize, const B: usize>(q: &[f32], k: &GoalStep, tq: &mut [f32; B]) {
     if q.len() == B {
+        let p = const { partners::<N, B>() };
         for j in 0..B {
             let mut acc = 0.0;
             for s in 0..N {
-                acc += k.coef[s][j] * q[partner(j, s, N)];
+                acc += k.coef[s][j] * q[p[s][j]];
             }
             tq[j] = acc;
         }
@@ -139,16 +157,14 @@ fn update_block<const N: usize, const B: usize, const L: usize>(
     }
     // Per particle: the sum of its components' squares.
     let mut moving = 0u32;
-    for j in 0..L {
-        if j % N == 0 {
-            let mut l2 = 0.0;
-            let mut s2 = 0.0;
-            for c in 0..N {
-                l2 += left2[j + c];
-                s2 += speed2[j + c];
-            }
-            moving |= u32::from(l2 > k.tol_position2) | u32::from(s2 > k.tol_velocity2);
+    for j in (0..L).step_by(N) {
+        let mut l2 = 0.0;
+        let mut s2 = 0.0;
+        for c in 0..N {
+            l2 += left2[j + c];
+            s2 += speed2[j + c];
         }
+        moving |= u32::from(l2 > k.tol_position2) | u32::from(s2 > k.tol_velocity2);
     }
     moving != 0
 }
@@ -180,9 +196,10 @@ impl<const N: usize, const B: usize> LaneSums<N, B> {
         for j in 0..B {
             self.sx[j] += d[j];
         }
+        let p = const { partners::<N, B>() };
         for s in 0..N {
             for j in 0..B {
-                self.sxq[s][j] += d[j] * q[partner(j, s, N)];
+                self.sxq[s][j] += d[j] * q[p[s][j]];
             }
         }
         self.blocks += 1;
