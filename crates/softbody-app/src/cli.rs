@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use softbody::params::{PARAMS, markdown_table};
-use softbody_scene::{RunOptions, Scene, write_atomic};
+use softbody_scene::{RunOptions, Scene, Scene3, scene_dimensions, write_atomic};
 
 use crate::bench::{self, BenchArgs};
 use crate::render::{self, RenderArgs};
@@ -177,12 +177,19 @@ fn simulate(
     quiet: bool,
     pretty: bool,
 ) -> Result<ExitCode, String> {
-    let mut loaded = Scene::load(scene).map_err(|e| e.to_string())?;
     if let Some(out) = out {
         // Fail before the run, not after it, when the result cannot be written.
         check_writable(out)?;
     }
-    let result = loaded.run(&RunOptions { trace });
+    // A 3D scene says so with "dimensions": 3.
+    let result = match scene_dimensions(scene).map_err(|e| e.to_string())? {
+        3 => Scene3::load(scene)
+            .map_err(|e| e.to_string())?
+            .run(&RunOptions { trace }),
+        _ => Scene::load(scene)
+            .map_err(|e| e.to_string())?
+            .run(&RunOptions { trace }),
+    };
     let json = if pretty {
         result.to_json_pretty()
     } else {
@@ -214,9 +221,12 @@ fn simulate(
             let when = b
                 .rest_step
                 .map_or("moving".to_string(), |s| format!("at rest since step {s}"));
+            let t: Vec<String> = b.translation.iter().map(|c| format!("{c:.4}")).collect();
             eprintln!(
-                "  body {i}: {} particles, {when}, translation [{:.4}, {:.4}], rotation {:.6} rad",
-                b.particles, b.translation[0], b.translation[1], b.rotation
+                "  body {i}: {} particles, {when}, translation [{}], rotation {:.6} rad",
+                b.particles,
+                t.join(", "),
+                b.rotation
             );
         }
     }

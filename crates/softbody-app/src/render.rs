@@ -277,6 +277,12 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
         Output::Frames(dir) => std::fs::create_dir_all(dir)
             .map_err(|e| format!("{}: cannot create the folder: {e}", dir.display()))?,
     }
+    if softbody_scene::scene_dimensions(&args.scene).is_ok_and(|d| d == 3) {
+        return Err(format!(
+            "{}: a 3D scene: `softbody render` draws 2D scenes for now; `softbody simulate` runs it",
+            args.scene.display()
+        ));
+    }
     let mut scene = Scene::load(&args.scene).map_err(|e| e.to_string())?;
     let sources: Vec<Option<TextureSource>> = match &args.texture {
         Some(name) => vec![Some(texture_arg(name)); scene.bodies().len()],

@@ -19,22 +19,27 @@
 //! ```
 
 mod atomic;
+mod dims;
 mod error;
 mod physics;
-pub use physics::{obstacle_spec, put_world};
+pub use physics::{coords, obstacle_spec, put_world};
 mod result;
 mod run;
 mod scene;
 mod spec;
 
 pub use atomic::write_atomic;
+pub use dims::{BUILTINS_3D, SceneDim};
 pub use error::SceneError;
 pub use result::{BodyResult, BodyTrace, ObstacleResult, RunResult};
 pub use run::RunOptions;
-pub use scene::{BUILTIN_TEXTURES, Drag, Scene, Stop, TextureSource, read_blueprint_file};
+pub use scene::{
+    BUILTIN_TEXTURES, Drag, Scene, Scene3, SceneOf, Stop, TextureSource, read_blueprint_file,
+    scene_dimensions,
+};
 pub use spec::{
-    BlueprintSpec, BodySpec, BoundsSpec, DragSpec, FalloffSpec, KeySpec, MotionSpec, ObstacleSpec,
-    PlasticitySpec, RegionsSpec, SceneSpec, ShapeSpec,
+    BlueprintSpec, BodySpec, BoundsSpec, Coords, DragSpec, FalloffSpec, KeySpec, MotionSpec,
+    ObstacleSpec, PlasticitySpec, RegionsSpec, SceneSpec, ShapeSpec,
 };
 
 /// The most steps one run may take (`steps` or `max_steps`).

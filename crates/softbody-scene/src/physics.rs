@@ -1,17 +1,17 @@
 //! The physical parts of a scene: the world's settings, obstacles, and each body's collision,
 //! plasticity and region settings.
 
-use glam::Vec2;
+use softbody::Dim;
 use softbody::params::{
     COLLISION_ITERATIONS, COLLISION_RADIUS, FRICTION, GRAVITY, PLASTIC_CREEP, PLASTIC_MAX,
     PLASTIC_YIELD, REGION_WIDTH, RESTITUTION, SUBSTEPS,
 };
 use softbody::world::{Bounds, Keyframe, Motion, Obstacle, Shape, WorldSettings};
-use softbody::{Body, Dim2, Error, Plasticity};
+use softbody::{Body, Error, Plasticity};
 
 use crate::error::SceneError;
 use crate::scene::{core, to_point};
-use crate::spec::{BodySpec, MotionSpec, ObstacleSpec, SceneSpec, ShapeSpec};
+use crate::spec::{BodySpec, Coords, MotionSpec, ObstacleSpec, SceneSpec, ShapeSpec};
 
 /// True when the scene asks for anything that only the continuous mode does.
 pub(crate) fn physical_field(spec: &SceneSpec) -> Option<String> {
@@ -39,20 +39,20 @@ pub(crate) fn physical_field(spec: &SceneSpec) -> Option<String> {
 }
 
 /// The world's settings from the scene.
-pub(crate) fn world_settings(spec: &SceneSpec) -> Result<WorldSettings<Dim2>, SceneError> {
-    let mut s = WorldSettings::<Dim2>::default();
-    if let Some(g) = spec.gravity {
-        let mut v = [0.0f32; 2];
-        for (k, c) in g.iter().enumerate() {
-            v[k] = GRAVITY
-                .check(*c)
+pub(crate) fn world_settings<D: Dim>(spec: &SceneSpec) -> Result<WorldSettings<D>, SceneError> {
+    let mut s = WorldSettings::<D>::default();
+    if let Some(g) = &spec.gravity {
+        let v = to_point::<D>(g, "gravity")?;
+        for k in 0..D::N {
+            GRAVITY
+                .check(f64::from(D::component(v, k)))
                 .map_err(|e| core(format!("gravity[{k}]"), e))?;
         }
-        s.gravity = Vec2::from(v);
+        s.gravity = v;
     }
     if let Some(b) = &spec.bounds {
-        let min = to_point(&b.min, "bounds.min")?;
-        let max = to_point(&b.max, "bounds.max")?;
+        let min = to_point::<D>(&b.min, "bounds.min")?;
+        let max = to_point::<D>(&b.max, "bounds.max")?;
         s.bounds = Some(Bounds::new(min, max).map_err(|e| located(e, "bounds"))?);
     }
     if let Some(r) = spec.restitution {
@@ -127,7 +127,7 @@ fn only_fields(
     }
 }
 
-fn shape(spec: &ShapeSpec, at: &str) -> Result<Shape<Dim2>, SceneError> {
+fn shape<D: Dim>(spec: &ShapeSpec, at: &str) -> Result<Shape<D>, SceneError> {
     let allowed: &[&str] = match spec.kind.as_str() {
         "circle" => &["radius"],
         "box" => &["half_extents"],
@@ -157,7 +157,7 @@ fn shape(spec: &ShapeSpec, at: &str) -> Result<Shape<Dim2>, SceneError> {
             let h = spec.half_extents.ok_or_else(|| {
                 SceneError::at(format!("{at}.half_extents"), "a box needs this field")
             })?;
-            Shape::cuboid(Vec2::new(h[0] as f32, h[1] as f32))
+            Shape::cuboid(to_point::<D>(&h, &format!("{at}.half_extents"))?)
         }
         "capsule" => Shape::capsule(
             number(spec.half_length, &format!("{at}.half_length"), "capsule")?,
@@ -169,7 +169,7 @@ fn shape(spec: &ShapeSpec, at: &str) -> Result<Shape<Dim2>, SceneError> {
             })?;
             let mut points = Vec::with_capacity(v.len());
             for (i, p) in v.iter().enumerate() {
-                points.push(to_point(p, &format!("{at}.vertices[{i}]"))?);
+                points.push(to_point::<D>(p, &format!("{at}.vertices[{i}]"))?);
             }
             Shape::convex_polygon(points)
         }
@@ -177,7 +177,7 @@ fn shape(spec: &ShapeSpec, at: &str) -> Result<Shape<Dim2>, SceneError> {
     s.map_err(|e| located(e, at))
 }
 
-fn motion(spec: &MotionSpec, at: &str) -> Result<Motion<Dim2>, SceneError> {
+fn motion<D: Dim>(spec: &MotionSpec, at: &str) -> Result<Motion<D>, SceneError> {
     let allowed: &[&str] = match spec.kind.as_str() {
         "line" => &["to", "period"],
         "circle" => &["centre", "period"],
@@ -201,9 +201,9 @@ fn motion(spec: &MotionSpec, at: &str) -> Result<Motion<Dim2>, SceneError> {
             ("repeat", spec.repeat.is_some()),
         ],
     )?;
-    let need = |v: Option<[f64; 2]>, field: &str| {
+    let need = |v: Option<Coords>, field: &str| {
         v.ok_or_else(|| SceneError::at(format!("{at}.{field}"), "this motion needs this field"))
-            .and_then(|p| to_point(&p, &format!("{at}.{field}")))
+            .and_then(|p| to_point::<D>(&p, &format!("{at}.{field}")))
     };
     let period = || number(spec.period, &format!("{at}.period"), "motion");
     let m = match spec.kind.as_str() {
@@ -225,7 +225,7 @@ fn motion(spec: &MotionSpec, at: &str) -> Result<Motion<Dim2>, SceneError> {
                 let here = format!("{at}.keys[{i}]");
                 out.push(Keyframe {
                     time: number(Some(k.time), &format!("{here}.time"), "key")?,
-                    position: to_point(&k.position, &format!("{here}.position"))?,
+                    position: to_point::<D>(&k.position, &format!("{here}.position"))?,
                     angle: number(
                         Some(k.angle.unwrap_or(0.0)),
                         &format!("{here}.angle"),
@@ -244,12 +244,12 @@ fn motion(spec: &MotionSpec, at: &str) -> Result<Motion<Dim2>, SceneError> {
 }
 
 /// One obstacle from the scene.
-pub(crate) fn obstacle(spec: &ObstacleSpec, at: &str) -> Result<Obstacle<Dim2>, SceneError> {
-    let shape = shape(&spec.shape, &format!("{at}.shape"))?;
-    let position = to_point(
-        &spec.position.unwrap_or([0.0, 0.0]),
-        &format!("{at}.position"),
-    )?;
+pub(crate) fn obstacle<D: Dim>(spec: &ObstacleSpec, at: &str) -> Result<Obstacle<D>, SceneError> {
+    let shape = shape::<D>(&spec.shape, &format!("{at}.shape"))?;
+    let position = match &spec.position {
+        Some(p) => to_point::<D>(p, &format!("{at}.position"))?,
+        None => D::zero(),
+    };
     let mut o = Obstacle::new(shape, position).map_err(|e| located(e, at))?;
     if let Some(a) = spec.angle {
         o = o
@@ -257,15 +257,15 @@ pub(crate) fn obstacle(spec: &ObstacleSpec, at: &str) -> Result<Obstacle<Dim2>, 
             .map_err(|e| located(e, at))?;
     }
     if let Some(m) = &spec.motion {
-        let m = motion(m, &format!("{at}.motion"))?;
+        let m = motion::<D>(m, &format!("{at}.motion"))?;
         o = o.with_motion(m).map_err(|e| located(e, at))?;
     }
     Ok(o)
 }
 
 /// A body's collision, plasticity and region settings, and its initial velocity.
-pub(crate) fn body_physics(
-    body: &mut Body<Dim2>,
+pub(crate) fn body_physics<D: Dim>(
+    body: &mut Body<D>,
     spec: &BodySpec,
     at: &str,
 ) -> Result<(), SceneError> {
@@ -300,8 +300,8 @@ pub(crate) fn body_physics(
         body.set_regions(Some(r.width as usize))
             .map_err(|e| core(&here, e))?;
     }
-    if let Some(v) = spec.velocity {
-        let v = to_point(&v, &format!("{at}.velocity"))?;
+    if let Some(v) = &spec.velocity {
+        let v = to_point::<D>(v, &format!("{at}.velocity"))?;
         body.set_velocities(&vec![v; body.len()])
             .map_err(|e| core(format!("{at}.velocity"), e))?;
     }
@@ -310,8 +310,8 @@ pub(crate) fn body_physics(
 
 /// The scene-file form of an obstacle: its shape, its starting place and its motion (a moved
 /// static obstacle is saved where it is now).
-pub fn obstacle_spec(o: &Obstacle<Dim2>) -> ObstacleSpec {
-    let p2 = |v: Vec2| [f64::from(v.x), f64::from(v.y)];
+pub fn obstacle_spec<D: Dim>(o: &Obstacle<D>) -> ObstacleSpec {
+    let p2 = coords::<D>;
     let shape = match o.shape() {
         Shape::Ball { radius } => ShapeSpec {
             kind: "circle".into(),
@@ -381,20 +381,30 @@ pub fn obstacle_spec(o: &Obstacle<Dim2>) -> ObstacleSpec {
 }
 
 /// Writes a world's physical settings and obstacles into a scene spec.
-pub fn put_world(spec: &mut SceneSpec, world: &softbody::World<Dim2>) {
+pub fn put_world<D: Dim>(spec: &mut SceneSpec, world: &softbody::World<D>) {
     let s = world.settings();
-    let d = WorldSettings::<Dim2>::default();
-    let p2 = |v: Vec2| [f64::from(v.x), f64::from(v.y)];
-    spec.gravity = (s.gravity != Vec2::ZERO).then_some(p2(s.gravity));
+    let d = WorldSettings::<D>::default();
+    let p2 = coords::<D>;
+    spec.gravity = (s.gravity != D::zero()).then_some(p2(s.gravity));
     spec.bounds = s.bounds.map(|b| crate::spec::BoundsSpec {
         min: p2(b.min),
         max: p2(b.max),
     });
-    spec.obstacles = world.obstacles().iter().map(obstacle_spec).collect();
+    spec.obstacles = world.obstacles().iter().map(obstacle_spec::<D>).collect();
     spec.particle_collisions = s.particle_collisions.then_some(true);
     spec.restitution = (s.restitution != d.restitution).then_some(f64::from(s.restitution));
     spec.friction = (s.friction != d.friction).then_some(f64::from(s.friction));
     spec.substeps = (s.substeps != d.substeps).then_some(u64::from(s.substeps));
     spec.collision_iterations = (s.collision_iterations != d.collision_iterations)
         .then_some(u64::from(s.collision_iterations));
+}
+
+/// A vector as the scene file writes it: `[x, y]` or `[x, y, z]`.
+pub fn coords<D: Dim>(v: D::Vector) -> Coords {
+    let c = |k: usize| f64::from(D::component(v, k));
+    if D::N == 2 {
+        Coords::Two([c(0), c(1)])
+    } else {
+        Coords::Three([c(0), c(1), c(2)])
+    }
 }

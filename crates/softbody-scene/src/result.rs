@@ -22,7 +22,7 @@ pub struct RunResult {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ObstacleResult {
     /// Its centre.
-    pub position: [f32; 2],
+    pub position: Vec<f32>,
     /// Its turn, radians.
     pub angle: f32,
 }
@@ -32,25 +32,29 @@ pub struct ObstacleResult {
 pub struct BodyResult {
     /// Particle count.
     pub particles: usize,
-    /// Final positions `[x, y]`, in particle order (the blueprint read row by row from the top, or
-    /// the order of `points`).
-    pub positions: Vec<[f32; 2]>,
-    /// Final velocities `[vx, vy]`, world units/s, in particle order.
-    pub velocities: Vec<[f32; 2]>,
+    /// Final positions `[x, y]` (`[x, y, z]` in 3D), in particle order (the blueprint read row by
+    /// row from the top, layer by layer in 3D, or the order of `points`).
+    pub positions: Vec<Vec<f32>>,
+    /// Final velocities, world units/s, in particle order.
+    pub velocities: Vec<Vec<f32>>,
     /// Whether the body is at rest at the end.
     pub at_rest: bool,
     /// The step at which it came to rest (counted from 1 at the first step of the run), or null.
     pub rest_step: Option<u64>,
     /// Translation of the pose fitted to the final positions: centre of mass − rest centre of mass.
-    pub translation: [f64; 2],
-    /// Rotation of that pose, radians, counter-clockwise, in (−π, π].
+    pub translation: Vec<f64>,
+    /// Rotation of that pose, radians: in 2D counter-clockwise, in (−π, π]; in 3D the angle of the
+    /// rotation about its axis, in [0, π].
     pub rotation: f64,
-    /// The final centre of mass.
-    pub centre_of_mass: [f64; 2],
-    /// The plastic state `Sp` (column-major `[a, b, c, d]`: the rest shape is `Sp q`), for plastic
-    /// bodies.
+    /// 3D only: the rotation as a unit quaternion `[w, x, y, z]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub plastic: Option<[f64; 4]>,
+    pub quaternion: Option<[f64; 4]>,
+    /// The final centre of mass.
+    pub centre_of_mass: Vec<f64>,
+    /// The plastic state `Sp` (column-major, 4 numbers in 2D, 9 in 3D: the rest shape is `Sp q`),
+    /// for plastic bodies.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plastic: Option<Vec<f64>>,
     /// Per-step trace, with `--trace`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trace: Option<BodyTrace>,

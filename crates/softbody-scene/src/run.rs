@@ -1,9 +1,8 @@
 //! Running a scene headless.
 
-use softbody::{Dim, Dim2};
-
+use crate::dims::SceneDim;
 use crate::result::{BodyResult, BodyTrace, ObstacleResult, RunResult};
-use crate::scene::{Scene, Stop};
+use crate::scene::{SceneOf, Stop};
 
 /// Options of a headless run.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
@@ -12,7 +11,7 @@ pub struct RunOptions {
     pub trace: bool,
 }
 
-impl Scene {
+impl<D: SceneDim> SceneOf<D> {
     /// Runs the scene to its stop (steps, or rest) and returns the result. Deterministic: the same
     /// scene gives bit-identical results.
     pub fn run(&mut self, options: &RunOptions) -> RunResult {
@@ -52,18 +51,31 @@ impl Scene {
         for (i, body) in self.world.bodies_mut().iter_mut().enumerate() {
             let pose = body.fit();
             let translation = pose.centre - body.rest().centre();
+            let v = |x: D::Vector| (0..D::N).map(|k| D::component(x, k)).collect::<Vec<f32>>();
+            let w = |x: D::DVector| (0..D::N).map(|k| D::dcomponent(x, k)).collect::<Vec<f64>>();
+            let rotation = D::rotation_components(pose.rotation);
+            let (angle, quaternion) = if D::N == 2 {
+                (rotation[0], None)
+            } else {
+                let q = [rotation[0], rotation[1], rotation[2], rotation[3]];
+                (2.0 * q[0].abs().min(1.0).acos(), Some(q))
+            };
+            let sp = body.plastic_deformation();
             bodies.push(BodyResult {
                 particles: body.len(),
-                positions: body.positions().iter().map(|p| [p.x, p.y]).collect(),
-                velocities: body.velocities().iter().map(|v| [v.x, v.y]).collect(),
+                positions: body.positions().iter().map(|&p| v(p)).collect(),
+                velocities: body.velocities().iter().map(|&p| v(p)).collect(),
                 at_rest: body.is_at_rest(),
                 rest_step: body.rest_step(),
-                translation: [translation.x, translation.y],
-                rotation: Dim2::rotation_components(pose.rotation)[0],
-                centre_of_mass: [pose.centre.x, pose.centre.y],
-                plastic: body
-                    .plasticity()
-                    .map(|_| body.plastic_deformation().to_cols_array()),
+                translation: w(translation),
+                rotation: angle,
+                quaternion,
+                centre_of_mass: w(pose.centre),
+                plastic: body.plasticity().map(|_| {
+                    (0..D::N)
+                        .flat_map(|c| (0..D::N).map(move |r| D::dmat_get(sp, r, c)))
+                        .collect()
+                }),
                 trace: traces.get(i).cloned(),
             });
         }
@@ -77,7 +89,7 @@ impl Scene {
                 .obstacles()
                 .iter()
                 .map(|o| ObstacleResult {
-                    position: [o.position().x, o.position().y],
+                    position: (0..D::N).map(|k| D::component(o.position(), k)).collect(),
                     angle: o.angle(),
                 })
                 .collect(),

@@ -2,15 +2,15 @@
 
 use std::path::{Path, PathBuf};
 
-use glam::Vec2;
 use softbody::params::{DT, PICK_RADIUS, SPACING};
 use softbody::{
-    Blueprint, Body, BodyBuilder, Builtin, Deformation, Dim2, Error, Falloff, Mode, RestTolerance,
+    Blueprint, Body, Deformation, Dim, Dim2, Dim3, Error, Falloff, Mode, RestTolerance,
     RotationEstimator, World,
 };
 
+use crate::dims::SceneDim;
 use crate::error::SceneError;
-use crate::spec::{BlueprintSpec, BodySpec, DragSpec, FalloffSpec, SceneSpec};
+use crate::spec::{BodySpec, Coords, DragSpec, FalloffSpec, SceneSpec};
 use crate::{MAX_SCENE_BYTES, MAX_STEPS};
 
 /// When a run ends.
@@ -27,36 +27,58 @@ pub enum Stop {
 
 /// A drag as applied: which particle was grabbed.
 #[derive(Copy, Clone, Debug, PartialEq)]
-pub struct Drag {
+pub struct Drag<D: Dim = Dim2> {
     /// Body index.
     pub body: usize,
     /// The grabbed particle.
     pub particle: usize,
     /// The delta.
-    pub by: Vec2,
+    pub by: D::Vector,
     /// The falloff.
     pub falloff: Falloff,
 }
 
 /// A scene, checked and built: bodies deformed by their `positions` and `drags` and, in the
-/// release mode, released; ready to [`run`](Scene::run).
+/// release mode, released; ready to [`run`](SceneOf::run). [`Scene`] is a 2D scene, [`Scene3`] a
+/// 3D one (`"dimensions": 3`).
 #[derive(Clone, Debug)]
-pub struct Scene {
+pub struct SceneOf<D: SceneDim> {
     /// The bodies on their clock.
-    pub world: World<Dim2>,
+    pub world: World<D>,
     /// The simulation mode of every body.
     pub mode: Mode,
     /// When the run ends.
     pub stop: Stop,
     /// The drags that were applied, in order.
-    pub drags: Vec<Drag>,
+    pub drags: Vec<Drag<D>>,
     /// Each body's positions before its drags (its rest positions, or `positions` when given): with
     /// `drags`, what a picture of the deformation starts from.
-    pub start: Vec<Vec<Vec2>>,
+    pub start: Vec<Vec<D::Vector>>,
     /// The scene's description, if any.
     pub description: Option<String>,
     /// Each body's texture, if it has one.
     pub textures: Vec<Option<TextureSource>>,
+}
+
+/// A 2D scene.
+pub type Scene = SceneOf<Dim2>;
+
+/// A 3D scene.
+pub type Scene3 = SceneOf<Dim3>;
+
+/// The `dimensions` a scene file asks for (2 when it does not say), read without building it.
+///
+/// # Errors
+/// A [`SceneError`] for a file that cannot be read or is not JSON.
+pub fn scene_dimensions(path: &Path) -> Result<u64, SceneError> {
+    let shown = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| SceneError::at("", format!("cannot read: {e}")).in_file(Some(&shown)))?;
+    let v: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| SceneError::at("", e.to_string()).in_file(Some(&shown)))?;
+    Ok(v.get("dimensions")
+        .and_then(serde_json::Value::as_u64)
+        .unwrap_or(2))
 }
 
 /// Where a body's texture comes from.
@@ -102,7 +124,7 @@ pub(crate) fn core(location: impl Into<String>, e: Error) -> SceneError {
     SceneError::at(location, message)
 }
 
-impl Scene {
+impl<D: SceneDim> SceneOf<D> {
     /// Reads and builds a scene file. Blueprint `file`s are found relative to the scene's folder.
     ///
     /// # Errors
@@ -154,6 +176,19 @@ impl Scene {
     /// # Errors
     /// A [`SceneError`] naming the field at fault.
     pub fn from_spec(spec: &SceneSpec, base: &Path) -> Result<Self, SceneError> {
+        let dims = spec.dimensions.unwrap_or(2);
+        if dims != D::N as u64 {
+            return Err(SceneError::at(
+                "dimensions",
+                match dims {
+                    2 | 3 => format!(
+                        "a {dims}D scene, read here as a {}D one (softbody simulate picks the reader by this field)",
+                        D::N
+                    ),
+                    _ => format!("{dims}: a scene is 2 or 3 dimensional"),
+                },
+            ));
+        }
         let mode = match spec.mode.as_deref() {
             None => Mode::Release,
             Some(name) => Mode::from_name(name).ok_or_else(|| {
@@ -207,19 +242,22 @@ impl Scene {
         }
         let mut world = World::new(dt).map_err(|e| core("dt", e))?;
         world
-            .set_settings(crate::physics::world_settings(spec)?)
+            .set_settings(crate::physics::world_settings::<D>(spec)?)
             .map_err(|e| core("", e))?;
         for (i, o) in spec.obstacles.iter().enumerate() {
-            world.add_obstacle(crate::physics::obstacle(o, &format!("obstacles[{i}]"))?);
+            world.add_obstacle(crate::physics::obstacle::<D>(
+                o,
+                &format!("obstacles[{i}]"),
+            )?);
         }
         let mut drags = Vec::new();
         let mut start = Vec::new();
         let mut textures = Vec::new();
         for (index, body_spec) in spec.bodies.iter().enumerate() {
             let at = format!("bodies[{index}]");
-            let mut body = build_body(body_spec, mode, base, &at)?;
+            let mut body = build_body::<D>(body_spec, mode, base, &at)?;
             if let Some(positions) = &body_spec.positions {
-                let points = to_points(positions, &format!("{at}.positions"))?;
+                let points = to_points::<D>(positions, &format!("{at}.positions"))?;
                 body.set_positions(&points)
                     .map_err(|e| core(format!("{at}.positions"), e))?;
             }
@@ -255,7 +293,7 @@ impl Scene {
     }
 
     /// The bodies.
-    pub fn bodies(&self) -> &[Body<Dim2>] {
+    pub fn bodies(&self) -> &[Body<D>] {
         self.world.bodies()
     }
 }
@@ -282,102 +320,37 @@ fn finite(v: f64, location: &str) -> Result<f32, SceneError> {
     }
 }
 
-pub(crate) fn to_point(p: &[f64; 2], location: &str) -> Result<Vec2, SceneError> {
-    Ok(Vec2::new(finite(p[0], location)?, finite(p[1], location)?))
-}
-
-fn to_points(points: &[[f64; 2]], location: &str) -> Result<Vec<Vec2>, SceneError> {
-    points
-        .iter()
-        .enumerate()
-        .map(|(i, p)| to_point(p, &format!("{location}[{i}]")))
-        .collect()
-}
-
-fn blueprint_builder(
-    spec: &BlueprintSpec,
-    base: &Path,
-    at: &str,
-) -> Result<BodyBuilder<Dim2>, SceneError> {
-    let given = [
-        spec.builtin.is_some(),
-        spec.grid.is_some(),
-        spec.file.is_some(),
-        spec.points.is_some(),
-    ]
-    .iter()
-    .filter(|&&b| b)
-    .count();
-    if given != 1 {
+/// A point of the scene's dimension, each component finite.
+pub(crate) fn to_point<D: Dim>(p: &Coords, location: &str) -> Result<D::Vector, SceneError> {
+    let c = p.components();
+    if c.len() != D::N {
         return Err(SceneError::at(
-            at,
-            "give exactly one of `builtin`, `grid`, `file` or `points`",
-        ));
-    }
-    let is_rectangle = spec.builtin.as_deref() == Some("rectangle");
-    if !is_rectangle && (spec.width.is_some() || spec.height.is_some()) {
-        return Err(SceneError::at(
-            format!("{at}.width"),
-            "`width` and `height` belong to `\"builtin\": \"rectangle\"` only",
-        ));
-    }
-    if let Some(name) = &spec.builtin {
-        let (w, h) = if is_rectangle {
-            let w = spec.width.ok_or_else(|| {
-                SceneError::at(format!("{at}.width"), "a rectangle needs `width`")
-            })?;
-            let h = spec.height.ok_or_else(|| {
-                SceneError::at(format!("{at}.height"), "a rectangle needs `height`")
-            })?;
-            (
-                usize::try_from(w).unwrap_or(usize::MAX),
-                usize::try_from(h).unwrap_or(usize::MAX),
-            )
-        } else {
-            (0, 0)
-        };
-        let builtin =
-            Builtin::from_name(name, w, h).map_err(|e| core(format!("{at}.builtin"), e))?;
-        return BodyBuilder::builtin(builtin).map_err(|e| core(at, e));
-    }
-    if let Some(rows) = &spec.grid {
-        let bp = Blueprint::parse_lines(rows.iter().map(String::as_str)).map_err(|e| match e {
-            Error::Blueprint {
-                line: Some(line),
-                message,
-            } => SceneError::at(format!("{at}.grid[{}]", line - 1), message),
-            other => core(format!("{at}.grid"), other),
-        })?;
-        return Ok(BodyBuilder::blueprint(&bp));
-    }
-    if let Some(file) = &spec.file {
-        let path: PathBuf = base.join(file);
-        let shown = path.display().to_string();
-        let bp = read_blueprint_file(&path)
-            .map_err(|m| SceneError::at(format!("{at}.file"), format!("{shown}: {m}")))?;
-        return Ok(BodyBuilder::blueprint(&bp));
-    }
-    let points = spec.points.as_deref().unwrap_or_default();
-    if points.is_empty() {
-        return Err(SceneError::at(
-            format!("{at}.points"),
-            "no points: a body needs at least one",
-        ));
-    }
-    if points.len() > softbody::body::MAX_PARTICLES {
-        return Err(SceneError::at(
-            format!("{at}.points"),
+            location,
             format!(
-                "{} points, over the limit of {}",
-                points.len(),
-                softbody::body::MAX_PARTICLES
+                "{} numbers where a {}D scene has {} ({})",
+                c.len(),
+                D::N,
+                D::N,
+                if D::N == 2 { "[x, y]" } else { "[x, y, z]" }
             ),
         ));
     }
-    Ok(BodyBuilder::points(to_points(
-        points,
-        &format!("{at}.points"),
-    )?))
+    let mut out = [0.0f32; 3];
+    for (o, &v) in out.iter_mut().zip(c) {
+        *o = finite(v, location)?;
+    }
+    Ok(D::from_slice(&out))
+}
+
+pub(crate) fn to_points<D: Dim>(
+    points: &[Coords],
+    location: &str,
+) -> Result<Vec<D::Vector>, SceneError> {
+    points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| to_point::<D>(p, &format!("{location}[{i}]")))
+        .collect()
 }
 
 /// Reads a blueprint file: the message names the line at fault.
@@ -403,19 +376,19 @@ pub fn read_blueprint_file(path: &Path) -> Result<Blueprint, String> {
     })
 }
 
-fn build_body(
+fn build_body<D: SceneDim>(
     spec: &BodySpec,
     mode: Mode,
     base: &Path,
     at: &str,
-) -> Result<Body<Dim2>, SceneError> {
-    let mut builder = blueprint_builder(&spec.blueprint, base, &format!("{at}.blueprint"))?;
+) -> Result<Body<D>, SceneError> {
+    let mut builder = D::blueprint_builder(&spec.blueprint, base, &format!("{at}.blueprint"))?;
     let spacing = SPACING
         .check(spec.spacing.unwrap_or(SPACING.default))
         .map_err(|e| core(format!("{at}.spacing"), e))?;
     builder = builder.spacing(spacing).mode(mode);
     if let Some(o) = &spec.origin {
-        builder = builder.origin(to_point(o, &format!("{at}.origin"))?);
+        builder = builder.origin(to_point::<D>(o, &format!("{at}.origin"))?);
     }
     if let Some(masses) = &spec.masses {
         let mut m = Vec::with_capacity(masses.len());
@@ -566,26 +539,26 @@ fn falloff(spec: Option<&FalloffSpec>, at: &str) -> Result<Falloff, SceneError> 
     Ok(f)
 }
 
-fn apply_drag(
-    body: &mut Body<Dim2>,
+fn apply_drag<D: Dim>(
+    body: &mut Body<D>,
     drag: &DragSpec,
     pick_radius: f32,
     at: &str,
-) -> Result<Drag, SceneError> {
-    let point = to_point(&drag.at, &format!("{at}.at"))?;
-    let by = to_point(&drag.by, &format!("{at}.by"))?;
+) -> Result<Drag<D>, SceneError> {
+    let point = to_point::<D>(&drag.at, &format!("{at}.at"))?;
+    let by = to_point::<D>(&drag.by, &format!("{at}.by"))?;
     let falloff = falloff(drag.falloff.as_ref(), &format!("{at}.falloff"))?;
     let particle = body.pick(point, pick_radius).ok_or_else(|| {
         let nearest = body
             .positions()
             .iter()
-            .map(|p| p.distance(point))
+            .map(|&p| D::length_squared(p - point).sqrt())
             .fold(f32::INFINITY, f32::min);
         SceneError::at(
             format!("{at}.at"),
             format!(
-                "no particle within the pick radius {pick_radius} of [{}, {}] (the nearest is {nearest} away)",
-                drag.at[0], drag.at[1]
+                "no particle within the pick radius {pick_radius} of {:?} (the nearest is {nearest} away)",
+                drag.at.components()
             ),
         )
     })?;

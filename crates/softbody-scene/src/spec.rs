@@ -7,12 +7,56 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+/// A point or vector: `[x, y]` in a 2D scene, `[x, y, z]` in a 3D one.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(
+    untagged,
+    expecting = "a point: [x, y] (or [x, y, z] in a 3D scene, \"dimensions\": 3)"
+)]
+pub enum Coords {
+    /// `[x, y]`.
+    Two([f64; 2]),
+    /// `[x, y, z]`.
+    Three([f64; 3]),
+}
+
+impl Coords {
+    /// The components.
+    pub fn components(&self) -> &[f64] {
+        match self {
+            Coords::Two(c) => c,
+            Coords::Three(c) => c,
+        }
+    }
+}
+
+impl Default for Coords {
+    fn default() -> Self {
+        Coords::Two([0.0, 0.0])
+    }
+}
+
+impl From<[f64; 2]> for Coords {
+    fn from(c: [f64; 2]) -> Self {
+        Coords::Two(c)
+    }
+}
+
+impl From<[f64; 3]> for Coords {
+    fn from(c: [f64; 3]) -> Self {
+        Coords::Three(c)
+    }
+}
+
 /// A whole scene file.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneSpec {
     /// The bodies, at least one.
     pub bodies: Vec<BodySpec>,
+    /// 2 (default) or 3: the space the scene lives in, and the length of every point in it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dimensions: Option<u64>,
     /// `release` (default) or `continuous`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mode: Option<String>,
@@ -36,7 +80,7 @@ pub struct SceneSpec {
     pub description: Option<String>,
     /// Gravity `[gx, gy]`, world units/s² (default `[0, 0]`; falling is −y).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gravity: Option<[f64; 2]>,
+    pub gravity: Option<Coords>,
     /// The walls: an axis-aligned box particles stay inside.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bounds: Option<BoundsSpec>,
@@ -65,9 +109,9 @@ pub struct SceneSpec {
 #[serde(deny_unknown_fields)]
 pub struct BoundsSpec {
     /// The lower-left corner, world units.
-    pub min: [f64; 2],
+    pub min: Coords,
     /// The upper-right corner, world units.
-    pub max: [f64; 2],
+    pub max: Coords,
 }
 
 /// One obstacle.
@@ -78,7 +122,7 @@ pub struct ObstacleSpec {
     pub shape: ShapeSpec,
     /// Its centre (default `[0, 0]`); polygon vertices are relative to it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub position: Option<[f64; 2]>,
+    pub position: Option<Coords>,
     /// Its turn, radians counter-clockwise (default 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub angle: Option<f64>,
@@ -100,13 +144,13 @@ pub struct ShapeSpec {
     pub radius: Option<f64>,
     /// Box half-width and half-height.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub half_extents: Option<[f64; 2]>,
+    pub half_extents: Option<Coords>,
     /// Capsule: half the length of its core segment (along its own x axis).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub half_length: Option<f64>,
     /// Polygon corners relative to the position.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub vertices: Option<Vec<[f64; 2]>>,
+    pub vertices: Option<Vec<Coords>>,
 }
 
 /// A scripted motion: `type` is `line` (`to`, `period`), `circle` (`centre`, `period`) or
@@ -119,10 +163,10 @@ pub struct MotionSpec {
     pub kind: String,
     /// Line: the far end.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub to: Option<[f64; 2]>,
+    pub to: Option<Coords>,
     /// Circle: its centre.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub centre: Option<[f64; 2]>,
+    pub centre: Option<Coords>,
     /// Line: seconds per round trip; circle: seconds per turn (negative: clockwise).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub period: Option<f64>,
@@ -141,7 +185,7 @@ pub struct KeySpec {
     /// Seconds from the start.
     pub time: f64,
     /// The obstacle's centre.
-    pub position: [f64; 2],
+    pub position: Coords,
     /// Its turn, radians (default 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub angle: Option<f64>,
@@ -181,7 +225,7 @@ pub struct BodySpec {
     pub spacing: Option<f64>,
     /// Rest centre of mass (default `[0, 0]` for grids; points stay where they are).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub origin: Option<[f64; 2]>,
+    pub origin: Option<Coords>,
     /// Per-particle masses, in particle order.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub masses: Option<Vec<f64>>,
@@ -202,7 +246,7 @@ pub struct BodySpec {
     pub rotation: Option<String>,
     /// Current (deformed) positions, one per particle, overriding the rest positions.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub positions: Option<Vec<[f64; 2]>>,
+    pub positions: Option<Vec<Coords>>,
     /// Drags applied in order after `positions`.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub drags: Vec<DragSpec>,
@@ -214,7 +258,7 @@ pub struct BodySpec {
     pub rest_velocity_tolerance: Option<f64>,
     /// Initial velocity of every particle `[vx, vy]`, world units/s (default `[0, 0]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub velocity: Option<[f64; 2]>,
+    pub velocity: Option<Coords>,
     /// Collision radius, × spacing (default 0.5).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub collision_radius: Option<f64>,
@@ -245,6 +289,12 @@ pub struct BlueprintSpec {
     /// Rectangle rows.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub height: Option<u64>,
+    /// 3D: the depth in cells of a box, or of a 2D blueprint extruded into 3D.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depth: Option<u64>,
+    /// 3D: the radius in cells of a `sphere`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
     /// Rows of the text format, one string per row.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub grid: Option<Vec<String>>,
@@ -253,7 +303,7 @@ pub struct BlueprintSpec {
     pub file: Option<String>,
     /// Explicit rest positions.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub points: Option<Vec<[f64; 2]>>,
+    pub points: Option<Vec<Coords>>,
 }
 
 /// One drag: grab the particle nearest `at`, move it by `by`.
@@ -261,9 +311,9 @@ pub struct BlueprintSpec {
 #[serde(deny_unknown_fields)]
 pub struct DragSpec {
     /// Where the grab happens, world units.
-    pub at: [f64; 2],
+    pub at: Coords,
     /// How far the grabbed particle moves.
-    pub by: [f64; 2],
+    pub by: Coords,
     /// How the others follow (default `inverse_distance` with L = 1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub falloff: Option<FalloffSpec>,

@@ -9,7 +9,15 @@ fn scenes_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes")
 }
 
+/// The 2D scenes (the 3D ones have tests of their own below).
 fn all_scenes() -> Vec<PathBuf> {
+    all_files()
+        .into_iter()
+        .filter(|p| softbody_scene::scene_dimensions(p).unwrap() == 2)
+        .collect()
+}
+
+fn all_files() -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(scenes_dir())
         .unwrap()
         .map(|e| e.unwrap().path())
@@ -157,7 +165,7 @@ fn the_squeeze_scene_leaves_the_plastic_body_squeezed_and_the_elastic_one_not() 
     assert!((width(0) - rest_width).abs() < 2.0, "elastic: {}", width(0));
     assert!(width(1) < 0.9 * rest_width, "plastic: {}", width(1));
     assert!(result.bodies[0].plastic.is_none());
-    let sp = result.bodies[1].plastic.unwrap();
+    let sp = result.bodies[1].plastic.clone().unwrap();
     assert!(
         sp[0] < 0.9 && sp[3] > 1.1,
         "squeezed in x, taller in y: {sp:?}"
@@ -184,6 +192,68 @@ fn the_tower_scene_shows_small_regions_floppier_than_large_ones() {
         top(1)
     );
     assert!(top(1) > 150.0);
+}
+
+#[test]
+fn the_3d_scenes_run_settle_and_keep_out_of_walls_obstacles_and_each_other() {
+    let files: Vec<PathBuf> = all_files()
+        .into_iter()
+        .filter(|p| softbody_scene::scene_dimensions(p).unwrap() == 3)
+        .collect();
+    assert!(files.len() >= 2, "the 3D example scenes");
+    for path in files {
+        let name = path.display().to_string();
+        let mut scene = softbody_scene::Scene3::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        let result = scene.run(&RunOptions::default());
+        let again = softbody_scene::Scene3::load(&path)
+            .unwrap()
+            .run(&RunOptions::default());
+        assert_eq!(result.to_json(), again.to_json(), "{name}: deterministic");
+        for b in &result.bodies {
+            assert!(
+                b.positions
+                    .iter()
+                    .all(|p| p.len() == 3 && p.iter().all(|c| c.is_finite()))
+            );
+            let q = b.quaternion.unwrap();
+            let norm = q.iter().map(|c| c * c).sum::<f64>().sqrt();
+            assert!((norm - 1.0).abs() < 1e-9, "{name}: a unit quaternion");
+        }
+        let world = &scene.world;
+        for (i, body) in world.bodies().iter().enumerate() {
+            let r = body.collision_radius();
+            for &p in body.positions() {
+                if let Some(b) = world.settings().bounds {
+                    assert!(b.contains(p, r - 0.05), "{name} body {i}: {p} past a wall");
+                }
+                for o in world.obstacles() {
+                    assert!(
+                        o.distance(p).0 >= r - 0.05,
+                        "{name} body {i}: {p} in an obstacle"
+                    );
+                }
+            }
+        }
+        if matches!(scene.stop, softbody_scene::Stop::UntilRest { .. }) {
+            assert!(result.at_rest, "{name}: at rest");
+            // Back in its rest shape.
+            for (b, body) in result.bodies.iter().zip(world.bodies()) {
+                let rest = body.rest().offsets();
+                for k in (0..b.positions.len()).step_by(17) {
+                    let j = (k * 31 + 5) % b.positions.len();
+                    let now = (0..3)
+                        .map(|c| (b.positions[k][c] - b.positions[j][c]).powi(2))
+                        .sum::<f32>()
+                        .sqrt();
+                    let was = (rest[k] - rest[j]).length();
+                    assert!(
+                        (now - was).abs() < 0.02 * body.spacing(),
+                        "{name}: {now} vs {was}"
+                    );
+                }
+            }
+        }
+    }
 }
 
 #[test]
@@ -255,7 +325,9 @@ fn bad_scenes_name_the_file_and_the_field() {
         (body_with(r#", "drags": [{"at": [500, 500], "by": [1, 1]}]"#), "bodies[0].drags[0].at", "no particle within"),
         (body_with(r#", "drags": [{"at": [0, 0], "by": [1, 1], "falloff": "magnetic"}]"#), "bodies[0].drags[0].falloff", "unknown falloff"),
         (body_with(r#", "drags": [{"at": [0, 0], "by": [1, 1], "falloff": {"gaussian": {"radius": -3}}}]"#), "bodies[0].drags[0].falloff.gaussian.radius", "(0,"),
-        (body_with(r#", "drags": [{"at": [0, 0], "by": [1]}]"#), "line 1", "invalid length 1"),
+        (body_with(r#", "drags": [{"at": [0, 0], "by": [1]}]"#), "line 1", "a point: [x, y]"),
+        (body_with(r#", "drags": [{"at": [0, 0, 0], "by": [1, 1]}]"#), "bodies[0].drags[0].at", "3 numbers where a 2D scene has 2"),
+        (r#"{"bodies": [{"blueprint": {"builtin": "rectangle", "width": 4, "height": 3, "depth": 2}}], "until_rest": true}"#.into(), "bodies[0].blueprint.depth", "for 3D scenes"),
         (body_with(r#", "rest_position_tolerance": 0"#), "bodies[0].rest_position_tolerance", "(0, 1]"),
         (r#"{"bodies": [{"blueprint": {"builtin": "teapot"}}], "until_rest": true}"#.into(), "bodies[0].blueprint.builtin", "unknown built-in \"teapot\""),
         (r#"{"bodies": [{"blueprint": {"builtin": "rectangle", "width": 20000, "height": 2}}], "until_rest": true}"#.into(), "bodies[0].blueprint", "over the limit"),

@@ -137,6 +137,12 @@ impl BodyChoice {
                 Ok(blueprint.clone())
             }
             BodyChoice::Scene(path) => {
+                if softbody_scene::scene_dimensions(path).is_ok_and(|d| d == 3) {
+                    return Err(format!(
+                        "{}: a 3D scene: the app shows 2D scenes for now; `softbody simulate` runs it",
+                        path.display()
+                    ));
+                }
                 let scene = Scene::load(path).map_err(|e| e.to_string())?;
                 let world = scene.world;
                 let mut shown = world
@@ -176,9 +182,11 @@ pub fn example_scenes() -> Vec<PathBuf> {
         let Ok(entries) = std::fs::read_dir(&dir) else {
             continue;
         };
+        // The app shows 2D scenes; the 3D ones run headless (`softbody simulate`).
         let mut found: Vec<PathBuf> = entries
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| p.extension().is_some_and(|e| e == "json"))
+            .filter(|p| softbody_scene::scene_dimensions(p).is_ok_and(|d| d == 2))
             .collect();
         if !found.is_empty() {
             found.sort();

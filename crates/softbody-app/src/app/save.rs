@@ -80,7 +80,7 @@ impl SoftbodyApp {
                     bodies: vec![BodySpec {
                         blueprint,
                         spacing: Some(f64::from(body.spacing())),
-                        origin: Some([f64::from(origin.x), f64::from(origin.y)]),
+                        origin: Some([f64::from(origin.x), f64::from(origin.y)].into()),
                         stiffness: Some(f64::from(body.stiffness())),
                         damping: Some(f64::from(body.damping())),
                         deformation: deformation.map(String::from),
@@ -120,7 +120,7 @@ impl SoftbodyApp {
                 b.positions = Some(
                     body.positions()
                         .iter()
-                        .map(|p| [f64::from(p.x), f64::from(p.y)])
+                        .map(|p| [f64::from(p.x), f64::from(p.y)].into())
                         .collect(),
                 );
                 // The positions already hold the drags.
