@@ -9,11 +9,11 @@ use glam::Vec2;
 use indicatif::{ProgressBar, ProgressStyle};
 use softbody::{Body, Dim2, World};
 use softbody_render::{
-    BUILTIN_TEXTURES, Canvas, GifWriter, Look, MAX_SUBDIVISIONS, Mesh, Overlays, Style, Texture,
-    View, draw_body, draw_mesh, draw_rest_outline, draw_textured, draw_world, load_image,
-    rest_outline,
+    BUILTIN_TEXTURES, Camera, Canvas, GifWriter, Look, MAX_SUBDIVISIONS, Mesh, Overlays, Style,
+    Texture, View, draw_body, draw_mesh, draw_rest_outline, draw_textured, draw_world,
+    draw_world3d, load_image, rest_outline, world_bounds3d,
 };
-use softbody_scene::{Scene, Stop, TextureSource, write_atomic};
+use softbody_scene::{Scene, Scene3, Stop, TextureSource, write_atomic};
 
 /// Arguments of `softbody render`.
 #[derive(Debug, clap::Args)]
@@ -278,12 +278,9 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
             .map_err(|e| format!("{}: cannot create the folder: {e}", dir.display()))?,
     }
     if softbody_scene::scene_dimensions(&args.scene).is_ok_and(|d| d == 3) {
-        return Err(format!(
-            "{}: a 3D scene: `softbody render` draws 2D scenes for now; `softbody simulate` runs it",
-            args.scene.display()
-        ));
+        return run3d(args, output, width, height);
     }
-    let mut scene = Scene::load(&args.scene).map_err(|e| e.to_string())?;
+    let scene = Scene::load(&args.scene).map_err(|e| e.to_string())?;
     let sources: Vec<Option<TextureSource>> = match &args.texture {
         Some(name) => vec![Some(texture_arg(name)); scene.bodies().len()],
         None => scene.textures.clone(),
@@ -329,7 +326,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
     if let Some(b) = scene.world.settings().bounds {
         points.extend([b.min, b.max]);
     }
-    let mut painter = Painter {
+    let painter = Painter {
         canvas: Canvas::new(width, height)?,
         view: View::for_points(&points, width, height),
         style,
@@ -349,17 +346,165 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
         textures,
         subdivisions: args.subdivisions,
     };
+    let style = painter.style;
+    let mut film = Flat { scene, painter };
+    let intro_wanted = args.intro;
+    shoot(
+        &mut film,
+        args,
+        output,
+        width,
+        height,
+        &style,
+        fps,
+        delay,
+        |film, sink| {
+            if intro_wanted {
+                intro(&film.scene, &mut film.painter, sink, fps, args.frames)
+            } else {
+                Ok(0)
+            }
+        },
+    )
+}
+
+/// What the frame loop drives: a scene and how it is drawn, in 2D or 3D.
+trait Film {
+    /// Draws the current state.
+    fn paint(&mut self) -> Result<&Canvas, String>;
+    /// Runs `n` steps.
+    fn step(&mut self, n: u64) -> Result<(), String>;
+    /// Whether every body is at rest.
+    fn at_rest(&self) -> bool;
+    /// When the scene ends.
+    fn stop(&self) -> Stop;
+}
+
+/// A 2D scene and its painter.
+struct Flat {
+    scene: Scene,
+    painter: Painter,
+}
+
+impl Film for Flat {
+    fn paint(&mut self) -> Result<&Canvas, String> {
+        Ok(self
+            .painter
+            .paint(&self.scene.world, self.scene.world.bodies()))
+    }
+    fn step(&mut self, n: u64) -> Result<(), String> {
+        self.scene.world.step_many(n).map_err(|e| e.to_string())
+    }
+    fn at_rest(&self) -> bool {
+        self.scene.world.is_at_rest()
+    }
+    fn stop(&self) -> Stop {
+        self.scene.stop
+    }
+}
+
+/// A 3D scene, its camera and canvas.
+struct Deep {
+    scene: Scene3,
+    camera: Camera,
+    canvas: Canvas,
+    style: Style,
+}
+
+impl Film for Deep {
+    fn paint(&mut self) -> Result<&Canvas, String> {
+        self.canvas.clear(self.style.background);
+        draw_world3d(
+            &mut self.canvas,
+            &self.camera,
+            &self.scene.world,
+            &self.style,
+            None,
+        );
+        Ok(&self.canvas)
+    }
+    fn step(&mut self, n: u64) -> Result<(), String> {
+        self.scene.world.step_many(n).map_err(|e| e.to_string())
+    }
+    fn at_rest(&self) -> bool {
+        self.scene.world.is_at_rest()
+    }
+    fn stop(&self) -> Stop {
+        self.scene.stop
+    }
+}
+
+/// `softbody render` of a 3D scene: the orbit camera's three-quarter view of everything the run
+/// starts with (walls included), particles as shaded spheres, a ground grid.
+fn run3d(args: &RenderArgs, output: Output, width: u32, height: u32) -> Result<ExitCode, String> {
+    for (given, flag) in [
+        (args.intro, "--intro"),
+        (args.goals, "--goals"),
+        (args.rest, "--rest"),
+        (args.centre, "--centre"),
+        (args.texture.is_some(), "--texture"),
+    ] {
+        if given {
+            return Err(format!("{flag}: not drawn for 3D scenes yet"));
+        }
+    }
+    if args.look.as_deref().is_some_and(|l| l != "points") {
+        return Err("--look: 3D scenes are drawn as points (shaded spheres)".into());
+    }
+    let scene = Scene3::load(&args.scene).map_err(|e| e.to_string())?;
+    let (lo, hi) = world_bounds3d(&scene.world);
+    let camera = Camera::looking_at(lo, hi);
+    let dt = scene.world.dt();
+    let fps = args
+        .fps
+        .unwrap_or((1.0 / (dt * args.every as f64)).min(50.0));
+    let delay = ((100.0 / fps).round() as u16).max(2);
+    let style = Style::default();
+    let mut film = Deep {
+        scene,
+        camera,
+        canvas: Canvas::new(width, height)?,
+        style,
+    };
+    shoot(
+        &mut film,
+        args,
+        output,
+        width,
+        height,
+        &style,
+        fps,
+        delay,
+        |_, _| Ok(0),
+    )
+}
+
+/// Runs `film` to its end, writing the frames `output` asks for; `prelude` may write frames of its
+/// own first (the 2D intro).
+#[allow(clippy::too_many_arguments)]
+fn shoot<F: Film>(
+    film: &mut F,
+    args: &RenderArgs,
+    output: Output,
+    width: u32,
+    height: u32,
+    style: &Style,
+    fps: f64,
+    delay: u16,
+    prelude: impl FnOnce(&mut F, &mut Sink) -> Result<u64, String>,
+) -> Result<ExitCode, String> {
     let mut sink = match &output {
         Output::Png(_) => Sink::Last,
-        Output::Gif(_) => Sink::Gif(GifWriter::new(width, height, &painter.style)?, delay),
+        Output::Gif(_) => Sink::Gif(GifWriter::new(width, height, style)?, delay),
         Output::Frames(dir) => Sink::Frames(dir.clone(), 0),
     };
     let animated = !matches!(output, Output::Png(_));
-    let steps_to_end = match scene.stop {
+    let stop = film.stop();
+    let steps_to_end = match stop {
         Stop::Steps(s) => Some(s),
         Stop::UntilRest { .. } => None,
     };
-    let limit = match scene.stop {
+    let limit = match stop {
         Stop::Steps(s) => s,
         Stop::UntilRest { max_steps } => max_steps,
     };
@@ -382,20 +527,18 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
     let mut written = 0u64;
     let mut steps = 0u64;
     if animated {
-        if args.intro {
-            written += intro(&scene, &mut painter, &mut sink, fps, args.frames)?;
-            bar.set_position(written);
-        }
+        written += prelude(film, &mut sink)?;
+        bar.set_position(written);
         loop {
             if args.frames.is_some_and(|n| written >= n) {
                 break;
             }
-            sink.frame(painter.paint(&scene.world, scene.world.bodies()))?;
+            sink.frame(film.paint()?)?;
             written += 1;
             bar.set_position(written);
             let done = match args.frames {
                 Some(n) => written >= n,
-                None => steps >= limit || (until_rest && scene.world.is_at_rest()),
+                None => steps >= limit || (until_rest && film.at_rest()),
             };
             if done {
                 break;
@@ -405,23 +548,23 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
             } else {
                 args.every.min(limit - steps)
             };
-            scene.world.step_many(n).map_err(|e| e.to_string())?;
+            film.step(n)?;
             steps += n;
         }
         // A GIF loops: hold the final pose for a moment before it starts again.
         if args.frames.is_none()
             && let Sink::Gif(gif, _) = &mut sink
         {
-            gif.add(painter.paint(&scene.world, scene.world.bodies()), 150)?;
+            gif.add(film.paint()?, 150)?;
         }
     } else {
-        steps = run_to_end(&mut scene, limit, until_rest)?;
+        steps = run_to_end(film, limit, until_rest)?;
     }
     bar.finish_and_clear();
 
     match (output, sink) {
         (Output::Png(path), _) => {
-            let canvas = painter.paint(&scene.world, scene.world.bodies());
+            let canvas = film.paint()?;
             write_atomic(&path, &canvas.to_png()?)?;
             eprintln!("{}: the last frame, after {steps} steps", path.display());
         }
@@ -444,9 +587,9 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn run_to_end(scene: &mut Scene, limit: u64, until_rest: bool) -> Result<u64, String> {
+fn run_to_end<F: Film>(film: &mut F, limit: u64, until_rest: bool) -> Result<u64, String> {
     let mut steps = 0;
-    while steps < limit && !(until_rest && scene.world.is_at_rest()) {
+    while steps < limit && !(until_rest && film.at_rest()) {
         // Step in batches, checking for rest between them: a body at rest does not move in the
         // release mode, and in the continuous mode a batch never runs past the scene's steps.
         let n = if until_rest {
@@ -454,7 +597,7 @@ fn run_to_end(scene: &mut Scene, limit: u64, until_rest: bool) -> Result<u64, St
         } else {
             (limit - steps).min(1024)
         };
-        scene.world.step_many(n).map_err(|e| e.to_string())?;
+        film.step(n)?;
         steps += n;
     }
     Ok(steps)

@@ -226,3 +226,50 @@ fn bad_render_input_is_a_clear_error_and_leaves_no_file() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_3d_scene_renders_with_its_bodies_in_view() {
+    let dir = temp_dir("render3d");
+    let out = dir.join("drop.png");
+    let o = softbody(&[
+        "render",
+        repo().join("scenes/3d-drop.json").to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--size",
+        "200x160",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (w, h, pixels) = decode_png(&out);
+    assert_eq!((w, h), (200, 160));
+    // Shaded spheres: many pixels of the particle hue, lighter and darker.
+    let orange: Vec<&[u8]> = pixels
+        .chunks(4)
+        .filter(|p| p[0] > p[2] + 60 && p[1] > p[2] + 20)
+        .collect();
+    assert!(orange.len() > 400, "{} body pixels", orange.len());
+    let lightest = orange.iter().map(|p| p[0]).max().unwrap();
+    let darkest = orange.iter().map(|p| p[0]).min().unwrap();
+    assert!(lightest > darkest + 40, "shaded: {darkest}..{lightest}");
+    // An animation and bad flags.
+    let gif = dir.join("drop.gif");
+    let o = softbody(&[
+        "render",
+        repo().join("scenes/3d-drop.json").to_str().unwrap(),
+        "--out",
+        gif.to_str().unwrap(),
+        "--every",
+        "60",
+        "--size",
+        "64x64",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = softbody(&[
+        "render",
+        repo().join("scenes/3d-glass.json").to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--intro",
+    ]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--intro"));
+}

@@ -19,8 +19,10 @@
 //! assert!(png.starts_with(b"\x89PNG"));
 //! ```
 
+mod camera;
 mod canvas;
 mod draw;
+mod draw3d;
 mod encode;
 mod image_io;
 mod mesh;
@@ -31,8 +33,10 @@ mod textured;
 mod view;
 mod world_draw;
 
+pub use camera::{Camera, Projected};
 pub use canvas::{Canvas, MAX_SIDE};
 pub use draw::{Overlays, draw_body};
+pub use draw3d::{draw_world3d, world_bounds3d};
 pub use encode::GifWriter;
 pub use image_io::{
     Coverage, Image, MAX_IMAGE_COLUMNS, MAX_IMAGE_SIDE, blueprint_from_image, decode_image,

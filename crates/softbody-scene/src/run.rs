@@ -18,7 +18,7 @@ impl<D: SceneDim> SceneOf<D> {
         self.run_with_progress(options, |_| {})
     }
 
-    /// As [`Scene::run`], calling `progress(steps done)` after every step.
+    /// As [`SceneOf::run`], calling `progress(steps done)` after every step.
     pub fn run_with_progress(
         &mut self,
         options: &RunOptions,

@@ -1,0 +1,238 @@
+//! Drawing 3D bodies: shaded spheres in depth order, a ground grid, walls and obstacles as
+//! wireframes.
+
+use glam::{Vec2, Vec3};
+use softbody::world::Shape;
+use softbody::{Dim3, World};
+
+use crate::camera::Camera;
+use crate::canvas::Canvas;
+use crate::style::{Rgba, Style};
+
+/// The direction light comes from (towards the light), in camera terms: up, left, towards the viewer.
+const LIGHT: [f32; 3] = [-0.4, 0.6, 0.7];
+
+/// Draws `world` seen by `camera`: the ground grid (on the walls' floor, or under the bodies), the
+/// walls and obstacles as wireframes, and every body's particles as spheres of 0.9 spacings,
+/// shaded by a light from the upper left, far ones first (plain squares past
+/// `style.fast_points_above` particles). `highlight` is a (body, particle) to ring.
+pub fn draw_world3d(
+    canvas: &mut Canvas,
+    camera: &Camera,
+    world: &World<Dim3>,
+    style: &Style,
+    highlight: Option<(usize, usize)>,
+) {
+    let (w, h) = (canvas.width(), canvas.height());
+    draw_grid(canvas, camera, world, style);
+    let edge = style.obstacle;
+    if let Some(b) = world.settings().bounds {
+        draw_box_edges(canvas, camera, b.min, b.max, edge.with_alpha(160));
+    }
+    for o in world.obstacles() {
+        let c = o.position();
+        match o.shape() {
+            Shape::Ball { radius } => ring(canvas, camera, c, *radius, edge),
+            Shape::Cuboid { half } => {
+                let (r, _) = <Dim3 as softbody::Dim>::rotation_z(o.angle());
+                let corners: Vec<Vec3> = (0..8)
+                    .map(|k| {
+                        let s = Vec3::new(
+                            if k & 1 == 0 { -1.0 } else { 1.0 },
+                            if k & 2 == 0 { -1.0 } else { 1.0 },
+                            if k & 4 == 0 { -1.0 } else { 1.0 },
+                        );
+                        c + r * (*half * s)
+                    })
+                    .collect();
+                for (a, b) in BOX_EDGES {
+                    line3(canvas, camera, corners[a], corners[b], edge);
+                }
+            }
+            Shape::Capsule {
+                half_length,
+                radius,
+            } => {
+                let (r, _) = <Dim3 as softbody::Dim>::rotation_z(o.angle());
+                let a = c + r * Vec3::new(-half_length, 0.0, 0.0);
+                let b = c + r * Vec3::new(*half_length, 0.0, 0.0);
+                ring(canvas, camera, a, *radius, edge);
+                ring(canvas, camera, b, *radius, edge);
+                line3(canvas, camera, a, b, edge);
+            }
+            Shape::Convex { .. } => {}
+        }
+    }
+    // Every particle of every body, far ones first.
+    let mut splats: Vec<(f32, Vec2, f32, usize, usize)> = Vec::new();
+    for (bi, body) in world.bodies().iter().enumerate() {
+        let diameter = body.spacing() * 0.9;
+        for (i, &p) in body.positions().iter().enumerate() {
+            if let Some(pr) = camera.project(p, w, h) {
+                splats.push((pr.depth, pr.pixel, diameter * pr.scale, bi, i));
+            }
+        }
+    }
+    splats.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.3.cmp(&b.3)).then(a.4.cmp(&b.4)));
+    let fast = splats.len() > style.fast_points_above;
+    for &(_, pixel, size, bi, i) in &splats {
+        if fast || size < 2.5 {
+            canvas.square(pixel, size.round().max(1.0) as u32, style.particle);
+        } else {
+            sphere(canvas, pixel, size, style.particle);
+        }
+        if highlight == Some((bi, i)) {
+            canvas.disc(pixel, size * 1.8, style.highlight.with_alpha(90));
+            canvas.disc(pixel, size * 1.1, style.highlight);
+        }
+    }
+}
+
+/// The 3D bounds of everything in `world`: bodies, walls, obstacles.
+pub fn world_bounds3d(world: &World<Dim3>) -> (Vec3, Vec3) {
+    let mut lo = Vec3::splat(f32::INFINITY);
+    let mut hi = Vec3::splat(f32::NEG_INFINITY);
+    for b in world.bodies() {
+        for &p in b.positions() {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+    }
+    if let Some(b) = world.settings().bounds {
+        lo = lo.min(b.min);
+        hi = hi.max(b.max);
+    }
+    for o in world.obstacles() {
+        let r = Vec3::splat(o.shape().bounding_radius());
+        lo = lo.min(o.position() - r);
+        hi = hi.max(o.position() + r);
+    }
+    if !lo.is_finite() || !hi.is_finite() {
+        return (Vec3::splat(-1.0), Vec3::splat(1.0));
+    }
+    (lo, hi)
+}
+
+const BOX_EDGES: [(usize, usize); 12] = [
+    (0, 1),
+    (2, 3),
+    (4, 5),
+    (6, 7),
+    (0, 2),
+    (1, 3),
+    (4, 6),
+    (5, 7),
+    (0, 4),
+    (1, 5),
+    (2, 6),
+    (3, 7),
+];
+
+fn draw_box_edges(canvas: &mut Canvas, camera: &Camera, min: Vec3, max: Vec3, colour: Rgba) {
+    let corner = |k: usize| {
+        Vec3::new(
+            if k & 1 == 0 { min.x } else { max.x },
+            if k & 2 == 0 { min.y } else { max.y },
+            if k & 4 == 0 { min.z } else { max.z },
+        )
+    };
+    for (a, b) in BOX_EDGES {
+        line3(canvas, camera, corner(a), corner(b), colour);
+    }
+}
+
+/// A line between two world points, cut where it passes behind the camera.
+fn line3(canvas: &mut Canvas, camera: &Camera, a: Vec3, b: Vec3, colour: Rgba) {
+    let (w, h) = (canvas.width(), canvas.height());
+    let near = 1e-2;
+    let f = camera.forward();
+    let eye = camera.eye();
+    let (da, db) = ((a - eye).dot(f), (b - eye).dot(f));
+    if da < near && db < near {
+        return;
+    }
+    let (a, b) = if da < near {
+        (a + (b - a) * ((near - da) / (db - da)), b)
+    } else if db < near {
+        (a, a + (b - a) * ((near - da) / (db - da)))
+    } else {
+        (a, b)
+    };
+    if let (Some(pa), Some(pb)) = (camera.project(a, w, h), camera.project(b, w, h)) {
+        canvas.line(pa.pixel, pb.pixel, 1.0, colour);
+    }
+}
+
+/// A circle of `radius` around `c`, facing the camera.
+fn ring(canvas: &mut Canvas, camera: &Camera, c: Vec3, radius: f32, colour: Rgba) {
+    let (right, up) = camera.right_up();
+    let n = 32;
+    for k in 0..n {
+        let (a0, a1) = (
+            k as f32 / n as f32 * std::f32::consts::TAU,
+            (k + 1) as f32 / n as f32 * std::f32::consts::TAU,
+        );
+        let p = |a: f32| c + (right * a.cos() + up * a.sin()) * radius;
+        line3(canvas, camera, p(a0), p(a1), colour);
+    }
+}
+
+/// A ground grid on the floor: the walls' bottom, or just under the lowest particle.
+fn draw_grid(canvas: &mut Canvas, camera: &Camera, world: &World<Dim3>, style: &Style) {
+    let (lo, hi) = world_bounds3d(world);
+    let y = world.settings().bounds.map_or(lo.y, |b| b.min.y);
+    let extent = (hi - lo).max_element().max(1.0);
+    let step = 10f32.powf((extent / 10.0).log10().floor()).max(1e-3);
+    let (x0, x1) = ((lo.x / step).floor() * step, (hi.x / step).ceil() * step);
+    let (z0, z1) = ((lo.z / step).floor() * step, (hi.z / step).ceil() * step);
+    let colour = style.outside.with_alpha(255);
+    let lines = ((x1 - x0) / step) as usize + ((z1 - z0) / step) as usize;
+    if lines > 400 {
+        return;
+    }
+    let mut x = x0;
+    while x <= x1 + 1e-3 {
+        line3(
+            canvas,
+            camera,
+            Vec3::new(x, y, z0),
+            Vec3::new(x, y, z1),
+            colour,
+        );
+        x += step;
+    }
+    let mut z = z0;
+    while z <= z1 + 1e-3 {
+        line3(
+            canvas,
+            camera,
+            Vec3::new(x0, y, z),
+            Vec3::new(x1, y, z),
+            colour,
+        );
+        z += step;
+    }
+}
+
+/// A shaded sphere of diameter `size` pixels at `c`: Lambert light from [`LIGHT`] plus ambient.
+fn sphere(canvas: &mut Canvas, c: Vec2, size: f32, colour: Rgba) {
+    let r = size * 0.5;
+    let light = Vec3::from(LIGHT).normalize();
+    let (x0, x1) = ((c.x - r).floor() as i64, (c.x + r).ceil() as i64);
+    let (y0, y1) = ((c.y - r).floor() as i64, (c.y + r).ceil() as i64);
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let dx = (x as f32 + 0.5 - c.x) / r;
+            let dy = (c.y - (y as f32 + 0.5)) / r;
+            let d2 = dx * dx + dy * dy;
+            if d2 > 1.0 {
+                continue;
+            }
+            let n = Vec3::new(dx, dy, (1.0 - d2).sqrt());
+            let shade = 0.35 + 0.65 * n.dot(light).max(0.0);
+            let px = |k: usize| (f32::from(colour.0[k]) * shade).min(255.0) as u8;
+            let edge = ((1.0 - d2.sqrt()) * r).clamp(0.0, 1.0);
+            canvas.blend(x, y, Rgba([px(0), px(1), px(2), 255]), edge);
+        }
+    }
+}
