@@ -257,6 +257,86 @@ fn the_3d_scenes_run_settle_and_keep_out_of_walls_obstacles_and_each_other() {
 }
 
 #[test]
+fn bad_3d_scenes_name_the_field() {
+    let scene = |body: &str, extra: &str| {
+        format!(
+            r#"{{"dimensions": 3, "bodies": [{{"blueprint": {body}}}], "steps": 3, "mode": "continuous"{extra}}}"#
+        )
+    };
+    let cases: Vec<(String, &str, &str)> = vec![
+        (
+            scene(r#"{"builtin": "sphere"}"#, ""),
+            "bodies[0].blueprint.radius",
+            "needs `radius`",
+        ),
+        (
+            scene(r#"{"builtin": "sphere", "radius": 0.1}"#, ""),
+            "bodies[0].blueprint.radius",
+            "[0.5, 1000]",
+        ),
+        (
+            scene(r#"{"builtin": "box", "width": 2, "height": 2}"#, ""),
+            "bodies[0].blueprint.depth",
+            "needs `depth`",
+        ),
+        (
+            scene(r#"{"builtin": "teapot"}"#, ""),
+            "bodies[0].blueprint.builtin",
+            "unknown 3D built-in",
+        ),
+        (
+            scene(r#"{"builtin": "glass", "depth": 3}"#, ""),
+            "bodies[0].blueprint.depth",
+            "no `depth`",
+        ),
+        (
+            scene(r#"{"points": [[0, 0]]}"#, ""),
+            "bodies[0].blueprint.points[0]",
+            "2 numbers where a 3D scene has 3",
+        ),
+        (
+            scene(r##"{"grid": ["11", "---", "111"]}"##, ""),
+            "bodies[0].blueprint.grid[2]",
+            "same size",
+        ),
+        (
+            scene(
+                r#"{"builtin": "box", "width": 2, "height": 2, "depth": 2}"#,
+                r#", "gravity": [0, -9]"#,
+            ),
+            "gravity",
+            "2 numbers where a 3D scene has 3",
+        ),
+        (
+            scene(
+                r#"{"builtin": "box", "width": 2, "height": 2, "depth": 2}"#,
+                r#", "obstacles": [{"shape": {"type": "polygon", "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]}}]"#,
+            ),
+            "obstacles[0].shape.vertices",
+            "2D only",
+        ),
+        (
+            scene(
+                r#"{"builtin": "box", "width": 2, "height": 2, "depth": 2}"#,
+                r#", "obstacles": [{"shape": {"type": "box", "half_extents": [1, 1]}}]"#,
+            ),
+            "obstacles[0].shape.half_extents",
+            "2 numbers",
+        ),
+    ];
+    for (json, place, what) in cases {
+        let e = softbody_scene::Scene3::from_json(&json, Some(Path::new("bad.json")))
+            .err()
+            .unwrap_or_else(|| panic!("{json} should fail"))
+            .to_string();
+        assert!(
+            e.contains(place) && e.contains(what),
+            "{json}\n  -> {e}\n  (expected {place:?}, {what:?})"
+        );
+    }
+}
+
+#[test]
 fn results_are_bit_identical_run_to_run() {
     for path in all_scenes() {
         let a = Scene::load(&path)
