@@ -6,7 +6,7 @@ use softbody::body::VoxelBlueprint;
 use softbody::{Blueprint, BodyBuilder, Builtin, Dim, Dim2, Dim3, Error};
 
 use crate::error::SceneError;
-use crate::scene::{core, read_blueprint_file, to_points};
+use crate::scene::{core, read_blueprint_file, read_text, to_points};
 use crate::spec::BlueprintSpec;
 
 /// A dimension a scene can be in: [`Dim2`] or [`Dim3`].
@@ -187,22 +187,7 @@ fn deep_builder(
             ));
         }
         let points = spec.points.as_deref().unwrap_or_default();
-        if points.is_empty() {
-            return Err(SceneError::at(
-                format!("{at}.points"),
-                "no points: a body needs at least one",
-            ));
-        }
-        if points.len() > softbody::body::MAX_PARTICLES {
-            return Err(SceneError::at(
-                format!("{at}.points"),
-                format!(
-                    "{} points, over the limit of {}",
-                    points.len(),
-                    softbody::body::MAX_PARTICLES
-                ),
-            ));
-        }
+        check_points(points, at)?;
         return Ok(BodyBuilder::points(to_points::<Dim3>(
             points,
             &format!("{at}.points"),
@@ -222,16 +207,25 @@ fn voxel_text(text: &str, depth: usize) -> Result<VoxelBlueprint, Error> {
     }
 }
 
-fn read_text(path: &Path) -> Result<String, String> {
-    let meta = std::fs::metadata(path).map_err(|e| format!("cannot read: {e}"))?;
-    if meta.len() > softbody::body::MAX_BLUEPRINT_BYTES as u64 {
-        return Err(format!(
-            "the file is {} bytes, over the limit of {}",
-            meta.len(),
-            softbody::body::MAX_BLUEPRINT_BYTES
+/// An error unless there is at least one point and no more than a body may have.
+fn check_points(points: &[crate::spec::Coords], at: &str) -> Result<(), SceneError> {
+    if points.is_empty() {
+        return Err(SceneError::at(
+            format!("{at}.points"),
+            "no points: a body needs at least one",
         ));
     }
-    std::fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"))
+    if points.len() > softbody::body::MAX_PARTICLES {
+        return Err(SceneError::at(
+            format!("{at}.points"),
+            format!(
+                "{} points, over the limit of {}",
+                points.len(),
+                softbody::body::MAX_PARTICLES
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// A 2D body's builder from its `blueprint`.
@@ -310,22 +304,7 @@ fn flat_builder(
         return Ok(BodyBuilder::blueprint(&bp));
     }
     let points = spec.points.as_deref().unwrap_or_default();
-    if points.is_empty() {
-        return Err(SceneError::at(
-            format!("{at}.points"),
-            "no points: a body needs at least one",
-        ));
-    }
-    if points.len() > softbody::body::MAX_PARTICLES {
-        return Err(SceneError::at(
-            format!("{at}.points"),
-            format!(
-                "{} points, over the limit of {}",
-                points.len(),
-                softbody::body::MAX_PARTICLES
-            ),
-        ));
-    }
+    check_points(points, at)?;
     Ok(BodyBuilder::points(to_points::<Dim2>(
         points,
         &format!("{at}.points"),

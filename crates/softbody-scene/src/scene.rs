@@ -353,11 +353,11 @@ pub(crate) fn to_points<D: Dim>(
         .collect()
 }
 
-/// Reads a blueprint file: the message names the line at fault.
+/// A blueprint file's text, refused past [`MAX_BLUEPRINT_BYTES`](softbody::body::MAX_BLUEPRINT_BYTES).
 ///
 /// # Errors
-/// A message (without the path) for an unreadable, oversized or malformed file.
-pub fn read_blueprint_file(path: &Path) -> Result<Blueprint, String> {
+/// A message (without the path) for an unreadable or oversized file.
+pub(crate) fn read_text(path: &Path) -> Result<String, String> {
     let meta = std::fs::metadata(path).map_err(|e| format!("cannot read: {e}"))?;
     if meta.len() > softbody::body::MAX_BLUEPRINT_BYTES as u64 {
         return Err(format!(
@@ -366,7 +366,15 @@ pub fn read_blueprint_file(path: &Path) -> Result<Blueprint, String> {
             softbody::body::MAX_BLUEPRINT_BYTES
         ));
     }
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"))?;
+    std::fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"))
+}
+
+/// Reads a blueprint file: the message names the line at fault.
+///
+/// # Errors
+/// A message (without the path) for an unreadable, oversized or malformed file.
+pub fn read_blueprint_file(path: &Path) -> Result<Blueprint, String> {
+    let text = read_text(path)?;
     Blueprint::parse(&text).map_err(|e| match e {
         Error::Blueprint {
             line: Some(line),
