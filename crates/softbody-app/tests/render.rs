@@ -237,20 +237,25 @@ fn a_3d_scene_renders_with_its_bodies_in_view() {
         "--out",
         out.to_str().unwrap(),
         "--size",
-        "200x160",
+        "400x320",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let (w, h, pixels) = decode_png(&out);
-    assert_eq!((w, h), (200, 160));
+    assert_eq!((w, h), (400, 320));
     // Shaded spheres: many pixels of the particle hue, lighter and darker.
     let orange: Vec<&[u8]> = pixels
         .chunks(4)
-        .filter(|p| p[0] > p[2] + 60 && p[1] > p[2] + 20)
+        .filter(|p| {
+            u16::from(p[0]) > u16::from(p[2]) + 60 && u16::from(p[1]) > u16::from(p[2]) + 20
+        })
         .collect();
     assert!(orange.len() > 400, "{} body pixels", orange.len());
     let lightest = orange.iter().map(|p| p[0]).max().unwrap();
     let darkest = orange.iter().map(|p| p[0]).min().unwrap();
-    assert!(lightest > darkest + 40, "shaded: {darkest}..{lightest}");
+    assert!(
+        u16::from(lightest) > u16::from(darkest) + 40,
+        "shaded: {darkest}..{lightest}"
+    );
     // An animation and bad flags.
     let gif = dir.join("drop.gif");
     let o = softbody(&[
