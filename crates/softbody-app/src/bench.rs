@@ -166,47 +166,42 @@ fn parse_size(s: &str) -> Result<usize, String> {
     Ok(n as usize)
 }
 
+/// The seed's pseudo-random offsets: its LCG, one value in [−10, 10) per call.
+fn seed_offsets() -> impl FnMut() -> f32 {
+    let mut seed: u32 = 12345;
+    move || {
+        seed = seed.wrapping_mul(1_103_515_245).wrapping_add(12345);
+        ((seed >> 16) % 1000) as f32 / 50.0 - 10.0
+    }
+}
+
 /// The seed's body: a square lattice of `n` goals, each particle displaced by the seed's LCG offsets.
 fn seed_lattice(n: usize) -> (Vec<Vec2>, Vec<Vec2>) {
     let side = (n as f64).sqrt().ceil() as usize;
-    let mut seed: u32 = 12345;
-    let mut next = || {
-        seed = seed.wrapping_mul(1_103_515_245).wrapping_add(12345);
-        ((seed >> 16) % 1000) as f32 / 50.0 - 10.0
-    };
-    let mut goals = Vec::with_capacity(n);
-    let mut displaced = Vec::with_capacity(n);
-    for i in 0..n {
-        let g = Vec2::new((i % side) as f32 * LATTICE, (i / side) as f32 * LATTICE);
-        let d = Vec2::new(next(), next());
-        goals.push(g);
-        displaced.push(g + d);
-    }
-    (goals, displaced)
+    let mut next = seed_offsets();
+    (0..n)
+        .map(|i| {
+            let g = Vec2::new((i % side) as f32, (i / side) as f32) * LATTICE;
+            (g, g + Vec2::new(next(), next()))
+        })
+        .unzip()
 }
 
 /// The seed's body in 3D: a cubic lattice of `n` goals, each displaced by the same LCG offsets in
 /// three components.
 fn seed_lattice_3d(n: usize) -> (Vec<Vec3>, Vec<Vec3>) {
     let side = (n as f64).cbrt().ceil() as usize;
-    let mut seed: u32 = 12345;
-    let mut next = || {
-        seed = seed.wrapping_mul(1_103_515_245).wrapping_add(12345);
-        ((seed >> 16) % 1000) as f32 / 50.0 - 10.0
-    };
-    let mut goals = Vec::with_capacity(n);
-    let mut displaced = Vec::with_capacity(n);
-    for i in 0..n {
-        let g = Vec3::new(
-            (i % side) as f32,
-            ((i / side) % side) as f32,
-            (i / (side * side)) as f32,
-        ) * LATTICE;
-        let d = Vec3::new(next(), next(), next());
-        goals.push(g);
-        displaced.push(g + d);
-    }
-    (goals, displaced)
+    let mut next = seed_offsets();
+    (0..n)
+        .map(|i| {
+            let g = Vec3::new(
+                (i % side) as f32,
+                ((i / side) % side) as f32,
+                (i / (side * side)) as f32,
+            ) * LATTICE;
+            (g, g + Vec3::new(next(), next(), next()))
+        })
+        .unzip()
 }
 
 /// The modes `--modes` knows: the 2D ones, and each with `-3d` for a 3D body.

@@ -308,10 +308,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
     };
 
     let dt = scene.world.dt();
-    let fps = args
-        .fps
-        .unwrap_or((1.0 / (dt * args.every as f64)).min(50.0));
-    let delay = ((100.0 / fps).round() as u16).max(2);
+    let (fps, delay) = frame_rate(args, dt);
     let mut style = Style::default();
     if let Some(p) = args.point_size {
         style.point_size = p;
@@ -366,6 +363,15 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
             }
         },
     )
+}
+
+/// A GIF's frames per second (`--fps`, or real time at `--every` steps per frame, at most 50) and
+/// the delay between frames in hundredths of a second.
+fn frame_rate(args: &RenderArgs, dt: f64) -> (f64, u16) {
+    let fps = args
+        .fps
+        .unwrap_or((1.0 / (dt * args.every as f64)).min(50.0));
+    (fps, ((100.0 / fps).round() as u16).max(2))
 }
 
 /// What the frame loop drives: a scene and how it is drawn, in 2D or 3D.
@@ -455,10 +461,7 @@ fn run3d(args: &RenderArgs, output: Output, width: u32, height: u32) -> Result<E
     let (lo, hi) = world_bounds3d(&scene.world);
     let camera = Camera::looking_at(lo, hi);
     let dt = scene.world.dt();
-    let fps = args
-        .fps
-        .unwrap_or((1.0 / (dt * args.every as f64)).min(50.0));
-    let delay = ((100.0 / fps).round() as u16).max(2);
+    let (fps, delay) = frame_rate(args, dt);
     let style = Style::default();
     let mut film = Deep {
         scene,

@@ -245,21 +245,7 @@ fn flat_builder(
             "`depth` and `radius` are for 3D scenes (\"dimensions\": 3)",
         ));
     }
-    let given = [
-        spec.builtin.is_some(),
-        spec.grid.is_some(),
-        spec.file.is_some(),
-        spec.points.is_some(),
-    ]
-    .iter()
-    .filter(|&&b| b)
-    .count();
-    if given != 1 {
-        return Err(SceneError::at(
-            at,
-            "give exactly one of `builtin`, `grid`, `file` or `points`",
-        ));
-    }
+    one_source(spec, at)?;
     let is_rectangle = spec.builtin.as_deref() == Some("rectangle");
     if !is_rectangle && (spec.width.is_some() || spec.height.is_some()) {
         return Err(SceneError::at(

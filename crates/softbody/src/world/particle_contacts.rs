@@ -55,7 +55,12 @@ pub(crate) struct ParticleContacts<D: Dim> {
     cells: Vec<[i32; 3]>,
     keys: Vec<u32>,
     starts: Vec<u32>,
+    /// The counting sort's write cursors, one per hash cell.
+    fill: Vec<u32>,
     sorted: Vec<u32>,
+    /// Each gathered body's box, grown by the contact reach.
+    boxes: Vec<Aabb>,
+    overlaps: Vec<Aabb>,
     chunk_pairs: Vec<Vec<(u32, u32)>>,
     pairs: Vec<(u32, u32)>,
 }
@@ -80,7 +85,12 @@ impl<D: Dim> ParticleContacts<D> {
             + (self.weight.capacity() + self.radius.capacity() + self.body.capacity()) * 4
             + self.origin.capacity() * 8
             + self.cells.capacity() * 12
-            + (self.keys.capacity() + self.starts.capacity() + self.sorted.capacity()) * 4
+            + (self.keys.capacity()
+                + self.starts.capacity()
+                + self.fill.capacity()
+                + self.sorted.capacity())
+                * 4
+            + (self.boxes.capacity() + self.overlaps.capacity()) * std::mem::size_of::<Aabb>()
             + self.pairs.capacity() * 8
             + self
                 .chunk_pairs
@@ -105,26 +115,25 @@ impl<D: Dim> ParticleContacts<D> {
         // overlap exactly when it is that close to the other box.
         let r_max = bodies.iter().map(|b| b.radius).fold(0.0f32, f32::max);
         let reach = r_max * (2.0 + SEARCH_MARGIN);
-        let boxes: Vec<Aabb> = bodies
-            .iter()
-            .map(|b| {
-                let mut lo = [f32::INFINITY; 3];
-                let mut hi = [f32::NEG_INFINITY; 3];
-                for &p in b.positions {
-                    for k in 0..D::N {
-                        let c = D::component(p, k);
-                        lo[k] = lo[k].min(c);
-                        hi[k] = hi[k].max(c);
-                    }
-                }
+        let mut boxes = std::mem::take(&mut self.boxes);
+        boxes.clear();
+        boxes.extend(bodies.iter().map(|b| {
+            let mut lo = [f32::INFINITY; 3];
+            let mut hi = [f32::NEG_INFINITY; 3];
+            for &p in b.positions {
                 for k in 0..D::N {
-                    lo[k] -= reach;
-                    hi[k] += reach;
+                    let c = D::component(p, k);
+                    lo[k] = lo[k].min(c);
+                    hi[k] = hi[k].max(c);
                 }
-                (lo, hi)
-            })
-            .collect();
-        let mut overlaps: Vec<Aabb> = Vec::new();
+            }
+            for k in 0..D::N {
+                lo[k] -= reach;
+                hi[k] += reach;
+            }
+            (lo, hi)
+        }));
+        let mut overlaps = std::mem::take(&mut self.overlaps);
         for (bi, b) in bodies.iter().enumerate() {
             overlaps.clear();
             for (ci, c) in boxes.iter().enumerate() {
@@ -166,6 +175,8 @@ impl<D: Dim> ParticleContacts<D> {
                 }
             }
         }
+        self.boxes = boxes;
+        self.overlaps = overlaps;
         self.pos.len() >= 2
     }
 
@@ -197,10 +208,11 @@ impl<D: Dim> ParticleContacts<D> {
         }
         self.sorted.clear();
         self.sorted.resize(n, 0);
-        let mut fill = self.starts.clone();
+        self.fill.clear();
+        self.fill.extend_from_slice(&self.starts);
         for (i, &k) in self.keys.iter().enumerate() {
-            self.sorted[fill[k as usize] as usize] = i as u32;
-            fill[k as usize] += 1;
+            self.sorted[self.fill[k as usize] as usize] = i as u32;
+            self.fill[k as usize] += 1;
         }
 
         let mut chunk_pairs = std::mem::take(&mut self.chunk_pairs);
