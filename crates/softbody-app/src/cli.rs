@@ -38,6 +38,10 @@ struct Cli {
     /// Window size in points, WIDTHxHEIGHT (default 512x512).
     #[arg(long, value_name = "WxH")]
     window: Option<String>,
+    /// Open the window on a 3D body (a sphere; with --measure-frames --particles N, a box of about
+    /// N particles). 3D scenes open in 3D by themselves.
+    #[arg(long = "3d", conflicts_with_all = ["scene", "blueprint"])]
+    three_d: bool,
 }
 
 const HELP_FOOTER: &str = "In the window: drag = deform, q = single particle, s = release, l = live mode, \
@@ -137,6 +141,7 @@ pub fn run(args: Vec<OsString>) -> Result<ExitCode, String> {
                 measure_frames: cli.measure_frames,
                 particles: cli.particles,
                 size,
+                three_d: cli.three_d,
             };
             crate::app::run_window(&options)?;
             Ok(ExitCode::SUCCESS)

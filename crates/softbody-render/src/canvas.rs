@@ -89,6 +89,30 @@ impl Canvas {
         px[3] = ((a + f32::from(px[3]) / 255.0 * (1.0 - a)) * 255.0 + 0.5) as u8;
     }
 
+    /// Blends a `side × side` tile of straight-alpha texels with its top-left pixel at `(x0, y0)`,
+    /// clipped to the image: opaque texels are copied, transparent ones skipped.
+    pub(crate) fn stamp(&mut self, x0: i64, y0: i64, side: usize, texels: &[[u8; 4]]) {
+        let (w, h) = (i64::from(self.width), i64::from(self.height));
+        for (row, line) in texels.chunks_exact(side).enumerate() {
+            let y = y0 + row as i64;
+            if y < 0 || y >= h {
+                continue;
+            }
+            let base = y as usize * self.width as usize;
+            for (col, &t) in line.iter().enumerate() {
+                let x = x0 + col as i64;
+                if x < 0 || x >= w || t[3] == 0 {
+                    continue;
+                }
+                if t[3] == 255 {
+                    self.pixels[base + x as usize] = t;
+                } else {
+                    self.blend(x, y, Rgba([t[0], t[1], t[2], 255]), f32::from(t[3]) / 255.0);
+                }
+            }
+        }
+    }
+
     /// Fills the pixels whose centres a signed distance function calls inside, anti-aliased over
     /// one pixel: `distance(x, y)` is the distance in pixels from the pixel centre `(x, y)` to the
     /// shape's edge, negative inside. Only the pixel box `x0..x1 × y0..y1` is looked at.

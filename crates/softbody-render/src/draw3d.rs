@@ -75,9 +75,24 @@ pub fn draw_world3d(
     }
     splats.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.3.cmp(&b.3)).then(a.4.cmp(&b.4)));
     let fast = splats.len() > style.fast_points_above;
+    let mut sprites: Vec<Option<Sprite>> = Vec::new();
     for &(_, pixel, size, bi, i) in &splats {
         if fast || size < 2.5 {
             canvas.square(pixel, size.round().max(1.0) as u32, style.particle);
+        } else if size <= MAX_SPRITE {
+            // Spheres of one size look the same: each size (to a quarter pixel) is shaded once.
+            let q = (size * 4.0).round() as usize;
+            if sprites.len() <= q {
+                sprites.resize_with(q + 1, || None);
+            }
+            let sprite =
+                sprites[q].get_or_insert_with(|| Sprite::new(q as f32 / 4.0, style.particle));
+            let half = (sprite.side / 2) as f32;
+            let (x0, y0) = (
+                (pixel.x - half).round() as i64,
+                (pixel.y - half).round() as i64,
+            );
+            canvas.stamp(x0, y0, sprite.side, &sprite.texels);
         } else {
             sphere(canvas, pixel, size, style.particle);
         }
@@ -214,6 +229,36 @@ fn draw_grid(canvas: &mut Canvas, camera: &Camera, world: &World<Dim3>, style: &
     }
 }
 
+/// Spheres up to this many pixels across are drawn from [`Sprite`]s; larger ones pixel by pixel.
+const MAX_SPRITE: f32 = 128.0;
+
+/// A shaded sphere drawn once into a tile and stamped wherever a sphere of its size goes.
+struct Sprite {
+    side: usize,
+    texels: Vec<[u8; 4]>,
+}
+
+impl Sprite {
+    /// The sphere of diameter `size` pixels, centred in its tile, shaded as [`sphere`] shades.
+    fn new(size: f32, colour: Rgba) -> Self {
+        let side = size.ceil() as usize + 1;
+        let mut tile = Canvas::new(side as u32, side as u32).expect("a sprite is small");
+        let half = (side / 2) as f32;
+        sphere(&mut tile, Vec2::splat(half), size, colour);
+        // The tile was blended over transparent black: back to straight alpha.
+        let texels = tile
+            .pixels()
+            .iter()
+            .map(|&[r, g, b, a]| {
+                let k = if a == 0 { 0.0 } else { 255.0 / f32::from(a) };
+                let c = |v: u8| (f32::from(v) * k).round().min(255.0) as u8;
+                [c(r), c(g), c(b), a]
+            })
+            .collect();
+        Self { side, texels }
+    }
+}
+
 /// A shaded sphere of diameter `size` pixels at `c`: Lambert light from [`LIGHT`] plus ambient.
 fn sphere(canvas: &mut Canvas, c: Vec2, size: f32, colour: Rgba) {
     let r = size * 0.5;
@@ -233,6 +278,47 @@ fn sphere(canvas: &mut Canvas, c: Vec2, size: f32, colour: Rgba) {
             let px = |k: usize| (f32::from(colour.0[k]) * shade).min(255.0) as u8;
             let edge = ((1.0 - d2.sqrt()) * r).clamp(0.0, 1.0);
             canvas.blend(x, y, Rgba([px(0), px(1), px(2), 255]), edge);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_stamped_sprite_matches_the_sphere_drawn_pixel_by_pixel() {
+        let colour = Rgba::rgb(230, 160, 40);
+        for size in [3.0f32, 6.5, 11.25, 40.0] {
+            let sprite = Sprite::new(size, colour);
+            let half = (sprite.side / 2) as f32;
+            let mut direct = Canvas::new(64, 64).unwrap();
+            let mut stamped = direct.clone();
+            direct.clear(Rgba::rgb(20, 20, 30));
+            stamped.clear(Rgba::rgb(20, 20, 30));
+            let at = Vec2::new(30.0 + half.fract(), 31.0);
+            sphere(&mut direct, at, size, colour);
+            stamped.stamp(
+                (at.x - half).round() as i64,
+                (at.y - half).round() as i64,
+                sprite.side,
+                &sprite.texels,
+            );
+            let worst = direct
+                .pixels()
+                .iter()
+                .zip(stamped.pixels())
+                .flat_map(|(a, b)| a.iter().zip(b).map(|(&x, &y)| x.abs_diff(y)))
+                .max()
+                .unwrap();
+            assert!(worst <= 3, "size {size}: off by {worst}");
+            // Shaded: the lit upper left is brighter than the lower right.
+            let c = at.as_ivec2();
+            let r = (size * 0.3) as i32;
+            let px = |x: i32, y: i32| stamped.get(x as u32, y as u32).unwrap().0[0];
+            if r >= 1 {
+                assert!(px(c.x - r, c.y - r) > px(c.x + r, c.y + r), "size {size}");
+            }
         }
     }
 }

@@ -3,8 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use glam::Vec2;
+use softbody::body::VoxelBlueprint;
 use softbody::{Blueprint, BodyBuilder, Builtin, Dim2, World};
-use softbody_scene::{Scene, read_blueprint_file};
+use softbody_scene::{BlueprintSpec, Scene, read_blueprint_file};
 
 use super::settings::Settings;
 
@@ -36,6 +37,154 @@ pub enum BodyChoice {
         /// Its cells, from the image at the chosen resolution.
         blueprint: Blueprint,
     },
+    /// A 3D built-in body, shown in the 3D view.
+    Solid(Solid),
+}
+
+/// The app's 3D built-in bodies: the same ones a `"dimensions": 3` scene names (see
+/// `docs/scene-format.md`).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum Solid {
+    /// A box of voxels.
+    Box {
+        /// Cells along x.
+        width: usize,
+        /// Cells along y.
+        height: usize,
+        /// Cells along z.
+        depth: usize,
+    },
+    /// A ball of voxels.
+    Sphere {
+        /// Radius in cells, 0.5 to 1000.
+        radius: f32,
+    },
+    /// The thesis's human, extruded.
+    Human {
+        /// Layers of the extrusion.
+        depth: usize,
+    },
+    /// The thesis's glass turned about its axis (a solid of revolution).
+    Glass,
+    /// The hollow glass turned about its axis.
+    GlassHollow,
+}
+
+impl Default for Solid {
+    fn default() -> Self {
+        Solid::Sphere { radius: 6.5 }
+    }
+}
+
+impl Solid {
+    /// One of each, at the sizes the panel offers.
+    pub const ALL: [Solid; 5] = [
+        Solid::Box {
+            width: 12,
+            height: 12,
+            depth: 12,
+        },
+        Solid::Sphere { radius: 6.5 },
+        Solid::Human { depth: 3 },
+        Solid::Glass,
+        Solid::GlassHollow,
+    ];
+
+    /// The built-in's name in scene files: `box`, `sphere`, `human`, `glass`, `glass_hollow`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Solid::Box { .. } => "box",
+            Solid::Sphere { .. } => "sphere",
+            Solid::Human { .. } => "human",
+            Solid::Glass => "glass",
+            Solid::GlassHollow => "glass_hollow",
+        }
+    }
+
+    /// The built-in named `name` with the given sizes where it has any.
+    ///
+    /// # Errors
+    /// An unknown name.
+    pub fn from_name(
+        name: &str,
+        width: usize,
+        height: usize,
+        depth: usize,
+        radius: f32,
+    ) -> Result<Self, String> {
+        Ok(match name {
+            "box" => Solid::Box {
+                width,
+                height,
+                depth,
+            },
+            "sphere" => Solid::Sphere { radius },
+            "human" => Solid::Human { depth },
+            "glass" => Solid::Glass,
+            "glass_hollow" => Solid::GlassHollow,
+            other => {
+                return Err(format!(
+                    "unknown 3D body {other:?} (known: box, sphere, human, glass, glass_hollow)"
+                ));
+            }
+        })
+    }
+
+    /// Its voxels.
+    ///
+    /// # Errors
+    /// A size out of range.
+    pub fn voxels(&self) -> Result<VoxelBlueprint, softbody::Error> {
+        match *self {
+            Solid::Box {
+                width,
+                height,
+                depth,
+            } => VoxelBlueprint::cuboid(width, height, depth),
+            Solid::Sphere { radius } => VoxelBlueprint::sphere(radius),
+            Solid::Human { depth } => VoxelBlueprint::extrude(&Builtin::Human.blueprint()?, depth),
+            Solid::Glass => VoxelBlueprint::revolve(&Builtin::Glass.blueprint()?),
+            Solid::GlassHollow => VoxelBlueprint::revolve(&Builtin::GlassHollow.blueprint()?),
+        }
+    }
+
+    /// The `blueprint` field of a 3D scene that builds this body.
+    pub fn blueprint_spec(&self) -> BlueprintSpec {
+        let mut spec = BlueprintSpec {
+            builtin: Some(self.name().into()),
+            ..BlueprintSpec::default()
+        };
+        match *self {
+            Solid::Box {
+                width,
+                height,
+                depth,
+            } => {
+                spec.width = Some(width as u64);
+                spec.height = Some(height as u64);
+                spec.depth = Some(depth as u64);
+            }
+            Solid::Sphere { radius } => spec.radius = Some(f64::from(radius)),
+            Solid::Human { depth } => spec.depth = Some(depth as u64),
+            Solid::Glass | Solid::GlassHollow => {}
+        }
+        spec
+    }
+
+    /// A short name for the HUD and the panel.
+    pub fn label(&self) -> String {
+        match *self {
+            Solid::Box {
+                width,
+                height,
+                depth,
+            } => format!("box {width}×{height}×{depth}"),
+            Solid::Sphere { radius } => format!("sphere r {radius}"),
+            Solid::Human { .. } => "3D human".into(),
+            Solid::Glass => "3D glass".into(),
+            Solid::GlassHollow => "3D hollow glass".into(),
+        }
+    }
 }
 
 impl Default for BodyChoice {
@@ -55,6 +204,7 @@ impl BodyChoice {
                 format!("rectangle {width}×{height}")
             }
             BodyChoice::Builtin(b) => b.name().replace('_', " "),
+            BodyChoice::Solid(s) => s.label(),
             BodyChoice::Drawn { blueprint, .. } => {
                 format!("drawn body ({} particles)", blueprint.particle_count())
             }
@@ -74,7 +224,17 @@ impl BodyChoice {
             BodyChoice::File { blueprint, .. }
             | BodyChoice::Drawn { blueprint, .. }
             | BodyChoice::Image { blueprint, .. } => Some(blueprint.clone()),
-            BodyChoice::Scene(_) => None,
+            BodyChoice::Scene(_) | BodyChoice::Solid(_) => None,
+        }
+    }
+
+    /// Whether this choice is shown in the 3D view: a 3D built-in, or a scene with
+    /// `"dimensions": 3` (which reads the scene file's first bytes).
+    pub fn is_3d(&self) -> bool {
+        match self {
+            BodyChoice::Solid(_) => true,
+            BodyChoice::Scene(path) => softbody_scene::scene_dimensions(path).is_ok_and(|d| d == 3),
+            _ => false,
         }
     }
 
@@ -136,13 +296,10 @@ impl BodyChoice {
                 centre = *at;
                 Ok(blueprint.clone())
             }
+            BodyChoice::Solid(s) => {
+                return Err(format!("{} is a 3D body: the 3D view builds it", s.label()));
+            }
             BodyChoice::Scene(path) => {
-                if softbody_scene::scene_dimensions(path).is_ok_and(|d| d == 3) {
-                    return Err(format!(
-                        "{}: a 3D scene: the app shows 2D scenes for now; `softbody simulate` runs it",
-                        path.display()
-                    ));
-                }
                 let scene = Scene::load(path).map_err(|e| e.to_string())?;
                 let world = scene.world;
                 let mut shown = world
@@ -182,11 +339,10 @@ pub fn example_scenes() -> Vec<PathBuf> {
         let Ok(entries) = std::fs::read_dir(&dir) else {
             continue;
         };
-        // The app shows 2D scenes; the 3D ones run headless (`softbody simulate`).
         let mut found: Vec<PathBuf> = entries
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| p.extension().is_some_and(|e| e == "json"))
-            .filter(|p| softbody_scene::scene_dimensions(p).is_ok_and(|d| d == 2))
+            .filter(|p| softbody_scene::scene_dimensions(p).is_ok())
             .collect();
         if !found.is_empty() {
             found.sort();

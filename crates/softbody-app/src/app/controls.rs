@@ -9,7 +9,7 @@ use softbody::params::{
 use softbody::{Builtin, RotationEstimator};
 use softbody_render::{Look, MAX_SUBDIVISIONS};
 
-use super::body_choice::BodyChoice;
+use super::body_choice::{BodyChoice, Solid};
 use super::look::TextureChoice;
 use super::obstacle_tool::ObstacleKind;
 use super::settings::{DeformationKind, FalloffKind, PHYSICS_DT};
@@ -177,6 +177,10 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
 /// How bodies are drawn.
 fn look_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     ui.heading("Look");
+    if app.space3().is_some() {
+        ui.label("3D bodies are drawn as shaded spheres, far to near, over a ground grid.");
+        return;
+    }
     ui.horizontal(|ui| {
         for look in Look::ALL {
             if ui
@@ -223,7 +227,8 @@ fn look_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
 /// Drawing a body, bodies from images, saving.
 fn authoring_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     ui.heading("Make and save");
-    ui.horizontal(|ui| {
+    let flat = app.space3().is_none();
+    ui.add_enabled_ui(flat, |ui| ui.horizontal(|ui| {
         let mut on = app.draw_tool;
         if ui
             .checkbox(&mut on, "draw a body (d)")
@@ -235,7 +240,7 @@ fn authoring_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         ui.radio_value(&mut app.settings.draw_filled, true, "filled");
         ui.radio_value(&mut app.settings.draw_filled, false, "hollow")
             .on_hover_text("Particles along the outline only, at the spacing.");
-    });
+    }));
     if app.draw_tool {
         ui.horizontal(|ui| {
             if ui.button("make the body (Enter)").clicked() {
@@ -373,7 +378,8 @@ fn world_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         }
         app.apply_physics();
     }
-    ui.horizontal(|ui| {
+    let flat = app.space3().is_none();
+    ui.add_enabled_ui(flat, |ui| ui.horizontal(|ui| {
         let mut tool = app.obstacle_tool;
         if ui
             .checkbox(&mut tool, "obstacle tool (t)")
@@ -385,7 +391,7 @@ fn world_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         if ui.button("clear obstacles").clicked() {
             app.clear_obstacles();
         }
-    });
+    }));
     if app.obstacle_tool {
         ui.horizontal_wrapped(|ui| {
             for kind in ObstacleKind::ALL {
@@ -438,6 +444,29 @@ fn body_picker(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
             }
         }
     });
+    ui.horizontal_wrapped(|ui| {
+        ui.label("3D");
+        for solid in Solid::ALL {
+            let selected = matches!(&app.choice, BodyChoice::Solid(s) if s.name() == solid.name());
+            let name = match solid {
+                Solid::Box { .. } => "box",
+                Solid::Sphere { .. } => "sphere",
+                Solid::Human { .. } => "human",
+                Solid::Glass => "glass",
+                Solid::GlassHollow => "hollow glass",
+            };
+            if ui
+                .selectable_label(selected, name)
+                .on_hover_text(format!(
+                    "{}: in the 3D view (right-drag or alt+drag orbits, the wheel zooms, f resets the view)",
+                    solid.label()
+                ))
+                .clicked()
+            {
+                app.choose(BodyChoice::Solid(solid));
+            }
+        }
+    });
     ui.horizontal(|ui| {
         ui.label("rectangle");
         let (mut w, mut h) = app.rect_size;
@@ -461,10 +490,13 @@ fn body_picker(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         egui::ComboBox::from_label("example scene")
             .selected_text(current.unwrap_or_else(|| "—".into()))
             .show_ui(ui, |ui| {
-                for path in &app.scenes {
-                    let name = path
+                for (path, &deep) in app.scenes.iter().zip(&app.scenes_3d) {
+                    let mut name = path
                         .file_stem()
                         .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+                    if deep {
+                        name.push_str(" (3D)");
+                    }
                     let selected = app.choice == BodyChoice::Scene(path.clone());
                     if ui.selectable_label(selected, name).clicked() {
                         picked = Some(path.clone());

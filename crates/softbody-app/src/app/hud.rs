@@ -42,14 +42,23 @@ pub const KEYS: &[(&str, &str)] = &[
         "drawing tool on/off: drag or click an outline, Enter makes the body, Escape cancels",
     ),
     ("v", "look: points / mesh / textured mesh"),
+    (
+        "3D: right-drag, alt+drag",
+        "orbit the camera; middle-drag pans, the wheel zooms",
+    ),
+    (
+        "3D: shift+drag",
+        "push the grabbed particle along the view axis",
+    ),
+    ("f, Home", "3D: reset the view"),
     ("h, F1", "this help"),
 ];
 
 /// The HUD line and the status message, over the drawing area.
 pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
     let painter = ui.painter();
-    let stats = app.world.stats();
-    let particles: usize = app.world.bodies().iter().map(|b| b.len()).sum();
+    let stats = app.step_stats();
+    let particles = app.particle_count();
     let mode = if app.settings.live {
         "live"
     } else if app.settings.single {
@@ -63,7 +72,7 @@ pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
         Phase::AtRest => "at rest",
         Phase::Paused => "paused",
     };
-    let idle = app.phase() == Phase::AtRest && app.grabbed().is_none();
+    let idle = app.phase() == Phase::AtRest && app.grabbed().is_none() && app.grabbed3().is_none();
     let line1 = if idle {
         format!(
             "idle · step {:.3} ms · {particles} particles",
@@ -78,6 +87,9 @@ pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
         )
     };
     let mut line2 = format!("{mode} · {phase}");
+    if app.space3().is_some() {
+        line2.push_str(" · 3D");
+    }
     if app.is_physical() {
         line2.push_str(" · physics");
     }

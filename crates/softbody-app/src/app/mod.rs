@@ -8,6 +8,10 @@
 //! obstacle tool, which places, moves and deletes rigid obstacles. The side panel (`p`) holds every
 //! parameter; `h` lists every key.
 //!
+//! A 3D body or scene opens in the 3D view: an orbit camera (right-drag or alt+drag, the wheel,
+//! `f` to reset), particles picked by the pointer's ray and dragged in the plane facing the
+//! camera (shift: along the view axis); `q`, `s` and the panel work as in 2D.
+//!
 //! [`SoftbodyApp`] is the whole state and [`SoftbodyApp::ui`] draws and handles one frame; it has
 //! no window of its own, so the UI tests drive it through `egui_kittest` exactly as the window does.
 //! [`run_window`] opens the window.
@@ -23,16 +27,18 @@ mod persist;
 mod physics;
 mod save;
 mod settings;
+mod space3d;
 mod state;
 mod viewport;
 mod window;
 
-pub use body_choice::BodyChoice;
+pub use body_choice::{BodyChoice, Solid};
 pub use draw_tool::Drawing;
 pub use frame_stats::FrameStats;
 pub use look::TextureChoice;
 pub use obstacle_tool::ObstacleKind;
 pub use persist::state_path;
 pub use settings::{FalloffKind, Settings};
+pub use space3d::Space3;
 pub use state::{Phase, SoftbodyApp};
 pub use window::{WindowOptions, run_window};

@@ -17,7 +17,7 @@ use softbody::params::{
 use softbody::{Blueprint, Builtin, RotationEstimator};
 use softbody_render::Look;
 
-use super::body_choice::BodyChoice;
+use super::body_choice::{BodyChoice, Solid};
 use super::settings::{DeformationKind, FalloffKind, Settings};
 use super::state::SoftbodyApp;
 
@@ -49,6 +49,24 @@ fn choice_json(choice: &BodyChoice) -> Value {
             "centre": [centre.x, centre.y],
         }),
         BodyChoice::Image { path, .. } => json!({"kind": "image", "path": path}),
+        BodyChoice::Solid(solid) => {
+            let mut v = json!({"kind": "solid", "name": solid.name()});
+            match *solid {
+                Solid::Box {
+                    width,
+                    height,
+                    depth,
+                } => {
+                    v["width"] = json!(width);
+                    v["height"] = json!(height);
+                    v["depth"] = json!(depth);
+                }
+                Solid::Sphere { radius } => v["radius"] = json!(radius),
+                Solid::Human { depth } => v["depth"] = json!(depth),
+                Solid::Glass | Solid::GlassHollow => {}
+            }
+            v
+        }
     }
 }
 
@@ -65,6 +83,40 @@ fn choice_from(v: &Value, settings: &Settings) -> Result<BodyChoice, String> {
             Builtin::from_name(text("name")?, size("width"), size("height"))
                 .map(BodyChoice::Builtin)
                 .map_err(|e| format!("body.name: {e}"))
+        }
+        "solid" => {
+            let cells = |k: &str| -> Result<usize, String> {
+                match v.get(k) {
+                    None => Ok(12),
+                    Some(n) => n
+                        .as_u64()
+                        .filter(|n| (1..=4096).contains(n))
+                        .map(|n| n as usize)
+                        .ok_or(format!("body.{k}: not a size of 1 to 4096 cells")),
+                }
+            };
+            let radius = match v.get("radius") {
+                None => 6.5,
+                Some(r) => r
+                    .as_f64()
+                    .filter(|r| (0.5..=1000.0).contains(r))
+                    .ok_or("body.radius: not a radius of 0.5 to 1000 cells")?
+                    as f32,
+            };
+            let depth = if text("name")? == "human" && v.get("depth").is_none() {
+                3
+            } else {
+                cells("depth")?
+            };
+            Solid::from_name(
+                text("name")?,
+                cells("width")?,
+                cells("height")?,
+                depth,
+                radius,
+            )
+            .map(BodyChoice::Solid)
+            .map_err(|e| format!("body.name: {e}"))
         }
         "file" => BodyChoice::from_file(&path("path")?),
         "scene" => Ok(BodyChoice::Scene(path("path")?)),

@@ -3,45 +3,53 @@
 
 use glam::Vec2;
 use softbody::Mode;
-use softbody::world::{Bounds, WorldSettings};
+use softbody::world::Bounds;
 
-use super::state::SoftbodyApp;
+use super::space3d::physical_settings;
+use super::state::{SoftbodyApp, on_world_ref};
 
 impl SoftbodyApp {
     /// Puts the physical settings into the world and its bodies: gravity, walls (the scene's, or
     /// the window's edges), restitution, friction, particle collisions, substeps; plasticity and
     /// regions. Anything physical needs the live mode, which it switches on.
     pub fn apply_physics(&mut self) {
-        if (self.settings.is_physical() || !self.world.obstacles().is_empty())
-            && !self.settings.live
-        {
+        let obstacles = on_world_ref!(self, |w| !w.obstacles().is_empty());
+        if (self.settings.is_physical() || obstacles) && !self.settings.live {
             self.set_live(true);
             self.say("the physical world acts in the live mode: switched to live (l)");
         }
-        let s = &self.settings;
-        let bounds = if s.walls {
-            self.scene_bounds.or(self.window_bounds)
-        } else {
-            None
-        };
-        let settings = WorldSettings {
-            gravity: Vec2::new(0.0, if s.gravity_on { -s.gravity } else { 0.0 }),
-            bounds,
-            restitution: s.restitution,
-            friction: s.friction,
-            particle_collisions: s.particle_collisions,
-            substeps: s.substeps.round().clamp(1.0, 64.0) as u32,
-            ..self.world.settings()
-        };
-        let mut error = self
-            .world
-            .set_settings(settings)
-            .err()
-            .map(|e| e.to_string());
-        let settings = self.settings.clone();
-        for body in self.world.bodies_mut() {
-            if let Err(e) = settings.apply_body_physics(body) {
-                error = Some(e.to_string());
+        let s = self.settings.clone();
+        let mut error = None;
+        match self.three.as_mut() {
+            Some(space) => {
+                let bounds = s.walls.then_some(space.room);
+                let settings = physical_settings(&s, bounds, space.world.settings());
+                error = space
+                    .world
+                    .set_settings(settings)
+                    .err()
+                    .map(|e| e.to_string());
+                for body in space.world.bodies_mut() {
+                    if let Err(e) = s.apply_body_physics(body) {
+                        error = Some(e.to_string());
+                    }
+                }
+            }
+            None => {
+                let bounds = if s.walls {
+                    self.scene_bounds.or(self.window_bounds)
+                } else {
+                    None
+                };
+                let settings = physical_settings(&s, bounds, self.world.settings());
+                if let Err(e) = self.world.set_settings(settings) {
+                    error = Some(e.to_string());
+                }
+                for body in self.world.bodies_mut() {
+                    if let Err(e) = s.apply_body_physics(body) {
+                        error = Some(e.to_string());
+                    }
+                }
             }
         }
         if let Some(e) = error {
@@ -59,7 +67,11 @@ impl SoftbodyApp {
         self.apply_settings();
         self.apply_physics();
         self.say(if on {
-            "physical world (w): gravity and walls; drag bodies around, throw them"
+            if self.three.is_some() {
+                "physical world (w): gravity and a room's walls; drag the body around, throw it"
+            } else {
+                "physical world (w): gravity and walls; drag bodies around, throw them"
+            }
         } else {
             "physical world off (w): no gravity, no walls"
         });
@@ -84,11 +96,7 @@ impl SoftbodyApp {
 
     /// Whether the bodies step through the physical world (the live mode with something physical).
     pub fn is_physical(&self) -> bool {
-        self.world.is_physical()
-            && self
-                .world
-                .bodies()
-                .iter()
-                .any(|b| b.mode() == Mode::Continuous)
+        on_world_ref!(self, |w| w.is_physical()
+            && w.bodies().iter().any(|b| b.mode() == Mode::Continuous))
     }
 }

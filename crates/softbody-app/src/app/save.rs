@@ -4,19 +4,31 @@
 
 use std::path::Path;
 
-use softbody::{Builtin, Deformation, Mode};
-use softbody_scene::{BlueprintSpec, BodySpec, SceneSpec, put_world, write_atomic};
+use softbody::{Builtin, Deformation, Dim, Mode, World};
+use softbody_scene::{BlueprintSpec, BodySpec, Coords, SceneSpec, coords, put_world, write_atomic};
 
 use super::body_choice::BodyChoice;
-use super::state::{CENTRE, SoftbodyApp};
+use super::state::{CENTRE, SoftbodyApp, on_world_ref};
 
 impl SoftbodyApp {
-    /// Saves the body's blueprint to `path` in the text format.
+    /// Saves the body's blueprint to `path` in the text format (a 3D body's voxels as layers).
     ///
     /// # Errors
     /// A message for a scene (which has no single blueprint) or a path that cannot be written.
     pub fn save_blueprint(&mut self, path: &Path) -> Result<(), String> {
         let result = (|| {
+            if let BodyChoice::Solid(solid) = &self.choice {
+                let voxels = solid.voxels().map_err(|e| e.to_string())?;
+                crate::cli::check_writable(path)?;
+                let [w, h, d] = voxels.dims();
+                let text = format!(
+                    "; {} ({w} × {h} × {d} voxels, {} particles; layers split by ---)\n{}",
+                    solid.label(),
+                    voxels.particle_count(),
+                    voxels.to_text()
+                );
+                return write_atomic(path, text.as_bytes());
+            }
             let bp = self.choice.blueprint().ok_or(
                 "a scene's bodies have no single blueprint: save the scene instead (.json)",
             )?;
@@ -35,99 +47,66 @@ impl SoftbodyApp {
     }
 
     /// The scene on screen as a scene file: the bodies and their parameters, the world, and — with
-    /// `deformed` — every particle's current position.
+    /// `deformed` — every particle's current position. A 3D body gives a `"dimensions": 3` scene.
     ///
     /// # Errors
     /// A message when a scene's own file cannot be read back.
     pub fn scene_spec(&self, deformed: bool) -> Result<SceneSpec, String> {
-        let mut spec = match &self.choice {
-            BodyChoice::Scene(path) => {
-                let text = std::fs::read_to_string(path)
-                    .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-                serde_json::from_str::<SceneSpec>(&text)
-                    .map_err(|e| format!("{}: {e}", path.display()))?
+        let mode = self.settings.mode();
+        if let BodyChoice::Scene(path) = &self.choice {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+            let mut spec = serde_json::from_str::<SceneSpec>(&text)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            if deformed {
+                on_world_ref!(self, |w| put_positions(&mut spec, w));
             }
-            choice => {
-                let body = &self.world.bodies()[0];
-                let blueprint = match choice {
-                    BodyChoice::Builtin(Builtin::Rectangle { width, height }) => BlueprintSpec {
-                        builtin: Some("rectangle".into()),
-                        width: Some(*width as u64),
-                        height: Some(*height as u64),
-                        ..BlueprintSpec::default()
-                    },
-                    BodyChoice::Builtin(b) => BlueprintSpec {
-                        builtin: Some(b.name().into()),
-                        ..BlueprintSpec::default()
-                    },
-                    other => BlueprintSpec {
-                        grid: other
-                            .blueprint()
-                            .map(|bp| bp.to_text().lines().map(String::from).collect()),
-                        ..BlueprintSpec::default()
-                    },
-                };
-                let origin = match choice {
-                    BodyChoice::Drawn { centre, .. } => *centre,
-                    _ => CENTRE,
-                };
-                let (deformation, beta) = match body.deformation() {
-                    Deformation::Rigid => (None, None),
-                    Deformation::Linear { beta } => (Some("linear"), Some(beta)),
-                    Deformation::Quadratic { beta } => (Some("quadratic"), Some(beta)),
-                };
-                SceneSpec {
-                    bodies: vec![BodySpec {
-                        blueprint,
-                        spacing: Some(f64::from(body.spacing())),
-                        origin: Some([f64::from(origin.x), f64::from(origin.y)].into()),
-                        stiffness: Some(f64::from(body.stiffness())),
-                        damping: Some(f64::from(body.damping())),
-                        deformation: deformation.map(String::from),
-                        beta: beta.map(f64::from),
-                        rotation: Some(body.rotation_estimator().name().into()),
-                        texture: match choice {
-                            BodyChoice::Image { path, .. } => Some(path.display().to_string()),
-                            _ => None,
-                        },
-                        ..BodySpec::default()
-                    }],
-                    mode: Some(self.settings.mode().name().into()),
-                    dt: Some(self.world.dt()),
-                    ..SceneSpec::default()
-                }
-            }
+            return Ok(spec);
+        }
+        if let Some(space) = self.space3() {
+            let blueprint = match &self.choice {
+                BodyChoice::Solid(solid) => solid.blueprint_spec(),
+                other => return Err(format!("{} is not a 3D body", other.label())),
+            };
+            let spec = SceneSpec {
+                dimensions: Some(3),
+                bodies: vec![body_spec(&space.world, blueprint, [0.0; 3].into(), None)],
+                ..SceneSpec::default()
+            };
+            return Ok(world_spec(spec, &space.world, mode, deformed));
+        }
+        let blueprint = match &self.choice {
+            BodyChoice::Builtin(Builtin::Rectangle { width, height }) => BlueprintSpec {
+                builtin: Some("rectangle".into()),
+                width: Some(*width as u64),
+                height: Some(*height as u64),
+                ..BlueprintSpec::default()
+            },
+            BodyChoice::Builtin(b) => BlueprintSpec {
+                builtin: Some(b.name().into()),
+                ..BlueprintSpec::default()
+            },
+            other => BlueprintSpec {
+                grid: other
+                    .blueprint()
+                    .map(|bp| bp.to_text().lines().map(String::from).collect()),
+                ..BlueprintSpec::default()
+            },
         };
-        if !matches!(self.choice, BodyChoice::Scene(_)) {
-            put_world(&mut spec, &self.world);
-            let physical = self.world.is_physical();
-            let live = self.settings.mode() == Mode::Continuous;
-            spec.steps = (live || physical).then_some(600);
-            spec.until_rest = (!live && !physical).then_some(true);
-            if let (Some(b), Some(body)) = (spec.bodies.first_mut(), self.world.bodies().first()) {
-                b.plasticity = body.plasticity().map(|p| softbody_scene::PlasticitySpec {
-                    yield_strain: Some(f64::from(p.yield_strain)),
-                    creep: Some(f64::from(p.creep)),
-                    max: Some(f64::from(p.max)),
-                });
-                b.regions = body
-                    .region_width()
-                    .map(|w| softbody_scene::RegionsSpec { width: w as u64 });
-            }
-        }
-        if deformed {
-            for (b, body) in spec.bodies.iter_mut().zip(self.world.bodies()) {
-                b.positions = Some(
-                    body.positions()
-                        .iter()
-                        .map(|p| [f64::from(p.x), f64::from(p.y)].into())
-                        .collect(),
-                );
-                // The positions already hold the drags.
-                b.drags.clear();
-            }
-        }
-        Ok(spec)
+        let origin = match &self.choice {
+            BodyChoice::Drawn { centre, .. } => *centre,
+            _ => CENTRE,
+        };
+        let texture = match &self.choice {
+            BodyChoice::Image { path, .. } => Some(path.display().to_string()),
+            _ => None,
+        };
+        let origin = [f64::from(origin.x), f64::from(origin.y)].into();
+        let spec = SceneSpec {
+            bodies: vec![body_spec(&self.world, blueprint, origin, texture)],
+            ..SceneSpec::default()
+        };
+        Ok(world_spec(spec, &self.world, mode, deformed))
     }
 
     /// Saves the scene on screen to `path` (see [`SoftbodyApp::scene_spec`]).
@@ -150,5 +129,75 @@ impl SoftbodyApp {
             Err(e) => self.complain(format!("not saved: {e}")),
         }
         result
+    }
+}
+
+/// The first body of `world` as a scene's body: `blueprint` at `origin`, with its parameters.
+fn body_spec<D: Dim>(
+    world: &World<D>,
+    blueprint: BlueprintSpec,
+    origin: Coords,
+    texture: Option<String>,
+) -> BodySpec {
+    let Some(body) = world.bodies().first() else {
+        return BodySpec {
+            blueprint,
+            ..BodySpec::default()
+        };
+    };
+    let (deformation, beta) = match body.deformation() {
+        Deformation::Rigid => (None, None),
+        Deformation::Linear { beta } => (Some("linear"), Some(beta)),
+        Deformation::Quadratic { beta } => (Some("quadratic"), Some(beta)),
+    };
+    BodySpec {
+        blueprint,
+        spacing: Some(f64::from(body.spacing())),
+        origin: Some(origin),
+        stiffness: Some(f64::from(body.stiffness())),
+        damping: Some(f64::from(body.damping())),
+        deformation: deformation.map(String::from),
+        beta: beta.map(f64::from),
+        rotation: Some(body.rotation_estimator().name().into()),
+        texture,
+        plasticity: body.plasticity().map(|p| softbody_scene::PlasticitySpec {
+            yield_strain: Some(f64::from(p.yield_strain)),
+            creep: Some(f64::from(p.creep)),
+            max: Some(f64::from(p.max)),
+        }),
+        regions: body
+            .region_width()
+            .map(|w| softbody_scene::RegionsSpec { width: w as u64 }),
+        ..BodySpec::default()
+    }
+}
+
+/// `spec` completed from the world the app built: the mode and step, the world's physical settings
+/// and obstacles, how long to run, and with `deformed` the current positions.
+fn world_spec<D: Dim>(
+    mut spec: SceneSpec,
+    world: &World<D>,
+    mode: Mode,
+    deformed: bool,
+) -> SceneSpec {
+    spec.mode = Some(mode.name().into());
+    spec.dt = Some(world.dt());
+    put_world(&mut spec, world);
+    let physical = world.is_physical();
+    let live = mode == Mode::Continuous;
+    spec.steps = (live || physical).then_some(600);
+    spec.until_rest = (!live && !physical).then_some(true);
+    if deformed {
+        put_positions(&mut spec, world);
+    }
+    spec
+}
+
+/// Every body's current positions into `spec` (which then needs no drags).
+fn put_positions<D: Dim>(spec: &mut SceneSpec, world: &World<D>) {
+    for (b, body) in spec.bodies.iter_mut().zip(world.bodies()) {
+        b.positions = Some(body.positions().iter().map(|&p| coords::<D>(p)).collect());
+        // The positions already hold the drags.
+        b.drags.clear();
     }
 }

@@ -5,7 +5,7 @@ use softbody::params::{
     PLASTIC_MAX, PLASTIC_YIELD, REGION_WIDTH, RESTITUTION, SPACING, STIFFNESS, SUBSTEPS,
 };
 use softbody::{
-    Body, Deformation, Dim2, Error, Falloff, Mode, Plasticity, RotationEstimator, World,
+    Body, Deformation, Dim, Error, Falloff, Mode, Plasticity, RotationEstimator, World,
 };
 
 /// The falloff kernel of a drag when not in single-particle mode.
@@ -194,7 +194,7 @@ impl Settings {
     ///
     /// # Errors
     /// As those two.
-    pub fn apply(&self, body: &mut Body<Dim2>) -> Result<(), Error> {
+    pub fn apply<D: Dim>(&self, body: &mut Body<D>) -> Result<(), Error> {
         self.apply_basic(body)?;
         self.apply_body_physics(body)
     }
@@ -204,7 +204,7 @@ impl Settings {
     /// # Errors
     /// A parameter out of range (the sliders keep them in range; a scene's values were checked),
     /// or the quadratic mode for a plastic body.
-    pub fn apply_basic(&self, body: &mut Body<Dim2>) -> Result<(), Error> {
+    pub fn apply_basic<D: Dim>(&self, body: &mut Body<D>) -> Result<(), Error> {
         body.set_stiffness(self.stiffness)?;
         body.set_damping(self.damping)?;
         body.set_deformation(self.deformation_mode())?;
@@ -217,7 +217,7 @@ impl Settings {
     ///
     /// # Errors
     /// Plasticity with the quadratic mode, or a region width that spans the whole body.
-    pub fn apply_body_physics(&self, body: &mut Body<Dim2>) -> Result<(), Error> {
+    pub fn apply_body_physics<D: Dim>(&self, body: &mut Body<D>) -> Result<(), Error> {
         let plasticity = if self.plastic {
             Some(Plasticity::new(
                 self.plastic_yield,
@@ -257,11 +257,11 @@ impl Settings {
     }
 
     /// Settings that match a world's physical settings and its first body (for a scene).
-    pub fn with_world(mut self, world: &World<Dim2>) -> Self {
+    pub fn with_world<D: Dim>(mut self, world: &World<D>) -> Self {
         let s = world.settings();
-        self.gravity_on = s.gravity.length() > 0.0;
+        self.gravity_on = D::length_squared(s.gravity) > 0.0;
         if self.gravity_on {
-            self.gravity = s.gravity.length();
+            self.gravity = D::length_squared(s.gravity).sqrt();
         }
         self.walls = s.bounds.is_some();
         self.restitution = s.restitution;
@@ -284,7 +284,7 @@ impl Settings {
     }
 
     /// Settings that match a body's parameters (for a body from a scene).
-    pub fn from_body(body: &Body<Dim2>, base: &Settings) -> Self {
+    pub fn from_body<D: Dim>(body: &Body<D>, base: &Settings) -> Self {
         let (deformation, beta) = match body.deformation() {
             Deformation::Rigid => (DeformationKind::Rigid, base.beta),
             Deformation::Linear { beta } => (DeformationKind::Linear, beta),

@@ -9,6 +9,41 @@ use super::body_choice::BodyChoice;
 use super::frame_stats::FrameStats;
 use super::obstacle_tool::{HeldObstacle, ObstacleKind};
 use super::settings::Settings;
+use super::space3d::Space3;
+
+/// Runs `$e` with `$w` bound to the world on screen, mutably: the 3D one while the 3D view is
+/// shown, else the 2D one. The expression is written once and compiled for both.
+macro_rules! on_world {
+    ($app:expr, |$w:ident| $e:expr) => {
+        match $app.three.as_mut() {
+            Some(space) => {
+                let $w = &mut space.world;
+                $e
+            }
+            None => {
+                let $w = &mut $app.world;
+                $e
+            }
+        }
+    };
+}
+
+/// As [`on_world!`], with `$w` bound to the world on screen for reading.
+macro_rules! on_world_ref {
+    ($app:expr, |$w:ident| $e:expr) => {
+        match $app.three.as_ref() {
+            Some(space) => {
+                let $w = &space.world;
+                $e
+            }
+            None => {
+                let $w = &$app.world;
+                $e
+            }
+        }
+    };
+}
+pub(super) use on_world_ref;
 
 /// What the user sees the body doing.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -42,8 +77,10 @@ pub(super) struct Status {
 /// The whole app: the world on screen, the settings, and the interaction state. One call of
 /// [`SoftbodyApp::ui`] is one frame.
 pub struct SoftbodyApp {
-    /// The bodies on screen.
+    /// The 2D bodies (on screen unless the 3D view is shown).
     pub world: World<Dim2>,
+    /// The 3D view and its world, while a 3D body or scene is on screen.
+    pub(super) three: Option<Space3>,
     /// Every parameter.
     pub settings: Settings,
     /// The body (or scene) on screen.
@@ -79,6 +116,8 @@ pub struct SoftbodyApp {
     pub(super) quit: bool,
     /// The example scenes for the panel's picker, found once.
     pub(super) scenes: Vec<std::path::PathBuf>,
+    /// Which of them are 3D.
+    pub(super) scenes_3d: Vec<bool>,
     /// The walls a scene brought (kept when the walls are toggled).
     pub(super) scene_bounds: Option<Bounds<Dim2>>,
     /// The window's edges in world units, the walls when no scene brought its own.
@@ -111,7 +150,7 @@ pub struct SoftbodyApp {
 pub const CENTRE: Vec2 = Vec2::new(256.0, 256.0);
 
 /// At most this many drags can be undone.
-const UNDO_DEPTH: usize = 64;
+pub(super) const UNDO_DEPTH: usize = 64;
 
 impl SoftbodyApp {
     /// The app on `choice` with `settings`.
@@ -119,14 +158,21 @@ impl SoftbodyApp {
     /// # Errors
     /// A message when the body cannot be built (a bad blueprint or scene file).
     pub fn new(choice: BodyChoice, settings: Settings) -> Result<Self, String> {
-        let (world, settings) = choice.build(&settings, CENTRE)?;
+        let (world, settings, three) = if choice.is_3d() {
+            let (space, settings) = Space3::build(&choice, &settings)?;
+            let (flat, _) = BodyChoice::default().build(&settings, CENTRE)?;
+            (flat, settings, Some(space))
+        } else {
+            let (world, settings) = choice.build(&settings, CENTRE)?;
+            (world, settings, None)
+        };
         let focus = focus_of(&world);
         let rect_size = match choice {
             BodyChoice::Builtin(Builtin::Rectangle { width, height }) => (width, height),
             _ => (30, 20),
         };
         let clock = FixedClock::new(
-            world.dt(),
+            three.as_ref().map_or(world.dt(), |s| s.world.dt()),
             softbody::params::MAX_STEPS_PER_FRAME.default as u32,
         )
         .map_err(|e| e.to_string())?;
@@ -138,7 +184,9 @@ impl SoftbodyApp {
         };
         // A scene's bodies are already released: their settle is running.
         let settling_since = matches!(choice, BodyChoice::Scene(_)).then_some(0);
-        let text = if world.is_physical() {
+        let text = if three.is_some() {
+            "3D: right-drag orbits · wheel zooms · f resets the view"
+        } else if world.is_physical() {
             "drag a body to throw it around · t: obstacle tool · p: parameters"
         } else {
             "drag any particle with the mouse, then press s to release it"
@@ -149,6 +197,7 @@ impl SoftbodyApp {
         });
         Ok(Self {
             world,
+            three,
             settings,
             choice,
             paused: false,
@@ -172,6 +221,7 @@ impl SoftbodyApp {
             rect_size,
             measure: None,
             quit: false,
+            scenes_3d: Vec::new(),
             scenes: super::body_choice::example_scenes(),
             scene_bounds: None,
             window_bounds: None,
@@ -189,6 +239,11 @@ impl SoftbodyApp {
             texture_image: None,
         })
         .map(|mut app: Self| {
+            app.scenes_3d = app
+                .scenes
+                .iter()
+                .map(|p| softbody_scene::scene_dimensions(p).is_ok_and(|d| d == 3))
+                .collect();
             app.after_new_world();
             app
         })
@@ -242,7 +297,8 @@ impl SoftbodyApp {
         if self.paused {
             return Phase::Paused;
         }
-        let states: Vec<BodyState> = self.world.bodies().iter().map(|b| b.state()).collect();
+        let states: Vec<BodyState> =
+            on_world_ref!(self, |w| w.bodies().iter().map(|b| b.state()).collect());
         if states.iter().all(|s| matches!(s, BodyState::AtRest { .. })) {
             Phase::AtRest
         } else if states.contains(&BodyState::Moving) {
@@ -275,6 +331,22 @@ impl SoftbodyApp {
     /// Rebuilds the bodies from the current choice and settings (reset, new body, new spacing). On
     /// failure the current bodies stay and the error is shown.
     pub fn rebuild(&mut self) {
+        if self.three.is_some() {
+            match Space3::build(&self.choice, &self.settings) {
+                Ok((mut space, settings)) => {
+                    if let Some(old) = &self.three {
+                        // A reset keeps the view.
+                        space.camera = old.camera;
+                        space.size = old.size;
+                    }
+                    self.three = Some(space);
+                    self.settings = settings;
+                    self.after_new_world();
+                }
+                Err(e) => self.complain(e),
+            }
+            return;
+        }
         match self.choice.build(&self.settings, CENTRE) {
             Ok((world, settings)) => {
                 self.world = world;
@@ -288,8 +360,23 @@ impl SoftbodyApp {
 
     /// Shows `choice` instead of the current body; on failure the current body stays.
     pub fn choose(&mut self, choice: BodyChoice) {
+        if choice.is_3d() {
+            match Space3::build(&choice, &self.settings) {
+                Ok((space, settings)) => {
+                    self.three = Some(space);
+                    self.settings = settings;
+                    let label = choice.label();
+                    self.choice = choice;
+                    self.after_new_world();
+                    self.say(format!("{label} in 3D: right-drag orbits, f resets"));
+                }
+                Err(e) => self.complain(e),
+            }
+            return;
+        }
         match choice.build(&self.settings, CENTRE) {
             Ok((world, settings)) => {
+                self.three = None;
                 self.world = world;
                 self.settings = settings;
                 self.focus = focus_of(&self.world);
@@ -334,7 +421,7 @@ impl SoftbodyApp {
         self.outlines = None;
         self.forget_looks();
         self.scene_textures = match &self.choice {
-            BodyChoice::Scene(path) => softbody_scene::Scene::load(path)
+            BodyChoice::Scene(path) if self.three.is_none() => softbody_scene::Scene::load(path)
                 .map(|s| s.textures)
                 .unwrap_or_default(),
             _ => Vec::new(),
@@ -346,8 +433,13 @@ impl SoftbodyApp {
         }
         self.grab = None;
         self.held_obstacle = None;
+        if self.three.is_some() {
+            self.settings.look = softbody_render::Look::Points;
+            self.obstacle_tool = false;
+            self.draw_tool = false;
+        }
         self.scene_bounds = match self.choice {
-            BodyChoice::Scene(_) => self.world.settings().bounds,
+            BodyChoice::Scene(_) if self.three.is_none() => self.world.settings().bounds,
             _ => None,
         };
         if !matches!(self.choice, BodyChoice::Scene(_)) {
@@ -357,20 +449,23 @@ impl SoftbodyApp {
         self.undo.clear();
         self.settling_since = matches!(self.choice, BodyChoice::Scene(_)).then_some(0);
         self.clock.reset();
-        let _ = self.clock.set_dt(self.world.dt());
+        let dt = on_world_ref!(self, |w| w.dt());
+        let _ = self.clock.set_dt(dt);
     }
 
     /// Puts the settings into every body and the clock (after a slider moved).
     pub fn apply_settings(&mut self) {
         let mut error = None;
-        for body in self.world.bodies_mut() {
-            if let Err(e) = self.settings.apply_basic(body) {
+        let settings = &self.settings;
+        on_world!(self, |w| for body in w.bodies_mut() {
+            if let Err(e) = settings.apply_basic(body) {
                 error = Some(e.to_string());
             }
-        }
-        if let Err(e) = self.clock.set_dt(f64::from(self.settings.dt)) {
+        });
+        let dt = f64::from(self.settings.dt);
+        if let Err(e) = self.clock.set_dt(dt) {
             error = Some(e.to_string());
-        } else if let Err(e) = self.world.clock_mut().set_dt(f64::from(self.settings.dt)) {
+        } else if let Err(e) = on_world!(self, |w| w.clock_mut().set_dt(dt)) {
             error = Some(e.to_string());
         }
         if let Some(e) = error {
@@ -381,11 +476,15 @@ impl SoftbodyApp {
     /// Switches between the thesis's deform-then-release mode and the live mode.
     pub fn set_live(&mut self, live: bool) {
         self.settings.live = live;
-        for body in self.world.bodies_mut() {
+        let mode = self.settings.mode();
+        on_world!(self, |w| for body in w.bodies_mut() {
             body.unpin();
-            body.set_mode(self.settings.mode());
-        }
+            body.set_mode(mode);
+        });
         self.grab = None;
+        if let Some(space) = &mut self.three {
+            space.grab = None;
+        }
         self.settling_since = None;
         self.say(if live {
             "live mode: the body is simulated continuously; drag it around"
@@ -409,16 +508,35 @@ impl SoftbodyApp {
         if self.settings.live {
             return;
         }
-        for body in self.world.bodies_mut() {
-            body.release();
-        }
+        let steps = on_world!(self, |w| {
+            for body in w.bodies_mut() {
+                body.release();
+            }
+            w.steps()
+        });
         self.grab = None;
-        self.settling_since = Some(self.world.steps());
+        if let Some(space) = &mut self.three {
+            space.grab = None;
+        }
+        self.settling_since = Some(steps);
         self.say("released: settling back");
     }
 
     /// Undoes the last drag (ctrl+z).
     pub fn undo(&mut self) {
+        if let Some(space) = &mut self.three {
+            let Some(positions) = space.undo.pop() else {
+                self.say("nothing to undo");
+                return;
+            };
+            for (body, p) in space.world.bodies_mut().iter_mut().zip(&positions) {
+                let _ = body.set_positions(p);
+            }
+            space.grab = None;
+            self.settling_since = None;
+            self.say("undid the last drag");
+            return;
+        }
         let Some(positions) = self.undo.pop() else {
             self.say("nothing to undo");
             return;
@@ -435,7 +553,7 @@ impl SoftbodyApp {
 
     /// One step now, paused or not (`.`).
     pub fn step_once(&mut self) {
-        if let Err(e) = self.world.step() {
+        if let Err(e) = on_world!(self, |w| w.step()) {
             self.complain(e.to_string());
         }
         self.check_rest();
@@ -448,7 +566,7 @@ impl SoftbodyApp {
         }
         let n = self.clock.advance(elapsed);
         if n > 0
-            && let Err(e) = self.world.step_many(u64::from(n))
+            && let Err(e) = on_world!(self, |w| w.step_many(u64::from(n)))
         {
             self.complain(e.to_string());
         }
@@ -456,12 +574,13 @@ impl SoftbodyApp {
     }
 
     fn check_rest(&mut self) {
+        let (at_rest, now, dt) = on_world_ref!(self, |w| (w.is_at_rest(), w.steps(), w.dt()));
         if let Some(since) = self.settling_since
-            && self.world.is_at_rest()
+            && at_rest
         {
             self.settling_since = None;
-            let steps = self.world.steps() - since;
-            let seconds = steps as f64 * self.world.dt();
+            let steps = now - since;
+            let seconds = steps as f64 * dt;
             self.print(format!("at rest: {steps} steps, {seconds:.2} s simulated"));
             self.say(format!(
                 "at rest after {steps} steps ({seconds:.1} s simulated)"
@@ -541,6 +660,11 @@ impl SoftbodyApp {
         if let Some(grab) = self.grab.take() {
             self.world.bodies_mut()[grab.body].unpin();
         }
+        if let Some(space) = &mut self.three
+            && let Some(grab) = space.grab.take()
+        {
+            space.world.bodies_mut()[grab.body].unpin();
+        }
     }
 
     /// The grabbed particle, as (body, particle).
@@ -550,10 +674,25 @@ impl SoftbodyApp {
 
     /// Whether the body's mode is the live (continuous) one.
     pub fn is_live(&self) -> bool {
-        self.world
+        on_world_ref!(self, |w| w
             .bodies()
             .first()
-            .is_some_and(|b| b.mode() == Mode::Continuous)
+            .is_some_and(|b| b.mode() == Mode::Continuous))
+    }
+
+    /// The stage timers of the last step of the world on screen.
+    pub fn step_stats(&self) -> softbody::StepStats {
+        on_world_ref!(self, |w| w.stats())
+    }
+
+    /// How many particles are on screen.
+    pub fn particle_count(&self) -> usize {
+        on_world_ref!(self, |w| w.bodies().iter().map(|b| b.len()).sum())
+    }
+
+    /// Whether every body on screen is at rest.
+    pub fn is_at_rest(&self) -> bool {
+        on_world_ref!(self, |w| w.is_at_rest())
     }
 }
 

@@ -14,6 +14,10 @@ fn to_pixels(pos: egui::Pos2, rect: egui::Rect, ppp: f32) -> Vec2 {
 /// Shows the bodies in the space left in `ui`, handles the pointer on them, and advances the
 /// simulation by the frame's time.
 pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
+    if app.three.is_some() {
+        super::space3d::show(app, ui);
+        return;
+    }
     let rect = ui.available_rect_before_wrap();
     let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
     let ppp = ui.ctx().pixels_per_point();
@@ -135,25 +139,8 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     draw_world(canvas, &view, &app.world, &style);
     let mut owned = app.canvas.take().expect("the canvas was made above");
     app.draw_bodies(&mut owned, &view, &style, hovered);
-    let canvas = app.canvas.insert(owned);
-    let image = egui::ColorImage::from_rgba_unmultiplied(
-        [canvas.width() as usize, canvas.height() as usize],
-        canvas.as_bytes(),
-    );
-    let texture = match &mut app.texture {
-        Some(t) => {
-            t.set(image, egui::TextureOptions::NEAREST);
-            t
-        }
-        None => app.texture.insert(ui.ctx().load_texture(
-            "softbody-bodies",
-            image,
-            egui::TextureOptions::NEAREST,
-        )),
-    };
-    let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-    ui.painter()
-        .image(texture.id(), rect, uv, egui::Color32::WHITE);
+    app.canvas = Some(owned);
+    present(app, ui, rect);
     if app.draw_tool {
         draw_outline(app, ui, &view, rect, ppp, pointer);
         ui.ctx().set_cursor_icon(egui::CursorIcon::Crosshair);
@@ -172,6 +159,29 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         });
     }
     hud::show(app, ui, rect);
+}
+
+/// Uploads the canvas as the window's texture and shows it over `rect`.
+pub(super) fn present(app: &mut SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
+    let Some(canvas) = &app.canvas else { return };
+    let image = egui::ColorImage::from_rgba_unmultiplied(
+        [canvas.width() as usize, canvas.height() as usize],
+        canvas.as_bytes(),
+    );
+    let texture = match &mut app.texture {
+        Some(t) => {
+            t.set(image, egui::TextureOptions::NEAREST);
+            t
+        }
+        None => app.texture.insert(ui.ctx().load_texture(
+            "softbody-bodies",
+            image,
+            egui::TextureOptions::NEAREST,
+        )),
+    };
+    let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+    ui.painter()
+        .image(texture.id(), rect, uv, egui::Color32::WHITE);
 }
 
 /// The outline being drawn, over the bodies: closed loops white, the open one yellow, with a line

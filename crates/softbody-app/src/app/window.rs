@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use super::body_choice::BodyChoice;
 use super::settings::Settings;
-use super::state::SoftbodyApp;
+use super::state::{SoftbodyApp, on_world_ref};
 use super::{controls, hud, viewport};
 
 /// How the window opens (the command line's options).
@@ -20,6 +20,8 @@ pub struct WindowOptions {
     pub particles: Option<usize>,
     /// Window size in points.
     pub size: Option<(f32, f32)>,
+    /// Open on a 3D body: the default sphere, or with `particles` a box of about that many.
+    pub three_d: bool,
 }
 
 impl SoftbodyApp {
@@ -33,6 +35,18 @@ impl SoftbodyApp {
             BodyChoice::Scene(path.clone())
         } else if let Some(path) = &options.blueprint {
             BodyChoice::from_file(path)?
+        } else if options.three_d {
+            match options.particles {
+                Some(n) => {
+                    let side = ((n.max(1) as f64).cbrt().ceil() as usize).max(1);
+                    BodyChoice::Solid(super::body_choice::Solid::Box {
+                        width: side,
+                        height: side,
+                        depth: n.max(1).div_ceil(side * side),
+                    })
+                }
+                None => BodyChoice::Solid(super::body_choice::Solid::default()),
+            }
         } else if let Some(n) = options.particles {
             let side = ((n.max(1) as f64).sqrt().ceil() as usize).max(1);
             // Fit the body in about 420 points whatever its size.
@@ -58,7 +72,22 @@ impl SoftbodyApp {
         };
         let mut app = SoftbodyApp::new(choice, settings)?;
         if let Some(seconds) = options.measure_frames {
-            if options.particles.is_some() {
+            if options.particles.is_some() && app.three.is_some() {
+                // Pull a corner out with a wide Gaussian drag and release: it settles meanwhile.
+                app.settings.stiffness = 0.02;
+                app.settings.damping = 0.01;
+                app.apply_settings();
+                if let Some(space) = app.three.as_mut() {
+                    let (lo, hi) = softbody_render::world_bounds3d(&space.world);
+                    let size = (hi - lo).max_element();
+                    let _ = space.world.bodies_mut()[0].drag(
+                        0,
+                        glam::Vec3::new(-0.3, 0.2, 0.25) * size,
+                        softbody::Falloff::Gaussian { radius: size * 0.6 },
+                    );
+                }
+                app.release();
+            } else if options.particles.is_some() {
                 // Deform the body with a wide drag and release it: it settles during the measurement.
                 app.settings.falloff = super::settings::FalloffKind::Gaussian;
                 app.settings.gaussian_radius = 150.0;
@@ -113,7 +142,7 @@ impl SoftbodyApp {
             let elapsed = elapsed + f64::from(ctx.input(|i| i.unstable_dt));
             self.measure = Some((limit, elapsed));
             if elapsed >= limit && !self.quit {
-                let particles: usize = self.world.bodies().iter().map(|b| b.len()).sum();
+                let particles = self.particle_count();
                 println!(
                     "measure-frames: {particles} particles, {}",
                     self.frames.summary()
@@ -123,10 +152,11 @@ impl SoftbodyApp {
             }
         }
         // Animate while anything moves; otherwise a slow tick keeps the HUD fresh.
-        let scripted = self.world.obstacles().iter().any(|o| o.is_scripted());
+        let scripted = on_world_ref!(self, |w| w.obstacles().iter().any(|o| o.is_scripted()));
+        let grabbed = self.grab.is_some() || self.grabbed3().is_some();
         if self.paused
-            || (self.world.is_at_rest()
-                && self.grab.is_none()
+            || (self.is_at_rest()
+                && !grabbed
                 && self.held_obstacle.is_none()
                 && !scripted
                 && self.measure.is_none())
@@ -159,6 +189,8 @@ impl SoftbodyApp {
                 Key::T,
                 Key::D,
                 Key::V,
+                Key::F,
+                Key::Home,
                 Key::Enter,
                 Key::Backspace,
                 Key::F1,
@@ -190,6 +222,12 @@ impl SoftbodyApp {
                 Key::C => self.settings.show_centre = !self.settings.show_centre,
                 Key::H | Key::F1 => self.show_help = !self.show_help,
                 Key::W => self.toggle_physics(),
+                Key::T | Key::D | Key::V if self.three.is_some() => {
+                    self.say(
+                        "the obstacle tool, drawing and the mesh looks are 2D: 3D bodies are shaded spheres",
+                    );
+                }
+                Key::F | Key::Home => self.reset_view(),
                 Key::T => {
                     if self.draw_tool {
                         self.toggle_draw_tool();
