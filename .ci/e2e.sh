@@ -89,4 +89,43 @@ import -window "$wid" "$out/obstacle.png"
 obstacle=$(count "$out/obstacle.png" '#626c80')
 echo "e2e: obstacle pixels $obstacle"
 [ "$obstacle" -gt 1500 ] || { echo "e2e: no obstacle was placed"; exit 1; }
+
+# 3D: a 3D scene opens in the 3D view and settles; a right-drag orbits the camera (the picture
+# changes); a drag on the glass's stem, then s, settles again.
+kill "$app" 2>/dev/null || true
+wait "$app" 2>/dev/null || true
+"$bin" --window 512x512 --scene scenes/3d-glass.json >"$out/app3d.log" 2>&1 &
+app=$!
+wid=$(timeout 60 xdotool search --sync --name '^softbody$' | head -n 1)
+[ -n "$wid" ] || { echo "e2e: the 3D window did not appear"; cat "$out/app3d.log"; exit 1; }
+xdotool windowfocus --sync "$wid"
+for _ in $(seq 1 180); do grep -q '^at rest: ' "$out/app3d.log" && break; sleep 0.5; done
+grep -q '^at rest: ' "$out/app3d.log" || { echo "e2e: the 3D scene did not come to rest"; cat "$out/app3d.log"; exit 1; }
+sleep 0.5
+import -window "$wid" "$out/3d.png"
+glass=$(count "$out/3d.png" '#f2b134')
+echo "e2e: 3D particle-coloured pixels $glass"
+[ "$glass" -gt 8000 ] || { echo "e2e: the 3D view does not show the glass"; exit 1; }
+xdotool mousemove --window "$wid" 100 450
+sleep 0.2
+xdotool mousedown 3
+for _ in $(seq 1 10); do xdotool mousemove_relative -- 10 0; sleep 0.05; done
+xdotool mouseup 3
+sleep 0.5
+import -window "$wid" "$out/3d-orbited.png"
+changed=$(compare -metric AE -fuzz 8% "$out/3d.png" "$out/3d-orbited.png" null: 2>&1 || true)
+changed=${changed%% *}
+echo "e2e: pixels changed by the orbit: $changed"
+[ "${changed%.*}" -gt 3000 ] || { echo "e2e: the right-drag did not orbit the camera"; exit 1; }
+xdotool mousemove --window "$wid" 256 262
+sleep 0.3
+xdotool mousedown 1
+for _ in $(seq 1 10); do xdotool mousemove_relative -- 6 -3; sleep 0.05; done
+sleep 0.3
+xdotool mouseup 1
+sleep 0.3
+xdotool key --window "$wid" s
+for _ in $(seq 1 180); do [ "$(grep -c '^at rest: ' "$out/app3d.log")" -ge 2 ] && break; sleep 0.5; done
+[ "$(grep -c '^at rest: ' "$out/app3d.log")" -ge 2 ] || { echo "e2e: no second at-rest line after a 3D drag and s"; cat "$out/app3d.log"; exit 1; }
+grep '^at rest: ' "$out/app3d.log" | tail -1
 echo "e2e: ok (screenshots in $out/)"

@@ -46,6 +46,8 @@ struct Cli {
 
 const HELP_FOOTER: &str = "In the window: drag = deform, q = single particle, s = release, l = live mode, \
 r = reset, space = pause, . = step, ctrl+z = undo, p = parameters, h = help.\n\
+In 3D (--3d, a 3D scene or voxel file): right-drag or alt+drag = orbit, wheel = zoom, f = reset view, \
+shift+drag = push along the view axis.\n\
 Scenes are JSON files (docs/scene-format.md); examples are in scenes/.\n\
 Every parameter, its unit, range and default: `softbody params`.";
 

@@ -468,3 +468,40 @@ fn w_drops_a_3d_body_onto_the_floor_of_its_room() {
         "down on the floor: {low} vs floor {floor}"
     );
 }
+
+#[test]
+fn a_voxel_file_opens_in_3d_and_saves_back_as_the_same_voxels() {
+    let dir = std::env::temp_dir().join(format!("softbody-ui3d-voxels-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("steps.txt");
+    std::fs::write(&file, "; two layers\n111\n111\n---\n100\n110\n").unwrap();
+    let mut app = SoftbodyApp::new(BodyChoice::default(), Settings::default()).unwrap();
+    app.open_path(&file);
+    assert!(app.space3().is_some(), "{:?}", app.status());
+    assert_eq!(app.particle_count(), 9);
+    // Saved as a blueprint, it reads back as the same voxels.
+    let saved = dir.join("saved.txt");
+    app.save_blueprint(&saved).unwrap();
+    let (a, b) = (
+        softbody_scene::read_any_blueprint_file(&file).unwrap(),
+        softbody_scene::read_any_blueprint_file(&saved).unwrap(),
+    );
+    assert_eq!(a, b);
+    // As a scene, too, at the same positions.
+    let spec = app.scene_spec(false).unwrap();
+    let back = softbody_scene::Scene3::from_spec(&spec, &dir).unwrap();
+    assert_eq!(
+        back.world.bodies()[0].positions(),
+        app.space3().unwrap().world.bodies()[0].positions()
+    );
+    // A bad layer names its line and keeps the body on screen.
+    std::fs::write(&file, "111\n111\n---\n1x\n").unwrap();
+    app.open_path(&file);
+    assert_eq!(app.particle_count(), 9);
+    assert!(
+        app.status().unwrap().contains("line 4"),
+        "{:?}",
+        app.status()
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

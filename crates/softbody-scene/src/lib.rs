@@ -34,8 +34,8 @@ pub use error::SceneError;
 pub use result::{BodyResult, BodyTrace, ObstacleResult, RunResult};
 pub use run::RunOptions;
 pub use scene::{
-    BUILTIN_TEXTURES, Drag, Scene, Scene3, SceneOf, Stop, TextureSource, read_blueprint_file,
-    scene_dimensions,
+    AnyBlueprint, BUILTIN_TEXTURES, Drag, Scene, Scene3, SceneOf, Stop, TextureSource,
+    read_any_blueprint_file, read_blueprint_file, scene_dimensions,
 };
 pub use spec::{
     BlueprintSpec, BodySpec, BoundsSpec, Coords, DragSpec, FalloffSpec, KeySpec, MotionSpec,

@@ -374,14 +374,45 @@ pub(crate) fn read_text(path: &Path) -> Result<String, String> {
 /// # Errors
 /// A message (without the path) for an unreadable, oversized or malformed file.
 pub fn read_blueprint_file(path: &Path) -> Result<Blueprint, String> {
-    let text = read_text(path)?;
-    Blueprint::parse(&text).map_err(|e| match e {
+    Blueprint::parse(&read_text(path)?).map_err(line_of)
+}
+
+/// A blueprint error as "line N: message".
+fn line_of(e: Error) -> String {
+    match e {
         Error::Blueprint {
             line: Some(line),
             message,
         } => format!("line {line}: {message}"),
         other => other.to_string(),
-    })
+    }
+}
+
+/// A blueprint file's contents: one grid (2D), or layers split by `---` (3D voxels).
+#[derive(Clone, Debug, PartialEq)]
+pub enum AnyBlueprint {
+    /// A 2D blueprint.
+    Flat(Blueprint),
+    /// A 3D voxel blueprint (docs/blueprint-format.md, "Voxel blueprints").
+    Voxels(softbody::body::VoxelBlueprint),
+}
+
+/// Reads a blueprint file of either kind: a file with a `---` line is a voxel blueprint, any
+/// other a 2D one. The message names the line at fault.
+///
+/// # Errors
+/// A message (without the path) for an unreadable, oversized or malformed file.
+pub fn read_any_blueprint_file(path: &Path) -> Result<AnyBlueprint, String> {
+    let text = read_text(path)?;
+    if text.lines().any(|l| l.trim() == "---") {
+        softbody::body::VoxelBlueprint::parse(&text)
+            .map(AnyBlueprint::Voxels)
+            .map_err(line_of)
+    } else {
+        Blueprint::parse(&text)
+            .map(AnyBlueprint::Flat)
+            .map_err(line_of)
+    }
 }
 
 fn build_body<D: SceneDim>(

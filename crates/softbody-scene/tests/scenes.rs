@@ -295,9 +295,9 @@ fn bad_3d_scenes_name_the_field() {
             "2 numbers where a 3D scene has 3",
         ),
         (
-            scene(r##"{"grid": ["11", "---", "111"]}"##, ""),
+            scene(r##"{"grid": ["11", "---", "1x1"]}"##, ""),
             "bodies[0].blueprint.grid[2]",
-            "same size",
+            "unexpected character",
         ),
         (
             scene(

@@ -226,10 +226,29 @@ fn voxel_blueprints_read_and_build() {
     assert_eq!(v.dims(), [3, 2, 2]);
     assert_eq!(v.particle_count(), 11);
     assert_eq!(VoxelBlueprint::parse(&v.to_text()).unwrap(), v);
-    let e = VoxelBlueprint::parse("##\n---\n###\n")
+    // Layers line up as written: shorter rows and missing rows are empty, empty layers stay,
+    // empty planes around the whole are trimmed.
+    let v = VoxelBlueprint::parse("..##\n---\n.###\n.#\n---\n....\n---\n...#\n").unwrap();
+    assert_eq!(v.dims(), [3, 2, 4]);
+    assert!(v.get(1, 0, 0) && v.get(2, 0, 0) && !v.get(0, 0, 0) && !v.get(0, 1, 0));
+    assert!(v.get(0, 0, 1) && v.get(0, 1, 1) && !v.get(1, 1, 1));
+    assert_eq!(
+        (0..3).filter(|&x| v.get(x, 0, 2) || v.get(x, 1, 2)).count(),
+        0
+    );
+    assert!(v.get(2, 0, 3) && v.particle_count() == 7);
+    // Every built-in survives its own text, spheres (layers of different extent) too.
+    for b in [
+        VoxelBlueprint::sphere(4.5).unwrap(),
+        VoxelBlueprint::revolve(&Builtin::GlassHollow.blueprint().unwrap()).unwrap(),
+        v.clone(),
+    ] {
+        assert_eq!(VoxelBlueprint::parse(&b.to_text()).unwrap(), b);
+    }
+    let e = VoxelBlueprint::parse("..\n---\n00\n")
         .unwrap_err()
         .to_string();
-    assert!(e.contains("line 3") && e.contains("same size"), "{e}");
+    assert!(e.contains("no particles"), "{e}");
     let e = VoxelBlueprint::parse("##\n---\n#x\n")
         .unwrap_err()
         .to_string();

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use glam::Vec2;
 use softbody::body::VoxelBlueprint;
 use softbody::{Blueprint, BodyBuilder, Builtin, Dim2, World};
-use softbody_scene::{BlueprintSpec, Scene, read_blueprint_file};
+use softbody_scene::{AnyBlueprint, BlueprintSpec, Scene, read_any_blueprint_file};
 
 use super::settings::Settings;
 
@@ -39,6 +39,13 @@ pub enum BodyChoice {
     },
     /// A 3D built-in body, shown in the 3D view.
     Solid(Solid),
+    /// A voxel blueprint file (layers split by `---`), shown in the 3D view.
+    Voxels {
+        /// Where it came from.
+        path: PathBuf,
+        /// Its voxels.
+        voxels: VoxelBlueprint,
+    },
 }
 
 /// The app's 3D built-in bodies: the same ones a `"dimensions": 3` scene names (see
@@ -210,6 +217,7 @@ impl BodyChoice {
             }
             BodyChoice::File { path, .. }
             | BodyChoice::Scene(path)
+            | BodyChoice::Voxels { path, .. }
             | BodyChoice::Image { path, .. } => path.file_name().map_or_else(
                 || path.display().to_string(),
                 |n| n.to_string_lossy().into_owned(),
@@ -224,7 +232,7 @@ impl BodyChoice {
             BodyChoice::File { blueprint, .. }
             | BodyChoice::Drawn { blueprint, .. }
             | BodyChoice::Image { blueprint, .. } => Some(blueprint.clone()),
-            BodyChoice::Scene(_) | BodyChoice::Solid(_) => None,
+            BodyChoice::Scene(_) | BodyChoice::Solid(_) | BodyChoice::Voxels { .. } => None,
         }
     }
 
@@ -232,7 +240,7 @@ impl BodyChoice {
     /// `"dimensions": 3` (which reads the scene file's first bytes).
     pub fn is_3d(&self) -> bool {
         match self {
-            BodyChoice::Solid(_) => true,
+            BodyChoice::Solid(_) | BodyChoice::Voxels { .. } => true,
             BodyChoice::Scene(path) => softbody_scene::scene_dimensions(path).is_ok_and(|d| d == 3),
             _ => false,
         }
@@ -259,16 +267,16 @@ impl BodyChoice {
         })
     }
 
-    /// Reads a blueprint file into a choice.
+    /// Reads a blueprint file into a choice: a voxel file (with `---` between layers) is 3D.
     ///
     /// # Errors
     /// A message naming the file and, for a malformed one, the line.
     pub fn from_file(path: &Path) -> Result<Self, String> {
-        let blueprint =
-            read_blueprint_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        Ok(BodyChoice::File {
-            path: path.to_path_buf(),
-            blueprint,
+        let read = read_any_blueprint_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let path = path.to_path_buf();
+        Ok(match read {
+            AnyBlueprint::Flat(blueprint) => BodyChoice::File { path, blueprint },
+            AnyBlueprint::Voxels(voxels) => BodyChoice::Voxels { path, voxels },
         })
     }
 
@@ -296,8 +304,11 @@ impl BodyChoice {
                 centre = *at;
                 Ok(blueprint.clone())
             }
-            BodyChoice::Solid(s) => {
-                return Err(format!("{} is a 3D body: the 3D view builds it", s.label()));
+            BodyChoice::Solid(_) | BodyChoice::Voxels { .. } => {
+                return Err(format!(
+                    "{} is a 3D body: the 3D view builds it",
+                    self.label()
+                ));
             }
             BodyChoice::Scene(path) => {
                 let scene = Scene::load(path).map_err(|e| e.to_string())?;

@@ -41,7 +41,10 @@ fn choice_json(choice: &BodyChoice) -> Value {
             json!({"kind": "builtin", "name": "rectangle", "width": width, "height": height})
         }
         BodyChoice::Builtin(b) => json!({"kind": "builtin", "name": b.name()}),
-        BodyChoice::File { path, .. } => json!({"kind": "file", "path": path}),
+        // A voxel file is read back as one: `from_file` tells them apart.
+        BodyChoice::File { path, .. } | BodyChoice::Voxels { path, .. } => {
+            json!({"kind": "file", "path": path})
+        }
         BodyChoice::Scene(path) => json!({"kind": "scene", "path": path}),
         BodyChoice::Drawn { blueprint, centre } => json!({
             "kind": "drawn",

@@ -17,13 +17,17 @@ impl SoftbodyApp {
     /// A message for a scene (which has no single blueprint) or a path that cannot be written.
     pub fn save_blueprint(&mut self, path: &Path) -> Result<(), String> {
         let result = (|| {
-            if let BodyChoice::Solid(solid) = &self.choice {
-                let voxels = solid.voxels().map_err(|e| e.to_string())?;
+            let voxels = match &self.choice {
+                BodyChoice::Solid(solid) => Some(solid.voxels().map_err(|e| e.to_string())?),
+                BodyChoice::Voxels { voxels, .. } => Some(voxels.clone()),
+                _ => None,
+            };
+            if let Some(voxels) = voxels {
                 crate::cli::check_writable(path)?;
                 let [w, h, d] = voxels.dims();
                 let text = format!(
                     "; {} ({w} × {h} × {d} voxels, {} particles; layers split by ---)\n{}",
-                    solid.label(),
+                    self.choice.label(),
                     voxels.particle_count(),
                     voxels.to_text()
                 );
@@ -66,6 +70,10 @@ impl SoftbodyApp {
         if let Some(space) = self.space3() {
             let blueprint = match &self.choice {
                 BodyChoice::Solid(solid) => solid.blueprint_spec(),
+                BodyChoice::Voxels { voxels, .. } => BlueprintSpec {
+                    grid: Some(voxels.to_text().lines().map(String::from).collect()),
+                    ..BlueprintSpec::default()
+                },
                 other => return Err(format!("{} is not a 3D body", other.label())),
             };
             let spec = SceneSpec {

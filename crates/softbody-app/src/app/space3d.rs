@@ -22,11 +22,12 @@
 //!   Release mode drags with the falloff (`q`: one particle alone), the live mode pins.
 
 use glam::{Vec2, Vec3};
+use softbody::body::VoxelBlueprint;
 use softbody::world::{Bounds, WorldSettings};
 use softbody::{BodyBuilder, BodyState, Dim3, Falloff, World};
 use softbody_render::{Camera, Canvas, Style, draw_world3d, world_bounds3d};
 
-use super::body_choice::{BodyChoice, Solid};
+use super::body_choice::BodyChoice;
 use super::hud;
 use super::settings::Settings;
 use super::state::SoftbodyApp;
@@ -82,7 +83,11 @@ impl Space3 {
                 let shown = shown.with_world(&world);
                 (world, shown)
             }
-            BodyChoice::Solid(solid) => (solid_world(solid, settings)?, settings.clone()),
+            BodyChoice::Solid(solid) => {
+                let voxels = solid.voxels().map_err(|e| e.to_string())?;
+                (voxel_world(&voxels, settings)?, settings.clone())
+            }
+            BodyChoice::Voxels { voxels, .. } => (voxel_world(voxels, settings)?, settings.clone()),
             other => return Err(format!("{} is not a 3D body", other.label())),
         };
         let (lo, hi) = world_bounds3d(&world);
@@ -174,10 +179,9 @@ impl Space3 {
     }
 }
 
-/// The world of one 3D built-in body at the origin, with the settings' parameters.
-fn solid_world(solid: &Solid, settings: &Settings) -> Result<World<Dim3>, String> {
-    let voxels = solid.voxels().map_err(|e| e.to_string())?;
-    let mut body = BodyBuilder::voxels(&voxels)
+/// The world of one voxel body at the origin, with the settings' parameters.
+fn voxel_world(voxels: &VoxelBlueprint, settings: &Settings) -> Result<World<Dim3>, String> {
+    let mut body = BodyBuilder::voxels(voxels)
         .spacing(settings.spacing)
         .origin(Vec3::ZERO)
         .build()

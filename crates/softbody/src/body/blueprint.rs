@@ -106,38 +106,9 @@ impl Blueprint {
         let mut total = 0usize;
         for (index, raw) in rows.into_iter().enumerate() {
             let line_no = index + 1;
-            let (content, had_comment) = match raw.find(';') {
-                Some(at) => (&raw[..at], true),
-                None => (raw, false),
-            };
-            let content = content.trim_end();
-            if content.is_empty() && had_comment {
+            let Some(row) = parse_row(raw, line_no)? else {
                 continue;
-            }
-            let mut row = Vec::with_capacity(content.len());
-            for (col, ch) in content.chars().enumerate() {
-                match ch {
-                    '1' | '#' => row.push(true),
-                    '0' | '.' | ' ' => row.push(false),
-                    other => {
-                        return Err(Error::Blueprint {
-                            line: Some(line_no),
-                            message: format!(
-                                "column {}: unexpected character {other:?} (use 1 or # for a particle, 0, . or space for empty, ; for a comment)",
-                                col + 1
-                            ),
-                        });
-                    }
-                }
-                if row.len() > MAX_BLUEPRINT_SIDE {
-                    return Err(Error::Blueprint {
-                        line: Some(line_no),
-                        message: format!(
-                            "row is wider than the limit of {MAX_BLUEPRINT_SIDE} cells"
-                        ),
-                    });
-                }
-            }
+            };
             width = width.max(row.len());
             total += 1;
             if total > MAX_BLUEPRINT_SIDE {
@@ -280,6 +251,46 @@ fn check_side(what: &str, size: usize) -> Result<(), Error> {
     } else {
         Ok(())
     }
+}
+
+/// One row of the text format as cells: `None` for a line that is only a comment, else the row
+/// up to any `;` comment, trailing blanks dropped. `line_no` (from 1) is named in errors.
+///
+/// # Errors
+/// [`Error::Blueprint`] for a character other than `1 # 0 .` or space, or a row over
+/// [`MAX_BLUEPRINT_SIDE`] cells.
+pub(crate) fn parse_row(raw: &str, line_no: usize) -> Result<Option<Vec<bool>>, Error> {
+    let (content, had_comment) = match raw.find(';') {
+        Some(at) => (&raw[..at], true),
+        None => (raw, false),
+    };
+    let content = content.trim_end();
+    if content.is_empty() && had_comment {
+        return Ok(None);
+    }
+    let mut row = Vec::with_capacity(content.len());
+    for (col, ch) in content.chars().enumerate() {
+        match ch {
+            '1' | '#' => row.push(true),
+            '0' | '.' | ' ' => row.push(false),
+            other => {
+                return Err(Error::Blueprint {
+                    line: Some(line_no),
+                    message: format!(
+                        "column {}: unexpected character {other:?} (use 1 or # for a particle, 0, . or space for empty, ; for a comment)",
+                        col + 1
+                    ),
+                });
+            }
+        }
+        if row.len() > MAX_BLUEPRINT_SIDE {
+            return Err(Error::Blueprint {
+                line: Some(line_no),
+                message: format!("row is wider than the limit of {MAX_BLUEPRINT_SIDE} cells"),
+            });
+        }
+    }
+    Ok(Some(row))
 }
 
 #[cfg(test)]

@@ -5,6 +5,7 @@
 //! (y up in the world) and columns to the right, so a single layer reads exactly like a 2D blueprint
 //! and is that blueprint extruded to a depth of one.
 
+use crate::body::blueprint::parse_row;
 use crate::body::{Blueprint, MAX_BLUEPRINT_SIDE, MAX_PARTICLES};
 use crate::error::Error;
 
@@ -156,47 +157,62 @@ impl VoxelBlueprint {
 
     /// Reads the text format: 2D layers separated by lines `---`.
     ///
+    /// Layers line up at their first row and first column as written: a layer with fewer rows or
+    /// shorter rows is empty past them, and an empty layer (all `0` or `.`) is allowed. Empty planes
+    /// around the whole grid are trimmed, so a body's placement depends on its cells only.
+    ///
     /// # Errors
-    /// [`Error::Blueprint`] naming the line of a bad cell, or layers of different sizes.
+    /// [`Error::Blueprint`] naming the line of a bad cell, or with no cell set anywhere;
+    /// [`Error::TooLarge`] past the limits of [`VoxelBlueprint::from_cells`].
     pub fn parse(text: &str) -> Result<Self, Error> {
-        let mut layers: Vec<(usize, Vec<&str>)> = vec![(1, Vec::new())];
+        let mut layers: Vec<Vec<Vec<bool>>> = vec![Vec::new()];
         for (i, line) in text.lines().enumerate() {
             if line.trim() == "---" {
-                layers.push((i + 2, Vec::new()));
-            } else {
-                layers.last_mut().expect("one layer at least").1.push(line);
+                if layers.len() == MAX_BLUEPRINT_SIDE {
+                    return Err(Error::Blueprint {
+                        line: Some(i + 1),
+                        message: format!("more layers than the limit of {MAX_BLUEPRINT_SIDE}"),
+                    });
+                }
+                layers.push(Vec::new());
+            } else if let Some(row) = parse_row(line, i + 1)? {
+                let layer = layers.last_mut().expect("one layer at least");
+                if layer.len() == MAX_BLUEPRINT_SIDE {
+                    return Err(Error::Blueprint {
+                        line: Some(i + 1),
+                        message: format!("more rows than the limit of {MAX_BLUEPRINT_SIDE}"),
+                    });
+                }
+                layer.push(row);
             }
         }
-        let mut parsed = Vec::with_capacity(layers.len());
-        for (first_line, rows) in &layers {
-            let bp = Blueprint::parse_lines(rows.iter().copied()).map_err(|e| match e {
-                Error::Blueprint {
-                    line: Some(l),
-                    message,
-                } => Error::Blueprint {
-                    line: Some(first_line + l - 1),
-                    message,
-                },
-                other => other,
-            })?;
-            parsed.push((first_line, bp));
+        // The box of set cells over every layer.
+        let (mut lo, mut hi) = ([usize::MAX; 3], [0usize; 3]);
+        for (z, layer) in layers.iter().enumerate() {
+            for (y, row) in layer.iter().enumerate() {
+                for (x, _) in row.iter().enumerate().filter(|(_, c)| **c) {
+                    for (k, v) in [x, y, z].into_iter().enumerate() {
+                        lo[k] = lo[k].min(v);
+                        hi[k] = hi[k].max(v);
+                    }
+                }
+            }
         }
-        let (w, h) = (parsed[0].1.width(), parsed[0].1.height());
-        if let Some((line, bp)) = parsed
-            .iter()
-            .find(|(_, b)| (b.width(), b.height()) != (w, h))
-        {
+        if lo[0] == usize::MAX {
             return Err(Error::Blueprint {
-                line: Some(**line),
-                message: format!(
-                    "this layer is {} × {}, the first is {w} × {h}: every layer has the same size",
-                    bp.width(),
-                    bp.height()
-                ),
+                line: None,
+                message: "no particles: the blueprint has no 1 or # cell".into(),
             });
         }
-        let d = parsed.len();
-        Self::from_fn(w, h, d, |x, y, z| parsed[z].1.get(y, x))
+        let [w, h, d] = [0, 1, 2].map(|k| hi[k] - lo[k] + 1);
+        let cell = |x: usize, y: usize, z: usize| {
+            layers[z + lo[2]]
+                .get(y + lo[1])
+                .and_then(|row| row.get(x + lo[0]))
+                .copied()
+                .unwrap_or(false)
+        };
+        Self::from_fn(w, h, d, cell)
     }
 
     /// Cells along x, y (rows) and z (layers).
