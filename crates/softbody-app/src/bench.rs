@@ -680,7 +680,9 @@ fn measure_render(n: usize, repeats: usize) -> Result<RenderMeasurement, String>
 
 /// The thesis's table: particles → steps per second (release, all threads) and frames per second.
 fn print_summary(report: &Report) {
-    if report.measurements.is_empty() {
+    // The thesis's table is of its 2D modes; a run of 3D rows alone has nothing to put in it.
+    let flat = |m: &&Measurement| m.mode == "release" || m.mode == "continuous";
+    if !report.measurements.iter().any(|m| flat(&m)) && report.render.is_empty() {
         return;
     }
     let max_threads = report

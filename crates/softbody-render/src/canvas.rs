@@ -198,9 +198,24 @@ impl Canvas {
         let max = a.max(b) + Vec2::splat(width + 1.0);
         let half = width * 0.5;
         let dir = if len > 0.0 { (b - a) / len } else { Vec2::X };
+        let (x_lo, x_hi) = (
+            (min.x.floor() as i64).max(0),
+            (max.x.ceil() as i64).min(i64::from(self.width)),
+        );
+        // Per row, only the pixels within `reach` of the line's axis can be covered: the rest of
+        // the bounding box (most of it, for a long diagonal line) is skipped.
+        let reach = half + 1.0;
+        let (nx, ny) = (-dir.y, dir.x);
         for y in (min.y.floor() as i64).max(0)..(max.y.ceil() as i64).min(i64::from(self.height)) {
-            for x in (min.x.floor() as i64).max(0)..(max.x.ceil() as i64).min(i64::from(self.width))
-            {
+            let (mut x0, mut x1) = (x_lo, x_hi);
+            if nx.abs() > 1e-3 {
+                let c = ny * (y as f32 + 0.5 - a.y);
+                let u = (-reach - c) / nx + a.x - 0.5;
+                let v = (reach - c) / nx + a.x - 0.5;
+                x0 = x0.max(u.min(v).floor() as i64);
+                x1 = x1.min(u.max(v).ceil() as i64 + 1);
+            }
+            for x in x0..x1 {
                 let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) - a;
                 let t = p.dot(dir).clamp(0.0, len);
                 let d = (p - dir * t).length();
@@ -248,6 +263,43 @@ impl Canvas {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_line_covers_exactly_the_pixels_its_whole_bounding_box_would() {
+        // The reference: every pixel of the bounding box, by its distance to the segment.
+        fn reference(c: &mut Canvas, a: Vec2, b: Vec2, width: f32, color: Rgba) {
+            let len = (b - a).length();
+            let dir = if len > 0.0 { (b - a) / len } else { Vec2::X };
+            let (min, max) = (
+                a.min(b) - Vec2::splat(width + 1.0),
+                a.max(b) + Vec2::splat(width + 1.0),
+            );
+            for y in (min.y.floor() as i64).max(0)..(max.y.ceil() as i64).min(i64::from(c.height()))
+            {
+                for x in
+                    (min.x.floor() as i64).max(0)..(max.x.ceil() as i64).min(i64::from(c.width()))
+                {
+                    let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) - a;
+                    let d = (p - dir * p.dot(dir).clamp(0.0, len)).length();
+                    c.blend(x, y, color, (width * 0.5 + 0.5 - d).clamp(0.0, 1.0));
+                }
+            }
+        }
+        let color = Rgba::rgb(200, 90, 30);
+        for (a, b, width) in [
+            (Vec2::new(3.0, 4.0), Vec2::new(90.0, 61.5), 1.0),
+            (Vec2::new(10.2, 80.0), Vec2::new(12.7, 2.0), 2.0),
+            (Vec2::new(-20.0, 30.0), Vec2::new(120.0, 31.0), 1.5),
+            (Vec2::new(50.0, 50.0), Vec2::new(50.0, 50.0), 3.0),
+            (Vec2::new(95.0, -10.0), Vec2::new(5.0, 110.0), 1.0),
+        ] {
+            let mut fast = Canvas::new(100, 100).unwrap();
+            let mut slow = fast.clone();
+            fast.line(a, b, width, color);
+            reference(&mut slow, a, b, width, color);
+            assert_eq!(fast, slow, "{a} → {b}, width {width}");
+        }
+    }
 
     #[test]
     fn sizes_are_checked() {

@@ -63,17 +63,22 @@ pub fn draw_world3d(
             Shape::Convex { .. } => {}
         }
     }
-    // Every particle of every body, far ones first.
-    let mut splats: Vec<(f32, Vec2, f32, usize, usize)> = Vec::new();
+    // Every particle of every body, far ones first. The sort key is the depth's bits inverted
+    // (positive floats order as their bits do), then the particle's place in the world, so the
+    // order is total and the picture the same whatever the sort.
+    let mut splats: Vec<(u64, Vec2, f32, u32, u32)> = Vec::new();
+    let mut index = 0u64;
     for (bi, body) in world.bodies().iter().enumerate() {
         let diameter = body.spacing() * 0.9;
         for (i, &p) in body.positions().iter().enumerate() {
             if let Some(pr) = camera.project(p, w, h) {
-                splats.push((pr.depth, pr.pixel, diameter * pr.scale, bi, i));
+                let key = (u64::from(!pr.depth.to_bits()) << 32) | (index & 0xffff_ffff);
+                splats.push((key, pr.pixel, diameter * pr.scale, bi as u32, i as u32));
             }
+            index += 1;
         }
     }
-    splats.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.3.cmp(&b.3)).then(a.4.cmp(&b.4)));
+    splats.sort_unstable_by_key(|s| s.0);
     let fast = splats.len() > style.fast_points_above;
     let mut sprites: Vec<Option<Sprite>> = Vec::new();
     for &(_, pixel, size, bi, i) in &splats {
@@ -96,7 +101,7 @@ pub fn draw_world3d(
         } else {
             sphere(canvas, pixel, size, style.particle);
         }
-        if highlight == Some((bi, i)) {
+        if highlight == Some((bi as usize, i as usize)) {
             canvas.disc(pixel, size * 1.8, style.highlight.with_alpha(90));
             canvas.disc(pixel, size * 1.1, style.highlight);
         }
