@@ -383,10 +383,34 @@ fn the_last_session_is_kept_for_the_next_start() {
     );
     assert!((b.settings.stiffness - 0.37).abs() < 1e-6 && b.settings.gravity_on);
     assert!((b.world.bodies()[0].stiffness() - 0.37).abs() < 1e-6);
+    // A body that cannot be had again leaves the settings restored, the default body shown and
+    // the reason on screen.
+    std::fs::write(
+        &path,
+        "{\"version\": 1, \"body\": {\"kind\": \"teapot\"}, \"settings\": {\"stiffness\": 0.25}}",
+    )
+    .unwrap();
+    let c = SoftbodyApp::restore(&path).unwrap();
+    assert_eq!(c.choice, BodyChoice::default());
+    assert!((c.settings.stiffness - 0.25).abs() < 1e-6);
+    let said = c.status().unwrap();
+    assert!(
+        said.contains("state.json") && said.contains("teapot"),
+        "{said}"
+    );
+    // A blueprint file gone since (one dropped on the web page lived in memory) comes back from
+    // the cells the state file kept.
+    let file = dir.join("gone.txt");
+    std::fs::write(&file, "###\n#.#\n").unwrap();
+    let mut d = app();
+    d.open_path(&file);
+    assert_eq!(d.world.bodies()[0].len(), 5);
+    d.save_state(&path).unwrap();
+    std::fs::remove_file(&file).unwrap();
+    let e = SoftbodyApp::restore(&path).unwrap();
+    assert_eq!(e.choice, d.choice);
+    assert_eq!(e.world.bodies()[0].len(), 5);
     // A broken state file is an error naming it; the file stays.
-    std::fs::write(&path, "{\"version\": 1, \"body\": {\"kind\": \"teapot\"}}").unwrap();
-    let e = SoftbodyApp::restore(&path).err().unwrap();
-    assert!(e.contains("state.json") && e.contains("teapot"), "{e}");
     std::fs::write(&path, "{\"version\": 1, \"body\": {\"kind\": \"builtin\", \"name\": \"human\"}, \"settings\": {\"stiffness\": 7}}").unwrap();
     let e = SoftbodyApp::restore(&path).err().unwrap();
     assert!(e.contains("settings.stiffness"), "{e}");

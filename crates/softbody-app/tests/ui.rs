@@ -639,3 +639,29 @@ fn d_then_a_drawn_loop_and_enter_make_a_body_and_v_cycles_the_look() {
         assert_eq!(h.state().settings.look.name(), look);
     }
 }
+
+#[test]
+fn a_release_in_the_same_frame_as_the_last_move_still_takes_the_particle_there() {
+    let mut h = harness(default_app());
+    let corner = 29;
+    let from = screen_of(&h, corner);
+    h.hover_at(from);
+    h.step();
+    h.drag_at(from);
+    h.step();
+    h.hover_at(from + egui::vec2(10.0, 0.0));
+    h.step();
+    // One frame: the pointer jumps and the button comes up.
+    let to = from + egui::vec2(60.0, 45.0);
+    h.input_mut().events.push(egui::Event::PointerMoved(to));
+    h.input_mut().events.push(egui::Event::PointerButton {
+        pos: to,
+        button: egui::PointerButton::Primary,
+        pressed: false,
+        modifiers: egui::Modifiers::NONE,
+    });
+    h.step();
+    let shown = screen_of(&h, corner);
+    assert!((shown - to).length() < 1.0, "{shown:?} vs {to:?}");
+    assert!(h.state().grabbed().is_none());
+}

@@ -21,6 +21,7 @@
 mod atomic;
 mod dims;
 mod error;
+pub mod files;
 mod physics;
 pub use physics::{coords, obstacle_spec, put_world};
 mod result;
@@ -35,7 +36,7 @@ pub use result::{BodyResult, BodyTrace, ObstacleResult, RunResult};
 pub use run::RunOptions;
 pub use scene::{
     AnyBlueprint, BUILTIN_TEXTURES, Drag, Scene, Scene3, SceneOf, Stop, TextureSource,
-    read_any_blueprint_file, read_blueprint_file, scene_dimensions,
+    parse_any_blueprint, read_any_blueprint_file, read_blueprint_file, scene_dimensions,
 };
 pub use spec::{
     BlueprintSpec, BodySpec, BoundsSpec, Coords, DragSpec, FalloffSpec, KeySpec, MotionSpec,

@@ -72,7 +72,7 @@ pub type Scene3 = SceneOf<Dim3>;
 /// A [`SceneError`] for a file that cannot be read or is not JSON.
 pub fn scene_dimensions(path: &Path) -> Result<u64, SceneError> {
     let shown = path.display().to_string();
-    let text = std::fs::read_to_string(path)
+    let text = crate::files::read_file_to_string(path)
         .map_err(|e| SceneError::at("", format!("cannot read: {e}")).in_file(Some(&shown)))?;
     let v: serde_json::Value = serde_json::from_str(&text)
         .map_err(|e| SceneError::at("", e.to_string()).in_file(Some(&shown)))?;
@@ -98,7 +98,7 @@ fn texture_source(name: &str, base: &Path, at: &str) -> Result<TextureSource, Sc
         return Ok(TextureSource::Builtin(name.to_string()));
     }
     let path = base.join(name);
-    if !path.is_file() {
+    if !crate::files::is_file(&path) {
         return Err(SceneError::at(
             at,
             format!(
@@ -131,19 +131,16 @@ impl<D: SceneDim> SceneOf<D> {
     /// A [`SceneError`] naming the file and the field or line at fault.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
         let shown = path.display().to_string();
-        let meta = std::fs::metadata(path)
+        let len = crate::files::file_len(path)
             .map_err(|e| SceneError::at("", format!("cannot read: {e}")).in_file(Some(&shown)))?;
-        if meta.len() > MAX_SCENE_BYTES {
+        if len > MAX_SCENE_BYTES {
             return Err(SceneError::at(
                 "",
-                format!(
-                    "the file is {} bytes, over the limit of {MAX_SCENE_BYTES}",
-                    meta.len()
-                ),
+                format!("the file is {len} bytes, over the limit of {MAX_SCENE_BYTES}"),
             )
             .in_file(Some(&shown)));
         }
-        let text = std::fs::read_to_string(path)
+        let text = crate::files::read_file_to_string(path)
             .map_err(|e| SceneError::at("", format!("cannot read: {e}")).in_file(Some(&shown)))?;
         Self::from_json(&text, Some(path))
     }
@@ -358,15 +355,14 @@ pub(crate) fn to_points<D: Dim>(
 /// # Errors
 /// A message (without the path) for an unreadable or oversized file.
 pub(crate) fn read_text(path: &Path) -> Result<String, String> {
-    let meta = std::fs::metadata(path).map_err(|e| format!("cannot read: {e}"))?;
-    if meta.len() > softbody::body::MAX_BLUEPRINT_BYTES as u64 {
+    let len = crate::files::file_len(path).map_err(|e| format!("cannot read: {e}"))?;
+    if len > softbody::body::MAX_BLUEPRINT_BYTES as u64 {
         return Err(format!(
-            "the file is {} bytes, over the limit of {}",
-            meta.len(),
+            "the file is {len} bytes, over the limit of {}",
             softbody::body::MAX_BLUEPRINT_BYTES
         ));
     }
-    std::fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"))
+    crate::files::read_file_to_string(path).map_err(|e| format!("cannot read: {e}"))
 }
 
 /// Reads a blueprint file: the message names the line at fault.
@@ -403,13 +399,20 @@ pub enum AnyBlueprint {
 /// # Errors
 /// A message (without the path) for an unreadable, oversized or malformed file.
 pub fn read_any_blueprint_file(path: &Path) -> Result<AnyBlueprint, String> {
-    let text = read_text(path)?;
+    parse_any_blueprint(&read_text(path)?)
+}
+
+/// Reads blueprint text of either kind (see [`read_any_blueprint_file`]).
+///
+/// # Errors
+/// A message naming the line at fault.
+pub fn parse_any_blueprint(text: &str) -> Result<AnyBlueprint, String> {
     if text.lines().any(|l| l.trim() == "---") {
-        softbody::body::VoxelBlueprint::parse(&text)
+        softbody::body::VoxelBlueprint::parse(text)
             .map(AnyBlueprint::Voxels)
             .map_err(line_of)
     } else {
-        Blueprint::parse(&text)
+        Blueprint::parse(text)
             .map(AnyBlueprint::Flat)
             .map_err(line_of)
     }

@@ -1,6 +1,6 @@
 //! Stage timers of a step.
 
-use std::time::Instant;
+use std::sync::OnceLock;
 
 /// The named stages of a step, in the order they run.
 ///
@@ -131,24 +131,61 @@ impl StepStats {
     }
 }
 
+/// The clock the stage timers read, when the host set one ([`set_time_source`]).
+static TIME_SOURCE: OnceLock<fn() -> f64> = OnceLock::new();
+
+/// Sets the clock the stage timers of [`StepStats`] read: a function giving seconds from any fixed
+/// origin, never decreasing. Returns `false` (and changes nothing) when one was already set.
+///
+/// Native builds need none: they use `std::time::Instant`. On `wasm32-unknown-unknown` there is
+/// no standard clock (`Instant::now` panics there), so the stage times read 0 until the host
+/// gives one — a web page passes `performance.now() / 1000`. The core itself stays free of any
+/// web dependency.
+pub fn set_time_source(now: fn() -> f64) -> bool {
+    TIME_SOURCE.set(now).is_ok()
+}
+
+/// Seconds from a fixed origin: the host's clock when set, else the platform's (0 where there is
+/// none).
+pub(crate) fn now() -> f64 {
+    match TIME_SOURCE.get() {
+        Some(source) => source(),
+        None => platform_now(),
+    }
+}
+
+#[cfg(not(all(target_arch = "wasm32", target_os = "unknown")))]
+fn platform_now() -> f64 {
+    static ORIGIN: OnceLock<std::time::Instant> = OnceLock::new();
+    ORIGIN
+        .get_or_init(std::time::Instant::now)
+        .elapsed()
+        .as_secs_f64()
+}
+
+#[cfg(all(target_arch = "wasm32", target_os = "unknown"))]
+fn platform_now() -> f64 {
+    0.0
+}
+
 /// Times the stages of one step.
 pub(crate) struct StageTimer {
     last: [f64; Stage::COUNT],
-    mark: Instant,
+    mark: f64,
 }
 
 impl StageTimer {
     pub(crate) fn start() -> Self {
         Self {
             last: [0.0; Stage::COUNT],
-            mark: Instant::now(),
+            mark: now(),
         }
     }
 
     /// Ends `stage`: the time since the last mark is charged to it.
     pub(crate) fn end(&mut self, stage: Stage) {
-        let now = Instant::now();
-        self.last[stage as usize] += (now - self.mark).as_secs_f64();
+        let now = now();
+        self.last[stage as usize] += (now - self.mark).max(0.0);
         self.mark = now;
     }
 

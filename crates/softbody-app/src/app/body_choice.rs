@@ -252,8 +252,7 @@ impl BodyChoice {
     /// A message naming the file: unreadable, not PNG or JPEG, truncated, too large, or with no
     /// cell above the threshold.
     pub fn from_image(path: &Path, columns: usize, threshold: f32) -> Result<Self, String> {
-        let image =
-            softbody_render::load_image(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let image = read_image(path).map_err(|e| format!("{}: {e}", path.display()))?;
         let blueprint = softbody_render::blueprint_from_image(
             &image,
             columns,
@@ -335,9 +334,26 @@ impl BodyChoice {
     }
 }
 
-/// The example scenes shipped in `scenes/`, found beside or above the current folder (or the
-/// program), sorted by name.
+/// Reads a PNG or JPEG through [`softbody_scene::files`] (a file on disk, or one the web page put
+/// in memory).
+///
+/// # Errors
+/// As [`softbody_render::decode_image`], or the file cannot be read.
+pub fn read_image(path: &Path) -> Result<softbody_render::Image, String> {
+    let bytes = softbody_scene::files::read_file(path).map_err(|e| format!("cannot read: {e}"))?;
+    softbody_render::decode_image(&bytes)
+}
+
+/// The example scenes: those in memory under `scenes/` (the web page's), else the ones shipped in
+/// `scenes/` beside or above the current folder (or the program), sorted by name.
 pub fn example_scenes() -> Vec<PathBuf> {
+    let in_memory: Vec<PathBuf> = softbody_scene::files::memory_files_in(Path::new("scenes"))
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    if !in_memory.is_empty() {
+        return in_memory;
+    }
     let mut roots: Vec<PathBuf> = Vec::new();
     if let Ok(cwd) = std::env::current_dir() {
         roots.extend(cwd.ancestors().take(5).map(Path::to_path_buf));

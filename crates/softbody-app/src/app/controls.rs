@@ -512,6 +512,16 @@ fn body_picker(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
             app.choose(BodyChoice::Scene(path));
         }
     }
+    if app.file_picker {
+        if ui
+            .button("Open a file…")
+            .on_hover_text("A blueprint (.txt), a scene (.json) or an image (PNG, JPEG); or drop one onto the page.")
+            .clicked()
+        {
+            app.file_request = true;
+        }
+        return;
+    }
     ui.horizontal(|ui| {
         ui.add(
             egui::TextEdit::singleline(&mut app.file_field)

@@ -41,10 +41,18 @@ fn choice_json(choice: &BodyChoice) -> Value {
             json!({"kind": "builtin", "name": "rectangle", "width": width, "height": height})
         }
         BodyChoice::Builtin(b) => json!({"kind": "builtin", "name": b.name()}),
-        // A voxel file is read back as one: `from_file` tells them apart.
-        BodyChoice::File { path, .. } | BodyChoice::Voxels { path, .. } => {
-            json!({"kind": "file", "path": path})
-        }
+        // A voxel file is read back as one: `from_file` tells them apart. The cells are kept too,
+        // for a file that is gone by the next start (one dropped on the web page lives in memory).
+        BodyChoice::File { path, blueprint } => json!({
+            "kind": "file",
+            "path": path,
+            "grid": blueprint.to_text().lines().collect::<Vec<_>>(),
+        }),
+        BodyChoice::Voxels { path, voxels } => json!({
+            "kind": "file",
+            "path": path,
+            "grid": voxels.to_text().lines().collect::<Vec<_>>(),
+        }),
         BodyChoice::Scene(path) => json!({"kind": "scene", "path": path}),
         BodyChoice::Drawn { blueprint, centre } => json!({
             "kind": "drawn",
@@ -121,7 +129,33 @@ fn choice_from(v: &Value, settings: &Settings) -> Result<BodyChoice, String> {
             .map(BodyChoice::Solid)
             .map_err(|e| format!("body.name: {e}"))
         }
-        "file" => BodyChoice::from_file(&path("path")?),
+        "file" => {
+            let path = path("path")?;
+            match (
+                BodyChoice::from_file(&path),
+                v.get("grid").and_then(Value::as_array),
+            ) {
+                (Ok(choice), _) => Ok(choice),
+                // The file is gone: its cells as they were kept.
+                (Err(e), Some(rows)) => {
+                    let text: Vec<&str> = rows
+                        .iter()
+                        .map(|r| r.as_str().unwrap_or_default())
+                        .collect();
+                    let text = text.join("\n");
+                    match softbody_scene::parse_any_blueprint(&text) {
+                        Ok(softbody_scene::AnyBlueprint::Flat(blueprint)) => {
+                            Ok(BodyChoice::File { path, blueprint })
+                        }
+                        Ok(softbody_scene::AnyBlueprint::Voxels(voxels)) => {
+                            Ok(BodyChoice::Voxels { path, voxels })
+                        }
+                        Err(g) => Err(format!("{e}; body.grid: {g}")),
+                    }
+                }
+                (Err(e), None) => Err(e),
+            }
+        }
         "scene" => Ok(BodyChoice::Scene(path("path")?)),
         "image" => BodyChoice::from_image(
             &path("path")?,
@@ -314,8 +348,8 @@ impl SoftbodyApp {
     /// A message naming the file and the field at fault.
     pub fn restore(path: &Path) -> Result<Self, String> {
         let shown = path.display();
-        let text =
-            std::fs::read_to_string(path).map_err(|e| format!("{shown}: cannot read: {e}"))?;
+        let text = softbody_scene::files::read_file_to_string(path)
+            .map_err(|e| format!("{shown}: cannot read: {e}"))?;
         if text.len() > 64 << 20 {
             return Err(format!("{shown}: too large for a state file"));
         }
@@ -331,9 +365,17 @@ impl SoftbodyApp {
             v.get("body").ok_or(format!("{shown}: body is missing"))?,
             &settings,
         )
-        .map_err(|e| format!("{shown}: {e}"))?;
+        .map_err(|e| format!("{shown}: {e}"));
+        // A body that cannot be had again (a file gone since) still leaves the settings restored.
+        let (choice, lost) = match choice {
+            Ok(c) => (c, None),
+            Err(e) => (BodyChoice::default(), Some(e)),
+        };
         let mut app = Self::new(choice, settings).map_err(|e| format!("{shown}: {e}"))?;
         app.apply_settings();
+        if let Some(e) = lost {
+            app.complain(format!("the last body could not be restored: {e}"));
+        }
         Ok(app)
     }
 }

@@ -23,7 +23,6 @@ impl SoftbodyApp {
                 _ => None,
             };
             if let Some(voxels) = voxels {
-                crate::cli::check_writable(path)?;
                 let [w, h, d] = voxels.dims();
                 let text = format!(
                     "; {} ({w} × {h} × {d} voxels, {} particles; layers split by ---)\n{}",
@@ -31,12 +30,11 @@ impl SoftbodyApp {
                     voxels.particle_count(),
                     voxels.to_text()
                 );
-                return write_atomic(path, text.as_bytes());
+                return self.deliver(path, text.as_bytes());
             }
             let bp = self.choice.blueprint().ok_or(
                 "a scene's bodies have no single blueprint: save the scene instead (.json)",
             )?;
-            crate::cli::check_writable(path)?;
             let text = format!(
                 "; {} ({} × {}, {} particles)\n{}",
                 self.choice.label(),
@@ -45,7 +43,7 @@ impl SoftbodyApp {
                 bp.particle_count(),
                 bp.to_text()
             );
-            write_atomic(path, text.as_bytes())
+            self.deliver(path, text.as_bytes())
         })();
         self.report_save(path, result)
     }
@@ -58,7 +56,7 @@ impl SoftbodyApp {
     pub fn scene_spec(&self, deformed: bool) -> Result<SceneSpec, String> {
         let mode = self.settings.mode();
         if let BodyChoice::Scene(path) = &self.choice {
-            let text = std::fs::read_to_string(path)
+            let text = softbody_scene::files::read_file_to_string(path)
                 .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
             let mut spec = serde_json::from_str::<SceneSpec>(&text)
                 .map_err(|e| format!("{}: {e}", path.display()))?;
@@ -123,12 +121,40 @@ impl SoftbodyApp {
     /// A message when the scene cannot be made or the path cannot be written.
     pub fn save_scene(&mut self, path: &Path, deformed: bool) -> Result<(), String> {
         let result = (|| {
-            crate::cli::check_writable(path)?;
             let spec = self.scene_spec(deformed)?;
             let json = serde_json::to_string_pretty(&spec).map_err(|e| e.to_string())? + "\n";
-            write_atomic(path, json.as_bytes())
+            self.deliver(path, json.as_bytes())
         })();
         self.report_save(path, result)
+    }
+
+    /// Saves become downloads (the web page, which has no file system to write to): each save is
+    /// queued for [`SoftbodyApp::take_downloads`] under its file name instead of being written.
+    pub fn save_as_downloads(&mut self) {
+        self.downloads.get_or_insert_with(Vec::new);
+    }
+
+    /// The saves queued since the last call, as (file name, bytes), when saves are downloads.
+    pub fn take_downloads(&mut self) -> Vec<(String, Vec<u8>)> {
+        self.downloads
+            .as_mut()
+            .map(std::mem::take)
+            .unwrap_or_default()
+    }
+
+    /// Where a save's bytes go: atomically to `path` on disk, or queued as a download named after
+    /// it (see [`SoftbodyApp::save_as_downloads`]).
+    fn deliver(&mut self, path: &Path, bytes: &[u8]) -> Result<(), String> {
+        if let Some(queue) = &mut self.downloads {
+            let name = path.file_name().map_or_else(
+                || "softbody.txt".into(),
+                |n| n.to_string_lossy().into_owned(),
+            );
+            queue.push((name, bytes.to_vec()));
+            return Ok(());
+        }
+        crate::cli::check_writable(path)?;
+        write_atomic(path, bytes)
     }
 
     fn report_save(&mut self, path: &Path, result: Result<(), String>) -> Result<(), String> {

@@ -390,6 +390,13 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         }
     }
     if response.drag_stopped() {
+        // The pointer may have moved in the frame it was released in: follow it first.
+        if app.grabbed3().is_some()
+            && !shift
+            && let Some(p) = ui.input(|i| i.pointer.latest_pos())
+        {
+            app.drag3_to(to_pixel(p), None);
+        }
         app.let_go();
     }
 

@@ -108,7 +108,7 @@ pub struct SoftbodyApp {
     /// Rest-shape outlines of the bodies, computed when the overlay is first shown.
     pub(super) outlines: Option<Vec<Vec<(u32, u32)>>>,
     pub(super) frames: FrameStats,
-    pub(super) last_frame: Option<std::time::Instant>,
+    pub(super) last_frame: Option<web_time::Instant>,
     pub(super) file_field: String,
     pub(super) rect_size: (usize, usize),
     /// `--measure-frames`: stop after this many seconds and print the frame statistics.
@@ -144,6 +144,12 @@ pub struct SoftbodyApp {
     pub save_deformed: bool,
     /// The image worn as a texture, when the texture choice is an image.
     pub(super) texture_image: Option<std::path::PathBuf>,
+    /// Saves queued as downloads, when saves are downloads (the web page).
+    pub(super) downloads: Option<Vec<(String, Vec<u8>)>>,
+    /// Files are opened with the host's file picker (the web page) rather than a typed path.
+    pub(super) file_picker: bool,
+    /// The panel's Open button was pressed while `file_picker` is on.
+    pub(super) file_request: bool,
 }
 
 /// The default world point bodies are built around: the middle of a 512 × 512 window at zoom 1.
@@ -237,6 +243,9 @@ impl SoftbodyApp {
             save_field: "saved.json".into(),
             save_deformed: true,
             texture_image: None,
+            downloads: None,
+            file_picker: false,
+            file_request: false,
         })
         .map(|mut app: Self| {
             app.scenes_3d = app
@@ -308,7 +317,8 @@ impl SoftbodyApp {
         }
     }
 
-    pub(super) fn say(&mut self, text: impl Into<String>) {
+    /// Shows `text` on the status line.
+    pub fn say(&mut self, text: impl Into<String>) {
         self.status = Some(Status {
             text: text.into(),
             error: false,
@@ -390,6 +400,29 @@ impl SoftbodyApp {
             }
             Err(e) => self.complain(e),
         }
+    }
+
+    /// Files are picked with the host's file picker (the web page): the panel's Open button asks
+    /// for one ([`SoftbodyApp::take_file_request`]) instead of reading a typed path.
+    pub fn use_file_picker(&mut self) {
+        self.file_picker = true;
+    }
+
+    /// Whether the Open button was pressed since the last call (with [`SoftbodyApp::use_file_picker`]).
+    pub fn take_file_request(&mut self) -> bool {
+        std::mem::take(&mut self.file_request)
+    }
+
+    /// Opens a file given by its name and bytes (dropped on the web page, or picked there): it is
+    /// laid in memory as `dropped/NAME` ([`softbody_scene::files`]) and opened as
+    /// [`SoftbodyApp::open_path`] opens a file.
+    pub fn open_bytes(&mut self, name: &str, bytes: &[u8]) {
+        let name = std::path::Path::new(name)
+            .file_name()
+            .map_or_else(|| "file".into(), |n| n.to_string_lossy().into_owned());
+        let path = std::path::Path::new("dropped").join(name);
+        softbody_scene::files::add_memory_file(path.clone(), bytes.to_vec());
+        self.open_path(&path);
     }
 
     /// Opens a blueprint file (`.txt`) or a scene (`.json`); errors name the file and line and keep

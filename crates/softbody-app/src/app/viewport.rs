@@ -105,6 +105,13 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
             app.drag_to(world_at(p));
         }
         if response.drag_stopped() {
+            // The pointer may have moved in the frame it was released in (fast drags, a browser
+            // that batches events): the particle goes there before it is let go.
+            if app.grab.is_some()
+                && let Some(p) = ui.input(|i| i.pointer.latest_pos())
+            {
+                app.drag_to(world_at(p));
+            }
             app.let_go();
         }
     }

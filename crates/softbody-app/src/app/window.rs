@@ -110,21 +110,17 @@ impl SoftbodyApp {
     /// HUD), the help overlay.
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
-        let now = std::time::Instant::now();
+        let now = web_time::Instant::now();
         if let Some(last) = self.last_frame {
             self.frames.push((now - last).as_secs_f64());
         }
         self.last_frame = Some(now);
         self.keys(&ctx);
-        let dropped: Vec<PathBuf> = ctx.input(|i| {
-            i.raw
-                .dropped_files
-                .iter()
-                .map(|f| f.path().to_path_buf())
-                .collect()
-        });
-        if let Some(path) = dropped.first() {
-            self.open_path(path);
+        // A dropped file, on the desktop. In the browser a dropped file is read asynchronously:
+        // the page reads it and calls `open_bytes`.
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(file) = ctx.input(|i| i.raw.dropped_files.first().cloned()) {
+            self.open_path(file.path());
         }
         if self.show_panel {
             egui::Panel::left("softbody-controls")
@@ -250,8 +246,10 @@ impl SoftbodyApp {
     }
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 struct EframeApp(SoftbodyApp);
 
+#[cfg(not(target_arch = "wasm32"))]
 impl eframe::App for EframeApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         self.0.ui(ui);
@@ -266,6 +264,7 @@ impl eframe::App for EframeApp {
 }
 
 /// The message for a machine with no display.
+#[cfg_attr(target_arch = "wasm32", allow(dead_code))]
 pub const NO_DISPLAY: &str = "the window needs a display, and none was found (DISPLAY and WAYLAND_DISPLAY are unset).\n\
 The headless commands work without one:\n\
   softbody simulate SCENE.json    run a scene, write the result as JSON\n\
@@ -274,11 +273,21 @@ The headless commands work without one:\n\
   softbody params                 every parameter\n\
 See softbody --help.";
 
+/// In the browser there is no window to open: the page starts the app (`crates/softbody-web`).
+///
+/// # Errors
+/// Always, saying so.
+#[cfg(target_arch = "wasm32")]
+pub fn run_window(_options: &WindowOptions) -> Result<(), String> {
+    Err("in the browser the web page starts the app".into())
+}
+
 /// Opens the window and runs until it is closed.
 ///
 /// # Errors
 /// A message when the body cannot be built, when there is no display (naming the headless
 /// subcommands), or when the window cannot be created.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn run_window(options: &WindowOptions) -> Result<(), String> {
     if cfg!(target_os = "linux")
         && std::env::var_os("DISPLAY").is_none()

@@ -27,8 +27,6 @@
 //! each body's arithmetic is its own, and the pair list of the collision stage is built in a fixed
 //! order, so results are bit-identical for any thread count.
 
-use std::time::Instant;
-
 use crate::body::{Body, Clamp};
 use crate::clock::FixedClock;
 use crate::dim::Dim;
@@ -304,7 +302,7 @@ impl<D: Dim> World<D> {
             b.begin_physical(h, settings.gravity, travel);
         });
 
-        let start = Instant::now();
+        let start = crate::stats::now();
         if bounds.is_some() || !steps.is_empty() {
             for_bodies(&mut self.bodies, parallel, |b| {
                 let r = b.collision_radius();
@@ -321,7 +319,7 @@ impl<D: Dim> World<D> {
         if settings.particle_collisions {
             collide_particles(&mut self.bodies, &mut self.contacts, &settings);
         }
-        let took = start.elapsed().as_secs_f64();
+        let took = (crate::stats::now() - start).max(0.0);
         self.collide_time.0 += took;
         self.collide_time.1 += took;
 
@@ -338,9 +336,9 @@ impl<D: Dim> World<D> {
         if settings.particle_collisions && self.contacts.pair_count() > 0 {
             // The goals' pull may push contacts back together: one more projection pass on the
             // same pairs, so that bodies pressed together do not end a step overlapping.
-            let start = Instant::now();
+            let start = crate::stats::now();
             reproject_particles(&mut self.bodies, &mut self.contacts, &settings);
-            let took = start.elapsed().as_secs_f64();
+            let took = (crate::stats::now() - start).max(0.0);
             self.collide_time.0 += took;
             self.collide_time.1 += took;
         }

@@ -1,0 +1,148 @@
+// The page in a real browser: headless Chromium (Debian's) driven by playwright-core.
+//
+//   node e2e.mjs DIST OUT [N,N,...]
+//
+// Serves DIST on localhost, loads the page, waits for the canvas and the app, drags the body's
+// top-right particle, presses s and waits until the app reports the body at rest (its
+// `softbody_state()` hook, the same line it prints to the console), drops a blueprint file on the
+// page and checks the new body's particle count, and saves screenshots in OUT. Then, for each N,
+// measures frames per second while a body of about N particles settles (`?particles=N`) and
+// writes them to OUT/web-fps.txt.
+import { mkdirSync, writeFileSync } from "node:fs";
+import { serve } from "../web/serve.mjs";
+
+// playwright-core is installed outside the source tree: $PLAYWRIGHT names its entry point.
+const { chromium } = await import(process.env.PLAYWRIGHT ?? "playwright-core");
+const [dist, out, sizes = "10000,100000"] = process.argv.slice(2);
+mkdirSync(out, { recursive: true });
+const port = 8000 + (process.pid % 1000);
+const server = await serve(dist, port);
+const url = `http://127.0.0.1:${port}/`;
+
+const browser = await chromium.launch({
+  executablePath: "/usr/bin/chromium",
+  headless: true,
+  // Closed network: no background connections; software WebGL.
+  args: [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--enable-unsafe-swiftshader",
+    // Frames as fast as they come, for the measurement (not 60 Hz).
+    "--disable-frame-rate-limit",
+    "--disable-gpu-vsync",
+  ],
+});
+
+function fail(message) {
+  console.error(`web e2e: ${message}`);
+  process.exitCode = 1;
+  throw new Error(message);
+}
+
+async function open(query = "") {
+  const page = await browser.newPage({ viewport: { width: 512, height: 512 } });
+  const errors = [];
+  page.on("pageerror", (e) => errors.push(String(e)));
+  page.on("console", (m) => {
+    if (m.type() === "error") errors.push(m.text());
+  });
+  await page.goto(url + query);
+  await page.waitForSelector("canvas#softbody");
+  const state = async () => {
+    try {
+      return JSON.parse(await page.evaluate(() => window.softbody?.softbody_state?.() ?? "{}"));
+    } catch {
+      return {}; // the page is (re)loading
+    }
+  };
+  const until = async (what, test, seconds) => {
+    const end = Date.now() + seconds * 1000;
+    for (;;) {
+      const s = await state();
+      if (test(s)) return s;
+      if (Date.now() > end) fail(`${what} within ${seconds} s; last state ${JSON.stringify(s)}; errors ${errors.join(" | ")}`);
+      await page.waitForTimeout(100);
+    }
+  };
+  await until("the app running", (s) => s.ready && s.frames > 3, 60);
+  return { page, state, until, errors };
+}
+
+try {
+  // 1. Drag, s, at rest.
+  const { page, state, until, errors } = await open();
+  const start = await state();
+  console.log(`web e2e: the app runs: ${start.particles} particles, ${start.phase}`);
+  const [x, y] = start.grab;
+  await page.evaluate((i) => window.softbody.softbody_watch(i), start.grab_index);
+  await page.mouse.move(x, y);
+  await page.mouse.down();
+  for (let k = 1; k <= 10; k++) {
+    await page.mouse.move(x + 5 * k, y + 4 * k);
+    await page.waitForTimeout(20);
+  }
+  await page.mouse.up();
+  const held = await until("the drag deforming the body", (s) => s.phase === "deforming" && s.watched, 10);
+  // The grabbed particle went where the pointer was let go.
+  const [wx, wy] = held.watched;
+  if (Math.hypot(wx - (x + 50), wy - (y + 40)) > 2) fail(`the dragged particle is at ${wx}, ${wy}, the pointer at ${x + 50}, ${y + 40}`);
+  await page.screenshot({ path: `${out}/web-deformed.png` });
+  await page.keyboard.press("s");
+  const rest = await until("the body at rest after s", (s) => s.printed.some((l) => l.startsWith("at rest: ")), 120);
+  console.log(`web e2e: ${rest.printed.find((l) => l.startsWith("at rest: "))}`);
+  await page.screenshot({ path: `${out}/web.png` });
+
+  // 2. A blueprint file dropped on the page becomes the body.
+  await page.evaluate(() => {
+    const data = new DataTransfer();
+    data.items.add(new File(["###\n#.#\n###\n"], "ring.txt", { type: "text/plain" }));
+    const canvas = document.getElementById("softbody");
+    for (const type of ["dragenter", "dragover", "drop"]) {
+      canvas.dispatchEvent(new DragEvent(type, { dataTransfer: data, bubbles: true, cancelable: true }));
+    }
+  });
+  const dropped = await until("the dropped blueprint on screen", (s) => s.particles === 8, 20);
+  console.log(`web e2e: dropped ring.txt: ${dropped.particles} particles, "${dropped.status}"`);
+  if (errors.length) fail(`errors on the page: ${errors.join(" | ")}`);
+
+  // 3. The session is kept in the browser: w (the physical world) is still on after a reload.
+  await page.keyboard.press("w");
+  await until("the physical world on", (s) => s.physical, 10);
+  await page.waitForTimeout(1500);
+  await page.reload();
+  const back = await until("the page back after a reload", (s) => s.ready && s.frames > 3, 60);
+  if (!back.physical) fail(`after a reload the physical world is off: ${JSON.stringify(back)}`);
+  console.log(`web e2e: after a reload the session is restored (physical world on, ${back.particles} particles)`);
+  await page.close();
+
+  // 4. An example scene (embedded in the page), in 3D: it opens in the 3D view and settles.
+  const glass = await open("?scene=3d-glass");
+  const g = await glass.until("the 3D glass settled", (s) => s.three_d && s.printed.some((l) => l.startsWith("at rest: ")), 120);
+  console.log(`web e2e: 3d-glass: ${g.particles} particles in 3D, ${g.printed[0]}`);
+  await glass.page.screenshot({ path: `${out}/web-3d.png` });
+  if (glass.errors.length) fail(`errors on the 3D page: ${glass.errors.join(" | ")}`);
+  await glass.page.close();
+
+  // 5. Frames per second while settling.
+  const lines = [];
+  for (const n of sizes.split(",").map(Number)) {
+    const m = await open(`?particles=${n}`);
+    await m.page.waitForTimeout(2000);
+    const a = await m.state();
+    await m.page.waitForTimeout(8000);
+    const b = await m.state();
+    const fps = ((b.frames - a.frames) * 1000) / (b.time - a.time);
+    lines.push(`${b.particles} ${fps.toFixed(1)}`);
+    console.log(`web e2e: ${b.particles} particles: ${fps.toFixed(1)} fps in headless Chromium (${b.phase})`);
+    await m.page.close();
+  }
+  writeFileSync(`${out}/web-fps.txt`, lines.join("\n") + "\n");
+} finally {
+  await browser.close();
+  server.close();
+}
