@@ -36,6 +36,14 @@ if [ ! -f "$out/node_modules/playwright-core/index.mjs" ]; then
   (cd "$out" && npm install --no-audit --no-fund --silent --no-save playwright-core@1.66.0)
 fi
 export PLAYWRIGHT="$PWD/$out/node_modules/playwright-core/index.mjs"
+# Scenes to run natively and in the page, and compare.
+cargo build --release --locked -p softbody-app --quiet
+NATIVE_RESULTS=""
+for s in human thesis-figure4 quadratic 3d-glass; do
+  target/release/softbody simulate "scenes/$s.json" --out "$out/native-$s.json" --quiet
+  NATIVE_RESULTS="$NATIVE_RESULTS,scenes/$s.json=$out/native-$s.json"
+done
+export NATIVE_RESULTS
 node crates/softbody-web/tests/e2e.mjs dist "$out" 10000,100000
 
 # The screenshot after the settle shows the body: many pixels of the particle colour (#f2b134).
@@ -53,7 +61,6 @@ Xvfb "$display" -screen 0 1024x768x24 -nolisten tcp >"$out/xvfb.log" 2>&1 &
 xvfb=$!
 trap 'kill $xvfb 2>/dev/null || true' EXIT
 sleep 1
-cargo build --release --locked -p softbody-app --quiet
 : >"$out/native-fps.txt"
 for n in 10000 100000; do
   line=$(DISPLAY=$display SOFTBODY_STATE="$PWD/$out/state.json" timeout 60 \

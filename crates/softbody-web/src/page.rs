@@ -39,6 +39,26 @@ pub fn softbody_state() -> String {
     STATE.with(|s| s.borrow().clone())
 }
 
+/// Runs a scene (its JSON text) headless in the page, as `softbody simulate` does, and returns the
+/// result's JSON (or `{"error": …}`): the same core as the desktop, for comparing the two.
+#[wasm_bindgen]
+pub fn softbody_simulate(scene: &str) -> String {
+    let options = softbody_scene::RunOptions::default();
+    let three = serde_json::from_str::<serde_json::Value>(scene)
+        .ok()
+        .and_then(|v| v.get("dimensions").and_then(serde_json::Value::as_u64))
+        == Some(3);
+    let result = if three {
+        softbody_scene::Scene3::from_json(scene, None).map(|mut s| s.run(&options))
+    } else {
+        softbody_scene::Scene::from_json(scene, None).map(|mut s| s.run(&options))
+    };
+    match result {
+        Ok(r) => r.to_json(),
+        Err(e) => serde_json::json!({"error": e.to_string()}).to_string(),
+    }
+}
+
 /// Starts the app on the page's `<canvas id="softbody">`.
 #[wasm_bindgen(start)]
 pub fn start() {

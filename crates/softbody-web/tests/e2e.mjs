@@ -7,8 +7,9 @@
 // `softbody_state()` hook, the same line it prints to the console), drops a blueprint file on the
 // page and checks the new body's particle count, and saves screenshots in OUT. Then, for each N,
 // measures frames per second while a body of about N particles settles (`?particles=N`) and
-// writes them to OUT/web-fps.txt.
-import { mkdirSync, writeFileSync } from "node:fs";
+// writes them to OUT/web-fps.txt. With $NATIVE_RESULTS ("scene.json=result.json,…", results of
+// `softbody simulate`), runs those scenes in the page too and compares every particle.
+import { mkdirSync, readFileSync, writeFileSync } from "node:fs";
 import { serve } from "../web/serve.mjs";
 
 // playwright-core is installed outside the source tree: $PLAYWRIGHT names its entry point.
@@ -120,7 +121,32 @@ try {
   console.log(`web e2e: after a reload the session is restored (physical world on, ${back.particles} particles)`);
   await page.close();
 
-  // 4. An example scene (embedded in the page), in 3D: it opens in the 3D view and settles.
+  // 4. The same scenes headless in the page and natively: the same core, the same result (to the
+  // last bits of the platforms' sin, cos and atan2, which come from different maths libraries).
+  for (const pair of (process.env.NATIVE_RESULTS ?? "").split(",").filter(Boolean)) {
+    const [scene, result] = pair.split("=");
+    const native = JSON.parse(readFileSync(result, "utf8"));
+    const m = await open("?particles=1");
+    const web = JSON.parse(await m.page.evaluate((text) => window.softbody.softbody_simulate(text), readFileSync(scene, "utf8")));
+    await m.page.close();
+    if (web.error) fail(`${scene} in the page: ${web.error}`);
+    if (web.steps !== native.steps) fail(`${scene}: ${web.steps} steps in the page, ${native.steps} natively`);
+    let worst = 0;
+    let same = true;
+    native.bodies.forEach((b, i) =>
+      b.positions.forEach((p, k) =>
+        p.forEach((x, c) => {
+          const y = web.bodies[i].positions[k][c];
+          same &&= x === y;
+          worst = Math.max(worst, Math.abs(x - y));
+        }),
+      ),
+    );
+    console.log(`web e2e: ${scene}: ${native.steps} steps, ${same ? "bit-identical to" : `largest difference ${worst.toExponential(2)} from`} the native run`);
+    if (worst > 1e-3) fail(`${scene}: the page's result differs from the native one by ${worst}`);
+  }
+
+  // 5. An example scene (embedded in the page), in 3D: it opens in the 3D view and settles.
   const glass = await open("?scene=3d-glass");
   const g = await glass.until("the 3D glass settled", (s) => s.three_d && s.printed.some((l) => l.startsWith("at rest: ")), 120);
   console.log(`web e2e: 3d-glass: ${g.particles} particles in 3D, ${g.printed[0]}`);
@@ -128,7 +154,7 @@ try {
   if (glass.errors.length) fail(`errors on the 3D page: ${glass.errors.join(" | ")}`);
   await glass.page.close();
 
-  // 5. Frames per second while settling.
+  // 6. Frames per second while settling.
   const lines = [];
   for (const n of sizes.split(",").map(Number)) {
     const m = await open(`?particles=${n}`);
