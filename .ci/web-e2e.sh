@@ -44,6 +44,9 @@ for s in human thesis-figure4 quadratic 3d-glass; do
   NATIVE_RESULTS="$NATIVE_RESULTS,scenes/$s.json=$out/native-$s.json"
 done
 export NATIVE_RESULTS
+# An image to drop on the page: an opaque rectangle on a transparent ground.
+convert -size 48x32 xc:none -fill '#3080d0' -draw 'rectangle 6,6 41,25' "$out/shape.png"
+export DROP_IMAGE="$out/shape.png"
 node crates/softbody-web/tests/e2e.mjs dist "$out" 10000,100000
 
 # The screenshot after the settle shows the body: many pixels of the particle colour (#f2b134).

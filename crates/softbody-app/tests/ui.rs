@@ -665,3 +665,34 @@ fn a_release_in_the_same_frame_as_the_last_move_still_takes_the_particle_there()
     assert!((shown - to).length() < 1.0, "{shown:?} vs {to:?}");
     assert!(h.state().grabbed().is_none());
 }
+
+#[test]
+fn ctrl_o_asks_for_a_file_and_ctrl_s_saves_the_scene() {
+    // On the desktop ctrl+o opens the panel, where the path is typed.
+    let mut h = harness(default_app());
+    assert!(!h.state().show_panel);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::O);
+    h.step();
+    assert!(h.state().show_panel);
+    // With a file picker (the web page) it asks for one, once; ctrl+s queues the scene as a
+    // download named after the panel's file field, and the body is released by neither.
+    let mut app = default_app();
+    app.use_file_picker();
+    app.save_as_downloads();
+    let mut h = harness(app);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::O);
+    h.step();
+    assert!(h.state_mut().take_file_request());
+    assert!(!h.state_mut().take_file_request());
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::S);
+    h.step();
+    let downloads = h.state_mut().take_downloads();
+    assert_eq!(downloads.len(), 1);
+    assert_eq!(downloads[0].0, "saved.json");
+    let spec: softbody_scene::SceneSpec = serde_json::from_slice(&downloads[0].1).unwrap();
+    assert_eq!(spec.bodies.len(), 1);
+    assert_ne!(h.state().phase(), Phase::Settling, "ctrl+s is not s");
+    // Opening a file's bytes (as the page does with a dropped or picked file).
+    h.state_mut().open_bytes("tee.txt", b"###\n.#.\n.#.\n");
+    assert_eq!(h.state().world.bodies()[0].len(), 5);
+}

@@ -1,14 +1,20 @@
 // The page in a real browser: headless Chromium (Debian's) driven by playwright-core.
 //
-//   node e2e.mjs DIST OUT [N,N,...]
+//   PLAYWRIGHT=…/playwright-core/index.mjs DROP_IMAGE=shape.png node e2e.mjs DIST OUT [N,N,...]
 //
-// Serves DIST on localhost, loads the page, waits for the canvas and the app, drags the body's
-// top-right particle, presses s and waits until the app reports the body at rest (its
-// `softbody_state()` hook, the same line it prints to the console), drops a blueprint file on the
-// page and checks the new body's particle count, and saves screenshots in OUT. Then, for each N,
-// measures frames per second while a body of about N particles settles (`?particles=N`) and
-// writes them to OUT/web-fps.txt. With $NATIVE_RESULTS ("scene.json=result.json,…", results of
-// `softbody simulate`), runs those scenes in the page too and compares every particle.
+// Serves DIST on localhost and, in the page:
+// 1. waits for the canvas and the app, drags the body's top-right particle (it must end under the
+//    pointer), presses s and waits until the app reports the body at rest (its `softbody_state()`
+//    hook; the same line goes to the console);
+// 2. drops a blueprint file and an image on the page, opens a file with ctrl+o through the
+//    browser's file picker, and saves the scene with ctrl+s as a download;
+// 3. reloads: the session (kept in local storage) comes back;
+// 4. with $NATIVE_RESULTS ("scene.json=result.json,…", results of `softbody simulate`), runs those
+//    scenes headless in the page and compares every particle;
+// 5. opens a 3D example scene and waits for it to settle;
+// 6. for each N, measures frames per second while a body of about N particles settles
+//    (`?particles=N`), written to OUT/web-fps.txt.
+// Screenshots go to OUT. Any failure exits non-zero, and so does any error on a page.
 import { mkdirSync, readFileSync, writeFileSync } from "node:fs";
 import { serve } from "../web/serve.mjs";
 
@@ -109,7 +115,44 @@ try {
   });
   const dropped = await until("the dropped blueprint on screen", (s) => s.particles === 8, 20);
   console.log(`web e2e: dropped ring.txt: ${dropped.particles} particles, "${dropped.status}"`);
+  // An image dropped on the page becomes a body wearing it as its texture.
+  const png = readFileSync(process.env.DROP_IMAGE).toString("base64");
+  await page.evaluate((b64) => {
+    const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+    const data = new DataTransfer();
+    data.items.add(new File([bytes], "shape.png", { type: "image/png" }));
+    const canvas = document.getElementById("softbody");
+    for (const type of ["dragenter", "dragover", "drop"]) {
+      canvas.dispatchEvent(new DragEvent(type, { dataTransfer: data, bubbles: true, cancelable: true }));
+    }
+  }, png);
+  const image = await until("the dropped image as a body", (s) => s.status?.includes("shape.png"), 20);
+  console.log(`web e2e: dropped shape.png: ${image.particles} particles, "${image.status}"`);
+  if (image.particles < 100) fail(`the image made ${image.particles} particles`);
+
+  // ctrl+o opens the browser's file picker; the file chosen there opens.
+  const [chooser] = await Promise.all([page.waitForEvent("filechooser", { timeout: 10000 }), page.keyboard.press("Control+o")]);
+  await chooser.setFiles({ name: "tee.txt", mimeType: "text/plain", buffer: Buffer.from("###\n.#.\n.#.\n") });
+  const picked = await until("the picked blueprint on screen", (s) => s.particles === 5, 20);
+  console.log(`web e2e: picked tee.txt with the file picker: ${picked.particles} particles`);
+
+  // ctrl+s saves the scene as a download, which reads back as a scene with that body.
+  const [download] = await Promise.all([page.waitForEvent("download", { timeout: 10000 }), page.keyboard.press("Control+s")]);
+  const saved = JSON.parse(readFileSync(await download.path(), "utf8"));
+  console.log(`web e2e: ctrl+s downloaded ${download.suggestedFilename()}: ${saved.bodies.length} body, ${saved.bodies[0].positions.length} positions`);
+  if (saved.bodies[0].positions.length !== 5) fail("the downloaded scene is not the body on screen");
   if (errors.length) fail(`errors on the page: ${errors.join(" | ")}`);
+
+  // Back to the ring for what follows.
+  await page.evaluate(() => {
+    const data = new DataTransfer();
+    data.items.add(new File(["###\n#.#\n###\n"], "ring.txt", { type: "text/plain" }));
+    const canvas = document.getElementById("softbody");
+    for (const type of ["dragenter", "dragover", "drop"]) {
+      canvas.dispatchEvent(new DragEvent(type, { dataTransfer: data, bubbles: true, cancelable: true }));
+    }
+  });
+  await until("the ring again", (s) => s.particles === 8, 20);
 
   // 3. The session is kept in the browser: w (the physical world) is still on after a reload.
   await page.keyboard.press("w");

@@ -518,7 +518,7 @@ fn body_picker(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
             .on_hover_text("A blueprint (.txt), a scene (.json) or an image (PNG, JPEG); or drop one onto the page.")
             .clicked()
         {
-            app.file_request = true;
+            app.ask_for_file();
         }
         return;
     }

@@ -24,6 +24,14 @@ pub const KEYS: &[(&str, &str)] = &[
     ("space", "pause / resume"),
     (".", "one step (while paused)"),
     ("ctrl+z", "undo the last drag"),
+    (
+        "ctrl+o",
+        "open a blueprint, scene or image (the file picker in the browser)",
+    ),
+    (
+        "ctrl+s",
+        "save the scene (to the panel's file name; a download in the browser)",
+    ),
     ("p", "show / hide the parameter panel"),
     (
         "w",

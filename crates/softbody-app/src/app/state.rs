@@ -408,6 +408,17 @@ impl SoftbodyApp {
         self.file_picker = true;
     }
 
+    /// ctrl+O, or the panel's Open button: with a file picker (the web page), asks for it; else
+    /// opens the panel, where a path is typed beside Open….
+    pub fn ask_for_file(&mut self) {
+        if self.file_picker {
+            self.file_request = true;
+        } else {
+            self.show_panel = true;
+            self.say("type a path beside Open… (or drop a file on the window)");
+        }
+    }
+
     /// Whether the Open button was pressed since the last call (with [`SoftbodyApp::use_file_picker`]).
     pub fn take_file_request(&mut self) -> bool {
         std::mem::take(&mut self.file_request)

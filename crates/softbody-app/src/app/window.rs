@@ -168,7 +168,7 @@ impl SoftbodyApp {
             return;
         }
         use egui::Key;
-        let (pressed, undo) = ctx.input(|i| {
+        let (pressed, (undo, open, save)) = ctx.input(|i| {
             let keys = [
                 Key::Q,
                 Key::S,
@@ -196,10 +196,19 @@ impl SoftbodyApp {
                 .into_iter()
                 .filter(|&k| i.key_pressed(k) && !i.modifiers.command)
                 .collect();
-            (pressed, i.modifiers.command && i.key_pressed(Key::Z))
+            let command = |k: Key| i.modifiers.command && i.key_pressed(k);
+            (pressed, (command(Key::Z), command(Key::O), command(Key::S)))
         });
         if undo {
             self.undo();
+        }
+        if open {
+            self.ask_for_file();
+        }
+        if save {
+            let path = PathBuf::from(self.save_field.trim());
+            let deformed = self.save_deformed;
+            let _ = self.save_scene(&path, deformed);
         }
         for key in pressed {
             match key {
