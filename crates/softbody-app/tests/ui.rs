@@ -10,13 +10,8 @@ use glam::{DMat2, Vec2};
 use softbody::{Dim, Dim2};
 use softbody_app::app::{BodyChoice, Phase, Settings, SoftbodyApp};
 
-fn harness(app: SoftbodyApp) -> Harness<'static, SoftbodyApp> {
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(512.0, 512.0))
-        .build_ui_state(|ui, app: &mut SoftbodyApp| app.ui(ui), app);
-    h.run_steps(2);
-    h
-}
+mod common;
+use common::harness;
 
 fn default_app() -> SoftbodyApp {
     SoftbodyApp::new(BodyChoice::default(), Settings::default()).unwrap()

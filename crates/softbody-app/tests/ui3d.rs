@@ -8,13 +8,8 @@ use glam::{DMat3, Vec3};
 use softbody::{Dim, Dim3};
 use softbody_app::app::{BodyChoice, Phase, Settings, SoftbodyApp, Solid};
 
-fn harness(app: SoftbodyApp) -> Harness<'static, SoftbodyApp> {
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(512.0, 512.0))
-        .build_ui_state(|ui, app: &mut SoftbodyApp| app.ui(ui), app);
-    h.run_steps(2);
-    h
-}
+mod common;
+use common::{harness, temp_dir};
 
 fn sphere_app() -> SoftbodyApp {
     SoftbodyApp::new(BodyChoice::Solid(Solid::default()), Settings::default()).unwrap()
@@ -352,8 +347,7 @@ fn the_panel_offers_3d_bodies_and_3d_scenes_and_switching_back_to_2d_works() {
     assert!(app.space3().is_none(), "a 2D body leaves the 3D view");
     assert_eq!(app.particle_count(), 600);
     // A broken 3D scene keeps what is on screen and says why.
-    let dir = std::env::temp_dir().join(format!("softbody-ui3d-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp_dir("ui3d");
     let bad = dir.join("bad3d.json");
     std::fs::write(&bad, r#"{"dimensions": 3, "until_rest": true, "bodies": [{"blueprint": {"builtin": "sphere"}}]}"#).unwrap();
     app.choose(BodyChoice::Scene(bad));
@@ -425,8 +419,7 @@ fn a_press_grabs_the_visible_front_of_the_body() {
 
 #[test]
 fn a_3d_body_is_kept_in_the_state_file_and_restored() {
-    let dir = std::env::temp_dir().join(format!("softbody-ui3d-state-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp_dir("ui3d-state");
     let path = dir.join("state.json");
     let solid = Solid::Box {
         width: 5,
@@ -471,8 +464,7 @@ fn w_drops_a_3d_body_onto_the_floor_of_its_room() {
 
 #[test]
 fn a_voxel_file_opens_in_3d_and_saves_back_as_the_same_voxels() {
-    let dir = std::env::temp_dir().join(format!("softbody-ui3d-voxels-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp_dir("ui3d-voxels");
     let file = dir.join("steps.txt");
     std::fs::write(&file, "; two layers\n111\n111\n---\n100\n110\n").unwrap();
     let mut app = SoftbodyApp::new(BodyChoice::default(), Settings::default()).unwrap();

@@ -51,6 +51,21 @@ function fail(message) {
   throw new Error(message);
 }
 
+/// Drops files (`[{ name, type, text }]` or `{ name, type, b64 }`) on the page's canvas.
+async function dropFiles(page, files) {
+  await page.evaluate((files) => {
+    const data = new DataTransfer();
+    for (const f of files) {
+      const body = f.b64 ? Uint8Array.from(atob(f.b64), (c) => c.charCodeAt(0)) : f.text;
+      data.items.add(new File([body], f.name, { type: f.type }));
+    }
+    const canvas = document.getElementById("softbody");
+    for (const type of ["dragenter", "dragover", "drop"]) {
+      canvas.dispatchEvent(new DragEvent(type, { dataTransfer: data, bubbles: true, cancelable: true }));
+    }
+  }, files);
+}
+
 async function open(query = "") {
   const page = await browser.newPage({ viewport: { width: 512, height: 512 } });
   const errors = [];
@@ -105,27 +120,12 @@ try {
   await page.screenshot({ path: `${out}/web.png` });
 
   // 2. A blueprint file dropped on the page becomes the body.
-  await page.evaluate(() => {
-    const data = new DataTransfer();
-    data.items.add(new File(["###\n#.#\n###\n"], "ring.txt", { type: "text/plain" }));
-    const canvas = document.getElementById("softbody");
-    for (const type of ["dragenter", "dragover", "drop"]) {
-      canvas.dispatchEvent(new DragEvent(type, { dataTransfer: data, bubbles: true, cancelable: true }));
-    }
-  });
+  await dropFiles(page, [{ name: "ring.txt", type: "text/plain", text: "###\n#.#\n###\n" }]);
   const dropped = await until("the dropped blueprint on screen", (s) => s.particles === 8, 20);
   console.log(`web e2e: dropped ring.txt: ${dropped.particles} particles, "${dropped.status}"`);
   // An image dropped on the page becomes a body wearing it as its texture.
   const png = readFileSync(process.env.DROP_IMAGE).toString("base64");
-  await page.evaluate((b64) => {
-    const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-    const data = new DataTransfer();
-    data.items.add(new File([bytes], "shape.png", { type: "image/png" }));
-    const canvas = document.getElementById("softbody");
-    for (const type of ["dragenter", "dragover", "drop"]) {
-      canvas.dispatchEvent(new DragEvent(type, { dataTransfer: data, bubbles: true, cancelable: true }));
-    }
-  }, png);
+  await dropFiles(page, [{ name: "shape.png", type: "image/png", b64: png }]);
   const image = await until("the dropped image as a body", (s) => s.status?.includes("shape.png"), 20);
   console.log(`web e2e: dropped shape.png: ${image.particles} particles, "${image.status}"`);
   if (image.particles < 100) fail(`the image made ${image.particles} particles`);
@@ -144,14 +144,7 @@ try {
   if (errors.length) fail(`errors on the page: ${errors.join(" | ")}`);
 
   // Back to the ring for what follows.
-  await page.evaluate(() => {
-    const data = new DataTransfer();
-    data.items.add(new File(["###\n#.#\n###\n"], "ring.txt", { type: "text/plain" }));
-    const canvas = document.getElementById("softbody");
-    for (const type of ["dragenter", "dragover", "drop"]) {
-      canvas.dispatchEvent(new DragEvent(type, { dataTransfer: data, bubbles: true, cancelable: true }));
-    }
-  });
+  await dropFiles(page, [{ name: "ring.txt", type: "text/plain", text: "###\n#.#\n###\n" }]);
   await until("the ring again", (s) => s.particles === 8, 20);
 
   // 3. The session is kept in the browser: w (the physical world) is still on after a reload.

@@ -310,14 +310,8 @@ impl BodyChoice {
                 ));
             }
             BodyChoice::Scene(path) => {
-                let scene = Scene::load(path).map_err(|e| e.to_string())?;
-                let world = scene.world;
-                let mut shown = world
-                    .bodies()
-                    .first()
-                    .map_or_else(|| settings.clone(), |b| Settings::from_body(b, settings));
-                shown.dt = world.dt() as f32;
-                let shown = shown.with_world(&world);
+                let world = Scene::load(path).map_err(|e| e.to_string())?.world;
+                let shown = Settings::of_scene(&world, settings);
                 return Ok((world, shown));
             }
         }

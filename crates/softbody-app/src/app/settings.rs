@@ -283,6 +283,17 @@ impl Settings {
         self
     }
 
+    /// The settings to show for a scene's world: its first body's parameters, its step and its
+    /// physical settings, over `base`.
+    pub fn of_scene<D: Dim>(world: &World<D>, base: &Settings) -> Self {
+        let mut shown = world
+            .bodies()
+            .first()
+            .map_or_else(|| base.clone(), |b| Settings::from_body(b, base));
+        shown.dt = world.dt() as f32;
+        shown.with_world(world)
+    }
+
     /// Settings that match a body's parameters (for a body from a scene).
     pub fn from_body<D: Dim>(body: &Body<D>, base: &Settings) -> Self {
         let (deformation, beta) = match body.deformation() {

@@ -73,14 +73,10 @@ impl Space3 {
     pub fn build(choice: &BodyChoice, settings: &Settings) -> Result<(Self, Settings), String> {
         let (world, shown) = match choice {
             BodyChoice::Scene(path) => {
-                let scene = softbody_scene::Scene3::load(path).map_err(|e| e.to_string())?;
-                let world = scene.world;
-                let mut shown = world
-                    .bodies()
-                    .first()
-                    .map_or_else(|| settings.clone(), |b| Settings::from_body(b, settings));
-                shown.dt = world.dt() as f32;
-                let shown = shown.with_world(&world);
+                let world = softbody_scene::Scene3::load(path)
+                    .map_err(|e| e.to_string())?
+                    .world;
+                let shown = Settings::of_scene(&world, settings);
                 (world, shown)
             }
             BodyChoice::Solid(solid) => {
@@ -413,12 +409,7 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         point_size: app.settings.point_size * ppp,
         ..Style::default()
     };
-    let canvas = match &mut app.canvas {
-        Some(c) if c.width() == width && c.height() == height => c,
-        slot => slot.insert(
-            Canvas::new(width, height).unwrap_or_else(|_| Canvas::new(1, 1).expect("a 1x1 canvas")),
-        ),
-    };
+    let canvas = super::viewport::frame_canvas(&mut app.canvas, width, height);
     canvas.clear(style.background);
     if let Some(space) = &app.three {
         draw_world3d(canvas, &space.camera, &space.world, &style, hovered);

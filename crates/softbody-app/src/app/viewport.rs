@@ -132,16 +132,7 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         point_size: app.settings.point_size * ppp,
         ..Style::default()
     };
-    let canvas = match &mut app.canvas {
-        Some(c) if c.width() == width && c.height() == height => c,
-        slot => slot.insert(
-            Canvas::new(
-                width.min(softbody_render::MAX_SIDE),
-                height.min(softbody_render::MAX_SIDE),
-            )
-            .unwrap_or_else(|_| Canvas::new(1, 1).expect("a 1x1 canvas")),
-        ),
-    };
+    let canvas = frame_canvas(&mut app.canvas, width, height);
     canvas.clear(style.background);
     draw_world(canvas, &view, &app.world, &style);
     let mut owned = app.canvas.take().expect("the canvas was made above");
@@ -166,6 +157,22 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         });
     }
     hud::show(app, ui, rect);
+}
+
+/// The frame's canvas in `slot`, made anew when the drawing area changed size (sides capped at
+/// [`softbody_render::MAX_SIDE`]).
+pub(super) fn frame_canvas(slot: &mut Option<Canvas>, width: u32, height: u32) -> &mut Canvas {
+    let (width, height) = (
+        width.clamp(1, softbody_render::MAX_SIDE),
+        height.clamp(1, softbody_render::MAX_SIDE),
+    );
+    if slot
+        .as_ref()
+        .is_none_or(|c| c.width() != width || c.height() != height)
+    {
+        *slot = Canvas::new(width, height).ok();
+    }
+    slot.get_or_insert_with(|| Canvas::new(1, 1).expect("a 1x1 canvas"))
 }
 
 /// Uploads the canvas as the window's texture and shows it over `rect`.

@@ -24,3 +24,17 @@ pub fn temp_dir(name: &str) -> PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     d
 }
+
+/// The app in a 512 × 512 egui_kittest harness, two frames in (so it has been drawn once).
+pub fn harness(
+    app: softbody_app::app::SoftbodyApp,
+) -> egui_kittest::Harness<'static, softbody_app::app::SoftbodyApp> {
+    let mut h = egui_kittest::Harness::builder()
+        .with_size(egui::vec2(512.0, 512.0))
+        .build_ui_state(
+            |ui, app: &mut softbody_app::app::SoftbodyApp| app.ui(ui),
+            app,
+        );
+    h.run_steps(2);
+    h
+}
