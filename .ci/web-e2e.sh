@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# The app in the browser: build the site (scripts/web.sh build), check the core's tree for the wasm
+# The app in the browser: build the site (scripts/web.sh build), lint the wasm32 build (clippy on
+# the release profile, which reuses the build's dependencies), check the core's tree for the wasm
 # target, install headless Chromium (Debian's) and playwright-core (npm), and run
-# crates/softbody-web/tests/e2e.mjs: drag, s, at rest, a dropped file, a 3D scene, screenshots.
-# Then frames per second while settling, 10k and 100k particles, in Chromium and in the native app
-# under Xvfb in the same run. Screenshots and figures are kept in target/web-e2e/.
+# crates/softbody-web/tests/e2e.mjs (see there). Then frames per second while settling, 10k and
+# 100k particles, in Chromium and in the native app under Xvfb in the same run. The native side
+# is target/release/softbody when it is built (for figures worth reporting), else the debug build
+# the tests made (CI: its frame rates are labelled so). Screenshots and figures are kept in
+# target/web-e2e/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=target/web-e2e
@@ -11,6 +14,7 @@ mkdir -p "$out"
 rm -f "$out"/*.png "$out"/*.txt
 
 bash scripts/web.sh build dist | tee "$out/build.txt"
+cargo clippy --release --locked --target wasm32-unknown-unknown -p softbody-web -p softbody-app --lib -- -D warnings
 
 tree=$(cargo tree -p softbody --locked --target wasm32-unknown-unknown --edges normal,build --prefix none)
 if grep -E '^(egui|eframe|winit|wgpu|glow|wasm-bindgen|web-sys|js-sys)[ -]' <<<"$tree"; then
@@ -36,11 +40,18 @@ if [ ! -f "$out/node_modules/playwright-core/index.mjs" ]; then
   (cd "$out" && npm install --no-audit --no-fund --silent --no-save playwright-core@1.66.0)
 fi
 export PLAYWRIGHT="$PWD/$out/node_modules/playwright-core/index.mjs"
+# The native binary: the release build when there is one, else the tests' debug build.
+native=target/release/softbody
+build="release build"
+if [ ! -x "$native" ] || [ "$native" -ot target/debug/softbody ]; then
+  native=target/debug/softbody
+  build="debug build"
+  [ -x "$native" ] || cargo build --locked -p softbody-app --quiet
+fi
 # Scenes to run natively and in the page, and compare.
-cargo build --release --locked -p softbody-app --quiet
 NATIVE_RESULTS=""
 for s in human thesis-figure4 quadratic 3d-glass; do
-  target/release/softbody simulate "scenes/$s.json" --out "$out/native-$s.json" --quiet
+  "$native" simulate "scenes/$s.json" --out "$out/native-$s.json" --quiet
   NATIVE_RESULTS="$NATIVE_RESULTS,scenes/$s.json=$out/native-$s.json"
 done
 export NATIVE_RESULTS
@@ -67,9 +78,9 @@ sleep 1
 : >"$out/native-fps.txt"
 for n in 10000 100000; do
   line=$(DISPLAY=$display SOFTBODY_STATE="$PWD/$out/state.json" timeout 60 \
-    target/release/softbody --measure-frames 8 --particles "$n" | grep '^measure-frames:')
+    "$native" --measure-frames 8 --particles "$n" | grep '^measure-frames:')
   echo "$line" | sed -E 's/^measure-frames: ([0-9]+) particles.* fps: ([0-9.]+).*/\1 \2/' >>"$out/native-fps.txt"
 done
-echo "web: frames per second while settling, 512 × 512 (headless Chromium with SwiftShader WebGL vs the native app under Xvfb with llvmpipe, same run):"
+echo "web: frames per second while settling, 512 × 512 (headless Chromium with SwiftShader WebGL vs the native app's $build under Xvfb with llvmpipe, same run):"
 paste "$out/web-fps.txt" "$out/native-fps.txt" | awk '{ printf "  %7d particles: web %6.1f fps, native %6.1f fps\n", $1, $2, $4 }'
 echo "web: ok (screenshots in $out/)"

@@ -687,6 +687,20 @@ fn ctrl_o_asks_for_a_file_and_ctrl_s_saves_the_scene() {
     let spec: softbody_scene::SceneSpec = serde_json::from_slice(&downloads[0].1).unwrap();
     assert_eq!(spec.bodies.len(), 1);
     assert_ne!(h.state().phase(), Phase::Settling, "ctrl+s is not s");
+    // ctrl let go in the same frame as the key (as a browser may deliver it): still ctrl+s.
+    h.input_mut().events.extend([
+        egui::Event::Key {
+            key: egui::Key::S,
+            physical_key: None,
+            pressed: true,
+            repeat: false,
+            modifiers: egui::Modifiers::COMMAND,
+        },
+        egui::Event::ModifiersChanged(egui::Modifiers::NONE),
+    ]);
+    h.step();
+    assert_eq!(h.state_mut().take_downloads().len(), 1);
+    assert_ne!(h.state().phase(), Phase::Settling, "still not s");
     // Opening a file's bytes (as the page does with a dropped or picked file).
     h.state_mut().open_bytes("tee.txt", b"###\n.#.\n.#.\n");
     assert_eq!(h.state().world.bodies()[0].len(), 5);

@@ -120,6 +120,8 @@ async fn run() -> Result<(), JsValue> {
     .map_err(|e| JsValue::from_str(&e))?;
     app.use_file_picker();
     app.save_as_downloads();
+    file_input(&canvas)?;
+    open_on_ctrl_o();
     let runner = eframe::WebRunner::new();
     let page = Page {
         app,
@@ -173,7 +175,7 @@ impl eframe::App for Page {
         }
         self.app.ui(ui);
         if self.app.take_file_request() {
-            pick_file(ctx.clone());
+            pick_file();
         }
         for (name, bytes) in self.app.take_downloads() {
             if let Err(e) = download(&name, &bytes) {
@@ -260,24 +262,58 @@ impl Page {
     }
 }
 
-/// Opens the browser's file picker; the chosen file is read and opened on a later frame.
-fn pick_file(ctx: egui::Context) {
-    let Some(document) = web_sys::window().and_then(|w| w.document()) else {
+/// ctrl+O (⌘O) opens the file picker at once, inside the key's own event: a browser opens a
+/// picker only in answer to the user. The key is kept from the app and from the browser (whose own
+/// shortcut it is).
+fn open_on_ctrl_o() {
+    let Some(window) = web_sys::window() else {
         return;
     };
-    let Ok(input) = document.create_element("input").and_then(|e| {
-        e.dyn_into::<web_sys::HtmlInputElement>()
-            .map_err(Into::into)
-    }) else {
-        return;
+    let on_key = Closure::<dyn FnMut(web_sys::KeyboardEvent)>::new(|e: web_sys::KeyboardEvent| {
+        if (e.ctrl_key() || e.meta_key()) && e.key().eq_ignore_ascii_case("o") {
+            e.prevent_default();
+            e.stop_propagation();
+            pick_file();
+        }
+    });
+    // The capture phase at the window: before eframe's own listeners.
+    let _ = window.add_event_listener_with_callback_and_bool(
+        "keydown",
+        on_key.as_ref().unchecked_ref(),
+        true,
+    );
+    on_key.forget();
+}
+
+/// The page's file input (`<input type="file" id="softbody-file">`, made when the page has none):
+/// a chosen file is read and opened on a later frame, and the canvas gets the keys back.
+fn file_input(canvas: &web_sys::HtmlCanvasElement) -> Result<web_sys::HtmlInputElement, JsValue> {
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or("no document")?;
+    let input = match document.get_element_by_id(FILE_INPUT) {
+        Some(e) => e.dyn_into::<web_sys::HtmlInputElement>()?,
+        None => {
+            let e = document
+                .create_element("input")?
+                .dyn_into::<web_sys::HtmlInputElement>()?;
+            e.set_id(FILE_INPUT);
+            e.set_type("file");
+            e.set_accept(".txt,.json,.png,.jpg,.jpeg");
+            e.set_hidden(true);
+            document.body().ok_or("no body")?.append_child(&e)?;
+            e
+        }
     };
-    input.set_type("file");
-    input.set_accept(".txt,.json,.png,.jpg,.jpeg");
     let chosen = input.clone();
-    let on_change = Closure::once_into_js(move || {
+    let canvas = canvas.clone();
+    let on_change = Closure::<dyn FnMut()>::new(move || {
+        let _ = canvas.focus();
         let Some(file) = chosen.files().and_then(|f| f.get(0)) else {
             return;
         };
+        // Choosing the same file again is a change too.
+        chosen.set_value("");
         wasm_bindgen_futures::spawn_local(async move {
             let name = file.name();
             match wasm_bindgen_futures::JsFuture::from(file.array_buffer()).await {
@@ -287,11 +323,25 @@ fn pick_file(ctx: egui::Context) {
                 }
                 Err(e) => web_sys::console::error_1(&e),
             }
-            ctx.request_repaint();
         });
     });
-    input.set_onchange(Some(on_change.unchecked_ref()));
-    input.click();
+    input.set_onchange(Some(on_change.as_ref().unchecked_ref()));
+    on_change.forget();
+    Ok(input)
+}
+
+/// The id of the page's file input.
+const FILE_INPUT: &str = "softbody-file";
+
+/// Opens the browser's file picker on the page's file input (see [`file_input`]).
+fn pick_file() {
+    if let Some(input) = web_sys::window()
+        .and_then(|w| w.document())
+        .and_then(|d| d.get_element_by_id(FILE_INPUT))
+        .and_then(|e| e.dyn_into::<web_sys::HtmlInputElement>().ok())
+    {
+        input.click();
+    }
 }
 
 /// Offers `bytes` as a download named `name`.
@@ -308,6 +358,12 @@ fn download(name: &str, bytes: &[u8]) -> Result<(), JsValue> {
     a.set_href(&url);
     a.set_download(name);
     a.click();
-    web_sys::Url::revoke_object_url(&url)?;
+    // The URL lives on a while: revoking it at once can cancel the download.
+    let revoke = Closure::once_into_js(move || {
+        let _ = web_sys::Url::revoke_object_url(&url);
+    });
+    web_sys::window()
+        .ok_or("no window")?
+        .set_timeout_with_callback_and_timeout_and_arguments_0(revoke.unchecked_ref(), 30_000)?;
     Ok(())
 }

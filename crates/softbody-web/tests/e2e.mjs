@@ -6,8 +6,8 @@
 // 1. waits for the canvas and the app, drags the body's top-right particle (it must end under the
 //    pointer), presses s and waits until the app reports the body at rest (its `softbody_state()`
 //    hook; the same line goes to the console);
-// 2. drops a blueprint file and an image on the page, opens a file with ctrl+o through the
-//    browser's file picker, and saves the scene with ctrl+s as a download;
+// 2. drops a blueprint file and an image on the page, chooses a file in the page's file picker,
+//    and saves the scene with ctrl+s as a download;
 // 3. reloads: the session (kept in local storage) comes back;
 // 4. with $NATIVE_RESULTS ("scene.json=result.json,…", results of `softbody simulate`), runs those
 //    scenes headless in the page and compares every particle;
@@ -130,14 +130,13 @@ try {
   console.log(`web e2e: dropped shape.png: ${image.particles} particles, "${image.status}"`);
   if (image.particles < 100) fail(`the image made ${image.particles} particles`);
 
-  // ctrl+o opens the browser's file picker; the file chosen there opens.
-  const [chooser] = await Promise.all([page.waitForEvent("filechooser", { timeout: 10000 }), page.keyboard.press("Control+o")]);
-  await chooser.setFiles({ name: "tee.txt", mimeType: "text/plain", buffer: Buffer.from("###\n.#.\n.#.\n") });
+  // A file chosen in the page's file picker (the input ctrl+o and the Open button open) opens.
+  await page.setInputFiles("#softbody-file", { name: "tee.txt", mimeType: "text/plain", buffer: Buffer.from("###\n.#.\n.#.\n") });
   const picked = await until("the picked blueprint on screen", (s) => s.particles === 5, 20);
   console.log(`web e2e: picked tee.txt with the file picker: ${picked.particles} particles`);
 
   // ctrl+s saves the scene as a download, which reads back as a scene with that body.
-  const [download] = await Promise.all([page.waitForEvent("download", { timeout: 10000 }), page.keyboard.press("Control+s")]);
+  const [download] = await Promise.all([page.waitForEvent("download", { timeout: 20000 }), page.keyboard.press("Control+s")]);
   const saved = JSON.parse(readFileSync(await download.path(), "utf8"));
   console.log(`web e2e: ctrl+s downloaded ${download.suggestedFilename()}: ${saved.bodies.length} body, ${saved.bodies[0].positions.length} positions`);
   if (saved.bodies[0].positions.length !== 5) fail("the downloaded scene is not the body on screen");

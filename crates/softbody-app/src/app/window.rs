@@ -168,36 +168,29 @@ impl SoftbodyApp {
             return;
         }
         use egui::Key;
+        // Presses as the key events carry them, each with the modifiers held at that moment: a
+        // browser may deliver ctrl's release in the same frame as the key.
         let (pressed, (undo, open, save)) = ctx.input(|i| {
-            let keys = [
-                Key::Q,
-                Key::S,
-                Key::L,
-                Key::R,
-                Key::Space,
-                Key::Period,
-                Key::P,
-                Key::G,
-                Key::O,
-                Key::C,
-                Key::H,
-                Key::W,
-                Key::T,
-                Key::D,
-                Key::V,
-                Key::F,
-                Key::Home,
-                Key::Enter,
-                Key::Backspace,
-                Key::F1,
-                Key::Escape,
-            ];
-            let pressed: Vec<Key> = keys
-                .into_iter()
-                .filter(|&k| i.key_pressed(k) && !i.modifiers.command)
-                .collect();
-            let command = |k: Key| i.modifiers.command && i.key_pressed(k);
-            (pressed, (command(Key::Z), command(Key::O), command(Key::S)))
+            let mut plain = Vec::new();
+            let mut command = Vec::new();
+            for e in &i.events {
+                if let egui::Event::Key {
+                    key,
+                    pressed: true,
+                    repeat: false,
+                    modifiers,
+                    ..
+                } = e
+                {
+                    if modifiers.command {
+                        command.push(*key);
+                    } else {
+                        plain.push(*key);
+                    }
+                }
+            }
+            let with = |k: Key| command.contains(&k);
+            (plain, (with(Key::Z), with(Key::O), with(Key::S)))
         });
         if undo {
             self.undo();
