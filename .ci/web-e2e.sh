@@ -48,11 +48,12 @@ if [ ! -x "$native" ] || [ "$native" -ot target/debug/softbody ]; then
   build="debug build"
   [ -x "$native" ] || cargo build --locked -p softbody-app --quiet
 fi
-# Scenes to run natively and in the page, and compare.
+# Every example scene, run natively and in the page: the results must be the same bytes.
 NATIVE_RESULTS=""
-for s in human thesis-figure4 quadratic 3d-glass; do
-  "$native" simulate "scenes/$s.json" --out "$out/native-$s.json" --quiet
-  NATIVE_RESULTS="$NATIVE_RESULTS,scenes/$s.json=$out/native-$s.json"
+for path in scenes/*.json; do
+  s=$(basename "$path" .json)
+  "$native" simulate "$path" --out "$out/native-$s.json" --quiet
+  NATIVE_RESULTS="$NATIVE_RESULTS,$path=$out/native-$s.json"
 done
 export NATIVE_RESULTS
 # An image to drop on the page: an opaque rectangle on a transparent ground.

@@ -3,9 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use serde::Deserialize;
 use softbody::Blueprint;
-use softbody::body::Outline;
 use softbody_render::{Coverage, blueprint_from_image, load_image};
 use softbody_scene::write_atomic;
 
@@ -63,40 +61,6 @@ enum BlueprintFrom {
     },
 }
 
-/// The outline file's format.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct OutlineFile {
-    outlines: Vec<Vec<[f64; 2]>>,
-}
-
-/// The largest outline file read, in bytes.
-const MAX_OUTLINE_BYTES: u64 = 64 << 20;
-
-/// Reads an outline file.
-///
-/// # Errors
-/// A message naming the file and the place: unreadable, too large, bad JSON, or an outline the core
-/// rejects (fewer than 3 points in a loop, a point that is not finite).
-pub fn read_outline(path: &Path) -> Result<Outline, String> {
-    let shown = path.display();
-    let meta = std::fs::metadata(path).map_err(|e| format!("{shown}: cannot read: {e}"))?;
-    if meta.len() > MAX_OUTLINE_BYTES {
-        return Err(format!(
-            "{shown}: the file is {} bytes, over the limit of {MAX_OUTLINE_BYTES}",
-            meta.len()
-        ));
-    }
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{shown}: cannot read: {e}"))?;
-    let file: OutlineFile = serde_json::from_str(&text).map_err(|e| format!("{shown}: {e}"))?;
-    let loops = file
-        .outlines
-        .iter()
-        .map(|lp| lp.iter().map(|p| [p[0] as f32, p[1] as f32]).collect())
-        .collect();
-    Outline::new(loops).map_err(|e| format!("{shown}: {e}"))
-}
-
 fn emit(bp: &Blueprint, header: &str, out: Option<&Path>) -> Result<(), String> {
     let text = format!(
         "; {header} ({} × {}, {} particles)\n{}",
@@ -145,7 +109,7 @@ pub fn run(args: &BlueprintArgs) -> Result<ExitCode, String> {
             if let Some(out) = out {
                 crate::cli::check_writable(out)?;
             }
-            let o = read_outline(outline)?;
+            let o = softbody_scene::read_outline_file(outline)?;
             let drawn = o
                 .to_blueprint(*spacing, *filled)
                 .map_err(|e| format!("{}: {e}", outline.display()))?;

@@ -6,6 +6,11 @@ use softbody::{Blueprint, Error};
 
 /// The widest or tallest image accepted, in pixels.
 pub const MAX_IMAGE_SIDE: u32 = 8192;
+/// The most pixels an image may have (2^24, e.g. 4096 × 4096: 64 MiB decoded), checked from its
+/// header before it is decoded.
+pub const MAX_IMAGE_PIXELS: u64 = 1 << 24;
+/// The largest image file read, in bytes (64 MiB).
+pub const MAX_IMAGE_BYTES: u64 = 64 << 20;
 
 /// A decoded image: RGBA, 8 bits per channel, row 0 at the top.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -29,8 +34,17 @@ impl Image {
 ///
 /// # Errors
 /// A message: the file cannot be read, is not an image it knows, is truncated or corrupt, or is
-/// larger than [`MAX_IMAGE_SIDE`] on a side (checked before decoding).
+/// larger than [`MAX_IMAGE_SIDE`] on a side, [`MAX_IMAGE_PIXELS`] in all or [`MAX_IMAGE_BYTES`]
+/// (checked before decoding).
 pub fn load_image(path: &Path) -> Result<Image, String> {
+    let len = std::fs::metadata(path)
+        .map_err(|e| format!("cannot read: {e}"))?
+        .len();
+    if len > MAX_IMAGE_BYTES {
+        return Err(format!(
+            "the file is {len} bytes, over the limit of {MAX_IMAGE_BYTES} for an image"
+        ));
+    }
     let bytes = std::fs::read(path).map_err(|e| format!("cannot read: {e}"))?;
     decode_image(&bytes)
 }
@@ -40,6 +54,12 @@ pub fn load_image(path: &Path) -> Result<Image, String> {
 /// # Errors
 /// As [`load_image`].
 pub fn decode_image(bytes: &[u8]) -> Result<Image, String> {
+    if bytes.len() as u64 > MAX_IMAGE_BYTES {
+        return Err(format!(
+            "the file is {} bytes, over the limit of {MAX_IMAGE_BYTES} for an image",
+            bytes.len()
+        ));
+    }
     let reader = image::ImageReader::new(std::io::Cursor::new(bytes))
         .with_guessed_format()
         .map_err(|e| format!("cannot read: {e}"))?;
@@ -60,9 +80,17 @@ pub fn decode_image(bytes: &[u8]) -> Result<Image, String> {
             "the image is {w} × {h} pixels, over the limit of {MAX_IMAGE_SIDE} on a side"
         ));
     }
+    if u64::from(w) * u64::from(h) > MAX_IMAGE_PIXELS {
+        return Err(format!(
+            "the image is {w} × {h} = {} pixels, over the limit of {MAX_IMAGE_PIXELS}",
+            u64::from(w) * u64::from(h)
+        ));
+    }
     let mut limits = image::Limits::default();
     limits.max_image_width = Some(MAX_IMAGE_SIDE);
     limits.max_image_height = Some(MAX_IMAGE_SIDE);
+    // The decoder's own buffers: the pixels at 16 bits a channel, and room to spare.
+    limits.max_alloc = Some(4 * 8 * MAX_IMAGE_PIXELS);
     let mut reader = image::ImageReader::with_format(std::io::Cursor::new(bytes), format);
     reader.limits(limits);
     let img = reader
@@ -148,6 +176,15 @@ pub fn blueprint_from_image(
     };
     let (w, h) = (image.width as usize, image.height as usize);
     let rows = ((columns as f64 * h as f64 / w as f64).round() as usize).max(1);
+    // A tall, thin image at many columns would make a grid of rows past every limit: refuse it
+    // before the grid is allocated.
+    if rows > softbody::body::MAX_BLUEPRINT_SIDE || columns * rows > softbody::body::MAX_CELLS {
+        return Err(Error::TooLarge {
+            what: format!("blueprint of a {w} × {h} image at {columns} columns: rows"),
+            size: rows,
+            limit: softbody::body::MAX_BLUEPRINT_SIDE,
+        });
+    }
     let mut cells = vec![false; columns * rows];
     for r in 0..rows {
         let y0 = r * h / rows;

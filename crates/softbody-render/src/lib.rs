@@ -39,8 +39,8 @@ pub use draw::{Overlays, draw_body};
 pub use draw3d::{draw_world3d, world_bounds3d};
 pub use encode::GifWriter;
 pub use image_io::{
-    Coverage, Image, MAX_IMAGE_COLUMNS, MAX_IMAGE_SIDE, blueprint_from_image, decode_image,
-    load_image,
+    Coverage, Image, MAX_IMAGE_BYTES, MAX_IMAGE_COLUMNS, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE,
+    blueprint_from_image, decode_image, load_image,
 };
 pub use mesh::{Mesh, TRIM_EDGE};
 pub use outline::{draw_rest_outline, rest_outline};

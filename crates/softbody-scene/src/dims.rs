@@ -42,6 +42,10 @@ impl SceneDim for Dim3 {
     }
 }
 
+/// The largest `radius` of a 3D `sphere`, in cells: about 1.4 × 10^7 particles, within a body's
+/// limit of 2^24.
+pub const MAX_SPHERE_RADIUS: f64 = 150.0;
+
 /// The 3D built-ins' names.
 pub const BUILTINS_3D: [&str; 6] = [
     "box",
@@ -117,10 +121,13 @@ fn deep_builder(
                 let r = spec.radius.ok_or_else(|| {
                     SceneError::at(format!("{at}.radius"), "a sphere needs `radius`")
                 })?;
-                if !(0.5..=1000.0).contains(&r) {
+                if !(0.5..=MAX_SPHERE_RADIUS).contains(&r) {
                     return Err(SceneError::at(
                         format!("{at}.radius"),
-                        format!("{r} is not a radius in [0.5, 1000] cells"),
+                        format!(
+                            "{r} is not a radius in [0.5, {MAX_SPHERE_RADIUS}] cells (a ball of radius {MAX_SPHERE_RADIUS} has about 14 M particles; a body may have {})",
+                            softbody::body::MAX_PARTICLES
+                        ),
                     ));
                 }
                 VoxelBlueprint::sphere(r as f32)

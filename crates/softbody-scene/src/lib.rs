@@ -19,9 +19,15 @@
 //! ```
 
 mod atomic;
+mod bounded;
+pub use bounded::MAX_DRAGS;
 mod dims;
 mod error;
 pub mod files;
+mod limits;
+pub use limits::{Limit, PAIRS, limits, limits_markdown};
+mod outline_file;
+pub use outline_file::{MAX_OUTLINE_BYTES, parse_outline, read_outline_file};
 mod physics;
 pub use physics::{coords, obstacle_spec, put_world};
 mod result;
@@ -30,13 +36,14 @@ mod scene;
 mod spec;
 
 pub use atomic::write_atomic;
-pub use dims::{BUILTINS_3D, SceneDim};
+pub use dims::{BUILTINS_3D, MAX_SPHERE_RADIUS, SceneDim};
 pub use error::SceneError;
 pub use result::{BodyResult, BodyTrace, ObstacleResult, RunResult};
 pub use run::RunOptions;
 pub use scene::{
-    AnyBlueprint, BUILTIN_TEXTURES, Drag, Scene, Scene3, SceneOf, Stop, TextureSource,
-    parse_any_blueprint, read_any_blueprint_file, read_blueprint_file, scene_dimensions,
+    AnyBlueprint, BUILTIN_TEXTURES, Drag, MAX_MASS_RATIO, MIN_PERIOD_STEPS, Scene, Scene3, SceneOf,
+    Stop, TextureSource, parse_any_blueprint, read_any_blueprint_file, read_blueprint_file,
+    scene_dimensions,
 };
 pub use spec::{
     BlueprintSpec, BodySpec, BoundsSpec, Coords, DragSpec, FalloffSpec, KeySpec, MotionSpec,
@@ -46,5 +53,29 @@ pub use spec::{
 /// The most steps one run may take (`steps` or `max_steps`).
 pub const MAX_STEPS: u64 = 100_000_000;
 
-/// The largest scene file accepted, in bytes (256 MiB: room for `positions` of a million particles).
-pub const MAX_SCENE_BYTES: u64 = 256 << 20;
+/// The largest scene file accepted, in bytes (64 MiB: room for `positions` of a million 3D
+/// particles written as the app writes them). Reading a file takes memory in proportion to its
+/// length (about three bytes per byte of a list of points), so this also bounds what a file costs
+/// before a refusal.
+pub const MAX_SCENE_BYTES: u64 = 64 << 20;
+
+/// The most bodies a scene may have.
+pub const MAX_BODIES: usize = 4096;
+
+/// The most obstacles a scene may have.
+pub const MAX_OBSTACLES: usize = 4096;
+
+/// The most keys of one keyframe motion (the core's [`softbody::world::MAX_KEYFRAMES`]).
+pub const MAX_KEYS: usize = softbody::world::MAX_KEYFRAMES;
+
+/// The most particles a scene may have over all its bodies (2^24, one body's limit). Counted from
+/// the blueprints before any body is built, so a refusal takes no time.
+pub const MAX_SCENE_PARTICLES: usize = softbody::body::MAX_PARTICLES;
+
+/// The most cells a scene's blueprint grids may have together (2^27, one grid's limit): what the
+/// scene holds while it counts its particles.
+pub const MAX_SCENE_CELLS: usize = softbody::body::MAX_CELLS;
+
+/// The most particle-steps one run may take: particles × `steps` (or × `max_steps`), 10^12 —
+/// about half an hour on two cores at the bench's speed.
+pub const MAX_PARTICLE_STEPS: u64 = 1_000_000_000_000;

@@ -58,7 +58,7 @@ impl<D: SceneDim> SceneOf<D> {
                 (rotation[0], None)
             } else {
                 let q = [rotation[0], rotation[1], rotation[2], rotation[3]];
-                (2.0 * q[0].abs().min(1.0).acos(), Some(q))
+                (2.0 * libm::acos(q[0].abs().min(1.0)), Some(q))
             };
             let sp = body.plastic_deformation();
             bodies.push(BodyResult {

@@ -4,14 +4,14 @@ use std::path::{Path, PathBuf};
 
 use softbody::params::{DT, PICK_RADIUS, SPACING};
 use softbody::{
-    Blueprint, Body, Deformation, Dim, Dim2, Dim3, Error, Falloff, Mode, RestTolerance,
-    RotationEstimator, World,
+    Blueprint, Body, BodyBuilder, Deformation, Dim, Dim2, Dim3, Error, Falloff, Mode,
+    RestTolerance, RotationEstimator, World,
 };
 
 use crate::dims::SceneDim;
 use crate::error::SceneError;
 use crate::spec::{BodySpec, Coords, DragSpec, FalloffSpec, SceneSpec};
-use crate::{MAX_SCENE_BYTES, MAX_STEPS};
+use crate::{MAX_PARTICLE_STEPS, MAX_SCENE_BYTES, MAX_SCENE_CELLS, MAX_SCENE_PARTICLES, MAX_STEPS};
 
 /// When a run ends.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -71,14 +71,37 @@ pub type Scene3 = SceneOf<Dim3>;
 /// # Errors
 /// A [`SceneError`] for a file that cannot be read or is not JSON.
 pub fn scene_dimensions(path: &Path) -> Result<u64, SceneError> {
+    /// The one field looked at; the rest of the file is skipped without being kept.
+    #[derive(serde::Deserialize)]
+    struct Probe {
+        #[serde(default)]
+        dimensions: Option<serde_json::Value>,
+    }
     let shown = path.display().to_string();
-    let text = crate::files::read_file_to_string(path)
-        .map_err(|e| SceneError::at("", format!("cannot read: {e}")).in_file(Some(&shown)))?;
-    let v: serde_json::Value = serde_json::from_str(&text)
+    let text = read_scene_text(path)?;
+    let probe: Probe = serde_json::from_str(&text)
         .map_err(|e| SceneError::at("", e.to_string()).in_file(Some(&shown)))?;
-    Ok(v.get("dimensions")
+    Ok(probe
+        .dimensions
+        .as_ref()
         .and_then(serde_json::Value::as_u64)
         .unwrap_or(2))
+}
+
+/// A scene file's text, refused past [`MAX_SCENE_BYTES`] before it is read.
+fn read_scene_text(path: &Path) -> Result<String, SceneError> {
+    let shown = path.display().to_string();
+    let len = crate::files::file_len(path)
+        .map_err(|e| SceneError::at("", format!("cannot read: {e}")).in_file(Some(&shown)))?;
+    if len > MAX_SCENE_BYTES {
+        return Err(SceneError::at(
+            "",
+            format!("the file is {len} bytes, over the limit of {MAX_SCENE_BYTES}"),
+        )
+        .in_file(Some(&shown)));
+    }
+    crate::files::read_file_to_string(path)
+        .map_err(|e| SceneError::at("", format!("cannot read: {e}")).in_file(Some(&shown)))
 }
 
 /// Where a body's texture comes from.
@@ -130,18 +153,7 @@ impl<D: SceneDim> SceneOf<D> {
     /// # Errors
     /// A [`SceneError`] naming the file and the field or line at fault.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
-        let shown = path.display().to_string();
-        let len = crate::files::file_len(path)
-            .map_err(|e| SceneError::at("", format!("cannot read: {e}")).in_file(Some(&shown)))?;
-        if len > MAX_SCENE_BYTES {
-            return Err(SceneError::at(
-                "",
-                format!("the file is {len} bytes, over the limit of {MAX_SCENE_BYTES}"),
-            )
-            .in_file(Some(&shown)));
-        }
-        let text = crate::files::read_file_to_string(path)
-            .map_err(|e| SceneError::at("", format!("cannot read: {e}")).in_file(Some(&shown)))?;
+        let text = read_scene_text(path)?;
         Self::from_json(&text, Some(path))
     }
 
@@ -152,6 +164,16 @@ impl<D: SceneDim> SceneOf<D> {
     /// A [`SceneError`] naming the field or line at fault.
     pub fn from_json(text: &str, file: Option<&Path>) -> Result<Self, SceneError> {
         let shown = file.map(|p| p.display().to_string());
+        if text.len() as u64 > MAX_SCENE_BYTES {
+            return Err(SceneError::at(
+                "",
+                format!(
+                    "the scene is {} bytes, over the limit of {MAX_SCENE_BYTES}",
+                    text.len()
+                ),
+            )
+            .in_file(shown.as_deref()));
+        }
         let spec: SceneSpec = serde_json::from_str(text).map_err(|e| {
             let message = e.to_string();
             // serde_json ends its messages with " at line L column C"; put the place first.
@@ -242,17 +264,44 @@ impl<D: SceneDim> SceneOf<D> {
             .set_settings(crate::physics::world_settings::<D>(spec)?)
             .map_err(|e| core("", e))?;
         for (i, o) in spec.obstacles.iter().enumerate() {
-            world.add_obstacle(crate::physics::obstacle::<D>(
-                o,
-                &format!("obstacles[{i}]"),
-            )?);
+            let obstacle = crate::physics::obstacle::<D>(o, &format!("obstacles[{i}]"))?;
+            check_period(obstacle.motion(), dt, i)?;
+            world.add_obstacle(obstacle);
         }
+        // Every body's particles are counted from its blueprint before any body is built, so a
+        // scene past its limits is refused at once.
+        let mut builders = Vec::with_capacity(spec.bodies.len());
+        let (mut particles, mut cells) = (0usize, 0usize);
+        for (index, body_spec) in spec.bodies.iter().enumerate() {
+            let at = format!("bodies[{index}].blueprint");
+            let builder = D::blueprint_builder(&body_spec.blueprint, base, &at)?;
+            particles = particles.saturating_add(builder.particle_count());
+            cells = cells.saturating_add(builder.grid_cells());
+            if particles > MAX_SCENE_PARTICLES {
+                return Err(SceneError::at(
+                    at,
+                    format!(
+                        "bodies[0] … bodies[{index}] have {particles} particles in all, over a scene's limit of {MAX_SCENE_PARTICLES}"
+                    ),
+                ));
+            }
+            if cells > MAX_SCENE_CELLS {
+                return Err(SceneError::at(
+                    at,
+                    format!(
+                        "the blueprints of bodies[0] … bodies[{index}] have {cells} cells in all, over a scene's limit of {MAX_SCENE_CELLS}"
+                    ),
+                ));
+            }
+            builders.push(builder);
+        }
+        let stop = bound_work(stop, particles, spec.max_steps.is_some())?;
         let mut drags = Vec::new();
         let mut start = Vec::new();
         let mut textures = Vec::new();
-        for (index, body_spec) in spec.bodies.iter().enumerate() {
+        for ((index, body_spec), builder) in spec.bodies.iter().enumerate().zip(builders) {
             let at = format!("bodies[{index}]");
-            let mut body = build_body::<D>(body_spec, mode, base, &at)?;
+            let mut body = build_body::<D>(builder, body_spec, mode, &at)?;
             if let Some(positions) = &body_spec.positions {
                 let points = to_points::<D>(positions, &format!("{at}.positions"))?;
                 body.set_positions(&points)
@@ -293,6 +342,59 @@ impl<D: SceneDim> SceneOf<D> {
     pub fn bodies(&self) -> &[Body<D>] {
         self.world.bodies()
     }
+}
+
+/// The shortest period of a scripted motion, in steps: the world samples an obstacle's path once
+/// a step (its substeps between), so a motion faster than two steps a period would alias into a
+/// slower, wrong one (Nyquist).
+pub const MIN_PERIOD_STEPS: f64 = 2.0;
+
+fn check_period<D: Dim>(
+    motion: &softbody::world::Motion<D>,
+    dt: f64,
+    i: usize,
+) -> Result<(), SceneError> {
+    use softbody::world::Motion;
+    let period = match motion {
+        Motion::Line { period, .. } | Motion::Circle { period, .. } => f64::from(period.abs()),
+        _ => return Ok(()),
+    };
+    if period < MIN_PERIOD_STEPS * dt {
+        return Err(SceneError::at(
+            format!("obstacles[{i}].motion.period"),
+            format!(
+                "a period of {period} s is shorter than {MIN_PERIOD_STEPS} steps of `dt` {dt} s: the motion would alias; lengthen the period to at least {} s or shorten `dt`",
+                MIN_PERIOD_STEPS * dt
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Keeps a run within [`MAX_PARTICLE_STEPS`]: `steps` or an explicit `max_steps` past it is an
+/// error; the default `max_steps` of `until_rest` shrinks to fit.
+fn bound_work(stop: Stop, particles: usize, explicit_max: bool) -> Result<Stop, SceneError> {
+    let particles = (particles as u64).max(1);
+    let most = MAX_PARTICLE_STEPS / particles;
+    let (field, steps) = match stop {
+        Stop::Steps(n) => ("steps", n),
+        Stop::UntilRest { max_steps } if !explicit_max => {
+            return Ok(Stop::UntilRest {
+                max_steps: max_steps.min(most),
+            });
+        }
+        Stop::UntilRest { max_steps } => ("max_steps", max_steps),
+    };
+    if steps > most {
+        return Err(SceneError::at(
+            field,
+            format!(
+                "{steps} steps of {particles} particles is {} particle-steps, over the limit of {MAX_PARTICLE_STEPS}: at most {most} steps for this scene",
+                u128::from(steps) * u128::from(particles)
+            ),
+        ));
+    }
+    Ok(stop)
 }
 
 fn check_steps(field: &str, steps: u64) -> Result<(), SceneError> {
@@ -418,13 +520,15 @@ pub fn parse_any_blueprint(text: &str) -> Result<AnyBlueprint, String> {
     }
 }
 
+/// The largest ratio of the heaviest to the lightest particle of one body.
+pub const MAX_MASS_RATIO: f32 = 1e6;
+
 fn build_body<D: SceneDim>(
+    mut builder: BodyBuilder<D>,
     spec: &BodySpec,
     mode: Mode,
-    base: &Path,
     at: &str,
 ) -> Result<Body<D>, SceneError> {
-    let mut builder = D::blueprint_builder(&spec.blueprint, base, &format!("{at}.blueprint"))?;
     let spacing = SPACING
         .check(spec.spacing.unwrap_or(SPACING.default))
         .map_err(|e| core(format!("{at}.spacing"), e))?;
@@ -442,6 +546,20 @@ fn build_body<D: SceneDim>(
                 ));
             }
             m.push(w as f32);
+        }
+        // Sums and contacts are taken in floating point: a particle a million times lighter than
+        // another of its body is below the rounding of their sums and would not count at all.
+        let (lo, hi) = m.iter().fold((f32::INFINITY, 0.0f32), |(lo, hi), &w| {
+            (lo.min(w), hi.max(w))
+        });
+        if hi > MAX_MASS_RATIO * lo {
+            return Err(SceneError::at(
+                format!("{at}.masses"),
+                format!(
+                    "the masses span {lo} … {hi}, a ratio of {:e}, over the limit of {MAX_MASS_RATIO:e} within a body",
+                    f64::from(hi) / f64::from(lo)
+                ),
+            ));
         }
         builder = builder.masses(m);
     }

@@ -52,7 +52,8 @@ impl From<[f64; 3]> for Coords {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneSpec {
-    /// The bodies, at least one.
+    /// The bodies, at least one, at most [`MAX_BODIES`](crate::MAX_BODIES).
+    #[serde(deserialize_with = "crate::bounded::bodies")]
     pub bodies: Vec<BodySpec>,
     /// 2 (default) or 3: the space the scene lives in, and the length of every point in it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -85,7 +86,11 @@ pub struct SceneSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bounds: Option<BoundsSpec>,
     /// Rigid obstacles, static or moving.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[serde(
+        default,
+        skip_serializing_if = "Vec::is_empty",
+        deserialize_with = "crate::bounded::obstacles"
+    )]
     pub obstacles: Vec<ObstacleSpec>,
     /// Whether particles of different bodies collide (default false).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -149,7 +154,11 @@ pub struct ShapeSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub half_length: Option<f64>,
     /// Polygon corners relative to the position.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::bounded::vertices"
+    )]
     pub vertices: Option<Vec<Coords>>,
 }
 
@@ -171,7 +180,11 @@ pub struct MotionSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub period: Option<f64>,
     /// Keyframes: the keys, times from 0 increasing.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::bounded::keys"
+    )]
     pub keys: Option<Vec<KeySpec>>,
     /// Keyframes: start again after the last key.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -227,7 +240,11 @@ pub struct BodySpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub origin: Option<Coords>,
     /// Per-particle masses, in particle order.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::bounded::particles"
+    )]
     pub masses: Option<Vec<f64>>,
     /// Stiffness α in (0, 1].
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -245,10 +262,18 @@ pub struct BodySpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rotation: Option<String>,
     /// Current (deformed) positions, one per particle, overriding the rest positions.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::bounded::particles"
+    )]
     pub positions: Option<Vec<Coords>>,
     /// Drags applied in order after `positions`.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[serde(
+        default,
+        skip_serializing_if = "Vec::is_empty",
+        deserialize_with = "crate::bounded::drags"
+    )]
     pub drags: Vec<DragSpec>,
     /// Rest position tolerance, × spacing (default 1e-3).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -296,13 +321,21 @@ pub struct BlueprintSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub radius: Option<f64>,
     /// Rows of the text format, one string per row.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::bounded::rows"
+    )]
     pub grid: Option<Vec<String>>,
     /// A blueprint file, relative to the scene file's folder.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub file: Option<String>,
     /// Explicit rest positions.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::bounded::particles"
+    )]
     pub points: Option<Vec<Coords>>,
 }
 

@@ -272,7 +272,7 @@ fn bad_3d_scenes_name_the_field() {
         (
             scene(r#"{"builtin": "sphere", "radius": 0.1}"#, ""),
             "bodies[0].blueprint.radius",
-            "[0.5, 1000]",
+            "[0.5, 150]",
         ),
         (
             scene(r#"{"builtin": "box", "width": 2, "height": 2}"#, ""),

@@ -42,16 +42,20 @@ pub fn softbody_state() -> String {
 /// Runs a scene (its JSON text) headless in the page, as `softbody simulate` does, and returns the
 /// result's JSON (or `{"error": …}`): the same core as the desktop, for comparing the two.
 #[wasm_bindgen]
-pub fn softbody_simulate(scene: &str) -> String {
+pub fn softbody_simulate(scene: &str, path: Option<String>) -> String {
     let options = softbody_scene::RunOptions::default();
+    // Where the scene is, for the blueprint and image files it names (the embedded examples
+    // are in memory under `scenes/`).
+    let path = path.map(std::path::PathBuf::from);
+    let path = path.as_deref();
     let three = serde_json::from_str::<serde_json::Value>(scene)
         .ok()
         .and_then(|v| v.get("dimensions").and_then(serde_json::Value::as_u64))
         == Some(3);
     let result = if three {
-        softbody_scene::Scene3::from_json(scene, None).map(|mut s| s.run(&options))
+        softbody_scene::Scene3::from_json(scene, path).map(|mut s| s.run(&options))
     } else {
-        softbody_scene::Scene::from_json(scene, None).map(|mut s| s.run(&options))
+        softbody_scene::Scene::from_json(scene, path).map(|mut s| s.run(&options))
     };
     match result {
         Ok(r) => r.to_json(),

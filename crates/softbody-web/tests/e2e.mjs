@@ -123,6 +123,20 @@ try {
   await dropFiles(page, [{ name: "ring.txt", type: "text/plain", text: "###\n#.#\n###\n" }]);
   const dropped = await until("the dropped blueprint on screen", (s) => s.particles === 8, 20);
   console.log(`web e2e: dropped ring.txt: ${dropped.particles} particles, "${dropped.status}"`);
+  // Files that must be refused keep the body: a scene asking for 2^64 cells, one of 36 million
+  // particles, junk bytes named as an image. The page stays alive and says why.
+  const huge = `{"dimensions": 3, "mode": "continuous", "steps": 1, "bodies": [{"blueprint": {"builtin": "rectangle", "width": 1, "height": 1, "depth": 18446744073709551615}}]}`;
+  const many = `{"steps": 1, "bodies": [${Array(400).fill(`{"blueprint": {"builtin": "rectangle", "width": 300, "height": 300}}`).join(", ")}]}`;
+  for (const [name, type, text] of [
+    ["huge.json", "application/json", huge],
+    ["many.json", "application/json", many],
+    ["junk.png", "image/png", "not an image"],
+  ]) {
+    await dropFiles(page, [{ name, type, text }]);
+    const kept = await until(`${name} refused`, (s) => s.status?.includes(name), 20);
+    if (kept.particles !== 8) fail(`${name} replaced the body: ${kept.particles} particles`);
+    console.log(`web e2e: dropped ${name}: refused, the body kept: "${kept.status}"`);
+  }
   // An image dropped on the page becomes a body wearing it as its texture.
   const png = readFileSync(process.env.DROP_IMAGE).toString("base64");
   await dropFiles(page, [{ name: "shape.png", type: "image/png", b64: png }]);
@@ -156,30 +170,35 @@ try {
   console.log(`web e2e: after a reload the session is restored (physical world on, ${back.particles} particles)`);
   await page.close();
 
-  // 4. The same scenes headless in the page and natively: the same core, the same result (to the
-  // last bits of the platforms' sin, cos and atan2, which come from different maths libraries).
+  // 4. Every example scene headless in the page and natively: the same core and one maths
+  // library (libm) on both platforms, so the same result, bit for bit.
+  const m = await open("?particles=1");
+  let compared = 0;
   for (const pair of (process.env.NATIVE_RESULTS ?? "").split(",").filter(Boolean)) {
     const [scene, result] = pair.split("=");
     const native = JSON.parse(readFileSync(result, "utf8"));
-    const m = await open("?particles=1");
-    const web = JSON.parse(await m.page.evaluate((text) => window.softbody.softbody_simulate(text), readFileSync(scene, "utf8")));
-    await m.page.close();
-    if (web.error) fail(`${scene} in the page: ${web.error}`);
-    if (web.steps !== native.steps) fail(`${scene}: ${web.steps} steps in the page, ${native.steps} natively`);
-    let worst = 0;
-    let same = true;
-    native.bodies.forEach((b, i) =>
-      b.positions.forEach((p, k) =>
-        p.forEach((x, c) => {
-          const y = web.bodies[i].positions[k][c];
-          same &&= x === y;
-          worst = Math.max(worst, Math.abs(x - y));
-        }),
+    const web = JSON.parse(
+      await m.page.evaluate(
+        ([text, path]) => window.softbody.softbody_simulate(text, path),
+        [readFileSync(scene, "utf8"), scene],
       ),
     );
-    console.log(`web e2e: ${scene}: ${native.steps} steps, ${same ? "bit-identical to" : `largest difference ${worst.toExponential(2)} from`} the native run`);
-    if (worst > 1e-3) fail(`${scene}: the page's result differs from the native one by ${worst}`);
+    if (web.error) fail(`${scene} in the page: ${web.error}`);
+    if (JSON.stringify(web) !== JSON.stringify(native)) {
+      let worst = 0;
+      native.bodies.forEach((b, i) =>
+        b.positions.forEach((p, k) =>
+          p.forEach((x, c) => {
+            worst = Math.max(worst, Math.abs(x - web.bodies[i].positions[k][c]));
+          }),
+        ),
+      );
+      fail(`${scene}: the page's result is not the native one bit for bit (${web.steps} vs ${native.steps} steps, positions differ by up to ${worst})`);
+    }
+    compared += 1;
   }
+  await m.page.close();
+  console.log(`web e2e: ${compared} example scenes simulated in the page, every result bit-identical to the native run`);
 
   // 5. An example scene (embedded in the page), in 3D: it opens in the 3D view and settles.
   const glass = await open("?scene=3d-glass");

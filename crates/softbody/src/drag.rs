@@ -95,7 +95,7 @@ impl Falloff {
             }
             Falloff::Gaussian { radius } => {
                 let t = d / radius;
-                (-t * t).exp()
+                libm::expf(-t * t)
             }
         }
     }

@@ -136,7 +136,8 @@ pub const STIFFNESS: ParamSpec = ParamSpec {
     logarithmic: true,
     default: 0.1,
     effect: "How hard particles are pulled to their goals: each step adds α·(g − x)/h to the velocity. \
-             Higher is stiffer and faster to return; 1 reaches the goal in one undamped step.",
+             Higher is stiffer and faster to return; 1 reaches the goal in one undamped step. In the \
+             physical world it acts on each substep: n substeps close 1 − (1 − α)^n of the way per step.",
     thesis: "the thesis's stiffness factor `a`",
 };
 
@@ -445,7 +446,8 @@ pub const PLASTIC_CREEP: ParamSpec = ParamSpec {
     logarithmic: false,
     default: 2.0,
     effect: "Müller et al. 2005's c_creep: past the yield the plastic state moves towards the current \
-             stretch by h·creep of the way per step. 0 is perfectly elastic.",
+             stretch by h·creep of the way per step (at most all of it: h·creep is capped at 1, so a \
+             large creep with a long step cannot overshoot). 0 is perfectly elastic.",
     thesis: "",
 };
 

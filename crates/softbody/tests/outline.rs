@@ -31,8 +31,12 @@ fn a_hollow_body_has_particles_only_along_the_outline_at_the_spacing() {
     let outline = Outline::new(vec![circle([100.0, 50.0], 60.0, 90)]).unwrap();
     let p = particles(&outline, false);
     for q in &p {
+        // The loop passes through the cell of every particle: at most half a diagonal away.
         let d = outline.distance_to_edge(*q);
-        assert!(d <= 0.5 * S + 1e-3, "{q:?} is {d} from the outline");
+        assert!(
+            d <= std::f32::consts::FRAC_1_SQRT_2 * S + 1e-3,
+            "{q:?} is {d} from the outline"
+        );
     }
     // Every stretch of the outline has a particle near it, and neighbours are a spacing apart.
     for t in circle([100.0, 50.0], 60.0, 200) {
@@ -150,4 +154,116 @@ fn self_intersecting_and_tiny_outlines_give_a_body_or_a_clear_reason() {
             .contains("over the limit")
     );
     assert!(bow.to_blueprint(0.0, true).is_err());
+}
+
+/// Whether any 2 × 2 block of cells is all set: a wall two particles thick somewhere.
+fn has_thick_spot(bp: &softbody::Blueprint) -> Option<(usize, usize)> {
+    for r in 0..bp.height().saturating_sub(1) {
+        for c in 0..bp.width().saturating_sub(1) {
+            if bp.get(r, c) && bp.get(r + 1, c) && bp.get(r, c + 1) && bp.get(r + 1, c + 1) {
+                return Some((r, c));
+            }
+        }
+    }
+    None
+}
+
+/// Set cells with no set cell among their four side neighbours: gaps in a wall.
+fn loose_cells(bp: &softbody::Blueprint) -> usize {
+    let mut loose = 0;
+    for r in 0..bp.height() {
+        for c in 0..bp.width() {
+            let near = (r > 0 && bp.get(r - 1, c))
+                || bp.get(r + 1, c)
+                || (c > 0 && bp.get(r, c - 1))
+                || bp.get(r, c + 1);
+            if bp.get(r, c) && !near {
+                loose += 1;
+            }
+        }
+    }
+    loose
+}
+
+#[test]
+fn a_hollow_outline_is_one_particle_thick_at_any_position_and_spacing() {
+    // The L of the issue: 40 × 30, perimeter 140, at spacing 1, and moved and scaled around.
+    let l_shape = |x: f32, y: f32, k: f32| {
+        Outline::new(vec![
+            [
+                [0.0, 0.0],
+                [40.0, 0.0],
+                [40.0, 10.0],
+                [15.0, 10.0],
+                [15.0, 30.0],
+                [0.0, 30.0],
+            ]
+            .iter()
+            .map(|p| [x + k * p[0], y + k * p[1]])
+            .collect(),
+        ])
+        .unwrap()
+    };
+    for (x, y) in [
+        (0.0, 0.0),
+        (0.5, 0.5),
+        (0.25, 0.75),
+        (100.3, -7.9),
+        (-3.5, 2.0),
+    ] {
+        for (k, spacing) in [(1.0, 1.0), (6.0, 6.0), (5.0, 3.0), (2.0, 0.7)] {
+            let outline = l_shape(x, y, k);
+            let bp = outline.to_blueprint(spacing, false).unwrap().blueprint;
+            assert_eq!(
+                has_thick_spot(&bp),
+                None,
+                "the wall is two thick at offset ({x}, {y}), scale {k}, spacing {spacing}:\n{}",
+                bp.to_text()
+            );
+            assert_eq!(loose_cells(&bp), 0, "a gap in the wall:\n{}", bp.to_text());
+            // Along lattice lines the wall has a particle per spacing of outline: its perimeter
+            // (140 × k) in spacings, give or take the corners and the staircase of a line that
+            // does not lie on the lattice (never twice as many).
+            let perimeter = 140.0 * k / spacing;
+            let n = bp.particle_count() as f32;
+            assert!(
+                n >= perimeter - 6.0 && n <= perimeter + 8.0,
+                "{n} particles for a perimeter of {perimeter} spacings (offset ({x}, {y}), scale {k}, spacing {spacing})"
+            );
+        }
+    }
+    // The issue's case exactly: the wall had 274 particles (two thick along lattice lines).
+    let bp = l_shape(0.0, 0.0, 1.0)
+        .to_blueprint(1.0, false)
+        .unwrap()
+        .blueprint;
+    assert!(
+        (139..=141).contains(&bp.particle_count()),
+        "{}",
+        bp.particle_count()
+    );
+}
+
+#[test]
+fn a_hollow_circle_and_a_drawn_stroke_are_one_thick_and_closed() {
+    for (r, spacing) in [(60.0, 5.0), (10.0, 1.0), (33.3, 2.7)] {
+        let outline = Outline::new(vec![circle([13.7, -4.2], r, 97)]).unwrap();
+        let bp = outline.to_blueprint(spacing, false).unwrap().blueprint;
+        assert_eq!(has_thick_spot(&bp), None, "{}", bp.to_text());
+        assert_eq!(loose_cells(&bp), 0, "{}", bp.to_text());
+    }
+}
+
+#[test]
+fn outlines_of_many_points_or_great_length_are_refused_before_the_work() {
+    // A zigzag of 10^6 corners across a wide lattice: 10^6 edges of 10^4 spacings each.
+    let zig: Vec<[f32; 2]> = (0..1_000_000)
+        .map(|i| [if i % 2 == 0 { 0.0 } else { 10_000.0 }, i as f32 * 1e-2])
+        .collect();
+    let outline = Outline::new(vec![zig]).unwrap();
+    let e = outline.to_blueprint(1.0, false).unwrap_err().to_string();
+    assert!(
+        e.contains("outline length") && e.contains("over the limit"),
+        "{e}"
+    );
 }

@@ -243,6 +243,39 @@ fn a_plastic_body_keeps_a_squeeze_and_an_elastic_one_does_not() {
 }
 
 #[test]
+fn a_fast_creep_with_a_long_step_comes_to_rest_without_drifting() {
+    // creep × dt = 200 × 0.01 = 2: past Müller et al.'s [0, 1] per step. Uncapped, the plastic
+    // state overshot every step and never settled (it drifted to [1.79, −0.26, 0.06, 0.55]).
+    let dt = 0.01;
+    let mut b = block_damped(10, 10, [0.0, 0.0], 0.1);
+    b.set_plasticity(Some(Plasticity::new(0.01, 200.0, 0.9).unwrap()))
+        .unwrap();
+    let squeezed: Vec<Vec2> = b
+        .positions()
+        .iter()
+        .map(|p| Vec2::new(p.x * 0.6, p.y * 1.5))
+        .collect();
+    b.set_positions(&squeezed).unwrap();
+    let mut steps = 0;
+    while !b.is_at_rest() && steps < 50_000 {
+        b.step(dt).unwrap();
+        steps += 1;
+    }
+    assert!(b.is_at_rest(), "still moving after {steps} steps");
+    assert!(steps > 10, "it moved before it rested: {steps} steps");
+    let sp = b.plastic_deformation();
+    let off = sp - glam::DMat2::IDENTITY;
+    let size = off.x_axis.length_squared() + off.y_axis.length_squared();
+    assert!(
+        size.sqrt() <= 0.9 + 1e-6,
+        "the plastic state is capped at max: {sp}"
+    );
+    assert!((sp.determinant() - 1.0).abs() < 1e-6, "area is kept: {sp}");
+    // It kept a squeeze of the sense it was given: narrower and taller.
+    assert!(sp.x_axis.x < 1.0 && sp.y_axis.y > 1.0, "{sp}");
+}
+
+#[test]
 fn a_squeeze_below_the_yield_is_elastic() {
     let mut b = block(10, 10, [0.0, 0.0]);
     b.set_plasticity(Some(Plasticity::new(0.5, 10.0, 1.0).unwrap()))

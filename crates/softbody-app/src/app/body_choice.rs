@@ -334,6 +334,13 @@ impl BodyChoice {
 /// # Errors
 /// As [`softbody_render::decode_image`], or the file cannot be read.
 pub fn read_image(path: &Path) -> Result<softbody_render::Image, String> {
+    let len = softbody_scene::files::file_len(path).map_err(|e| format!("cannot read: {e}"))?;
+    if len > softbody_render::MAX_IMAGE_BYTES {
+        return Err(format!(
+            "the file is {len} bytes, over the limit of {} for an image",
+            softbody_render::MAX_IMAGE_BYTES
+        ));
+    }
     let bytes = softbody_scene::files::read_file(path).map_err(|e| format!("cannot read: {e}"))?;
     softbody_render::decode_image(&bytes)
 }

@@ -20,6 +20,7 @@ mod body_choice;
 mod controls;
 mod draw_tool;
 mod frame_stats;
+mod guard;
 mod hud;
 mod look;
 mod obstacle_tool;

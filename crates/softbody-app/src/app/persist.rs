@@ -348,11 +348,15 @@ impl SoftbodyApp {
     /// A message naming the file and the field at fault.
     pub fn restore(path: &Path) -> Result<Self, String> {
         let shown = path.display();
+        let len = softbody_scene::files::file_len(path)
+            .map_err(|e| format!("{shown}: cannot read: {e}"))?;
+        if len > 64 << 20 {
+            return Err(format!(
+                "{shown}: {len} bytes, too large for a state file (the limit is 64 MiB)"
+            ));
+        }
         let text = softbody_scene::files::read_file_to_string(path)
             .map_err(|e| format!("{shown}: cannot read: {e}"))?;
-        if text.len() > 64 << 20 {
-            return Err(format!("{shown}: too large for a state file"));
-        }
         let v: Value = serde_json::from_str(&text).map_err(|e| format!("{shown}: {e}"))?;
         if v.get("version").and_then(Value::as_u64) != Some(VERSION) {
             return Err(format!(
@@ -371,7 +375,9 @@ impl SoftbodyApp {
             Ok(c) => (c, None),
             Err(e) => (BodyChoice::default(), Some(e)),
         };
-        let mut app = Self::new(choice, settings).map_err(|e| format!("{shown}: {e}"))?;
+        let what = shown.to_string();
+        let mut app = super::guard::guarded(&what, || Self::new(choice, settings))
+            .map_err(|e| format!("{shown}: {e}"))?;
         app.apply_settings();
         if let Some(e) = lost {
             app.complain(format!("the last body could not be restored: {e}"));

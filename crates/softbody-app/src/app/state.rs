@@ -370,8 +370,10 @@ impl SoftbodyApp {
 
     /// Shows `choice` instead of the current body; on failure the current body stays.
     pub fn choose(&mut self, choice: BodyChoice) {
+        let what = choice.label();
         if choice.is_3d() {
-            match Space3::build(&choice, &self.settings) {
+            let settings = &self.settings;
+            match super::guard::guarded(&what, || Space3::build(&choice, settings)) {
                 Ok((space, settings)) => {
                     self.three = Some(space);
                     self.settings = settings;
@@ -384,7 +386,8 @@ impl SoftbodyApp {
             }
             return;
         }
-        match choice.build(&self.settings, CENTRE) {
+        let settings = &self.settings;
+        match super::guard::guarded(&what, || choice.build(settings, CENTRE)) {
             Ok((world, settings)) => {
                 self.three = None;
                 self.world = world;
@@ -449,13 +452,17 @@ impl SoftbodyApp {
         }
         if matches!(ext.as_str(), "png" | "jpg" | "jpeg") {
             let columns = self.settings.image_columns.round().max(1.0) as usize;
-            match BodyChoice::from_image(path, columns, self.settings.image_threshold) {
+            let threshold = self.settings.image_threshold;
+            let shown = path.display().to_string();
+            match super::guard::guarded(&shown, || BodyChoice::from_image(path, columns, threshold))
+            {
                 Ok(choice) => self.choose(choice),
                 Err(e) => self.complain(e),
             }
             return;
         }
-        match BodyChoice::from_file(path) {
+        let shown = path.display().to_string();
+        match super::guard::guarded(&shown, || BodyChoice::from_file(path)) {
             Ok(choice) => self.choose(choice),
             Err(e) => self.complain(e),
         }

@@ -13,6 +13,42 @@ pub const MAX_BLUEPRINT_SIDE: usize = 16_384;
 pub const MAX_PARTICLES: usize = 1 << 24;
 /// The largest blueprint text accepted, in bytes (64 MiB).
 pub const MAX_BLUEPRINT_BYTES: usize = 64 << 20;
+/// The most cells a blueprint grid may have, empty ones included (2^27, for 2D grids and voxel
+/// grids alike). It is checked before a grid is allocated, so a refusal costs no memory: a grid at
+/// the limit takes 128 MiB (one byte a cell).
+pub const MAX_CELLS: usize = 1 << 27;
+
+/// Checks a grid's sides against [`MAX_BLUEPRINT_SIDE`] and their product against [`MAX_CELLS`]
+/// with checked arithmetic, before anything is allocated; returns the cell count. `what` names the
+/// grid in errors ("blueprint", "voxel"), `sides` are its extents (width, height[, depth]).
+///
+/// # Errors
+/// [`Error::EmptyBody`] for a zero side, [`Error::TooLarge`] past a limit.
+pub(crate) fn check_grid(what: &str, sides: &[usize]) -> Result<usize, Error> {
+    const NAMES: [&str; 3] = ["width", "height", "depth"];
+    for (name, &side) in NAMES.iter().zip(sides) {
+        if side == 0 {
+            return Err(Error::EmptyBody);
+        }
+        check_side(&format!("{what} {name}"), side)?;
+    }
+    let total = sides.iter().try_fold(1usize, |acc, &s| acc.checked_mul(s));
+    match total {
+        Some(n) if n <= MAX_CELLS => Ok(n),
+        _ => Err(Error::TooLarge {
+            what: format!(
+                "{what} cell count ({})",
+                sides
+                    .iter()
+                    .map(usize::to_string)
+                    .collect::<Vec<_>>()
+                    .join(" × ")
+            ),
+            size: total.unwrap_or(usize::MAX),
+            limit: MAX_CELLS,
+        }),
+    }
+}
 
 /// A rectangular grid of cells, each either a particle or empty. Row 0 is the top row.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -29,8 +65,7 @@ impl Blueprint {
     /// [`Error::LengthMismatch`] when `cells.len() != width × height`, [`Error::TooLarge`] past
     /// [`MAX_BLUEPRINT_SIDE`] or [`MAX_PARTICLES`], [`Error::EmptyBody`] when no cell is set.
     pub fn from_cells(width: usize, height: usize, cells: Vec<bool>) -> Result<Self, Error> {
-        check_side("blueprint width", width)?;
-        check_side("blueprint height", height)?;
+        check_grid("blueprint", &[width, height])?;
         if cells.len() != width * height {
             return Err(Error::LengthMismatch {
                 what: "blueprint cells".into(),
@@ -73,7 +108,16 @@ impl Blueprint {
         }
         check_side("rectangle width", width)?;
         check_side("rectangle height", height)?;
-        Self::from_cells(width, height, vec![true; width * height])
+        // Checked before the cells are allocated: every cell of a rectangle is a particle.
+        let count = width * height;
+        if count > MAX_PARTICLES {
+            return Err(Error::TooLarge {
+                what: format!("rectangle particle count ({width} × {height})"),
+                size: count,
+                limit: MAX_PARTICLES,
+            });
+        }
+        Self::from_cells(width, height, vec![true; count])
     }
 
     /// Parses the text format (see `docs/blueprint-format.md`).
@@ -140,6 +184,7 @@ impl Blueprint {
             .unwrap_or(0);
         let width = width - left;
         let height = rows.len();
+        check_grid("blueprint", &[width, height])?;
         let mut cells = vec![false; width * height];
         for (r, row) in rows.iter().enumerate() {
             for (c, &cell) in row.iter().enumerate().skip(left) {
@@ -268,7 +313,7 @@ pub(crate) fn parse_row(raw: &str, line_no: usize) -> Result<Option<Vec<bool>>, 
     if content.is_empty() && had_comment {
         return Ok(None);
     }
-    let mut row = Vec::with_capacity(content.len());
+    let mut row = Vec::with_capacity(content.len().min(MAX_BLUEPRINT_SIDE + 1));
     for (col, ch) in content.chars().enumerate() {
         match ch {
             '1' | '#' => row.push(true),

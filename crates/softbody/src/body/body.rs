@@ -1042,6 +1042,9 @@ impl<D: Dim> Body<D> {
             );
         }
         timer.end(Stage::Plasticity);
+        // Stiffness acts on each substep (the documented rule, `docs/parameters.md`): n substeps
+        // close 1 − (1 − α)^n of the way per step, so more substeps make a body stiffer. Damping,
+        // below, is shared out over the substeps instead.
         let alpha = self.stiffness;
         for (x, &g) in self.positions.iter_mut().zip(&self.goals) {
             *x += (g + bias - *x) * alpha;
@@ -1084,7 +1087,7 @@ impl<D: Dim> Body<D> {
         // relative to the body's mean velocity: it calms the wobble, not the flight, and leaves the
         // momentum alone.
         let mean = D::narrow(momentum * (1.0 / self.rest.total_mass()));
-        let keep = (1.0 - self.damping).powf(1.0 / substeps.max(1) as f32);
+        let keep = libm::powf(1.0 - self.damping, 1.0 / substeps.max(1) as f32);
         let tol2 = self.tolerance.velocity * self.tolerance.velocity;
         let mut moving = false;
         for v in &mut self.velocities {

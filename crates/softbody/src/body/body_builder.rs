@@ -36,11 +36,11 @@ pub struct BodyBuilder<D: Dim> {
 
 #[derive(Clone, Debug)]
 enum Source<D: Dim> {
-    /// Grid points around the grid centre, scaled by the spacing at build time, and the lattice
-    /// they sit on.
-    Grid(Vec<[f32; 2]>, Lattice),
-    /// Voxel grid points, likewise.
-    Voxels(Vec<[f32; 3]>, Lattice),
+    /// A 2D grid: its points and lattice are made at build time, so that a builder costs one byte
+    /// a cell until then (a scene holds every body's builder while it checks their total size).
+    Grid(Blueprint),
+    /// A voxel grid, likewise.
+    Voxels(VoxelBlueprint),
     /// Explicit rest positions in world units.
     Points(Vec<D::Vector>),
 }
@@ -49,20 +49,7 @@ impl BodyBuilder<Dim2> {
     /// A 2D body from a blueprint: one particle per set cell, `spacing` apart, rows going down the
     /// screen (world y up; see [`Blueprint::points`]).
     pub fn blueprint(blueprint: &Blueprint) -> Self {
-        let (w, h) = (blueprint.width(), blueprint.height());
-        let mut cells = Vec::with_capacity(blueprint.particle_count());
-        for r in 0..h {
-            for c in 0..w {
-                if blueprint.get(r, c) {
-                    // Lattice y goes up the page like world y: row 0 is the top row.
-                    cells.push(((h - 1 - r) * w + c) as u32);
-                }
-            }
-        }
-        Self::with_source(Source::Grid(
-            blueprint.points(1.0),
-            Lattice::new([w, h, 1], cells),
-        ))
+        Self::with_source(Source::Grid(blueprint.clone()))
     }
 
     /// A 2D body from a built-in blueprint.
@@ -78,10 +65,7 @@ impl BodyBuilder<Dim3> {
     /// A 3D body from a voxel blueprint: one particle per set cell, `spacing` apart, y up, layer 0 in
     /// front (see [`VoxelBlueprint::points`]).
     pub fn voxels(voxels: &VoxelBlueprint) -> Self {
-        Self::with_source(Source::Voxels(
-            voxels.points(),
-            Lattice::new(voxels.dims(), voxels.lattice_cells()),
-        ))
+        Self::with_source(Source::Voxels(voxels.clone()))
     }
 }
 
@@ -90,6 +74,25 @@ impl<D: Dim> BodyBuilder<D> {
     /// can still move them). Any point set works: one point, points on a line, repeated points.
     pub fn points(points: Vec<D::Vector>) -> Self {
         Self::with_source(Source::Points(points))
+    }
+
+    /// How many particles the body will have (counted without building it).
+    pub fn particle_count(&self) -> usize {
+        match &self.source {
+            Source::Grid(b) => b.particle_count(),
+            Source::Voxels(v) => v.particle_count(),
+            Source::Points(p) => p.len(),
+        }
+    }
+
+    /// The cells of the grid this builder holds until it builds (empty ones included; one byte
+    /// each), or 0 for a point set.
+    pub fn grid_cells(&self) -> usize {
+        match &self.source {
+            Source::Grid(b) => b.width() * b.height(),
+            Source::Voxels(v) => v.dims().iter().product(),
+            Source::Points(_) => 0,
+        }
     }
 
     fn with_source(source: Source<D>) -> Self {
@@ -173,9 +176,10 @@ impl<D: Dim> BodyBuilder<D> {
         let is_grid = matches!(self.source, Source::Grid(..) | Source::Voxels(..));
         let mut lattice = None;
         let mut positions: Vec<D::Vector> = match self.source {
-            Source::Grid(points, l) => {
-                lattice = Some(l);
-                points
+            Source::Grid(blueprint) => {
+                lattice = Some(grid_lattice(&blueprint));
+                blueprint
+                    .points(1.0)
                     .iter()
                     .map(|p| {
                         let mut c = [0.0f32; 3];
@@ -185,9 +189,10 @@ impl<D: Dim> BodyBuilder<D> {
                     })
                     .collect()
             }
-            Source::Voxels(points, l) => {
-                lattice = Some(l);
-                points
+            Source::Voxels(voxels) => {
+                lattice = Some(Lattice::new(voxels.dims(), voxels.lattice_cells()));
+                voxels
+                    .points()
                     .iter()
                     .map(|p| {
                         let c = [p[0] * spacing, p[1] * spacing, p[2] * spacing];
@@ -241,4 +246,19 @@ impl<D: Dim> BodyBuilder<D> {
         body.set_mode(self.mode);
         Ok(body)
     }
+}
+
+/// The lattice of a 2D blueprint: the cell of every particle, row by row from the top.
+fn grid_lattice(blueprint: &Blueprint) -> Lattice {
+    let (w, h) = (blueprint.width(), blueprint.height());
+    let mut cells = Vec::with_capacity(blueprint.particle_count());
+    for r in 0..h {
+        for c in 0..w {
+            if blueprint.get(r, c) {
+                // Lattice y goes up the page like world y: row 0 is the top row.
+                cells.push(((h - 1 - r) * w + c) as u32);
+            }
+        }
+    }
+    Lattice::new([w, h, 1], cells)
 }

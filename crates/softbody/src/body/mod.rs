@@ -9,7 +9,7 @@ mod outline;
 mod rest_shape;
 mod voxels;
 
-pub use blueprint::{Blueprint, MAX_BLUEPRINT_BYTES, MAX_BLUEPRINT_SIDE, MAX_PARTICLES};
+pub use blueprint::{Blueprint, MAX_BLUEPRINT_BYTES, MAX_BLUEPRINT_SIDE, MAX_CELLS, MAX_PARTICLES};
 pub(crate) use body::Clamp;
 pub use body::{Body, BodyState, REST_HOLD_STEPS};
 pub use body_builder::BodyBuilder;

@@ -7,12 +7,14 @@
 //! so a second loop inside the first cuts a hole, a loop inside that hole is an island again, and a
 //! loop that crosses itself still encloses something sensible (its lobes alternate). A blueprint is
 //! made on a lattice of the particle spacing laid over the outline's bounds. A hollow body sets the
-//! cells whose centres lie within half a spacing of a loop — the outline row, particles along the
-//! outline at the spacing; a filled body sets the cells inside and those on a loop, so that its
+//! cells a loop passes through (a cell being the square of points nearest its lattice point) — the
+//! outline row, one particle thick at any position and spacing, particles along the outline at the
+//! spacing; a filled body sets the cells inside and those on a loop, so that its
 //! particle count times the spacing squared is the outline's area. Everything stays on the lattice, so a drawn
 //! body gets lattice regions and a lattice mesh like any other blueprint body.
 
-use crate::body::{Blueprint, MAX_BLUEPRINT_SIDE};
+use crate::body::blueprint::check_grid;
+use crate::body::{Blueprint, MAX_BLUEPRINT_SIDE, MAX_CELLS};
 use crate::error::Error;
 
 /// The most corners an outline may have, over all its loops.
@@ -182,15 +184,21 @@ impl Outline {
         (lo, hi)
     }
 
-    /// The blueprint of this outline at particle `spacing`. Hollow: the outline row, every cell
-    /// within half a spacing of a loop. Filled: every cell inside, and those on a loop (within a
-    /// quarter spacing), so the body's area matches the outline's.
+    /// The blueprint of this outline at particle `spacing`. Hollow: the outline row, one particle
+    /// thick — the lattice cells a loop passes through (each cell is the square of the points
+    /// nearest its lattice point), so the wall follows the loop at the spacing wherever it lies on
+    /// the lattice. Filled: every cell inside, and those on a loop (within a quarter spacing), so
+    /// the body's area matches the outline's.
+    ///
+    /// The work is in proportion to the lattice's cells plus the loops' length in spacings, both
+    /// checked before anything is allocated.
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] for a spacing that is not positive and finite;
     /// [`Error::TooLarge`] when the lattice would be wider or taller than
-    /// [`MAX_BLUEPRINT_SIDE`] cells; [`Error::InvalidValue`] when no cell is set (an outline
-    /// smaller than one particle at this spacing).
+    /// [`MAX_BLUEPRINT_SIDE`] cells or have more than [`MAX_CELLS`] cells, or when the loops are
+    /// longer than [`MAX_CELLS`] spacings; [`Error::InvalidValue`] when no cell is set (an
+    /// outline smaller than one particle at this spacing).
     pub fn to_blueprint(&self, spacing: f32, filled: bool) -> Result<DrawnBlueprint, Error> {
         if !(spacing.is_finite() && spacing > 0.0) {
             return Err(Error::InvalidParameter {
@@ -217,24 +225,48 @@ impl Outline {
         }
         let width = side(0).floor() as usize + 2;
         let height = side(1).floor() as usize + 2;
+        check_grid("outline lattice", &[width, height])?;
+        let length: f64 = self
+            .edges()
+            .map(|(a, b)| {
+                (f64::from(b[0]) - f64::from(a[0])).abs()
+                    + (f64::from(b[1]) - f64::from(a[1])).abs()
+            })
+            .sum::<f64>()
+            / f64::from(spacing);
+        if length.is_nan() || length > MAX_CELLS as f64 {
+            return Err(Error::TooLarge {
+                what: format!("outline length in spacings of {spacing}"),
+                size: if length.is_finite() {
+                    length as usize
+                } else {
+                    usize::MAX
+                },
+                limit: MAX_CELLS,
+            });
+        }
         // Centre the lattice on the bounds, so that a symmetric outline gives a symmetric body.
-        let x0 = 0.5 * (lo[0] + hi[0]) - 0.5 * (width - 1) as f32 * spacing;
-        let y0 = 0.5 * (lo[1] + hi[1]) + 0.5 * (height - 1) as f32 * spacing;
-        let half = 0.5 * spacing;
+        let lattice = LatticeFrame {
+            x0: 0.5 * (lo[0] + hi[0]) - 0.5 * (width - 1) as f32 * spacing,
+            y0: 0.5 * (lo[1] + hi[1]) + 0.5 * (height - 1) as f32 * spacing,
+            spacing,
+            width,
+            height,
+        };
         let mut cells = vec![false; width * height];
+        if filled {
+            // Inside, or on the line itself: the lattice's own outline row.
+            self.fill_inside(&lattice, &mut cells);
+            self.mark_near(&lattice, 0.25 * spacing, &mut cells);
+        } else {
+            self.trace(&lattice, &mut cells);
+        }
         let mut sum = [0.0f64; 2];
         let mut count = 0usize;
         for r in 0..height {
             for c in 0..width {
-                let p = [x0 + c as f32 * spacing, y0 - r as f32 * spacing];
-                let on = if filled {
-                    // Inside, or on the line itself: the lattice's own outline row.
-                    self.contains(p) || self.distance_to_edge(p) <= 0.25 * spacing
-                } else {
-                    self.distance_to_edge(p) <= half
-                };
-                if on {
-                    cells[r * width + c] = true;
+                if cells[r * width + c] {
+                    let p = lattice.point(r, c);
                     sum[0] += f64::from(p[0]);
                     sum[1] += f64::from(p[1]);
                     count += 1;
@@ -271,6 +303,180 @@ impl Outline {
             ],
         })
     }
+
+    /// Every edge of every loop, the closing one included.
+    fn edges(&self) -> impl Iterator<Item = ([f32; 2], [f32; 2])> + '_ {
+        self.loops.iter().flat_map(|lp| {
+            let n = lp.len();
+            (0..n).map(move |i| (lp[i], lp[(i + 1) % n]))
+        })
+    }
+
+    /// Sets the cells whose lattice points are inside (even–odd), row by row: each row's
+    /// crossings are found from the edges that span it — the same test as [`Outline::contains`],
+    /// at the cost of the crossings rather than of every cell times every edge.
+    fn fill_inside(&self, lattice: &LatticeFrame, cells: &mut [bool]) {
+        let mut crossings: Vec<Vec<f32>> = vec![Vec::new(); lattice.height];
+        for (a, b) in self.edges() {
+            if a[1] == b[1] {
+                continue;
+            }
+            let (r_lo, r_hi) = lattice.rows_between(a[1].min(b[1]), a[1].max(b[1]), 0.0);
+            for (r, row) in crossings.iter_mut().enumerate().take(r_hi + 1).skip(r_lo) {
+                let y = lattice.point(r, 0)[1];
+                if (a[1] > y) != (b[1] > y) {
+                    row.push(a[0] + (y - a[1]) / (b[1] - a[1]) * (b[0] - a[0]));
+                }
+            }
+        }
+        for (r, xs) in crossings.iter_mut().enumerate() {
+            xs.sort_unstable_by(f32::total_cmp);
+            // A lattice point is inside when an odd number of crossings lie to its right.
+            let mut passed = 0;
+            for c in 0..lattice.width {
+                let px = lattice.point(r, c)[0];
+                while passed < xs.len() && xs[passed] <= px {
+                    passed += 1;
+                }
+                if (xs.len() - passed) % 2 == 1 {
+                    cells[r * lattice.width + c] = true;
+                }
+            }
+        }
+    }
+
+    /// Sets the cells whose lattice points lie within `radius` of a loop: for each edge, only the
+    /// cells of the rows it reaches, between the columns it reaches in that row.
+    fn mark_near(&self, lattice: &LatticeFrame, radius: f32, cells: &mut [bool]) {
+        let s = lattice.spacing;
+        for (a, b) in self.edges() {
+            let (r_lo, r_hi) = lattice.rows_between(a[1].min(b[1]), a[1].max(b[1]), radius);
+            for r in r_lo..=r_hi {
+                let y = lattice.point(r, 0)[1];
+                // The part of the edge within the band |y' − y| ≤ radius (a little wider, for
+                // rounding), then its x range grown by the radius.
+                let (x_lo, x_hi) = if a[1] == b[1] {
+                    (a[0].min(b[0]), a[0].max(b[0]))
+                } else {
+                    let t = |yy: f32| ((yy - a[1]) / (b[1] - a[1])).clamp(0.0, 1.0);
+                    let band = radius + 0.01 * s;
+                    let (t0, t1) = (t(y - band), t(y + band));
+                    let x0 = a[0] + t0 * (b[0] - a[0]);
+                    let x1 = a[0] + t1 * (b[0] - a[0]);
+                    (x0.min(x1), x0.max(x1))
+                };
+                let (c_lo, c_hi) = lattice.cols_between(x_lo, x_hi, radius);
+                for c in c_lo..=c_hi {
+                    if segment_distance(lattice.point(r, c), a, b) <= radius {
+                        cells[r * lattice.width + c] = true;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Sets the cells each loop passes through, in order along it (a grid walk per edge: one
+    /// step to the next cell across a column or row line, columns first where the edge passes
+    /// exactly through a corner), so the wall is connected through cell sides and one cell thick.
+    fn trace(&self, lattice: &LatticeFrame, cells: &mut [bool]) {
+        let (w, h) = (lattice.width, lattice.height);
+        let s = f64::from(lattice.spacing);
+        // Cell coordinates: column u, row v, the cell's lattice point at (col + ½, row + ½).
+        let to_uv = |p: [f32; 2]| {
+            (
+                (f64::from(p[0]) - f64::from(lattice.x0)) / s + 0.5,
+                (f64::from(lattice.y0) - f64::from(p[1])) / s + 0.5,
+            )
+        };
+        let cell = |u: f64, v: f64| {
+            (
+                (u.floor().max(0.0) as usize).min(w - 1),
+                (v.floor().max(0.0) as usize).min(h - 1),
+            )
+        };
+        for (a, b) in self.edges() {
+            let (ua, va) = to_uv(a);
+            let (ub, vb) = to_uv(b);
+            let (mut c, mut r) = cell(ua, va);
+            let (c_end, r_end) = cell(ub, vb);
+            cells[r * w + c] = true;
+            let (du, dv) = (ub - ua, vb - va);
+            // The edge's parameter t at the next column and row line, and per column and row.
+            let next = |x: f64, d: f64, i: usize| {
+                if d > 0.0 {
+                    ((i + 1) as f64 - x) / d
+                } else if d < 0.0 {
+                    (i as f64 - x) / d
+                } else {
+                    f64::INFINITY
+                }
+            };
+            let mut t_u = next(ua, du, c);
+            let mut t_v = next(va, dv, r);
+            let (step_u, step_v) = (1.0 / du.abs(), 1.0 / dv.abs());
+            while (c, r) != (c_end, r_end) {
+                let col_first = t_u <= t_v;
+                let moved = if col_first && c != c_end {
+                    t_u += step_u;
+                    if du > 0.0 { c + 1 } else { c.wrapping_sub(1) }
+                } else if r != r_end {
+                    t_v += step_v;
+                    r = if dv > 0.0 { r + 1 } else { r.wrapping_sub(1) };
+                    c
+                } else {
+                    // Rounding left the walk beside the end: go straight along the columns.
+                    if c_end > c { c + 1 } else { c - 1 }
+                };
+                c = moved;
+                if c >= w || r >= h {
+                    break;
+                }
+                cells[r * w + c] = true;
+            }
+        }
+    }
+}
+
+/// Where an outline's lattice lies: the top-left lattice point, the spacing and the size.
+struct LatticeFrame {
+    x0: f32,
+    y0: f32,
+    spacing: f32,
+    width: usize,
+    height: usize,
+}
+
+impl LatticeFrame {
+    /// The lattice point of row `r` (from the top), column `c`.
+    fn point(&self, r: usize, c: usize) -> [f32; 2] {
+        [
+            self.x0 + c as f32 * self.spacing,
+            self.y0 - r as f32 * self.spacing,
+        ]
+    }
+
+    /// The rows whose lattice points may lie within `margin` of `[y_lo, y_hi]` (one row to spare
+    /// each side, for rounding), clamped to the lattice.
+    fn rows_between(&self, y_lo: f32, y_hi: f32, margin: f32) -> (usize, usize) {
+        let first = ((self.y0 - y_hi - margin) / self.spacing).floor() - 1.0;
+        let last = ((self.y0 - y_lo + margin) / self.spacing).ceil() + 1.0;
+        clamp_range(first, last, self.height)
+    }
+
+    /// The columns whose lattice points may lie within `margin` of `[x_lo, x_hi]`, likewise.
+    fn cols_between(&self, x_lo: f32, x_hi: f32, margin: f32) -> (usize, usize) {
+        let first = ((x_lo - margin - self.x0) / self.spacing).floor() - 1.0;
+        let last = ((x_hi + margin - self.x0) / self.spacing).ceil() + 1.0;
+        clamp_range(first, last, self.width)
+    }
+}
+
+fn clamp_range(first: f32, last: f32, n: usize) -> (usize, usize) {
+    let top = (n - 1) as f32;
+    (
+        first.clamp(0.0, top) as usize,
+        last.clamp(0.0, top) as usize,
+    )
 }
 
 /// The distance from `p` to the segment `a b`.

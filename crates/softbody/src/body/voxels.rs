@@ -5,8 +5,9 @@
 //! (y up in the world) and columns to the right, so a single layer reads exactly like a 2D blueprint
 //! and is that blueprint extruded to a depth of one.
 
+use crate::body::blueprint::check_grid;
 use crate::body::blueprint::parse_row;
-use crate::body::{Blueprint, MAX_BLUEPRINT_SIDE, MAX_PARTICLES};
+use crate::body::{Blueprint, MAX_BLUEPRINT_BYTES, MAX_BLUEPRINT_SIDE, MAX_PARTICLES};
 use crate::error::Error;
 
 /// A `width × height × depth` grid of cells, each a particle or empty.
@@ -21,41 +22,15 @@ impl VoxelBlueprint {
     /// top row.
     ///
     /// # Errors
-    /// [`Error::LengthMismatch`], [`Error::TooLarge`] past [`MAX_BLUEPRINT_SIDE`] on a side or
-    /// [`MAX_PARTICLES`] in all, [`Error::EmptyBody`] when no cell is set.
+    /// [`Error::LengthMismatch`], [`Error::TooLarge`] past [`MAX_BLUEPRINT_SIDE`] on a side,
+    /// [`MAX_CELLS`](crate::body::MAX_CELLS) cells or [`MAX_PARTICLES`] particles, [`Error::EmptyBody`] when no cell is set.
     pub fn from_cells(
         width: usize,
         height: usize,
         depth: usize,
         cells: Vec<bool>,
     ) -> Result<Self, Error> {
-        for (what, side) in [
-            ("voxel width", width),
-            ("voxel height", height),
-            ("voxel depth", depth),
-        ] {
-            if side == 0 {
-                return Err(Error::EmptyBody);
-            }
-            if side > MAX_BLUEPRINT_SIDE {
-                return Err(Error::TooLarge {
-                    what: what.into(),
-                    size: side,
-                    limit: MAX_BLUEPRINT_SIDE,
-                });
-            }
-        }
-        let total = width.checked_mul(height).and_then(|a| a.checked_mul(depth));
-        match total {
-            Some(n) if n <= MAX_PARTICLES.saturating_mul(8) => {}
-            _ => {
-                return Err(Error::TooLarge {
-                    what: "voxel cell count".into(),
-                    size: total.unwrap_or(usize::MAX),
-                    limit: MAX_PARTICLES * 8,
-                });
-            }
-        }
+        check_grid("voxel", &[width, height, depth])?;
         if cells.len() != width * height * depth {
             return Err(Error::LengthMismatch {
                 what: "voxel cells".into(),
@@ -104,6 +79,20 @@ impl VoxelBlueprint {
     /// # Errors
     /// As [`VoxelBlueprint::from_cells`] (a radius under 0.5 has no cell).
     pub fn sphere(radius: f32) -> Result<Self, Error> {
+        // A ball holds about 4/3 π r³ cells: refuse one far past the particle limit before its grid
+        // is allocated (the exact count is checked once the cells are known).
+        let estimate = 4.0 / 3.0 * std::f64::consts::PI * f64::from(radius).powi(3);
+        if estimate.is_nan() || estimate > 1.25 * MAX_PARTICLES as f64 {
+            return Err(Error::TooLarge {
+                what: format!("sphere of radius {radius}: particle count (about 4/3 π r³)"),
+                size: if estimate.is_finite() {
+                    estimate as usize
+                } else {
+                    usize::MAX
+                },
+                limit: MAX_PARTICLES,
+            });
+        }
         let side = ((2.0 * radius).ceil().max(1.0) as usize) | 1;
         let c = (side - 1) as f32 * 0.5;
         Self::from_fn(side, side, side, |x, y, z| {
@@ -144,6 +133,7 @@ impl VoxelBlueprint {
         depth: usize,
         f: impl Fn(usize, usize, usize) -> bool,
     ) -> Result<Self, Error> {
+        check_grid("voxel", &[width, height, depth])?;
         let mut cells = Vec::with_capacity(width * height * depth);
         for z in 0..depth {
             for y in 0..height {
@@ -165,6 +155,13 @@ impl VoxelBlueprint {
     /// [`Error::Blueprint`] naming the line of a bad cell, or with no cell set anywhere;
     /// [`Error::TooLarge`] past the limits of [`VoxelBlueprint::from_cells`].
     pub fn parse(text: &str) -> Result<Self, Error> {
+        if text.len() > MAX_BLUEPRINT_BYTES {
+            return Err(Error::TooLarge {
+                what: "voxel text (bytes)".into(),
+                size: text.len(),
+                limit: MAX_BLUEPRINT_BYTES,
+            });
+        }
         let mut layers: Vec<Vec<Vec<bool>>> = vec![Vec::new()];
         for (i, line) in text.lines().enumerate() {
             if line.trim() == "---" {

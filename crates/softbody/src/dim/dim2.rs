@@ -112,7 +112,7 @@ impl Dim for Dim2 {
         if dot.abs().max(cross.abs()) <= scale * 1e-12 {
             return previous;
         }
-        cross.atan2(dot) as f32
+        libm::atan2(cross, dot) as f32
     }
 
     #[inline]
@@ -131,7 +131,7 @@ impl Dim for Dim2 {
         if sum.length_squared() < MIN_DIRECTION_LENGTH_SQUARED || !sum.is_finite() {
             return None;
         }
-        Some(sum.y.atan2(sum.x) as f32)
+        Some(libm::atan2(sum.y, sum.x) as f32)
     }
 
     fn rotation_matrix(r: f32) -> DMat2 {

@@ -144,7 +144,8 @@ pub trait Dim: Copy + Clone + Debug + Default + PartialEq + Send + Sync + 'stati
         let mut a = 0.0f64;
         for r in 0..Self::N {
             for c in 0..Self::N {
-                a += Self::dmat_get(m, r, c).powi(2);
+                let v = Self::dmat_get(m, r, c);
+                a += v * v;
             }
         }
         a.sqrt()

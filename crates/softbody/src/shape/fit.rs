@@ -323,12 +323,13 @@ fn volume_preserving<D: Dim>(a: D::DMatrix) -> Option<D::DMatrix> {
     let mut norm2 = 0.0;
     for r in 0..D::N {
         for c in 0..D::N {
-            norm2 += D::dmat_get(a, r, c).powi(2);
+            let v = D::dmat_get(a, r, c);
+            norm2 += v * v;
         }
     }
-    let scale = (norm2 / D::N as f64).powf(D::N as f64 / 2.0);
+    let scale = libm::pow(norm2 / D::N as f64, D::N as f64 / 2.0);
     if det.is_finite() && det > 1e-9 * scale && scale > 0.0 {
-        Some(a * (1.0 / det.powf(1.0 / D::N as f64)))
+        Some(a * (1.0 / libm::pow(det, 1.0 / D::N as f64)))
     } else {
         None
     }

@@ -15,7 +15,8 @@
 //!
 //! After a fit, the elastic deformation `A'` and its rotation `R` give the stretch
 //! `S = sym(Rᵀ A')`. When `‖S − I‖ > c_yield` (Frobenius norm) the plastic state creeps:
-//! `Sp ← (I + h c_creep (S − I)) Sp`; then `‖Sp − I‖` is capped at `c_max`, and `Sp` is scaled to
+//! `Sp ← (I + min(1, h c_creep) (S − I)) Sp` — the creep per step capped at 1, as Müller et al. keep
+//! it within [0, 1], so that a large `c_creep` with a long step cannot overshoot; then `‖Sp − I‖` is capped at `c_max`, and `Sp` is scaled to
 //! determinant 1, so the body keeps its area (volume in 3D).
 
 use crate::dim::Dim;
@@ -83,7 +84,11 @@ impl Plasticity {
         if size.is_nan() || size <= f64::from(self.yield_strain) || self.creep == 0.0 {
             return sp;
         }
-        let mut next = (id + strain * (f64::from(h) * f64::from(self.creep))) * sp;
+        // Müller et al. 2005 keep the creep per step within [0, 1]: past 1 the state would
+        // overshoot the stretch it creeps towards and oscillate or drift. So `h × creep` is
+        // capped at 1 (at most the whole stretch is taken in one step).
+        let rate = (f64::from(h) * f64::from(self.creep)).min(1.0);
+        let mut next = (id + strain * rate) * sp;
         let off = next - id;
         let off_size = D::dmat_norm(off);
         if off_size > f64::from(self.max) {
@@ -93,7 +98,7 @@ impl Plasticity {
         if !(det.is_finite() && det > 1e-6) {
             return sp;
         }
-        let next = next * (1.0 / det.powf(1.0 / D::N as f64));
+        let next = next * (1.0 / libm::pow(det, 1.0 / D::N as f64));
         if D::dmat_max_abs(next).is_finite() {
             next
         } else {

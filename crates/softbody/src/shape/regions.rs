@@ -154,7 +154,23 @@ impl<D: Dim> Regions<D> {
         for a in 0..D::N {
             counts[a] = ((hi[a] - lo[a]) / pitch).floor() as usize + 1;
         }
-        let clusters = counts.iter().product::<usize>();
+        // A sparse point set (a few points far apart) would give a cluster grid far larger than
+        // the body: refuse it before the grid is allocated.
+        let limit = 4 * offsets.len() + 64;
+        let clusters = counts
+            .iter()
+            .try_fold(1usize, |acc, &c| acc.checked_mul(c))
+            .filter(|&c| c <= limit)
+            .ok_or_else(|| Error::InvalidParameter {
+                name: REGION_WIDTH.key.into(),
+                value: width as f64,
+                expected: format!(
+                    "a wider region for this point set: at half-width {width} its {} particles, spread over {} spacings, would need {} clusters, over the limit of {limit} (4 per particle + 64)",
+                    offsets.len(),
+                    widest,
+                    counts[..D::N].iter().map(usize::to_string).collect::<Vec<_>>().join(" × ")
+                ),
+            })?;
         // Particle i is in the clusters whose centres lo + k·pitch are within `pitch` of it
         // (per axis, with a little slack for rounding).
         let range = |q: D::Vector, a: usize| {

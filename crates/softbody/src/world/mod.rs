@@ -7,7 +7,7 @@ mod particle_contacts;
 mod settings;
 mod world;
 
-pub use motion::{Keyframe, Motion};
-pub use obstacle::{MAX_OBSTACLE_SIZE, Obstacle, Shape};
+pub use motion::{Keyframe, MAX_KEYFRAMES, Motion};
+pub use obstacle::{MAX_OBSTACLE_SIZE, MAX_POLYGON_VERTICES, Obstacle, Shape};
 pub use settings::{Bounds, WorldSettings};
 pub use world::{MAX_AUTO_SUBSTEPS, World};

@@ -48,12 +48,15 @@ pub enum Motion<D: Dim> {
     },
 }
 
+/// The most keys a keyframe path may have (each substep looks its segment up among them).
+pub const MAX_KEYFRAMES: usize = 1 << 16;
+
 impl<D: Dim> Motion<D> {
     /// Checks the motion's numbers.
     ///
     /// # Errors
     /// [`Error::InvalidValue`] naming the motion's field: a non-finite point, a period that is zero
-    /// or not finite, no keys, or key times that are not finite, start below 0 or decrease.
+    /// or not finite, no keys (or more than [`MAX_KEYFRAMES`]), or key times that are not finite, start below 0 or decrease.
     pub fn validate(&self) -> Result<(), Error> {
         let bad = |what: &str, index: usize, message: &str| {
             Err(Error::InvalidValue {
@@ -86,6 +89,13 @@ impl<D: Dim> Motion<D> {
                 if keys.is_empty() {
                     return bad("motion.keys", 0, "a keyframe path needs at least one key");
                 }
+                if keys.len() > MAX_KEYFRAMES {
+                    return Err(Error::TooLarge {
+                        what: "motion.keys (keyframe count)".into(),
+                        size: keys.len(),
+                        limit: MAX_KEYFRAMES,
+                    });
+                }
                 let mut last = 0.0f32;
                 for (i, k) in keys.iter().enumerate() {
                     if !(k.time.is_finite() && k.time >= last) {
@@ -112,7 +122,7 @@ impl<D: Dim> Motion<D> {
         match self {
             Motion::Static => None,
             Motion::Line { to, period } => {
-                let s = 0.5 * (1.0 - (TAU * t / f64::from(*period)).cos());
+                let s = 0.5 * (1.0 - libm::cos(TAU * t / f64::from(*period)));
                 Some((start + (*to - start) * s as f32, angle))
             }
             Motion::Circle { centre, period } => {

@@ -16,6 +16,9 @@ use super::motion::Motion;
 /// The largest obstacle size (radius, half-extent, half-length), world units.
 pub const MAX_OBSTACLE_SIZE: f32 = 1.0e7;
 
+/// The most corners a convex polygon may have (every contact test visits each edge).
+pub const MAX_POLYGON_VERTICES: usize = 1024;
+
 /// An obstacle's shape, in its own frame (centred on the obstacle's position, before its turn).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape<D: Dim> {
@@ -89,7 +92,8 @@ impl<D: Dim> Shape<D> {
     ///
     /// # Errors
     /// [`Error::InvalidValue`] in 3D, for fewer than 3 corners, a non-finite corner, a repeated
-    /// corner, a polygon that is not convex or has no area.
+    /// corner, a polygon that is not convex or has no area; [`Error::TooLarge`] past
+    /// [`MAX_POLYGON_VERTICES`] corners.
     pub fn convex_polygon(mut vertices: Vec<D::Vector>) -> Result<Self, Error> {
         let bad = |index: usize, message: &str| {
             Err(Error::InvalidValue {
@@ -103,6 +107,13 @@ impl<D: Dim> Shape<D> {
         }
         if vertices.len() < 3 {
             return bad(vertices.len(), "a polygon needs at least 3 corners");
+        }
+        if vertices.len() > MAX_POLYGON_VERTICES {
+            return Err(Error::TooLarge {
+                what: "shape.vertices (corner count)".into(),
+                size: vertices.len(),
+                limit: MAX_POLYGON_VERTICES,
+            });
         }
         if let Some(i) = vertices.iter().position(|&v| !D::is_finite(v)) {
             return bad(i, "not a finite point");
