@@ -225,13 +225,22 @@ fn simulate(
         check_writable(out)?;
     }
     // A 3D scene says so with "dimensions": 3.
+    let traced = |e: softbody_scene::SceneError| e.in_file(Some(&scene.display().to_string()));
     let result = match scene_dimensions(scene).map_err(|e| e.to_string())? {
-        3 => Scene3::load(scene)
-            .map_err(|e| e.to_string())?
-            .run(&RunOptions { trace }),
-        _ => Scene::load(scene)
-            .map_err(|e| e.to_string())?
-            .run(&RunOptions { trace }),
+        3 => {
+            let mut s = Scene3::load(scene).map_err(|e| e.to_string())?;
+            if trace {
+                s.check_trace().map_err(|e| traced(e).to_string())?;
+            }
+            s.run(&RunOptions { trace })
+        }
+        _ => {
+            let mut s = Scene::load(scene).map_err(|e| e.to_string())?;
+            if trace {
+                s.check_trace().map_err(|e| traced(e).to_string())?;
+            }
+            s.run(&RunOptions { trace })
+        }
     };
     let json = if pretty {
         result.to_json_pretty()

@@ -233,8 +233,12 @@ impl Sink {
 pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
     let (width, height) = parse_size(&args.size)?;
     let output = output_kind(&args.out)?;
-    if args.every == 0 {
-        return Err("--every: at least 1 step per frame".into());
+    if !(1..=softbody_scene::MAX_STEPS).contains(&args.every) {
+        return Err(format!(
+            "--every: {} is not a step count per frame (1 to {})",
+            args.every,
+            softbody_scene::MAX_STEPS
+        ));
     }
     if let Some(f) = args.frames
         && !(1..=MAX_FRAMES).contains(&f)
@@ -511,6 +515,25 @@ fn shoot<F: Film>(
         Stop::Steps(s) => s,
         Stop::UntilRest { max_steps } => max_steps,
     };
+    // Without --frames a run of many steps at a small --every would be millions of frames: the
+    // frame count is held to the same limit either way, and --frames × --every to the step limit.
+    // (A run until rest stops at its own end, or at the frame limit.)
+    let frames = args.frames.unwrap_or(limit / args.every + 1);
+    if animated && steps_to_end.is_some() && frames > MAX_FRAMES {
+        return Err(format!(
+            "{frames} frames ({limit} steps at --every {}), over the limit of {MAX_FRAMES}: raise --every or give --frames",
+            args.every
+        ));
+    }
+    if args
+        .frames
+        .is_some_and(|n| n.saturating_mul(args.every) > softbody_scene::MAX_STEPS)
+    {
+        return Err(format!(
+            "--frames × --every is over the limit of {} steps",
+            softbody_scene::MAX_STEPS
+        ));
+    }
     let bar_len = args.frames.or(steps_to_end.map(|s| s / args.every + 1));
     let bar = if std::io::stdout().is_terminal() {
         let bar = bar_len.map_or_else(ProgressBar::new_spinner, ProgressBar::new);
@@ -541,7 +564,7 @@ fn shoot<F: Film>(
             bar.set_position(written);
             let done = match args.frames {
                 Some(n) => written >= n,
-                None => steps >= limit || (until_rest && film.at_rest()),
+                None => steps >= limit || (until_rest && film.at_rest()) || written >= MAX_FRAMES,
             };
             if done {
                 break;

@@ -164,6 +164,18 @@ fn params_markdown_is_the_committed_table() {
     for p in softbody::PARAMS {
         assert!(text.contains(p.key), "{}", p.key);
     }
+    // Every limit and every parameter pair is listed beside the parameters.
+    for l in softbody_scene::limits() {
+        assert!(
+            text.contains(l.what) && text.contains(&l.value),
+            "{}",
+            l.what
+        );
+    }
+    for (pair, _) in softbody_scene::PAIRS {
+        assert!(text.contains(pair), "{pair}");
+    }
+    assert!(text.contains("image pixels"));
 }
 
 #[test]

@@ -89,18 +89,25 @@ pub fn decode_image(bytes: &[u8]) -> Result<Image, String> {
     let mut limits = image::Limits::default();
     limits.max_image_width = Some(MAX_IMAGE_SIDE);
     limits.max_image_height = Some(MAX_IMAGE_SIDE);
-    // The decoder's own buffers: the pixels at 16 bits a channel, and room to spare.
-    limits.max_alloc = Some(4 * 8 * MAX_IMAGE_PIXELS);
+    // The decoder's own buffers: twice the pixels at 8 bits a channel, RGBA (128 MiB at the
+    // limit), room for a decoder's planes; a 16-bit image of the most pixels is refused.
+    limits.max_alloc = Some(8 * MAX_IMAGE_PIXELS);
     let mut reader = image::ImageReader::with_format(std::io::Cursor::new(bytes), format);
     reader.limits(limits);
     let img = reader
         .decode()
         .map_err(|e| format!("the {format:?} image is truncated or corrupt: {e}"))?
         .into_rgba8();
+    let (width, height) = (img.width(), img.height());
+    let pixels = img
+        .into_raw()
+        .chunks_exact(4)
+        .map(|p| [p[0], p[1], p[2], p[3]])
+        .collect();
     Ok(Image {
-        width: img.width(),
-        height: img.height(),
-        pixels: img.pixels().map(|p| p.0).collect(),
+        width,
+        height,
+        pixels,
     })
 }
 

@@ -131,3 +131,20 @@ pub(crate) fn rows<'de, D: Deserializer<'de>, T: Deserialize<'de>>(
 ) -> Result<Option<Vec<T>>, D::Error> {
     bounded_opt(d, MAX_BLUEPRINT_SIDE, "grid rows")
 }
+
+/// The most loops an outline file may have.
+pub const MAX_OUTLINE_LOOPS: usize = 1 << 16;
+
+/// One loop of an outline file, its corners bounded as it is read.
+#[derive(Debug)]
+pub(crate) struct OutlineLoop(pub Vec<[f64; 2]>);
+
+impl<'de> Deserialize<'de> for OutlineLoop {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        bounded(d, softbody::body::MAX_OUTLINE_POINTS, "outline corners").map(OutlineLoop)
+    }
+}
+
+pub(crate) fn outline_loops<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<OutlineLoop>, D::Error> {
+    bounded(d, MAX_OUTLINE_LOOPS, "outline loops")
+}

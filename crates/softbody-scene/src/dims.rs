@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use softbody::body::VoxelBlueprint;
+use softbody::body::{MAX_BLUEPRINT_SIDE, VoxelBlueprint};
 use softbody::{Blueprint, BodyBuilder, Builtin, Dim, Dim2, Dim3, Error};
 
 use crate::error::SceneError;
@@ -76,15 +76,26 @@ fn one_source(spec: &BlueprintSpec, at: &str) -> Result<(), SceneError> {
     }
 }
 
+/// A grid size from the file, checked against [`MAX_BLUEPRINT_SIDE`] as written (before it is
+/// narrowed to `usize`, which is 32 bits in the browser).
 fn size(v: Option<u64>, field: &str, at: &str, default: Option<u64>) -> Result<usize, SceneError> {
-    v.or(default)
-        .map(|v| usize::try_from(v).unwrap_or(usize::MAX))
-        .ok_or_else(|| {
-            SceneError::at(
-                format!("{at}.{field}"),
-                format!("this body needs `{field}`"),
-            )
-        })
+    let v = v.or(default).ok_or_else(|| {
+        SceneError::at(
+            format!("{at}.{field}"),
+            format!("this body needs `{field}`"),
+        )
+    })?;
+    side(v, field, at)
+}
+
+fn side(v: u64, field: &str, at: &str) -> Result<usize, SceneError> {
+    match usize::try_from(v) {
+        Ok(n) if n <= MAX_BLUEPRINT_SIDE => Ok(n),
+        _ => Err(SceneError::at(
+            format!("{at}.{field}"),
+            format!("{v} cells, over the limit of {MAX_BLUEPRINT_SIDE}"),
+        )),
+    }
 }
 
 /// A 3D body's builder: voxel built-ins (`box`, `sphere`), 2D built-ins extruded (`rectangle`,
@@ -200,17 +211,17 @@ fn deep_builder(
             &format!("{at}.points"),
         )?));
     };
-    Ok(BodyBuilder::voxels(&voxels))
+    Ok(BodyBuilder::from_voxels(voxels))
 }
 
 /// Voxel text: several layers as they are, or one layer extruded to `depth`.
 fn voxel_text(text: &str, depth: usize) -> Result<VoxelBlueprint, Error> {
-    let v = VoxelBlueprint::parse(text)?;
-    if v.dims()[2] == 1 && depth > 1 {
+    // One layer (no `---` line) is a 2D blueprint extruded; the text is parsed once either way.
+    if depth > 1 && !text.lines().any(|l| l.trim() == "---") {
         let bp = Blueprint::parse(text)?;
         VoxelBlueprint::extrude(&bp, depth)
     } else {
-        Ok(v)
+        VoxelBlueprint::parse(text)
     }
 }
 
@@ -268,10 +279,7 @@ fn flat_builder(
             let h = spec.height.ok_or_else(|| {
                 SceneError::at(format!("{at}.height"), "a rectangle needs `height`")
             })?;
-            (
-                usize::try_from(w).unwrap_or(usize::MAX),
-                usize::try_from(h).unwrap_or(usize::MAX),
-            )
+            (side(w, "width", at)?, side(h, "height", at)?)
         } else {
             (0, 0)
         };
@@ -287,14 +295,14 @@ fn flat_builder(
             } => SceneError::at(format!("{at}.grid[{}]", line - 1), message),
             other => core(format!("{at}.grid"), other),
         })?;
-        return Ok(BodyBuilder::blueprint(&bp));
+        return Ok(BodyBuilder::from_blueprint(bp));
     }
     if let Some(file) = &spec.file {
         let path: PathBuf = base.join(file);
         let shown = path.display().to_string();
         let bp = read_blueprint_file(&path)
             .map_err(|m| SceneError::at(format!("{at}.file"), format!("{shown}: {m}")))?;
-        return Ok(BodyBuilder::blueprint(&bp));
+        return Ok(BodyBuilder::from_blueprint(bp));
     }
     let points = spec.points.as_deref().unwrap_or_default();
     check_points(points, at)?;

@@ -25,7 +25,8 @@ impl SceneError {
         }
     }
 
-    pub(crate) fn in_file(mut self, file: Option<&str>) -> Self {
+    /// The same error, naming `file` as where it is (unless it names one already).
+    pub fn in_file(mut self, file: Option<&str>) -> Self {
         if self.file.is_none() {
             self.file = file.map(str::to_string);
         }

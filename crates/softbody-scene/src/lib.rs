@@ -41,9 +41,9 @@ pub use error::SceneError;
 pub use result::{BodyResult, BodyTrace, ObstacleResult, RunResult};
 pub use run::RunOptions;
 pub use scene::{
-    AnyBlueprint, BUILTIN_TEXTURES, Drag, MAX_MASS_RATIO, MIN_PERIOD_STEPS, Scene, Scene3, SceneOf,
-    Stop, TextureSource, parse_any_blueprint, read_any_blueprint_file, read_blueprint_file,
-    scene_dimensions,
+    AnyBlueprint, BUILTIN_TEXTURES, Drag, MAX_DRAG_WORK, MAX_MASS_RATIO, MAX_TRACE_ENTRIES,
+    MIN_PERIOD_STEPS, Scene, Scene3, SceneOf, Stop, TextureSource, parse_any_blueprint,
+    read_any_blueprint_file, read_blueprint_file, scene_dimensions,
 };
 pub use spec::{
     BlueprintSpec, BodySpec, BoundsSpec, Coords, DragSpec, FalloffSpec, KeySpec, MotionSpec,
@@ -72,10 +72,10 @@ pub const MAX_KEYS: usize = softbody::world::MAX_KEYFRAMES;
 /// the blueprints before any body is built, so a refusal takes no time.
 pub const MAX_SCENE_PARTICLES: usize = softbody::body::MAX_PARTICLES;
 
-/// The most cells a scene's blueprint grids may have together (2^27, one grid's limit): what the
+/// The most cells a scene's blueprint grids may have together (2^26, one grid's limit): what the
 /// scene holds while it counts its particles.
 pub const MAX_SCENE_CELLS: usize = softbody::body::MAX_CELLS;
 
-/// The most particle-steps one run may take: particles × `steps` (or × `max_steps`), 10^12 —
-/// about half an hour on two cores at the bench's speed.
+/// The most particle-steps one run may take: particles × `substeps` × `steps` (or × `max_steps`),
+/// 10^12 — about half an hour on two cores at the bench's speed.
 pub const MAX_PARTICLE_STEPS: u64 = 1_000_000_000_000;

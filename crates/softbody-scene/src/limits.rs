@@ -12,9 +12,9 @@ use softbody::body::{
 use softbody::world::{MAX_AUTO_SUBSTEPS, MAX_OBSTACLE_SIZE, MAX_POLYGON_VERTICES};
 
 use crate::{
-    MAX_BODIES, MAX_DRAGS, MAX_KEYS, MAX_MASS_RATIO, MAX_OBSTACLES, MAX_OUTLINE_BYTES,
-    MAX_PARTICLE_STEPS, MAX_SCENE_BYTES, MAX_SCENE_CELLS, MAX_SCENE_PARTICLES, MAX_STEPS,
-    MIN_PERIOD_STEPS,
+    MAX_BODIES, MAX_DRAG_WORK, MAX_DRAGS, MAX_KEYS, MAX_MASS_RATIO, MAX_OBSTACLES,
+    MAX_OUTLINE_BYTES, MAX_PARTICLE_STEPS, MAX_SCENE_BYTES, MAX_SCENE_CELLS, MAX_SCENE_PARTICLES,
+    MAX_STEPS, MAX_TRACE_ENTRIES, MIN_PERIOD_STEPS,
 };
 
 /// One limit: what it bounds, its value, and what happens past it.
@@ -122,7 +122,17 @@ pub fn limits() -> Vec<Limit> {
         l(
             "particle-steps",
             format!("{MAX_PARTICLE_STEPS:e}"),
-            "particles × `steps` (or × `max_steps`); the default `max_steps` of `until_rest` shrinks to fit",
+            "particles × `substeps` × `steps` (or × `max_steps`); the default `max_steps` of `until_rest` shrinks to fit",
+        ),
+        l(
+            "trace",
+            format!("{MAX_TRACE_ENTRIES:e} entries"),
+            "bodies × steps of a run with `--trace`",
+        ),
+        l(
+            "drag work",
+            format!("{MAX_DRAG_WORK:e}"),
+            "drags × the particles of their body, over the scene",
         ),
         l(
             "automatic substeps",

@@ -14,7 +14,8 @@ pub const MAX_OUTLINE_BYTES: u64 = 16 << 20;
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct OutlineFile {
-    outlines: Vec<Vec<[f64; 2]>>,
+    #[serde(deserialize_with = "crate::bounded::outline_loops")]
+    outlines: Vec<crate::bounded::OutlineLoop>,
 }
 
 /// Reads an outline file.
@@ -50,8 +51,12 @@ pub fn parse_outline(text: &str) -> Result<Outline, String> {
     let file: OutlineFile = serde_json::from_str(text).map_err(|e| e.to_string())?;
     let loops = file
         .outlines
-        .iter()
-        .map(|lp| lp.iter().map(|p| [p[0] as f32, p[1] as f32]).collect())
+        .into_iter()
+        .map(|lp| {
+            lp.0.into_iter()
+                .map(|p| [p[0] as f32, p[1] as f32])
+                .collect()
+        })
         .collect();
     Outline::new(loops).map_err(|e| e.to_string())
 }

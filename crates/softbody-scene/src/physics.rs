@@ -264,6 +264,36 @@ pub(crate) fn obstacle<D: Dim>(spec: &ObstacleSpec, at: &str) -> Result<Obstacle
 }
 
 /// A body's collision, plasticity and region settings, and its initial velocity.
+/// The body's physical values checked from the file alone, before the body is built (so that a
+/// bad value costs no build): the same checks [`body_physics`] applies.
+pub(crate) fn check_body_physics<D: Dim>(spec: &BodySpec, at: &str) -> Result<(), SceneError> {
+    if let Some(r) = spec.collision_radius {
+        COLLISION_RADIUS
+            .check(r)
+            .map_err(|e| core(format!("{at}.collision_radius"), e))?;
+    }
+    if let Some(p) = &spec.plasticity {
+        let here = format!("{at}.plasticity");
+        for (field, spec, value) in [
+            ("yield", &PLASTIC_YIELD, p.yield_strain),
+            ("creep", &PLASTIC_CREEP, p.creep),
+            ("max", &PLASTIC_MAX, p.max),
+        ] {
+            spec.check(value.unwrap_or(spec.default))
+                .map_err(|e| core(format!("{here}.{field}"), e))?;
+        }
+    }
+    if let Some(r) = &spec.regions {
+        REGION_WIDTH
+            .check(r.width as f64)
+            .map_err(|e| core(format!("{at}.regions.width"), e))?;
+    }
+    if let Some(v) = &spec.velocity {
+        to_point::<D>(v, &format!("{at}.velocity"))?;
+    }
+    Ok(())
+}
+
 pub(crate) fn body_physics<D: Dim>(
     body: &mut Body<D>,
     spec: &BodySpec,

@@ -75,17 +75,64 @@ pub fn scene_dimensions(path: &Path) -> Result<u64, SceneError> {
     #[derive(serde::Deserialize)]
     struct Probe {
         #[serde(default)]
-        dimensions: Option<serde_json::Value>,
+        dimensions: WholeNumber,
+    }
+    /// A whole number, or `None` for anything else (skipped, not kept: the scene's own reading
+    /// names the error).
+    #[derive(Default)]
+    struct WholeNumber(Option<u64>);
+    impl<'de> serde::Deserialize<'de> for WholeNumber {
+        fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            struct V;
+            impl<'de> serde::de::Visitor<'de> for V {
+                type Value = WholeNumber;
+                fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                    f.write_str("anything")
+                }
+                fn visit_u64<E>(self, v: u64) -> Result<WholeNumber, E> {
+                    Ok(WholeNumber(Some(v)))
+                }
+                fn visit_i64<E>(self, _: i64) -> Result<WholeNumber, E> {
+                    Ok(WholeNumber(None))
+                }
+                fn visit_f64<E>(self, _: f64) -> Result<WholeNumber, E> {
+                    Ok(WholeNumber(None))
+                }
+                fn visit_bool<E>(self, _: bool) -> Result<WholeNumber, E> {
+                    Ok(WholeNumber(None))
+                }
+                fn visit_str<E>(self, _: &str) -> Result<WholeNumber, E> {
+                    Ok(WholeNumber(None))
+                }
+                fn visit_unit<E>(self) -> Result<WholeNumber, E> {
+                    Ok(WholeNumber(None))
+                }
+                fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                    self,
+                    mut seq: A,
+                ) -> Result<WholeNumber, A::Error> {
+                    while seq.next_element::<serde::de::IgnoredAny>()?.is_some() {}
+                    Ok(WholeNumber(None))
+                }
+                fn visit_map<A: serde::de::MapAccess<'de>>(
+                    self,
+                    mut map: A,
+                ) -> Result<WholeNumber, A::Error> {
+                    while map
+                        .next_entry::<serde::de::IgnoredAny, serde::de::IgnoredAny>()?
+                        .is_some()
+                    {}
+                    Ok(WholeNumber(None))
+                }
+            }
+            d.deserialize_any(V)
+        }
     }
     let shown = path.display().to_string();
     let text = read_scene_text(path)?;
     let probe: Probe = serde_json::from_str(&text)
         .map_err(|e| SceneError::at("", e.to_string()).in_file(Some(&shown)))?;
-    Ok(probe
-        .dimensions
-        .as_ref()
-        .and_then(serde_json::Value::as_u64)
-        .unwrap_or(2))
+    Ok(probe.dimensions.0.unwrap_or(2))
 }
 
 /// A scene file's text, refused past [`MAX_SCENE_BYTES`] before it is read.
@@ -271,10 +318,43 @@ impl<D: SceneDim> SceneOf<D> {
         // Every body's particles are counted from its blueprint before any body is built, so a
         // scene past its limits is refused at once.
         let mut builders = Vec::with_capacity(spec.bodies.len());
-        let (mut particles, mut cells) = (0usize, 0usize);
+        let mut textures = Vec::with_capacity(spec.bodies.len());
+        let (mut particles, mut cells, mut drag_work) = (0usize, 0usize, 0u64);
         for (index, body_spec) in spec.bodies.iter().enumerate() {
-            let at = format!("bodies[{index}].blueprint");
+            let body_at = format!("bodies[{index}]");
+            crate::physics::check_body_physics::<D>(body_spec, &body_at)?;
+            textures.push(
+                body_spec
+                    .texture
+                    .as_deref()
+                    .map(|t| texture_source(t, base, &format!("{body_at}.texture")))
+                    .transpose()?,
+            );
+            let at = format!("{body_at}.blueprint");
             let builder = D::blueprint_builder(&body_spec.blueprint, base, &at)?;
+            let n = builder.particle_count();
+            if let Some(positions) = &body_spec.positions
+                && positions.len() != n
+            {
+                return Err(SceneError::at(
+                    format!("{body_at}.positions"),
+                    format!(
+                        "has {} entries but the body has {n} particles: give one position per particle",
+                        positions.len()
+                    ),
+                ));
+            }
+            // Each drag visits every particle of its body once.
+            drag_work =
+                drag_work.saturating_add((body_spec.drags.len() as u64).saturating_mul(n as u64));
+            if drag_work > MAX_DRAG_WORK {
+                return Err(SceneError::at(
+                    format!("{body_at}.drags"),
+                    format!(
+                        "the drags of bodies[0] … bodies[{index}] would visit {drag_work} particles, over the limit of {MAX_DRAG_WORK} (drags × particles)"
+                    ),
+                ));
+            }
             particles = particles.saturating_add(builder.particle_count());
             cells = cells.saturating_add(builder.grid_cells());
             if particles > MAX_SCENE_PARTICLES {
@@ -295,10 +375,10 @@ impl<D: SceneDim> SceneOf<D> {
             }
             builders.push(builder);
         }
-        let stop = bound_work(stop, particles, spec.max_steps.is_some())?;
+        let substeps = spec.substeps.unwrap_or(1).max(1);
+        let stop = bound_work(stop, particles, substeps, spec.max_steps.is_some())?;
         let mut drags = Vec::new();
         let mut start = Vec::new();
-        let mut textures = Vec::new();
         for ((index, body_spec), builder) in spec.bodies.iter().enumerate().zip(builders) {
             let at = format!("bodies[{index}]");
             let mut body = build_body::<D>(builder, body_spec, mode, &at)?;
@@ -318,13 +398,6 @@ impl<D: SceneDim> SceneOf<D> {
             }
             body.release();
             crate::physics::body_physics(&mut body, body_spec, &at)?;
-            textures.push(
-                body_spec
-                    .texture
-                    .as_deref()
-                    .map(|t| texture_source(t, base, &format!("{at}.texture")))
-                    .transpose()?,
-            );
             world.add(body);
         }
         Ok(Self {
@@ -342,7 +415,38 @@ impl<D: SceneDim> SceneOf<D> {
     pub fn bodies(&self) -> &[Body<D>] {
         self.world.bodies()
     }
+
+    /// Whether a traced run ([`RunOptions::trace`](crate::RunOptions)) fits: a trace keeps two
+    /// numbers per body per step, at most [`MAX_TRACE_ENTRIES`] bodies × steps in all.
+    ///
+    /// # Errors
+    /// A [`SceneError`] at `steps` (or `max_steps`) saying how many steps a trace may have.
+    pub fn check_trace(&self) -> Result<(), SceneError> {
+        let (field, steps) = match self.stop {
+            Stop::Steps(n) => ("steps", n),
+            Stop::UntilRest { max_steps } => ("max_steps", max_steps),
+        };
+        let bodies = self.bodies().len().max(1) as u64;
+        if steps.saturating_mul(bodies) > MAX_TRACE_ENTRIES {
+            return Err(SceneError::at(
+                field,
+                format!(
+                    "a trace of {steps} steps of {bodies} bodies keeps {} entries, over the limit of {MAX_TRACE_ENTRIES}: at most {} steps with --trace",
+                    u128::from(steps) * u128::from(bodies),
+                    MAX_TRACE_ENTRIES / bodies
+                ),
+            ));
+        }
+        Ok(())
+    }
 }
+
+/// The most entries a traced run keeps: bodies × steps (each a kinetic energy and a distance).
+pub const MAX_TRACE_ENTRIES: u64 = 10_000_000;
+
+/// The most particle visits the drags of a scene may take: drags × the particles of their body,
+/// 10^9 (about a second).
+pub const MAX_DRAG_WORK: u64 = 1_000_000_000;
 
 /// The shortest period of a scripted motion, in steps: the world samples an obstacle's path once
 /// a step (its substeps between), so a motion faster than two steps a period would alias into a
@@ -371,11 +475,16 @@ fn check_period<D: Dim>(
     Ok(())
 }
 
-/// Keeps a run within [`MAX_PARTICLE_STEPS`]: `steps` or an explicit `max_steps` past it is an
-/// error; the default `max_steps` of `until_rest` shrinks to fit.
-fn bound_work(stop: Stop, particles: usize, explicit_max: bool) -> Result<Stop, SceneError> {
+/// Keeps a run within [`MAX_PARTICLE_STEPS`] (particles × substeps × steps): `steps` or an
+/// explicit `max_steps` past it is an error; the default `max_steps` of `until_rest` shrinks to fit.
+fn bound_work(
+    stop: Stop,
+    particles: usize,
+    substeps: u64,
+    explicit_max: bool,
+) -> Result<Stop, SceneError> {
     let particles = (particles as u64).max(1);
-    let most = MAX_PARTICLE_STEPS / particles;
+    let most = MAX_PARTICLE_STEPS / particles.saturating_mul(substeps);
     let (field, steps) = match stop {
         Stop::Steps(n) => ("steps", n),
         Stop::UntilRest { max_steps } if !explicit_max => {
@@ -389,8 +498,13 @@ fn bound_work(stop: Stop, particles: usize, explicit_max: bool) -> Result<Stop, 
         return Err(SceneError::at(
             field,
             format!(
-                "{steps} steps of {particles} particles is {} particle-steps, over the limit of {MAX_PARTICLE_STEPS}: at most {most} steps for this scene",
-                u128::from(steps) * u128::from(particles)
+                "{steps} steps of {particles} particles{} is {} particle-steps, over the limit of {MAX_PARTICLE_STEPS}: at most {most} steps for this scene",
+                if substeps > 1 {
+                    format!(" × {substeps} substeps")
+                } else {
+                    String::new()
+                },
+                u128::from(steps) * u128::from(particles) * u128::from(substeps)
             ),
         ));
     }

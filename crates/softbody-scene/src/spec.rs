@@ -8,16 +8,47 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 /// A point or vector: `[x, y]` in a 2D scene, `[x, y, z]` in a 3D one.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(
-    untagged,
-    expecting = "a point: [x, y] (or [x, y, z] in a 3D scene, \"dimensions\": 3)"
-)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
 pub enum Coords {
     /// `[x, y]`.
     Two([f64; 2]),
     /// `[x, y, z]`.
     Three([f64; 3]),
+}
+
+/// Reads `[x, y]` or `[x, y, z]` straight from the list, refusing a fourth number at once (an
+/// untagged enum would first buffer the whole value, however long).
+impl<'de> Deserialize<'de> for Coords {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Point;
+        impl<'de> serde::de::Visitor<'de> for Point {
+            type Value = Coords;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a point: [x, y] (or [x, y, z] in a 3D scene, \"dimensions\": 3)")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<Coords, A::Error> {
+                let mut c = [0.0f64; 3];
+                let mut n = 0;
+                while let Some(v) = seq.next_element::<f64>()? {
+                    if n == 3 {
+                        return Err(serde::de::Error::invalid_length(4, &self));
+                    }
+                    c[n] = v;
+                    n += 1;
+                }
+                match n {
+                    2 => Ok(Coords::Two([c[0], c[1]])),
+                    3 => Ok(Coords::Three(c)),
+                    _ => Err(serde::de::Error::invalid_length(n, &self)),
+                }
+            }
+        }
+        d.deserialize_seq(Point)
+    }
 }
 
 impl Coords {
@@ -354,16 +385,48 @@ pub struct DragSpec {
 
 /// A falloff: a name (`"individual"`, `"inverse_distance"`, `"gaussian"`) or an object naming one
 /// with its parameter (`{"gaussian": {"radius": 20}}`, `{"inverse_distance": {"length": 2}}`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(
-    untagged,
-    expecting = "a falloff name (\"individual\", \"inverse_distance\", \"gaussian\") or an object like {\"gaussian\": {\"radius\": 20}}"
-)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
 pub enum FalloffSpec {
     /// Just the name, default parameter.
     Name(String),
     /// Name → parameters.
     WithParams(BTreeMap<String, FalloffParams>),
+}
+
+/// Reads a name or a map of one entry directly (an untagged enum would first buffer the whole
+/// value, however large).
+impl<'de> Deserialize<'de> for FalloffSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Falloff;
+        impl<'de> serde::de::Visitor<'de> for Falloff {
+            type Value = FalloffSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(
+                    "a falloff name (\"individual\", \"inverse_distance\", \"gaussian\") or an object like {\"gaussian\": {\"radius\": 20}}",
+                )
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<FalloffSpec, E> {
+                Ok(FalloffSpec::Name(v.to_string()))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<FalloffSpec, A::Error> {
+                let mut out = BTreeMap::new();
+                while let Some((k, v)) = map.next_entry::<String, FalloffParams>()? {
+                    if !out.is_empty() {
+                        return Err(serde::de::Error::custom(
+                            "a falloff object names one falloff",
+                        ));
+                    }
+                    out.insert(k, v);
+                }
+                Ok(FalloffSpec::WithParams(out))
+            }
+        }
+        d.deserialize_any(Falloff)
+    }
 }
 
 /// A falloff's parameter.

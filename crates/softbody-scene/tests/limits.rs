@@ -39,13 +39,13 @@ fn every_oversized_input_of_the_table_is_refused_at_once_naming_its_field() {
     let cases: Vec<(String, &str, &str)> = vec![
         (
             r#"{"dimensions": 3, "bodies": [{"blueprint": {"builtin": "rectangle", "width": 1, "height": 1, "depth": 18446744073709551615}}], "steps": 1, "mode": "continuous"}"#.into(),
-            "bodies[0].blueprint",
-            "voxel depth",
+            "bodies[0].blueprint.depth",
+            "over the limit of 16384",
         ),
         (
             r#"{"dimensions": 3, "bodies": [{"blueprint": {"builtin": "rectangle", "width": 1, "height": 1, "depth": 1000000000000}}], "steps": 1, "mode": "continuous"}"#.into(),
-            "bodies[0].blueprint",
-            "voxel depth",
+            "bodies[0].blueprint.depth",
+            "over the limit of 16384",
         ),
         (
             r#"{"dimensions": 3, "bodies": [{"blueprint": {"builtin": "box", "width": 16384, "height": 16384, "depth": 16384}}], "steps": 1, "mode": "continuous"}"#.into(),
@@ -187,4 +187,104 @@ fn a_scene_just_inside_every_limit_loads() {
     )
     .unwrap();
     assert!(small.bodies()[0].len() > 100);
+}
+
+#[test]
+fn a_bad_body_value_is_refused_before_the_body_is_built() {
+    let _serial = common::serial();
+    // 16.7 million particles would take seconds and gigabytes to build: a bad texture, a bad
+    // collision radius or a wrong count of positions is found first.
+    let big = r#""blueprint": {"builtin": "rectangle", "width": 4096, "height": 4096}"#;
+    for (extra, at) in [
+        (r#""texture": "missing.png""#, "bodies[0].texture"),
+        (r#""collision_radius": 9"#, "bodies[0].collision_radius"),
+        (
+            r#""plasticity": {"creep": -1}"#,
+            "bodies[0].plasticity.creep",
+        ),
+        (r#""positions": [[0, 0]]"#, "bodies[0].positions"),
+        (
+            &format!(
+                r#""drags": [{}]"#,
+                vec![r#"{"at": [0, 0], "by": [1, 1]}"#; 100].join(", ")
+            ),
+            "bodies[0].drags",
+        ),
+    ] {
+        let json =
+            format!(r#"{{"mode": "continuous", "steps": 1, "bodies": [{{{big}, {extra}}}]}}"#);
+        let (e, peak) = refused(&json);
+        assert!(e.location.starts_with(at), "expected {at}, got {e}");
+        assert!(peak < BUDGET, "refusing {at} took {peak} bytes");
+    }
+}
+
+#[test]
+fn parameters_fine_alone_but_not_together_are_refused_naming_both() {
+    let _serial = common::serial();
+    // A motion faster than two steps would alias.
+    let e = Scene::from_json(
+        r#"{"mode": "continuous", "dt": 0.1, "steps": 1,
+            "obstacles": [{"shape": {"type": "circle", "radius": 5}, "position": [0, 0],
+                           "motion": {"type": "circle", "centre": [10, 0], "period": 0.15}}],
+            "bodies": [{"blueprint": {"builtin": "human"}}]}"#,
+        None,
+    )
+    .unwrap_err();
+    assert_eq!(e.location, "obstacles[0].motion.period", "{e}");
+    assert!(
+        e.message.contains("`dt` 0.1") && e.message.contains("0.2 s"),
+        "{e}"
+    );
+    // Masses a billion times apart.
+    let e = Scene::from_json(
+        r#"{"steps": 1, "bodies": [{"blueprint": {"points": [[0, 0], [1, 0], [0, 1]]},
+            "masses": [1, 1, 1e9]}]}"#,
+        None,
+    )
+    .unwrap_err();
+    assert_eq!(e.location, "bodies[0].masses", "{e}");
+    assert!(e.message.contains("ratio"), "{e}");
+    // The creep per step is capped, not refused: the scene loads and settles (the physics of
+    // the cap is tested in the core's world tests).
+    let mut scene = Scene::from_json(
+        r#"{"mode": "continuous", "dt": 0.01, "until_rest": true, "max_steps": 50000,
+            "bodies": [{"blueprint": {"builtin": "rectangle", "width": 10, "height": 10},
+                        "plasticity": {"yield": 0.01, "creep": 200, "max": 0.9},
+                        "drags": [{"at": [27, 27], "by": [20, 10]}]}]}"#,
+        None,
+    )
+    .unwrap();
+    let result = scene.run(&softbody_scene::RunOptions::default());
+    assert!(result.at_rest, "settled in {} steps", result.steps);
+}
+
+#[test]
+fn an_overlong_point_or_falloff_is_refused_as_it_is_read() {
+    let _serial = common::serial();
+    let zeros = vec!["0"; 2_000_000].join(",");
+    for json in [
+        format!(
+            r#"{{"steps": 1, "bodies": [{{"blueprint": {{"builtin": "human"}}, "origin": [{zeros}]}}]}}"#
+        ),
+        format!(
+            r#"{{"steps": 1, "bodies": [{{"blueprint": {{"builtin": "human"}}, "drags": [{{"at": [0, 0], "by": [1, 1], "falloff": [{zeros}]}}]}}]}}"#
+        ),
+    ] {
+        let (e, peak) = refused(&json);
+        assert!(e.location.starts_with("line 1 column"), "{e}");
+        // Not buffered: the text itself is 4 MB, the refusal takes little more.
+        assert!(peak < 16 << 20, "{peak} bytes to refuse {e}");
+    }
+    let dims = format!(r#"{{"dimensions": [{zeros}], "bodies": []}}"#);
+    softbody_scene::files::add_memory_file("limits/dims.json", dims.into_bytes());
+    let (d, peak) = peak_bytes_of(|| {
+        softbody_scene::scene_dimensions(std::path::Path::new("limits/dims.json"))
+    });
+    assert_eq!(
+        d.unwrap(),
+        2,
+        "not a whole number: the scene's reading names it"
+    );
+    assert!(peak < 16 << 20, "{peak} bytes to look at `dimensions`");
 }

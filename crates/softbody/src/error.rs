@@ -111,3 +111,28 @@ impl fmt::Display for Error {
 }
 
 impl std::error::Error for Error {}
+
+/// Checks a size measured in floating point (an estimate, a length in spacings) against `limit`:
+/// NaN and infinity are over any limit.
+///
+/// # Errors
+/// [`Error::TooLarge`] naming `what`, with the size rounded down (or `usize::MAX`).
+pub(crate) fn check_measure(
+    what: impl FnOnce() -> String,
+    size: f64,
+    limit: usize,
+) -> Result<(), Error> {
+    if size.is_nan() || size > limit as f64 {
+        Err(Error::TooLarge {
+            what: what(),
+            size: if size.is_finite() {
+                size as usize
+            } else {
+                usize::MAX
+            },
+            limit,
+        })
+    } else {
+        Ok(())
+    }
+}

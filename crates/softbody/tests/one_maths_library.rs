@@ -19,7 +19,7 @@ fn glam_rotations_come_from_libm() {
 }
 
 /// The platform calls that would bring a second maths library in.
-const PLATFORM_MATHS: [&str; 16] = [
+const PLATFORM_MATHS: [&str; 28] = [
     ".sin()",
     ".cos()",
     ".tan()",
@@ -30,12 +30,24 @@ const PLATFORM_MATHS: [&str; 16] = [
     ".atan2(",
     ".exp()",
     ".exp2()",
+    ".exp_m1()",
     ".ln()",
+    ".ln_1p()",
     ".log(",
     ".log2()",
     ".log10()",
     ".powf(",
     ".cbrt()",
+    ".hypot(",
+    ".sinh()",
+    ".cosh()",
+    ".tanh()",
+    "f32::sin(",
+    "f64::sin(",
+    "f32::cos(",
+    "f64::cos(",
+    "f32::exp(",
+    "f64::exp(",
 ];
 
 #[test]
@@ -55,8 +67,9 @@ fn the_simulation_source_calls_no_platform_maths() {
                     continue;
                 }
                 let text = std::fs::read_to_string(&path).unwrap();
-                // Unit tests at the end of a file may use any maths: they check, not simulate.
-                let code = text.split("#[cfg(test)]").next().unwrap_or_default();
+                // A file's unit tests (`#[cfg(test)] mod tests`, at its end) may use any maths:
+                // they check, not simulate. Other `#[cfg(test)]` items are scanned like the rest.
+                let code = text.split("#[cfg(test)]\nmod ").next().unwrap_or_default();
                 for (n, line) in code.lines().enumerate() {
                     let line = line.split("//").next().unwrap_or_default();
                     for call in PLATFORM_MATHS {

@@ -255,10 +255,40 @@ fn a_hollow_circle_and_a_drawn_stroke_are_one_thick_and_closed() {
 }
 
 #[test]
+fn sharp_corners_and_jittery_strokes_stay_one_thick() {
+    let shapes: Vec<Vec<[f32; 2]>> = vec![
+        vec![[0.0, 0.0], [40.0, 0.0], [20.0, 30.0]],
+        vec![[20.0, 0.0], [40.0, 15.0], [20.0, 30.0], [0.0, 15.0]],
+        vec![[0.0, 0.0], [50.0, 3.0], [0.0, 6.0]],
+        // A freehand circle: corners 3 units apart with a jitter of a unit.
+        (0..120)
+            .map(|i| {
+                let a = i as f32 / 120.0 * std::f32::consts::TAU;
+                let j = if i % 2 == 0 { 1.0 } else { -1.0 };
+                [(60.0 + j) * a.cos(), (60.0 + j) * a.sin()]
+            })
+            .collect(),
+    ];
+    for shape in shapes {
+        for spacing in [1.0, 2.5, 6.0] {
+            let outline = Outline::new(vec![shape.clone()]).unwrap();
+            let bp = outline.to_blueprint(spacing, false).unwrap().blueprint;
+            assert_eq!(
+                has_thick_spot(&bp),
+                None,
+                "spacing {spacing}:\n{}",
+                bp.to_text()
+            );
+            assert_eq!(loose_cells(&bp), 0, "a gap in the wall:\n{}", bp.to_text());
+        }
+    }
+}
+
+#[test]
 fn outlines_of_many_points_or_great_length_are_refused_before_the_work() {
-    // A zigzag of 10^6 corners across a wide lattice: 10^6 edges of 10^4 spacings each.
+    // A zigzag of 10^6 corners across a 5000 × 1000 lattice: 10^6 edges of 5000 spacings each.
     let zig: Vec<[f32; 2]> = (0..1_000_000)
-        .map(|i| [if i % 2 == 0 { 0.0 } else { 10_000.0 }, i as f32 * 1e-2])
+        .map(|i| [if i % 2 == 0 { 0.0 } else { 5_000.0 }, i as f32 * 1e-3])
         .collect();
     let outline = Outline::new(vec![zig]).unwrap();
     let e = outline.to_blueprint(1.0, false).unwrap_err().to_string();

@@ -13,10 +13,10 @@ pub const MAX_BLUEPRINT_SIDE: usize = 16_384;
 pub const MAX_PARTICLES: usize = 1 << 24;
 /// The largest blueprint text accepted, in bytes (64 MiB).
 pub const MAX_BLUEPRINT_BYTES: usize = 64 << 20;
-/// The most cells a blueprint grid may have, empty ones included (2^27, for 2D grids and voxel
-/// grids alike). It is checked before a grid is allocated, so a refusal costs no memory: a grid at
-/// the limit takes 128 MiB (one byte a cell).
-pub const MAX_CELLS: usize = 1 << 27;
+/// The most cells a blueprint grid may have, empty ones included (2^26, for 2D grids and voxel
+/// grids alike: 8192 × 8192, or 406³). It is checked before a grid is allocated, so a refusal
+/// costs no memory: a grid at the limit takes 64 MiB (one byte a cell).
+pub const MAX_CELLS: usize = 1 << 26;
 
 /// Checks a grid's sides against [`MAX_BLUEPRINT_SIDE`] and their product against [`MAX_CELLS`]
 /// with checked arithmetic, before anything is allocated; returns the cell count. `what` names the

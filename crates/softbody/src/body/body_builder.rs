@@ -49,7 +49,12 @@ impl BodyBuilder<Dim2> {
     /// A 2D body from a blueprint: one particle per set cell, `spacing` apart, rows going down the
     /// screen (world y up; see [`Blueprint::points`]).
     pub fn blueprint(blueprint: &Blueprint) -> Self {
-        Self::with_source(Source::Grid(blueprint.clone()))
+        Self::from_blueprint(blueprint.clone())
+    }
+
+    /// As [`BodyBuilder::blueprint`], keeping the blueprint rather than a copy of it.
+    pub fn from_blueprint(blueprint: Blueprint) -> Self {
+        Self::with_source(Source::Grid(blueprint))
     }
 
     /// A 2D body from a built-in blueprint.
@@ -57,7 +62,7 @@ impl BodyBuilder<Dim2> {
     /// # Errors
     /// As [`Builtin::blueprint`].
     pub fn builtin(builtin: Builtin) -> Result<Self, Error> {
-        Ok(Self::blueprint(&builtin.blueprint()?))
+        Ok(Self::from_blueprint(builtin.blueprint()?))
     }
 }
 
@@ -65,7 +70,12 @@ impl BodyBuilder<Dim3> {
     /// A 3D body from a voxel blueprint: one particle per set cell, `spacing` apart, y up, layer 0 in
     /// front (see [`VoxelBlueprint::points`]).
     pub fn voxels(voxels: &VoxelBlueprint) -> Self {
-        Self::with_source(Source::Voxels(voxels.clone()))
+        Self::from_voxels(voxels.clone())
+    }
+
+    /// As [`BodyBuilder::voxels`], keeping the blueprint rather than a copy of it.
+    pub fn from_voxels(voxels: VoxelBlueprint) -> Self {
+        Self::with_source(Source::Voxels(voxels))
     }
 }
 

@@ -17,4 +17,4 @@ pub use builtin::{BUILTIN_NAMES, Builtin};
 pub use lattice::Lattice;
 pub use outline::{DrawnBlueprint, MAX_OUTLINE_POINTS, Outline};
 pub use rest_shape::RestShape;
-pub use voxels::VoxelBlueprint;
+pub use voxels::{MAX_VOXEL_ROWS, VoxelBlueprint};

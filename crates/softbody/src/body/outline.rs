@@ -210,18 +210,11 @@ impl Outline {
         let (lo, hi) = self.bounds();
         let side = |k: usize| f64::from(hi[k] - lo[k]) / f64::from(spacing);
         for (k, what) in [(0, "outline width"), (1, "outline height")] {
-            let cells = side(k).floor() + 2.0;
-            if cells.is_nan() || cells >= MAX_BLUEPRINT_SIDE as f64 {
-                return Err(Error::TooLarge {
-                    what: format!("{what} in cells of {spacing}"),
-                    size: if cells.is_finite() {
-                        cells as usize
-                    } else {
-                        usize::MAX
-                    },
-                    limit: MAX_BLUEPRINT_SIDE,
-                });
-            }
+            crate::error::check_measure(
+                || format!("{what} in cells of {spacing}"),
+                side(k).floor() + 2.0,
+                MAX_BLUEPRINT_SIDE,
+            )?;
         }
         let width = side(0).floor() as usize + 2;
         let height = side(1).floor() as usize + 2;
@@ -234,21 +227,18 @@ impl Outline {
             })
             .sum::<f64>()
             / f64::from(spacing);
-        if length.is_nan() || length > MAX_CELLS as f64 {
-            return Err(Error::TooLarge {
-                what: format!("outline length in spacings of {spacing}"),
-                size: if length.is_finite() {
-                    length as usize
-                } else {
-                    usize::MAX
-                },
-                limit: MAX_CELLS,
-            });
-        }
+        crate::error::check_measure(
+            || format!("outline length in spacings of {spacing}"),
+            length,
+            MAX_CELLS,
+        )?;
         // Centre the lattice on the bounds, so that a symmetric outline gives a symmetric body.
         let lattice = LatticeFrame {
-            x0: 0.5 * (lo[0] + hi[0]) - 0.5 * (width - 1) as f32 * spacing,
-            y0: 0.5 * (lo[1] + hi[1]) + 0.5 * (height - 1) as f32 * spacing,
+            // The midpoints in f64: lo + hi overflows f32 near its largest values.
+            x0: (0.5 * (f64::from(lo[0]) + f64::from(hi[0]))) as f32
+                - 0.5 * (width - 1) as f32 * spacing,
+            y0: (0.5 * (f64::from(lo[1]) + f64::from(hi[1]))) as f32
+                + 0.5 * (height - 1) as f32 * spacing,
             spacing,
             width,
             height,
@@ -433,6 +423,91 @@ impl Outline {
                 }
                 cells[r * w + c] = true;
             }
+        }
+        thin(cells, w, h);
+    }
+}
+
+/// Removes cells from every 2 × 2 block of set cells — where a loop turns sharply or doubles back
+/// the walk leaves one — while no wall is cut: a cell goes only if its set side neighbours stay
+/// connected around it. Of a block's cells, the one with the most set neighbours goes first (the
+/// inside of the turn), ties by position.
+fn thin(cells: &mut [bool], w: usize, h: usize) {
+    let at = |cells: &[bool], r: isize, c: isize| {
+        r >= 0
+            && c >= 0
+            && (r as usize) < h
+            && (c as usize) < w
+            && cells[r as usize * w + c as usize]
+    };
+    // The eight neighbours in order around the cell: consecutive ones share a side.
+    const RING: [(isize, isize); 8] = [
+        (-1, 0),
+        (-1, 1),
+        (0, 1),
+        (1, 1),
+        (1, 0),
+        (1, -1),
+        (0, -1),
+        (-1, -1),
+    ];
+    let removable = |cells: &[bool], r: isize, c: isize| {
+        let set: Vec<bool> = RING
+            .iter()
+            .map(|&(dr, dc)| at(cells, r + dr, c + dc))
+            .collect();
+        let sides = [0, 2, 4, 6].iter().filter(|&&k| set[k]).count();
+        if sides < 2 {
+            return false;
+        }
+        // Runs of set cells around the ring; the side neighbours must all lie in one run.
+        let mut run_of = [usize::MAX; 8];
+        let mut runs = 0;
+        let start = (0..8).find(|&k| !set[k]);
+        let Some(start) = start else {
+            return false; // surrounded: an inside cell of a thick wall, keep
+        };
+        for step in 1..=8 {
+            let k = (start + step) % 8;
+            if set[k] {
+                if !set[(k + 7) % 8] {
+                    runs += 1;
+                }
+                run_of[k] = runs;
+            }
+        }
+        let mut side_runs = [0, 2, 4, 6].iter().filter(|&&k| set[k]).map(|&k| run_of[k]);
+        let first = side_runs.next();
+        side_runs.all(|r| Some(r) == first)
+    };
+    let neighbours = |cells: &[bool], r: isize, c: isize| {
+        RING.iter()
+            .filter(|&&(dr, dc)| at(cells, r + dr, c + dc))
+            .count()
+    };
+    for _ in 0..4 {
+        let mut changed = false;
+        for r in 0..h.saturating_sub(1) {
+            for c in 0..w.saturating_sub(1) {
+                let block = [(r, c), (r, c + 1), (r + 1, c), (r + 1, c + 1)];
+                if !block.iter().all(|&(rr, cc)| cells[rr * w + cc]) {
+                    continue;
+                }
+                let mut order = block;
+                order.sort_by_key(|&(rr, cc)| {
+                    std::cmp::Reverse(neighbours(cells, rr as isize, cc as isize))
+                });
+                if let Some(&(rr, cc)) = order
+                    .iter()
+                    .find(|&&(rr, cc)| removable(cells, rr as isize, cc as isize))
+                {
+                    cells[rr * w + cc] = false;
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            break;
         }
     }
 }

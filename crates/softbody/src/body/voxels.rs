@@ -7,8 +7,12 @@
 
 use crate::body::blueprint::check_grid;
 use crate::body::blueprint::parse_row;
-use crate::body::{Blueprint, MAX_BLUEPRINT_BYTES, MAX_BLUEPRINT_SIDE, MAX_PARTICLES};
+use crate::body::{Blueprint, MAX_BLUEPRINT_BYTES, MAX_BLUEPRINT_SIDE, MAX_CELLS, MAX_PARTICLES};
 use crate::error::Error;
+
+/// The most rows a voxel text may have over all its layers (2^20): each row is kept until the
+/// grid is known.
+pub const MAX_VOXEL_ROWS: usize = 1 << 20;
 
 /// A `width × height × depth` grid of cells, each a particle or empty.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -23,7 +27,7 @@ impl VoxelBlueprint {
     ///
     /// # Errors
     /// [`Error::LengthMismatch`], [`Error::TooLarge`] past [`MAX_BLUEPRINT_SIDE`] on a side,
-    /// [`MAX_CELLS`](crate::body::MAX_CELLS) cells or [`MAX_PARTICLES`] particles, [`Error::EmptyBody`] when no cell is set.
+    /// [`MAX_CELLS`] cells or [`MAX_PARTICLES`] particles, [`Error::EmptyBody`] when no cell is set.
     pub fn from_cells(
         width: usize,
         height: usize,
@@ -79,20 +83,14 @@ impl VoxelBlueprint {
     /// # Errors
     /// As [`VoxelBlueprint::from_cells`] (a radius under 0.5 has no cell).
     pub fn sphere(radius: f32) -> Result<Self, Error> {
-        // A ball holds about 4/3 π r³ cells: refuse one far past the particle limit before its grid
+        // A ball holds about 4/3 π r³ cells: refuse one past the particle limit before its grid
         // is allocated (the exact count is checked once the cells are known).
         let estimate = 4.0 / 3.0 * std::f64::consts::PI * f64::from(radius).powi(3);
-        if estimate.is_nan() || estimate > 1.25 * MAX_PARTICLES as f64 {
-            return Err(Error::TooLarge {
-                what: format!("sphere of radius {radius}: particle count (about 4/3 π r³)"),
-                size: if estimate.is_finite() {
-                    estimate as usize
-                } else {
-                    usize::MAX
-                },
-                limit: MAX_PARTICLES,
-            });
-        }
+        crate::error::check_measure(
+            || format!("sphere of radius {radius}: particle count (about 4/3 π r³)"),
+            estimate,
+            MAX_PARTICLES,
+        )?;
         let side = ((2.0 * radius).ceil().max(1.0) as usize) | 1;
         let c = (side - 1) as f32 * 0.5;
         Self::from_fn(side, side, side, |x, y, z| {
@@ -163,6 +161,7 @@ impl VoxelBlueprint {
             });
         }
         let mut layers: Vec<Vec<Vec<bool>>> = vec![Vec::new()];
+        let (mut width, mut rows, mut total_rows) = (0usize, 0usize, 0usize);
         for (i, line) in text.lines().enumerate() {
             if line.trim() == "---" {
                 if layers.len() == MAX_BLUEPRINT_SIDE {
@@ -173,11 +172,37 @@ impl VoxelBlueprint {
                 }
                 layers.push(Vec::new());
             } else if let Some(row) = parse_row(line, i + 1)? {
+                let count = layers.len();
                 let layer = layers.last_mut().expect("one layer at least");
                 if layer.len() == MAX_BLUEPRINT_SIDE {
                     return Err(Error::Blueprint {
                         line: Some(i + 1),
                         message: format!("more rows than the limit of {MAX_BLUEPRINT_SIDE}"),
+                    });
+                }
+                // The grid the rows read so far span, checked as it grows: the text may not
+                // describe more cells than a grid may have, even in rows it keeps for now.
+                total_rows += 1;
+                if total_rows > MAX_VOXEL_ROWS {
+                    return Err(Error::Blueprint {
+                        line: Some(i + 1),
+                        message: format!(
+                            "more rows over all layers than the limit of {MAX_VOXEL_ROWS}"
+                        ),
+                    });
+                }
+                width = width.max(row.len());
+                rows = rows.max(layer.len() + 1);
+                let spanned = width.max(1).saturating_mul(rows).saturating_mul(count);
+                if spanned > MAX_CELLS {
+                    return Err(Error::TooLarge {
+                        what: format!(
+                            "voxel text up to line {}: cell count ({} × {rows} × {count})",
+                            i + 1,
+                            width.max(1)
+                        ),
+                        size: spanned,
+                        limit: MAX_CELLS,
                     });
                 }
                 layer.push(row);

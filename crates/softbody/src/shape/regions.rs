@@ -146,7 +146,7 @@ impl<D: Dim> Regions<D> {
         // of particles and every cluster has a shape to fit.
         let reach = 1.0 + 0.5 / width as f64;
         let extent = (0..D::N).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
-        let widest = (extent / f64::from(spacing)).round() as usize + 1;
+        let widest = ((extent / f64::from(spacing)).round() as usize).saturating_add(1);
         if width >= widest {
             return Err(beyond(width, widest));
         }

@@ -227,12 +227,25 @@ impl<D: Dim> ParticleContacts<D> {
             for i in s..e {
                 let ci = this.cells[i];
                 let (pi, ri, bi) = (this.pos[i], this.radius[i], this.body[i]);
-                for o in offsets {
-                    let c = [ci[0] + o[0], ci[1] + o[1], ci[2] + o[2]];
+                // Particles piled on one spot (a body collapsed to a point, say) would make every
+                // pair of them a candidate: the candidates looked at per particle are capped, so
+                // the work stays in proportion to the particles. Spread-out particles see a few
+                // dozen.
+                let mut visits = 0usize;
+                'cells: for o in offsets {
+                    let c = [
+                        ci[0].wrapping_add(o[0]),
+                        ci[1].wrapping_add(o[1]),
+                        ci[2].wrapping_add(o[2]),
+                    ];
                     let key = hash(c) & mask;
                     let (a, b) = (this.starts[key as usize], this.starts[key as usize + 1]);
                     let own = o == &[0, 0, 0];
                     for &j in &this.sorted[a as usize..b as usize] {
+                        visits += 1;
+                        if visits > MAX_CANDIDATES {
+                            break 'cells;
+                        }
                         let ju = j as usize;
                         // In its own cell a pair is taken once, from its lower index; a pair across
                         // two cells once, from the first of them.
@@ -328,6 +341,9 @@ const NEIGHBOURS_3D: [[i32; 3]; 14] = {
     }
     out
 };
+
+/// The most candidates looked at per particle and substep.
+const MAX_CANDIDATES: usize = 512;
 
 #[inline]
 fn hash(c: [i32; 3]) -> u32 {
