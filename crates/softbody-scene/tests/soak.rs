@@ -4,6 +4,7 @@
 //! ```text
 //! cargo test --release -p softbody-scene --test soak -- --ignored --nocapture
 //! SOAK_STEPS=100000 SOAK_RANDOM=10 cargo test --release …   # shorter
+//! SOAK_EXAMPLES=0 cargo test --release …                     # the random scenes only
 //! ```
 //!
 //! It prints one line per scene: particles, steps, the largest kinetic energy against its bound,
@@ -186,6 +187,7 @@ fn random_scene(seed: u64) -> String {
 fn every_scene_survives_a_million_steps() {
     let steps = env_or("SOAK_STEPS", 1_000_000);
     let randoms = env_or("SOAK_RANDOM", 20);
+    let examples = env_or("SOAK_EXAMPLES", 1) != 0;
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
     let mut paths: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
@@ -193,6 +195,9 @@ fn every_scene_survives_a_million_steps() {
         .filter(|p| p.extension().is_some_and(|e| e == "json"))
         .collect();
     paths.sort();
+    if !examples {
+        paths.clear();
+    }
     for path in paths {
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
         let t = std::time::Instant::now();
