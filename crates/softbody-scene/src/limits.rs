@@ -95,6 +95,11 @@ pub fn limits() -> Vec<Limit> {
             "a 2D or voxel text file",
         ),
         l(
+            "voxel rows",
+            softbody::body::MAX_VOXEL_ROWS.to_string(),
+            "rows over all the layers of a voxel text, counted as it is read",
+        ),
+        l(
             "3D sphere radius",
             format!("{} cells", crate::dims::MAX_SPHERE_RADIUS),
             "about 1.4 × 10^7 particles",
@@ -113,6 +118,11 @@ pub fn limits() -> Vec<Limit> {
             "outline file",
             format!("{} MiB", MAX_OUTLINE_BYTES >> 20),
             "`softbody blueprint from-outline`",
+        ),
+        l(
+            "outline loops",
+            crate::bounded::MAX_OUTLINE_LOOPS.to_string(),
+            "loops of an outline file, counted as it is read",
         ),
         l(
             "steps",
