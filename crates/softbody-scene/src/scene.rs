@@ -355,7 +355,7 @@ impl<D: SceneDim> SceneOf<D> {
                     ),
                 ));
             }
-            particles = particles.saturating_add(builder.particle_count());
+            particles = particles.saturating_add(n);
             cells = cells.saturating_add(builder.grid_cells());
             if particles > MAX_SCENE_PARTICLES {
                 return Err(SceneError::at(
