@@ -169,3 +169,109 @@ where
             .map(|(k, (a, c))| f(k * CHUNK, a, c)),
     );
 }
+
+/// Runs `f(start, …)` on every chunk of a mutable slice and returns the bitwise OR of its results
+/// (order-independent, so deterministic). `start` is the chunk's first index.
+pub(crate) fn chunks_or<A, F>(a: &mut [A], f: F) -> u64
+where
+    A: Send,
+    F: Fn(usize, &mut [A]) -> u64 + Sync + Send,
+{
+    #[cfg(feature = "parallel")]
+    if a.len() >= PARALLEL_MIN {
+        use rayon::prelude::*;
+        return a
+            .par_chunks_mut(CHUNK)
+            .enumerate()
+            .map(|(k, a)| f(k * CHUNK, a))
+            .reduce(|| 0, |x, y| x | y);
+    }
+    a.chunks_mut(CHUNK)
+        .enumerate()
+        .map(|(k, a)| f(k * CHUNK, a))
+        .fold(0, |x, y| x | y)
+}
+
+/// Runs `f(start, …)` on matching chunks of one mutable and one shared slice (of one length) and
+/// returns the bitwise OR of its results.
+pub(crate) fn zip2_or<A, C, F>(a: &mut [A], c: &[C], f: F) -> u64
+where
+    A: Send,
+    C: Sync,
+    F: Fn(usize, &mut [A], &[C]) -> u64 + Sync + Send,
+{
+    debug_assert!(a.len() == c.len());
+    #[cfg(feature = "parallel")]
+    if a.len() >= PARALLEL_MIN {
+        use rayon::prelude::*;
+        return a
+            .par_chunks_mut(CHUNK)
+            .zip(c.par_chunks(CHUNK))
+            .enumerate()
+            .map(|(k, (a, c))| f(k * CHUNK, a, c))
+            .reduce(|| 0, |x, y| x | y);
+    }
+    a.chunks_mut(CHUNK)
+        .zip(c.chunks(CHUNK))
+        .enumerate()
+        .map(|(k, (a, c))| f(k * CHUNK, a, c))
+        .fold(0, |x, y| x | y)
+}
+
+/// Runs `f(start, …)` on matching chunks of one mutable and two shared slices (of one length) and
+/// stores its results, in chunk order, in `out` (reusing its allocation).
+pub(crate) fn zip3s_map<A, B, C, T, F>(a: &mut [A], b: &[B], c: &[C], out: &mut Vec<T>, f: F)
+where
+    A: Send,
+    B: Sync,
+    C: Sync,
+    T: Send,
+    F: Fn(usize, &mut [A], &[B], &[C]) -> T + Sync + Send,
+{
+    debug_assert!(a.len() == b.len() && b.len() == c.len());
+    out.clear();
+    #[cfg(feature = "parallel")]
+    if a.len() >= PARALLEL_MIN {
+        use rayon::prelude::*;
+        a.par_chunks_mut(CHUNK)
+            .zip(b.par_chunks(CHUNK))
+            .zip(c.par_chunks(CHUNK))
+            .enumerate()
+            .map(|(k, ((a, b), c))| f(k * CHUNK, a, b, c))
+            .collect_into_vec(out);
+        return;
+    }
+    out.extend(
+        a.chunks_mut(CHUNK)
+            .zip(b.chunks(CHUNK))
+            .zip(c.chunks(CHUNK))
+            .enumerate()
+            .map(|(k, ((a, b), c))| f(k * CHUNK, a, b, c)),
+    );
+}
+
+/// Runs `f(start, end, slot)` on every chunk `start..end` of `0..n`, with `out[k]` as chunk `k`'s
+/// slot: `out` keeps one slot per chunk, and the slots keep their allocations from call to call.
+pub(crate) fn fill_chunks<T, F>(n: usize, out: &mut Vec<T>, f: F)
+where
+    T: Send + Default,
+    F: Fn(usize, usize, &mut T) + Sync + Send,
+{
+    let chunks = n.div_ceil(CHUNK);
+    out.truncate(chunks);
+    out.resize_with(chunks, T::default);
+    let bounds = move |k: usize| (k * CHUNK, ((k + 1) * CHUNK).min(n));
+    #[cfg(feature = "parallel")]
+    if n >= PARALLEL_MIN {
+        use rayon::prelude::*;
+        out.par_iter_mut().enumerate().for_each(|(k, slot)| {
+            let (s, e) = bounds(k);
+            f(s, e, slot);
+        });
+        return;
+    }
+    for (k, slot) in out.iter_mut().enumerate() {
+        let (s, e) = bounds(k);
+        f(s, e, slot);
+    }
+}

@@ -1,48 +1,45 @@
-//! The body: particles, their rest shape, and the step that springs them back.
+//! The body: particles, their rest shape, their material, and the step that springs them back.
 //!
 //! # Design
 //!
-//! Particle data is struct-of-arrays, split by how hot it is:
+//! A body is made of parts with one meaning each, grouped by how hot they are:
 //!
-//! * **hot**, touched every step: `positions`, `velocities`, `goals` — one `Vec<D::Vector>` each
-//!   (8 bytes per particle per array in 2D);
-//! * **warm**, read by every fit: the rest offsets (and masses, when not uniform) in [`RestShape`];
-//! * **cold**, per body: parameters, the fitted [`Pose`], the state, stage timers, scratch space.
+//! | part | type | what | touched |
+//! |---|---|---|---|
+//! | particles | `Particles` | positions, velocities, goals (struct of arrays) | every step |
+//! | rest shape | [`RestShape`] | rest offsets, masses, moment matrices | every fit |
+//! | structure | [`Lattice`], regions | where particles sit on their grid; FastLSM regions | with regions |
+//! | material | [`Material`] | stiffness, damping, deformation, rotation, plasticity, collision | read per step |
+//! | fit | `FitState` | the pose, the goal bias, the plastic state, fused sums | every fit |
+//! | activation | `Activation` | mode, state, rest tolerances, counters | every step |
+//! | scratch | `BodyScratch` | working buffers kept between steps | inside a step |
 //!
 //! A 2D body of uniform mass costs 32 bytes per particle. [`Body::step`] runs named stages
-//! ([`Stage`]): *fit* and *goals* (every step in [`Mode::Continuous`], once per release in
-//! [`Mode::Release`]), then *integrate*, which also counts the particles not yet at rest. A step
-//! allocates nothing once the body has stepped once.
+//! ([`Stage`]). A body that settles (the release mode, or the continuous mode alone in the void)
+//! takes the thesis's step here: *fit* and *goals* (every step in [`Mode::Continuous`], once per
+//! release in [`Mode::Release`]), then *integrate*, which also runs the rest test. A body that
+//! needs the physical step (plasticity, regions) takes the world's pipeline (`world::pipeline`)
+//! with an empty world: there is one implementation of that step. A step allocates nothing once
+//! the body has stepped once.
 
-use crate::body::{Lattice, RestShape};
+use crate::body::activation::Activation;
+use crate::body::body_scratch::BodyScratch;
+use crate::body::fit_state::FitState;
+use crate::body::material::{check_collision_radius, plastic_quadratic};
+use crate::body::particles::Particles;
+use crate::body::{BodyState, Lattice, Material, RestShape};
 use crate::dim::Dim;
 use crate::drag::Falloff;
 use crate::dynamics::{
     Integrator, Mode, RestTolerance, integrate, integrate_many, integrate_with_goals,
 };
 use crate::error::Error;
-use crate::kernels::MomentSums;
-use crate::params::{BETA, COLLISION_RADIUS, DAMPING, DT, STIFFNESS};
+use crate::params::{BETA, DAMPING, DT, STIFFNESS};
 use crate::shape::{
-    Deformation, FitInput, FitScratch, Moments, Plasticity, Pose, Regions, RotationEstimator,
-    fit_pose, fits_from_moments_alone, goal_bias, pose_from_moments, write_goals,
+    Deformation, FitInput, Moments, Plasticity, Pose, Regions, RotationEstimator, fit_pose,
+    fits_from_moments_alone, goal_bias, pose_from_moments, write_goals,
 };
 use crate::stats::{Stage, StageTimer, StepStats};
-
-/// What a body is doing.
-#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
-pub enum BodyState {
-    /// Release mode, before [`Body::release`] or after a drag: particles stay where they are put.
-    Deforming,
-    /// Moving towards the goals.
-    Moving,
-    /// Every particle within the rest tolerances of its goal since step `step` (the body's step
-    /// count when it came to rest). In the release mode nothing moves until the next drag.
-    AtRest {
-        /// The step count at which the body came to rest.
-        step: u64,
-    },
-}
 
 /// An elastic body of particles, simulated by shape matching.
 ///
@@ -65,62 +62,29 @@ pub enum BodyState {
 ///     assert!((x - pose.goal(rest, rest.offsets()[i])).length() < 0.01);
 /// }
 /// ```
+///
+/// See also [`World`](crate::World), which steps bodies together with gravity, walls, obstacles
+/// and collisions.
 #[derive(Clone, Debug)]
 pub struct Body<D: Dim> {
-    // Hot.
-    positions: Vec<D::Vector>,
-    velocities: Vec<D::Vector>,
-    goals: Vec<D::Vector>,
-    // Warm.
-    rest: RestShape<D>,
-    // Cold.
-    spacing: f32,
-    stiffness: f32,
-    damping: f32,
-    acceleration: D::Vector,
-    deformation: Deformation,
-    rotation: RotationEstimator,
-    mode: Mode,
-    tolerance: RestTolerance,
-    state: BodyState,
-    pose: Pose<D>,
-    goal_bias: D::Vector,
-    steps: u64,
-    stats: StepStats,
-    scratch: FitScratch<D>,
-    /// [`Body::step_many`]'s working space: a copy of one chunk (the witness), the chunk masks of
-    /// the last batch, and the chunk to witness the next one.
-    witness: (Vec<D::Vector>, Vec<D::Vector>),
-    chunk_masks: Vec<u64>,
-    next_witness: usize,
-    /// Per-chunk results of the continuous mode's fused pass.
-    chunk_sums: Vec<(u64, MomentSums)>,
-    /// Moment sums of the current positions, left by the last continuous step for the next fit;
-    /// `None` after anything else touched the positions.
-    fused: Option<Moments<D>>,
+    pub(crate) particles: Particles<D>,
+    pub(crate) rest: RestShape<D>,
+    /// Where a blueprint body's particles sit on its grid (`None` for a point set).
+    pub(crate) lattice: Option<Lattice>,
+    /// The lattice regions built for [`Material::regions`].
+    pub(crate) regions: Option<Box<Regions<D>>>,
+    /// Particle spacing, world units (the scale of tolerances and radii).
+    pub(crate) spacing: f32,
+    pub(crate) material: Material,
+    /// The uniform acceleration of every particle (`f/m`), world units/s².
+    pub(crate) acceleration: D::Vector,
+    pub(crate) fit: FitState<D>,
+    pub(crate) activation: Activation,
     /// A particle held at a point (live dragging), see [`Body::pin`].
-    pin: Option<(usize, D::Vector)>,
-    // The physical step (see `World`).
-    /// Where a blueprint body's particles sit on its grid.
-    lattice: Option<Lattice>,
-    /// Collision radius, world units.
-    collision_radius: f32,
-    self_collision: bool,
-    plasticity: Option<Plasticity>,
-    /// The plastic state `Sp` (identity when the body never yielded).
-    plastic: D::DMatrix,
-    regions: Option<Box<Regions<D>>>,
-    /// Positions at the start of the current physical step.
-    previous: Vec<D::Vector>,
-    /// Stage times of the physical step so far.
-    pending: [f64; Stage::COUNT],
-    /// Consecutive physical steps with every particle slower than the rest tolerance.
-    still: u32,
+    pub(crate) pin: Option<(usize, D::Vector)>,
+    pub(crate) stats: StepStats,
+    pub(crate) scratch: BodyScratch<D>,
 }
-
-/// A physical body is at rest after this many steps in a row with every particle slower than the
-/// velocity tolerance (a single slow step is only the turning point of a swing).
-pub const REST_HOLD_STEPS: u32 = 8;
 
 impl<D: Dim> Body<D> {
     pub(crate) fn from_rest(
@@ -129,69 +93,47 @@ impl<D: Dim> Body<D> {
         tolerance: RestTolerance,
         lattice: Option<Lattice>,
     ) -> Self {
-        let n = rest.len();
-        let positions: Vec<D::Vector> = (0..n).map(|i| rest.position(i)).collect();
-        let pose = Pose::identity(rest.centre());
+        let positions: Vec<D::Vector> = (0..rest.len()).map(|i| rest.position(i)).collect();
+        let fit = FitState::identity(rest.centre());
         Self {
-            goals: positions.clone(),
-            positions,
-            velocities: vec![D::zero(); n],
+            particles: Particles::at(positions),
             rest,
-            spacing,
-            stiffness: STIFFNESS.default_f32(),
-            damping: DAMPING.default_f32(),
-            acceleration: D::zero(),
-            deformation: Deformation::default(),
-            rotation: RotationEstimator::default(),
-            mode: Mode::default(),
-            tolerance,
-            state: BodyState::AtRest { step: 0 },
-            pose,
-            goal_bias: D::zero(),
-            steps: 0,
-            stats: StepStats::default(),
-            scratch: FitScratch::default(),
-            witness: (Vec::new(), Vec::new()),
-            chunk_masks: Vec::new(),
-            next_witness: 0,
-            chunk_sums: Vec::new(),
-            fused: None,
-            pin: None,
             lattice,
-            collision_radius: spacing * COLLISION_RADIUS.default_f32(),
-            self_collision: false,
-            plasticity: None,
-            plastic: D::dmat_identity(),
             regions: None,
-            previous: Vec::new(),
-            pending: [0.0; Stage::COUNT],
-            still: 0,
+            spacing,
+            material: Material::for_spacing(spacing),
+            acceleration: D::zero(),
+            fit,
+            activation: Activation::new(tolerance),
+            pin: None,
+            stats: StepStats::default(),
+            scratch: BodyScratch::default(),
         }
     }
 
     /// Number of particles (at least 1).
     pub fn len(&self) -> usize {
-        self.positions.len()
+        self.particles.len()
     }
 
     /// Always false: a body has at least one particle.
     pub fn is_empty(&self) -> bool {
-        self.positions.is_empty()
+        self.particles.positions.is_empty()
     }
 
     /// Current positions, in particle order.
     pub fn positions(&self) -> &[D::Vector] {
-        &self.positions
+        &self.particles.positions
     }
 
     /// Current velocities, in world units per second.
     pub fn velocities(&self) -> &[D::Vector] {
-        &self.velocities
+        &self.particles.velocities
     }
 
     /// Goal positions of the last fit.
     pub fn goals(&self) -> &[D::Vector] {
-        &self.goals
+        &self.particles.goals
     }
 
     /// The rest shape.
@@ -201,22 +143,22 @@ impl<D: Dim> Body<D> {
 
     /// The pose of the last fit (at release, or at the last step in the continuous mode).
     pub fn pose(&self) -> &Pose<D> {
-        &self.pose
+        &self.fit.pose
     }
 
     /// What the body is doing.
     pub fn state(&self) -> BodyState {
-        self.state
+        self.activation.state
     }
 
-    /// True when at rest.
+    /// True when at rest (by the rule of the body's step path: see [`BodyState::AtRest`]).
     pub fn is_at_rest(&self) -> bool {
-        matches!(self.state, BodyState::AtRest { .. })
+        self.activation.is_at_rest()
     }
 
     /// The step count at which the body came to rest, if it is at rest.
     pub fn rest_step(&self) -> Option<u64> {
-        match self.state {
+        match self.activation.state {
             BodyState::AtRest { step } => Some(step),
             _ => None,
         }
@@ -224,7 +166,7 @@ impl<D: Dim> Body<D> {
 
     /// Steps taken so far.
     pub fn steps(&self) -> u64 {
-        self.steps
+        self.activation.steps
     }
 
     /// Stage timers.
@@ -237,9 +179,39 @@ impl<D: Dim> Body<D> {
         self.spacing
     }
 
+    /// The material: stiffness, damping, deformation, rotation estimator, plasticity, regions,
+    /// collision radius and self-collision.
+    pub fn material(&self) -> &Material {
+        &self.material
+    }
+
+    /// Replaces the material, every field checked first ([`Material::validate`], and the regions'
+    /// width against this body). A change of regions or plasticity takes effect as their own
+    /// setters say ([`Body::set_regions`], [`Body::set_plasticity`]).
+    ///
+    /// # Errors
+    /// The first field out of its range, named; the body is unchanged.
+    pub fn set_material(&mut self, material: Material) -> Result<(), Error> {
+        material.validate(self.spacing)?;
+        let regions = if material.regions == self.material.regions {
+            None
+        } else {
+            Some(self.build_regions(material.regions)?)
+        };
+        if material.plasticity.is_none() {
+            self.fit.plastic = D::dmat_identity();
+        }
+        if let Some(regions) = regions {
+            self.regions = regions;
+            self.fit.fused = None;
+        }
+        self.material = material;
+        Ok(())
+    }
+
     /// Stiffness α.
     pub fn stiffness(&self) -> f32 {
-        self.stiffness
+        self.material.stiffness
     }
 
     /// Sets the stiffness α, in (0, 1] ([`STIFFNESS`]).
@@ -247,13 +219,13 @@ impl<D: Dim> Body<D> {
     /// # Errors
     /// [`Error::InvalidParameter`] outside the range; the body is unchanged.
     pub fn set_stiffness(&mut self, stiffness: f32) -> Result<(), Error> {
-        self.stiffness = STIFFNESS.check(f64::from(stiffness))?;
+        self.material.stiffness = STIFFNESS.check(f64::from(stiffness))?;
         Ok(())
     }
 
     /// Damping.
     pub fn damping(&self) -> f32 {
-        self.damping
+        self.material.damping
     }
 
     /// Sets the damping, in [0, 1) ([`DAMPING`]).
@@ -261,7 +233,7 @@ impl<D: Dim> Body<D> {
     /// # Errors
     /// [`Error::InvalidParameter`] outside the range; the body is unchanged.
     pub fn set_damping(&mut self, damping: f32) -> Result<(), Error> {
-        self.damping = DAMPING.check(f64::from(damping))?;
+        self.material.damping = DAMPING.check(f64::from(damping))?;
         Ok(())
     }
 
@@ -282,7 +254,7 @@ impl<D: Dim> Body<D> {
 
     /// The deformation mode.
     pub fn deformation(&self) -> Deformation {
-        self.deformation
+        self.material.deformation
     }
 
     /// Sets the deformation mode. Takes effect at the next fit.
@@ -291,34 +263,36 @@ impl<D: Dim> Body<D> {
     /// [`Error::InvalidParameter`] for β outside [0, 1]; the body is unchanged.
     pub fn set_deformation(&mut self, deformation: Deformation) -> Result<(), Error> {
         BETA.check(f64::from(deformation.beta()))?;
-        if self.plasticity.is_some() && matches!(deformation, Deformation::Quadratic { .. }) {
+        if self.material.plasticity.is_some()
+            && matches!(deformation, Deformation::Quadratic { .. })
+        {
             return Err(plastic_quadratic());
         }
-        self.deformation = deformation;
+        self.material.deformation = deformation;
         Ok(())
     }
 
     /// The rotation estimator.
     pub fn rotation_estimator(&self) -> RotationEstimator {
-        self.rotation
+        self.material.rotation
     }
 
     /// Sets the rotation estimator. Takes effect at the next fit.
     pub fn set_rotation_estimator(&mut self, rotation: RotationEstimator) {
-        self.rotation = rotation;
+        self.material.rotation = rotation;
     }
 
     /// The simulation mode.
     pub fn mode(&self) -> Mode {
-        self.mode
+        self.activation.mode
     }
 
     /// Sets the simulation mode. Switching to continuous sets the body moving; switching to release
     /// leaves it where it is, deforming, until the next [`Body::release`].
     pub fn set_mode(&mut self, mode: Mode) {
-        if mode != self.mode {
-            self.mode = mode;
-            self.state = match mode {
+        if mode != self.activation.mode {
+            self.activation.mode = mode;
+            self.activation.state = match mode {
                 Mode::Continuous => BodyState::Moving,
                 Mode::Release => BodyState::Deforming,
             };
@@ -327,7 +301,7 @@ impl<D: Dim> Body<D> {
 
     /// The rest tolerances.
     pub fn rest_tolerance(&self) -> RestTolerance {
-        self.tolerance
+        self.activation.tolerance
     }
 
     /// Sets the rest tolerances (world units and world units per second).
@@ -347,7 +321,7 @@ impl<D: Dim> Body<D> {
                 });
             }
         }
-        self.tolerance = tolerance;
+        self.activation.tolerance = tolerance;
         Ok(())
     }
 
@@ -358,7 +332,7 @@ impl<D: Dim> Body<D> {
     /// the body is unchanged.
     pub fn set_positions(&mut self, positions: &[D::Vector]) -> Result<(), Error> {
         self.check_per_particle(positions, "positions", "not a finite point")?;
-        self.positions.copy_from_slice(positions);
+        self.particles.positions.copy_from_slice(positions);
         self.touched();
         Ok(())
     }
@@ -371,11 +345,11 @@ impl<D: Dim> Body<D> {
     /// index); the body is unchanged.
     pub fn set_velocities(&mut self, velocities: &[D::Vector]) -> Result<(), Error> {
         self.check_per_particle(velocities, "velocities", "not a finite velocity")?;
-        self.velocities.copy_from_slice(velocities);
-        self.fused = None;
-        self.still = 0;
-        if self.state != BodyState::Deforming {
-            self.state = BodyState::Moving;
+        self.particles.velocities.copy_from_slice(velocities);
+        self.fit.fused = None;
+        self.activation.calm_steps = 0;
+        if self.activation.state != BodyState::Deforming {
+            self.activation.state = BodyState::Moving;
         }
         Ok(())
     }
@@ -407,24 +381,25 @@ impl<D: Dim> Body<D> {
 
     /// Puts every particle back at its rest position with zero velocity: the body as built.
     pub fn reset(&mut self) {
-        for (i, p) in self.positions.iter_mut().enumerate() {
+        for (i, p) in self.particles.positions.iter_mut().enumerate() {
             *p = self.rest.position(i);
         }
-        self.velocities.fill(D::zero());
-        self.goals.copy_from_slice(&self.positions);
-        self.pose = Pose::identity(self.rest.centre());
-        self.goal_bias = D::zero();
-        self.fused = None;
-        self.plastic = D::dmat_identity();
-        self.still = 0;
-        self.state = BodyState::AtRest { step: self.steps };
+        self.particles.velocities.fill(D::zero());
+        self.particles
+            .goals
+            .copy_from_slice(&self.particles.positions);
+        self.fit = FitState::identity(self.rest.centre());
+        self.activation.calm_steps = 0;
+        self.activation.state = BodyState::AtRest {
+            step: self.activation.steps,
+        };
     }
 
     /// The particle nearest `point` within `radius` (ties go to the lower index), or `None`.
     pub fn pick(&self, point: D::Vector, radius: f32) -> Option<usize> {
         let r2 = radius * radius;
         let mut best: Option<(usize, f32)> = None;
-        for (i, &p) in self.positions.iter().enumerate() {
+        for (i, &p) in self.particles.positions.iter().enumerate() {
             let d2 = D::length_squared(p - point);
             if d2 <= r2 && best.is_none_or(|(_, b)| d2 < b) {
                 best = Some((i, d2));
@@ -453,9 +428,9 @@ impl<D: Dim> Body<D> {
         let offsets = self.rest.offsets();
         let grabbed = offsets[particle];
         match falloff {
-            Falloff::Individual => self.positions[particle] += delta,
+            Falloff::Individual => self.particles.positions[particle] += delta,
             _ => {
-                for (p, &q) in self.positions.iter_mut().zip(offsets) {
+                for (p, &q) in self.particles.positions.iter_mut().zip(offsets) {
                     let d = D::length_squared(q - grabbed).sqrt();
                     *p += delta * falloff.factor(d);
                 }
@@ -479,13 +454,13 @@ impl<D: Dim> Body<D> {
     /// After particles were moved by hand: a release-mode body stops and deforms; a continuous one
     /// keeps moving.
     fn touched(&mut self) {
-        self.fused = None;
-        match self.mode {
+        self.fit.fused = None;
+        match self.activation.mode {
             Mode::Release => {
-                self.velocities.fill(D::zero());
-                self.state = BodyState::Deforming;
+                self.particles.velocities.fill(D::zero());
+                self.activation.state = BodyState::Deforming;
             }
-            Mode::Continuous => self.state = BodyState::Moving,
+            Mode::Continuous => self.activation.state = BodyState::Moving,
         }
     }
 
@@ -503,8 +478,8 @@ impl<D: Dim> Body<D> {
         check_finite::<D>(target, "pin target")?;
         self.pin = Some((particle, target));
         self.apply_pin();
-        if self.mode == Mode::Continuous {
-            self.state = BodyState::Moving;
+        if self.activation.mode == Mode::Continuous {
+            self.activation.state = BodyState::Moving;
         }
         Ok(())
     }
@@ -519,11 +494,12 @@ impl<D: Dim> Body<D> {
         self.pin
     }
 
-    fn apply_pin(&mut self) {
+    /// Puts the pinned particle back at its target, at rest.
+    pub(crate) fn apply_pin(&mut self) {
         if let Some((i, target)) = self.pin {
-            self.positions[i] = target;
-            self.velocities[i] = D::zero();
-            self.fused = None;
+            self.particles.positions[i] = target;
+            self.particles.velocities[i] = D::zero();
+            self.fit.fused = None;
         }
     }
 
@@ -533,64 +509,69 @@ impl<D: Dim> Body<D> {
     }
 
     /// A fit, from moment sums already taken when given, else with a pass of its own.
-    fn fit_from(&mut self, moments: Option<Moments<D>>) -> Pose<D> {
+    pub(crate) fn fit_from(&mut self, moments: Option<Moments<D>>) -> Pose<D> {
         let input = FitInput {
-            positions: &self.positions,
+            positions: &self.particles.positions,
             rest: &self.rest,
-            estimator: self.rotation,
-            deformation: self.deformation,
-            previous: &self.pose,
+            estimator: self.material.rotation,
+            deformation: self.material.deformation,
+            previous: &self.fit.pose,
             pinned: self.pin.map(|(i, _)| i),
-            plastic: self.plasticity.map(|_| self.plastic),
+            plastic: self.material.plasticity.map(|_| self.fit.plastic),
         };
         match moments {
-            Some(moments) => pose_from_moments(moments, &input, &mut self.scratch),
-            None => fit_pose(&input, &mut self.scratch),
+            Some(moments) => pose_from_moments(moments, &input, &mut self.scratch.fit),
+            None => fit_pose(&input, &mut self.scratch.fit),
         }
     }
 
     /// The thesis's `s`: fits the pose of the deformed body, fixes the goals, zeroes the velocities
     /// and starts settling. In the continuous mode it only zeroes the velocities and refits.
     pub fn release(&mut self) {
-        self.fused = None;
-        self.pose = self.fit();
-        self.goal_bias = write_goals(&self.pose, &self.rest, &mut self.goals, &mut self.scratch);
-        self.velocities.fill(D::zero());
-        self.state = BodyState::Moving;
+        self.fit.fused = None;
+        self.fit.pose = self.fit();
+        self.fit.goal_bias = write_goals(
+            &self.fit.pose,
+            &self.rest,
+            &mut self.particles.goals,
+            &mut self.scratch.fit,
+        );
+        self.particles.velocities.fill(D::zero());
+        self.activation.state = BodyState::Moving;
     }
 
     /// Advances the body by one step of `h` seconds.
     ///
     /// In the release mode a body that is deforming or at rest does not move (the step still
-    /// counts). Afterwards [`Body::state`] tells whether the body is at rest.
+    /// counts). A body that needs the physical step ([`Body::needs_physical_step`]) takes it as
+    /// the only body of an empty world. Afterwards [`Body::state`] tells whether the body is at
+    /// rest.
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] when `h` is outside [`DT`]'s range; the body is unchanged.
     pub fn step(&mut self, h: f32) -> Result<(), Error> {
         let h = DT.check(f64::from(h))?;
-        let mut timer = StageTimer::start();
-        self.steps += 1;
-        let fused = self.fused.take();
-        let active = match self.mode {
-            Mode::Release => self.state == BodyState::Moving,
+        let active = match self.activation.mode {
+            Mode::Release => self.activation.state == BodyState::Moving,
             Mode::Continuous => true,
         };
+        if active && self.activation.mode == Mode::Continuous && self.needs_physical_step() {
+            crate::world::pipeline::step_alone(self, h);
+            return Ok(());
+        }
+        let mut timer = StageTimer::start();
+        self.activation.steps += 1;
+        let fused = self.fit.fused.take();
         if !active {
             let n = self.len();
             timer.finish(&mut self.stats, n);
             return Ok(());
         }
-        if self.mode == Mode::Continuous && self.needs_physical_step() {
-            self.steps -= 1;
-            let _ = timer;
-            self.begin_physical(h, D::zero(), None);
-            self.finish_physical(h, None, true);
-            return Ok(());
-        }
-        let moving = match self.mode {
+        let moving = match self.activation.mode {
             Mode::Release => {
                 let k = self.integrator(h);
-                integrate::<D>(&mut self.positions, &mut self.velocities, &self.goals, &k)
+                let p = &mut self.particles;
+                integrate::<D>(&mut p.positions, &mut p.velocities, &p.goals, &k)
             }
             Mode::Continuous => {
                 self.fit_stage(fused);
@@ -600,14 +581,10 @@ impl<D: Dim> Body<D> {
         };
         timer.end(Stage::Integrate);
         self.apply_pin();
-        self.state = match (moving, self.state) {
-            (false, BodyState::AtRest { step }) => BodyState::AtRest { step },
-            (false, _) => BodyState::AtRest { step: self.steps },
-            (true, _) => BodyState::Moving,
-        };
-        if self.mode == Mode::Release && self.is_at_rest() {
+        self.activation.settled(moving);
+        if self.activation.mode == Mode::Release && self.is_at_rest() {
             // The settle is over: what velocity is left is below the tolerance; the body stops.
-            self.velocities.fill(D::zero());
+            self.particles.velocities.fill(D::zero());
         }
         let n = self.len();
         timer.finish(&mut self.stats, n);
@@ -619,13 +596,13 @@ impl<D: Dim> Body<D> {
     fn fit_stage(&mut self, fused: Option<Moments<D>>) {
         // Fused sums exist only when nothing (a drag, a pin) touched the positions since.
         let moments = fused.filter(|_| self.fits_from_moments());
-        self.pose = self.fit_from(moments);
+        self.fit.pose = self.fit_from(moments);
     }
 
     fn fits_from_moments(&self) -> bool {
         fits_from_moments_alone(
-            self.rotation,
-            self.deformation,
+            self.material.rotation,
+            self.material.deformation,
             self.rest.masses().is_none(),
         )
     }
@@ -635,35 +612,41 @@ impl<D: Dim> Body<D> {
     /// fit needs nothing else; quadratic goals are written first. Returns whether some particle is
     /// not at rest.
     fn goals_and_integrate_stage(&mut self, h: f32, timer: &mut StageTimer) -> bool {
-        if self.pose.quadratic.is_some() {
-            self.goal_bias =
-                write_goals(&self.pose, &self.rest, &mut self.goals, &mut self.scratch);
+        if self.fit.pose.quadratic.is_some() {
+            self.fit.goal_bias = write_goals(
+                &self.fit.pose,
+                &self.rest,
+                &mut self.particles.goals,
+                &mut self.scratch.fit,
+            );
             timer.end(Stage::Goals);
             let k = self.integrator(h);
-            return integrate::<D>(&mut self.positions, &mut self.velocities, &self.goals, &k);
+            let p = &mut self.particles;
+            return integrate::<D>(&mut p.positions, &mut p.velocities, &p.goals, &k);
         }
-        self.goal_bias = goal_bias(&self.pose, &self.rest);
+        self.fit.goal_bias = goal_bias(&self.fit.pose, &self.rest);
         let sums = self.fits_from_moments();
         let k = self
             .integrator(h)
-            .with_goals::<D>(self.pose.linear, D::narrow(self.pose.centre));
+            .with_goals::<D>(self.fit.pose.linear, D::narrow(self.fit.pose.centre));
+        let p = &mut self.particles;
         let moving = integrate_with_goals::<D>(
-            &mut self.positions,
-            &mut self.velocities,
+            &mut p.positions,
+            &mut p.velocities,
             self.rest.offsets(),
-            &mut self.goals,
+            &mut p.goals,
             &k,
             sums,
-            &mut self.chunk_sums,
+            &mut self.scratch.chunk_sums,
         );
         if sums {
             let mut total = Moments::<D>::zero();
-            for (_, chunk) in &self.chunk_sums {
+            for (_, chunk) in &self.scratch.chunk_sums {
                 total.mx += D::dfrom_slice(&chunk.sum_x);
                 total.mxq += D::dmat_from_fn(|r, c| chunk.sum_xq[r][c]);
             }
             total.mass = self.len() as f64;
-            self.fused = Some(total);
+            self.fit.fused = Some(total);
         }
         moving
     }
@@ -680,8 +663,8 @@ impl<D: Dim> Body<D> {
         let h = DT.check(f64::from(h))?;
         let mut left = n;
         while left > 0 {
-            if self.mode != Mode::Release
-                || self.state != BodyState::Moving
+            if self.activation.mode != Mode::Release
+                || self.activation.state != BodyState::Moving
                 || left < 4
                 || self.pin.is_some()
             {
@@ -692,15 +675,17 @@ impl<D: Dim> Body<D> {
             let batch = left.min(64) as u32;
             let mut timer = StageTimer::start();
             let k = self.integrator(h);
+            let s = &mut self.scratch;
+            let p = &mut self.particles;
             let batched = integrate_many::<D>(
-                &mut self.positions,
-                &mut self.velocities,
-                &self.goals,
+                &mut p.positions,
+                &mut p.velocities,
+                &p.goals,
                 &k,
                 batch,
-                self.next_witness,
-                &mut self.witness,
-                &mut self.chunk_masks,
+                s.next_witness,
+                &mut s.witness,
+                &mut s.chunk_masks,
             );
             if !batched {
                 // The body may come to rest inside this batch: one step at a time, which stops
@@ -709,24 +694,23 @@ impl<D: Dim> Body<D> {
                     self.step(h)?;
                 }
                 left -= u64::from(batch);
-                self.next_witness = 0;
+                self.scratch.next_witness = 0;
                 continue;
             }
             timer.end(Stage::Integrate);
             // Next time, witness a chunk that was still moving at the end of this batch.
             let last = 1u64 << (batch - 1);
-            if self
-                .chunk_masks
-                .get(self.next_witness)
+            if s.chunk_masks
+                .get(s.next_witness)
                 .is_none_or(|m| m & last == 0)
             {
-                self.next_witness = self
+                s.next_witness = s
                     .chunk_masks
                     .iter()
                     .position(|m| m & last != 0)
                     .unwrap_or(0);
             }
-            self.steps += u64::from(batch);
+            self.activation.steps += u64::from(batch);
             left -= u64::from(batch);
             let count = self.len();
             timer.finish_many(&mut self.stats, count, u64::from(batch));
@@ -737,20 +721,21 @@ impl<D: Dim> Body<D> {
     /// The integrator's constants for a step of `h`: damping, pull, the acceleration with the goal
     /// bias correction, the rest tolerances.
     fn integrator(&self, h: f32) -> Integrator {
+        let m = &self.material;
         Integrator::new::<D>(
-            1.0 - self.damping,
-            self.stiffness / h,
+            1.0 - m.damping,
+            m.stiffness / h,
             h,
-            self.acceleration * h + self.goal_bias * (self.stiffness / h),
-            self.tolerance.position,
-            self.tolerance.velocity,
+            self.acceleration * h + self.fit.goal_bias * (m.stiffness / h),
+            self.activation.tolerance.position,
+            self.activation.tolerance.velocity,
         )
     }
 
     /// Kinetic energy `½ Σ m |v|²`.
     pub fn kinetic_energy(&self) -> f64 {
         let mut e = 0.0;
-        for (i, &v) in self.velocities.iter().enumerate() {
+        for (i, &v) in self.particles.velocities.iter().enumerate() {
             e += f64::from(self.rest.mass(i)) * f64::from(D::length_squared(v));
         }
         0.5 * e
@@ -758,9 +743,10 @@ impl<D: Dim> Body<D> {
 
     /// The largest distance of a particle from its goal.
     pub fn max_goal_distance(&self) -> f32 {
-        self.positions
+        self.particles
+            .positions
             .iter()
-            .zip(&self.goals)
+            .zip(&self.particles.goals)
             .map(|(&x, &g)| D::length_squared(g - x))
             .fold(0.0f32, f32::max)
             .sqrt()
@@ -769,7 +755,7 @@ impl<D: Dim> Body<D> {
     /// The current centre of mass.
     pub fn centre_of_mass(&self) -> D::DVector {
         let mut sum = D::widen(D::zero());
-        for (i, &x) in self.positions.iter().enumerate() {
+        for (i, &x) in self.particles.positions.iter().enumerate() {
             sum += D::widen(x) * f64::from(self.rest.mass(i));
         }
         sum * (1.0 / self.rest.total_mass())
@@ -777,40 +763,11 @@ impl<D: Dim> Body<D> {
 
     /// Heap bytes held: the particle arrays (hot and warm) and every working buffer.
     pub fn heap_bytes(&self) -> usize {
-        let v = std::mem::size_of::<D::Vector>();
-        (self.positions.capacity()
-            + self.velocities.capacity()
-            + self.goals.capacity()
-            + self.witness.0.capacity()
-            + self.witness.1.capacity())
-            * v
-            + self.chunk_masks.capacity() * 8
-            + self.chunk_sums.capacity() * std::mem::size_of::<(u64, MomentSums)>()
+        self.particles.heap_bytes()
+            + self.scratch.heap_bytes()
             + self.rest.heap_bytes()
-            + self.previous.capacity() * v
             + self.lattice.as_ref().map_or(0, Lattice::heap_bytes)
             + self.regions.as_ref().map_or(0, |r| r.heap_bytes())
-    }
-}
-
-/// Positions, start-of-step positions, rest offsets and masses, for the collision stage.
-pub(crate) type RestView<'a, D> = (
-    &'a [<D as Dim>::Vector],
-    &'a [<D as Dim>::Vector],
-    &'a [<D as Dim>::Vector],
-    Option<&'a [f32]>,
-);
-
-/// Pushes positions (with their start-of-step positions and a radius) out of walls and obstacles.
-pub(crate) type Clamp<'a, D> =
-    dyn Fn(&mut [<D as Dim>::Vector], &[<D as Dim>::Vector], f32) + Sync + 'a;
-
-fn plastic_quadratic() -> Error {
-    Error::InvalidValue {
-        what: "plasticity".into(),
-        index: 0,
-        message: "plasticity works with the rigid and linear deformation modes, not quadratic"
-            .into(),
     }
 }
 
@@ -827,26 +784,8 @@ fn check_finite<D: Dim>(v: D::Vector, what: &str) -> Result<(), Error> {
     }
 }
 
-/// The physical step: collisions, plasticity and lattice regions.
-///
-/// A body in a [`World`](crate::World) with gravity, walls, obstacles or particle collisions, or a
-/// body with plasticity or regions, steps in the continuous mode through all the stages of
-/// [`Stage`], position-based:
-///
-/// ```text
-/// forces      v ← v + h (g + a), capped at the travel limit
-/// predict     x₀ ← x,  x ← x + h v
-/// collide     x pushed out of walls, obstacles, other particles (world)
-/// fit, goals  the pose (or the regions' fits) of the predicted x, goals g
-/// plasticity  the plastic state creeps (past the yield)
-/// integrate   x ← x + α (g − x), pushed out of walls and obstacles again,
-///             v ← (x − x₀)/h (taken as v + (x − x̂)/h from the prediction x̂), then damped:
-///             v ← v̄ + (1 − δ)(v − v̄) with v̄ the body's mean velocity
-/// ```
-///
-/// With no collisions this is the semi-implicit Euler step of [`Body::step`] with the goals taken
-/// at the predicted rather than the current positions, which is as stable and lets contacts act
-/// before the shape springs back. The release mode never takes it.
+/// What the physical step reads of a body: collisions, plasticity and lattice regions. The step
+/// itself is `world::pipeline`'s.
 impl<D: Dim> Body<D> {
     /// The lattice of a blueprint body (`None` for a point set).
     pub fn lattice(&self) -> Option<&Lattice> {
@@ -855,42 +794,35 @@ impl<D: Dim> Body<D> {
 
     /// Collision radius, world units: particles collide as discs (balls) of this radius.
     pub fn collision_radius(&self) -> f32 {
-        self.collision_radius
+        self.material.collision_radius
     }
 
     /// Sets the collision radius in world units (the scene format gives it in spacings,
-    /// [`COLLISION_RADIUS`]).
+    /// [`COLLISION_RADIUS`](crate::params::COLLISION_RADIUS)).
     ///
     /// # Errors
-    /// [`Error::InvalidValue`] unless positive, finite and at most [`COLLISION_RADIUS`]'s maximum
-    /// times the spacing.
+    /// [`Error::InvalidValue`] unless positive, finite and at most
+    /// [`COLLISION_RADIUS`](crate::params::COLLISION_RADIUS)'s maximum times the spacing.
     pub fn set_collision_radius(&mut self, radius: f32) -> Result<(), Error> {
-        let max = self.spacing * COLLISION_RADIUS.max as f32;
-        if !(radius.is_finite() && radius > 0.0 && radius <= max) {
-            return Err(Error::InvalidValue {
-                what: "collision_radius".into(),
-                index: 0,
-                message: format!("{radius} is not a radius in (0, {max}] world units"),
-            });
-        }
-        self.collision_radius = radius;
+        check_collision_radius(radius, self.spacing)?;
+        self.material.collision_radius = radius;
         Ok(())
     }
 
     /// Whether the body's particles collide with each other (parts folding onto other parts).
     pub fn self_collision(&self) -> bool {
-        self.self_collision
+        self.material.self_collision
     }
 
     /// Turns collisions of the body with itself on or off (off by default: a solid lattice is held
     /// by shape matching). Pairs that are neighbours in the rest shape never collide.
     pub fn set_self_collision(&mut self, on: bool) {
-        self.self_collision = on;
+        self.material.self_collision = on;
     }
 
     /// The plasticity constants, if the body is plastic.
     pub fn plasticity(&self) -> Option<Plasticity> {
-        self.plasticity
+        self.material.plasticity
     }
 
     /// Makes the body plastic (`Some`) or purely elastic (`None`). Turning plasticity off forgets
@@ -901,19 +833,19 @@ impl<D: Dim> Body<D> {
     pub fn set_plasticity(&mut self, plasticity: Option<Plasticity>) -> Result<(), Error> {
         if let Some(p) = plasticity {
             Plasticity::new(p.yield_strain, p.creep, p.max)?;
-            if matches!(self.deformation, Deformation::Quadratic { .. }) {
+            if matches!(self.material.deformation, Deformation::Quadratic { .. }) {
                 return Err(plastic_quadratic());
             }
         } else {
-            self.plastic = D::dmat_identity();
+            self.fit.plastic = D::dmat_identity();
         }
-        self.plasticity = plasticity;
+        self.material.plasticity = plasticity;
         Ok(())
     }
 
     /// The plastic state `Sp`: the rest shape is `Sp q`. The identity for an elastic body.
     pub fn plastic_deformation(&self) -> D::DMatrix {
-        self.plastic
+        self.fit.plastic
     }
 
     /// The half-width of the body's lattice regions, if it has them.
@@ -941,176 +873,35 @@ impl<D: Dim> Body<D> {
     /// [`Error::InvalidParameter`] for a width outside 1…5 or one that spans the whole body; the
     /// body is unchanged.
     pub fn set_regions(&mut self, width: Option<usize>) -> Result<(), Error> {
-        self.regions = match width {
+        self.regions = self.build_regions(width)?;
+        self.material.regions = width;
+        self.fit.fused = None;
+        Ok(())
+    }
+
+    /// The regions of half-width `width` for this body.
+    fn build_regions(&self, width: Option<usize>) -> Result<Option<Box<Regions<D>>>, Error> {
+        Ok(match width {
             None => None,
             Some(w) => Some(Box::new(match &self.lattice {
                 Some(l) => Regions::on_lattice(&self.rest, l, w)?,
                 None => Regions::clusters(&self.rest, self.spacing, w)?,
             })),
-        };
-        self.fused = None;
-        Ok(())
+        })
+    }
+
+    /// The predicted positions of the current physical substep, to push out of something the core
+    /// does not know (an [`ExternalStage`](crate::world::ExternalStage)), with where each particle
+    /// started the substep. Velocities follow from the positions at the end of the substep, so a
+    /// push here acts as a contact. Outside a substep: the current positions, and where the last
+    /// substep started (empty before the first).
+    pub fn predicted_mut(&mut self) -> (&mut [D::Vector], &[D::Vector]) {
+        self.fit.fused = None;
+        (&mut self.particles.positions, &self.particles.previous)
     }
 
     /// Whether a continuous step must take the physical path even alone in the void.
     pub fn needs_physical_step(&self) -> bool {
-        self.plasticity.is_some() || self.regions.is_some()
-    }
-
-    /// Stages *forces* and *predict* of a physical step of `h`: gravity and the body's acceleration,
-    /// the travel limit (`travel` world units per step), the predicted positions.
-    pub(crate) fn begin_physical(&mut self, h: f32, gravity: D::Vector, travel: Option<f32>) {
-        let mut timer = StageTimer::start();
-        self.fused = None;
-        let dv = (gravity + self.acceleration) * h;
-        let cap2 = travel.map(|t| (t / h) * (t / h));
-        for v in &mut self.velocities {
-            *v += dv;
-            if let Some(c2) = cap2 {
-                let l2 = D::length_squared(*v);
-                if l2 > c2 {
-                    *v = *v * (c2 / l2).sqrt();
-                }
-            }
-        }
-        timer.end(Stage::Forces);
-        self.previous.clear();
-        self.previous.extend_from_slice(&self.positions);
-        for (x, &v) in self.positions.iter_mut().zip(&self.velocities) {
-            *x += v * h;
-        }
-        timer.end(Stage::Predict);
-        timer.add_to(&mut self.pending);
-    }
-
-    /// The predicted positions and where the step started, for the collision stage.
-    pub(crate) fn collision_view(&mut self) -> (&mut [D::Vector], &[D::Vector]) {
-        (&mut self.positions, &self.previous)
-    }
-
-    /// The rest offsets and masses, for the collision stage.
-    pub(crate) fn rest_view(&self) -> RestView<'_, D> {
-        (
-            &self.positions,
-            &self.previous,
-            self.rest.offsets(),
-            self.rest.masses(),
-        )
-    }
-
-    /// Writes gathered particle positions back (the particle collision stage).
-    pub(crate) fn positions_mut(&mut self) -> &mut [D::Vector] {
-        &mut self.positions
-    }
-
-    /// Stages *fit*, *goals*, *plasticity* and *integrate* of a physical step:
-    /// [`Body::pull_to_goals`] then [`Body::end_physical`].
-    pub(crate) fn finish_physical(
-        &mut self,
-        h: f32,
-        clamp: Option<&Clamp<'_, D>>,
-        count_step: bool,
-    ) {
-        self.pull_to_goals(h);
-        self.end_physical(h, clamp, count_step, 1);
-    }
-
-    /// Stages *fit*, *goals*, *plasticity*, and the first half of *integrate*: the predicted
-    /// positions are pulled towards the goals, `x ← x + α (g − x)`.
-    pub(crate) fn pull_to_goals(&mut self, h: f32) {
-        let mut timer = StageTimer::start();
-        self.pose = self.fit_from(None);
-        timer.end(Stage::Fit);
-        let bias = match self.regions.as_mut() {
-            Some(regions) => regions.write_goals(
-                &self.positions,
-                &self.rest,
-                self.plasticity.map(|_| self.plastic),
-                D::narrow(self.pose.centre),
-                &mut self.goals,
-            ),
-            None => write_goals(&self.pose, &self.rest, &mut self.goals, &mut self.scratch),
-        };
-        self.goal_bias = bias;
-        timer.end(Stage::Goals);
-        if let (Some(p), Some(elastic)) = (self.plasticity, self.scratch.elastic) {
-            self.plastic = p.update::<D>(
-                self.plastic,
-                elastic,
-                D::rotation_matrix(self.pose.rotation),
-                h,
-            );
-        }
-        timer.end(Stage::Plasticity);
-        // Stiffness acts on each substep (the documented rule, `docs/parameters.md`): n substeps
-        // close 1 − (1 − α)^n of the way per step, so more substeps make a body stiffer. Damping,
-        // below, is shared out over the substeps instead.
-        let alpha = self.stiffness;
-        for (x, &g) in self.positions.iter_mut().zip(&self.goals) {
-            *x += (g + bias - *x) * alpha;
-        }
-        timer.end(Stage::Integrate);
-        timer.add_to(&mut self.pending);
-    }
-
-    /// The second half of *integrate*: `clamp` pushes the positions out of walls and obstacles
-    /// again, then velocities follow from the positions, are damped, and the rest test runs.
-    /// `count_step` is false for all but the last of the step's `substeps`.
-    pub(crate) fn end_physical(
-        &mut self,
-        h: f32,
-        clamp: Option<&Clamp<'_, D>>,
-        count_step: bool,
-        substeps: u32,
-    ) {
-        let mut timer = StageTimer::start();
-        if let Some(clamp) = clamp {
-            clamp(&mut self.positions, &self.previous, self.collision_radius);
-        }
-        // v ← v + (x − x̂)/h, x̂ = x₀ + h v the prediction: the same as (x − x₀)/h, but from the
-        // small correction rather than the difference of two large coordinates, so a velocity far
-        // below an f32 step of the positions still decays.
-        let inv_h = 1.0 / h;
-        let mut momentum = D::DVector::default();
-        for (i, ((v, &x), &x0)) in self
-            .velocities
-            .iter_mut()
-            .zip(&self.positions)
-            .zip(&self.previous)
-            .enumerate()
-        {
-            let predicted = x0 + *v * h;
-            *v += (x - predicted) * inv_h;
-            momentum += D::widen(*v) * f64::from(self.rest.mass(i));
-        }
-        // Damping takes δ per step (shared out over the substeps) from each particle's velocity
-        // relative to the body's mean velocity: it calms the wobble, not the flight, and leaves the
-        // momentum alone.
-        let mean = D::narrow(momentum * (1.0 / self.rest.total_mass()));
-        let keep = libm::powf(1.0 - self.damping, 1.0 / substeps.max(1) as f32);
-        let tol2 = self.tolerance.velocity * self.tolerance.velocity;
-        let mut moving = false;
-        for v in &mut self.velocities {
-            *v = mean + (*v - mean) * keep;
-            moving |= D::length_squared(*v) > tol2;
-        }
-        self.apply_pin();
-        timer.end(Stage::Integrate);
-        timer.add_to(&mut self.pending);
-        if !count_step {
-            return;
-        }
-        self.steps += 1;
-        self.still = if moving { 0 } else { self.still + 1 };
-        self.state = match self.state {
-            BodyState::AtRest { step } if self.still >= REST_HOLD_STEPS => {
-                BodyState::AtRest { step }
-            }
-            _ if self.still >= REST_HOLD_STEPS => BodyState::AtRest { step: self.steps },
-            _ => BodyState::Moving,
-        };
-        let n = self.len();
-        let pending = std::mem::take(&mut self.pending);
-        self.stats.record(pending, n, 1);
+        self.material.plasticity.is_some() || self.regions.is_some()
     }
 }

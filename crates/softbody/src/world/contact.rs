@@ -15,12 +15,13 @@
 
 use crate::dim::Dim;
 
-use super::obstacle::{Frame, Shape};
+use super::obstacle::{Frame, Obstacle};
 use super::settings::Bounds;
 
-/// One obstacle over one substep: where it starts and ends.
-pub(crate) struct ObstacleStep<'a, D: Dim> {
-    pub shape: &'a Shape<D>,
+/// One obstacle over one substep: where it starts and ends (kept in the pipeline's scratch, one
+/// per obstacle, in obstacle order).
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct ObstacleFrames<D: Dim> {
     pub from: Frame<D>,
     pub to: Frame<D>,
     /// A ball around the shape at the end of the substep, for quick rejection.
@@ -67,16 +68,32 @@ fn respond<D: Dim>(
     }
 }
 
+/// The walls and obstacles of one substep.
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct Surfaces<'a, D: Dim> {
+    pub bounds: Option<&'a Bounds<D>>,
+    /// The obstacles, and their frames over the substep (one each).
+    pub obstacles: &'a [Obstacle<D>],
+    pub frames: &'a [ObstacleFrames<D>],
+}
+
+impl<D: Dim> Surfaces<'_, D> {
+    /// True when there are neither walls nor obstacles.
+    pub(crate) fn is_empty(&self) -> bool {
+        self.bounds.is_none() && self.obstacles.is_empty()
+    }
+}
+
 /// Pushes particles of radius `r` out of the walls and obstacles. With `response`, friction and
 /// restitution apply; without (the final pass), particles are only moved out.
 pub(crate) fn collide_surfaces<D: Dim>(
     positions: &mut [D::Vector],
     previous: &[D::Vector],
     r: f32,
-    bounds: Option<&Bounds<D>>,
-    obstacles: &[ObstacleStep<'_, D>],
+    surfaces: &Surfaces<'_, D>,
     response: Option<&Response>,
 ) {
+    let bounds = surfaces.bounds;
     let zero = D::zero();
     for (p, &x0) in positions.iter_mut().zip(previous) {
         if let Some(b) = bounds {
@@ -100,12 +117,12 @@ pub(crate) fn collide_surfaces<D: Dim>(
                 }
             }
         }
-        for o in obstacles {
+        for (obstacle, o) in surfaces.obstacles.iter().zip(surfaces.frames) {
             let reach = o.radius + r;
             if D::length_squared(*p - o.centre) >= reach * reach {
                 continue;
             }
-            let (d, n) = o.to.distance(o.shape, *p);
+            let (d, n) = o.to.distance(obstacle.shape(), *p);
             if d >= r {
                 continue;
             }

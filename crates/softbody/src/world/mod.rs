@@ -4,10 +4,12 @@ mod contact;
 mod motion;
 mod obstacle;
 mod particle_contacts;
+pub(crate) mod pipeline;
 mod settings;
 mod world;
 
 pub use motion::{Keyframe, MAX_KEYFRAMES, Motion};
 pub use obstacle::{MAX_OBSTACLE_SIZE, MAX_POLYGON_VERTICES, Obstacle, Shape};
+pub use pipeline::{ExternalStage, Substep};
 pub use settings::{Bounds, WorldSettings};
 pub use world::{MAX_AUTO_SUBSTEPS, World};

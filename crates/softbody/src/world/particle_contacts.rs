@@ -21,8 +21,10 @@
 //! Within one body, pairs that are close in the rest shape are never contacts (they are the body's
 //! own lattice, held by shape matching); self-collision is for parts of a body folding onto others.
 
+use crate::body::Body;
 use crate::dim::Dim;
-use crate::parallel::map_chunks;
+use crate::dynamics::Mode;
+use crate::parallel::fill_chunks;
 
 /// Extra reach of the pair search beyond touching, as a fraction of the largest radius: pairs that
 /// come into contact during the projection passes are still found.
@@ -30,16 +32,6 @@ const SEARCH_MARGIN: f32 = 0.25;
 
 /// Within a body, pairs closer than this many contact distances at rest never collide.
 const SELF_EXCLUSION: f32 = 1.5;
-
-/// One body's view for the collision stage.
-pub(crate) struct BodyView<'a, D: Dim> {
-    pub positions: &'a [D::Vector],
-    pub previous: &'a [D::Vector],
-    pub offsets: &'a [D::Vector],
-    pub masses: Option<&'a [f32]>,
-    pub radius: f32,
-    pub self_collision: bool,
-}
 
 /// The working arrays of the particle collision stage, kept between steps.
 #[derive(Clone, Debug, Default)]
@@ -50,8 +42,8 @@ pub(crate) struct ParticleContacts<D: Dim> {
     weight: Vec<f32>,
     radius: Vec<f32>,
     body: Vec<u32>,
-    /// `(body, particle)` of each gathered particle.
-    pub(crate) origin: Vec<(u32, u32)>,
+    /// `(member, particle)` of each gathered particle.
+    origin: Vec<(u32, u32)>,
     cells: Vec<[i32; 3]>,
     keys: Vec<u32>,
     starts: Vec<u32>,
@@ -63,6 +55,8 @@ pub(crate) struct ParticleContacts<D: Dim> {
     overlaps: Vec<Aabb>,
     chunk_pairs: Vec<Vec<(u32, u32)>>,
     pairs: Vec<(u32, u32)>,
+    /// Indices of the bodies that take part (those in the continuous mode), in body order.
+    members: Vec<u32>,
 }
 
 type Aabb = ([f32; 3], [f32; 3]);
@@ -92,6 +86,7 @@ impl<D: Dim> ParticleContacts<D> {
                 * 4
             + (self.boxes.capacity() + self.overlaps.capacity()) * std::mem::size_of::<Aabb>()
             + self.pairs.capacity() * 8
+            + self.members.capacity() * 4
             + self
                 .chunk_pairs
                 .iter()
@@ -99,9 +94,59 @@ impl<D: Dim> ParticleContacts<D> {
                 .sum::<usize>()
     }
 
-    /// Gathers the particles that may touch another body (or their own, with self-collision).
-    /// Returns whether there is anything to do.
-    pub(crate) fn gather(&mut self, bodies: &[BodyView<'_, D>]) -> bool {
+    /// The collision stage's particle contacts: the continuous-mode bodies' particles that may
+    /// touch are gathered, their pairs found and projected `iterations` times, and the positions
+    /// written back.
+    pub(crate) fn collide(&mut self, bodies: &mut [Body<D>], iterations: u32, friction: f32) {
+        self.members.clear();
+        self.members.extend(
+            bodies
+                .iter()
+                .enumerate()
+                .filter(|(_, b)| b.mode() == Mode::Continuous)
+                .map(|(i, _)| i as u32),
+        );
+        if !self.gather(bodies) {
+            return;
+        }
+        self.find_pairs();
+        for _ in 0..iterations.max(1) {
+            self.project(friction);
+        }
+        self.scatter(bodies);
+    }
+
+    /// Projects the pairs found this substep again, from the bodies' current positions.
+    pub(crate) fn reproject(&mut self, bodies: &mut [Body<D>], friction: f32) {
+        for (p, &(b, i)) in self.pos.iter_mut().zip(&self.origin) {
+            *p = bodies[self.members[b as usize] as usize]
+                .particles
+                .positions[i as usize];
+        }
+        self.project(friction);
+        self.scatter(bodies);
+    }
+
+    /// Writes the gathered particles' positions back to their bodies.
+    fn scatter(&self, bodies: &mut [Body<D>]) {
+        for (&(b, i), &p) in self.origin.iter().zip(&self.pos) {
+            bodies[self.members[b as usize] as usize]
+                .particles
+                .positions[i as usize] = p;
+        }
+    }
+
+    /// Gathers the particles that may touch another body (or their own, with self-collision) from
+    /// the member bodies. Returns whether there is anything to do.
+    fn gather(&mut self, all: &[Body<D>]) -> bool {
+        let members = std::mem::take(&mut self.members);
+        let any = self.gather_from(all, &members);
+        self.members = members;
+        any
+    }
+
+    fn gather_from(&mut self, all: &[Body<D>], members: &[u32]) -> bool {
+        let bodies = || members.iter().map(|&k| &all[k as usize]);
         self.pairs.clear();
         self.pos.clear();
         self.prev.clear();
@@ -113,14 +158,14 @@ impl<D: Dim> ParticleContacts<D> {
         // A particle can touch another body when it is within the largest contact distance of
         // that body's box: grow every box by it, and a particle inside its own box lies in an
         // overlap exactly when it is that close to the other box.
-        let r_max = bodies.iter().map(|b| b.radius).fold(0.0f32, f32::max);
+        let r_max = bodies().map(Body::collision_radius).fold(0.0f32, f32::max);
         let reach = r_max * (2.0 + SEARCH_MARGIN);
         let mut boxes = std::mem::take(&mut self.boxes);
         boxes.clear();
-        boxes.extend(bodies.iter().map(|b| {
+        boxes.extend(bodies().map(|b| {
             let mut lo = [f32::INFINITY; 3];
             let mut hi = [f32::NEG_INFINITY; 3];
-            for &p in b.positions {
+            for &p in b.positions() {
                 for k in 0..D::N {
                     let c = D::component(p, k);
                     lo[k] = lo[k].min(c);
@@ -134,7 +179,10 @@ impl<D: Dim> ParticleContacts<D> {
             (lo, hi)
         }));
         let mut overlaps = std::mem::take(&mut self.overlaps);
-        for (bi, b) in bodies.iter().enumerate() {
+        for (bi, b) in bodies().enumerate() {
+            let self_collision = b.self_collision();
+            let (radius, masses) = (b.collision_radius(), b.rest.masses());
+            let (offsets, previous) = (b.rest.offsets(), &b.particles.previous);
             overlaps.clear();
             for (ci, c) in boxes.iter().enumerate() {
                 if ci == bi {
@@ -153,11 +201,11 @@ impl<D: Dim> ParticleContacts<D> {
                     overlaps.push((lo, hi));
                 }
             }
-            if overlaps.is_empty() && !b.self_collision {
+            if overlaps.is_empty() && !self_collision {
                 continue;
             }
-            for (i, &p) in b.positions.iter().enumerate() {
-                let take = b.self_collision
+            for (i, &p) in b.positions().iter().enumerate() {
+                let take = self_collision
                     || overlaps.iter().any(|(lo, hi)| {
                         (0..D::N).all(|k| {
                             let c = D::component(p, k);
@@ -166,11 +214,11 @@ impl<D: Dim> ParticleContacts<D> {
                     });
                 if take {
                     self.pos.push(p);
-                    self.prev.push(b.previous[i]);
-                    self.rest.push(b.offsets[i]);
-                    self.weight.push(1.0 / b.masses.map_or(1.0, |m| m[i]));
-                    self.radius.push(b.radius);
-                    self.body.push(bi as u32 * 2 + u32::from(b.self_collision));
+                    self.prev.push(previous[i]);
+                    self.rest.push(offsets[i]);
+                    self.weight.push(1.0 / masses.map_or(1.0, |m| m[i]));
+                    self.radius.push(radius);
+                    self.body.push(bi as u32 * 2 + u32::from(self_collision));
                     self.origin.push((bi as u32, i as u32));
                 }
             }
@@ -181,7 +229,7 @@ impl<D: Dim> ParticleContacts<D> {
     }
 
     /// Builds the grid and the list of pairs within reach.
-    pub(crate) fn find_pairs(&mut self) {
+    fn find_pairs(&mut self) {
         let n = self.pos.len();
         let r_max = self.radius.iter().copied().fold(0.0f32, f32::max);
         let cell = 2.0 * r_max + r_max * SEARCH_MARGIN;
@@ -217,8 +265,8 @@ impl<D: Dim> ParticleContacts<D> {
 
         let mut chunk_pairs = std::mem::take(&mut self.chunk_pairs);
         let this = &*self;
-        map_chunks(n, &mut chunk_pairs, |s, e| {
-            let mut out = Vec::new();
+        fill_chunks(n, &mut chunk_pairs, |s, e, out| {
+            out.clear();
             let offsets: &[[i32; 3]] = if D::N == 2 {
                 &NEIGHBOURS_2D
             } else {
@@ -271,7 +319,6 @@ impl<D: Dim> ParticleContacts<D> {
                     }
                 }
             }
-            out
         });
         self.pairs.clear();
         for c in &chunk_pairs {
@@ -281,7 +328,7 @@ impl<D: Dim> ParticleContacts<D> {
     }
 
     /// One projection pass over the pairs, in list order.
-    pub(crate) fn project(&mut self, friction: f32) {
+    fn project(&mut self, friction: f32) {
         for &(a, b) in &self.pairs {
             let (a, b) = (a as usize, b as usize);
             let d = self.pos[a] - self.pos[b];
@@ -306,18 +353,6 @@ impl<D: Dim> ParticleContacts<D> {
                 self.pos[b] += cut * sb;
             }
         }
-    }
-
-    /// Reloads the gathered particles' positions (`position(body, particle)`), keeping the pairs.
-    pub(crate) fn refresh(&mut self, position: impl Fn(u32, u32) -> D::Vector) {
-        for (p, &(b, i)) in self.pos.iter_mut().zip(&self.origin) {
-            *p = position(b, i);
-        }
-    }
-
-    /// The gathered particles' positions, in gathering order (see `origin`).
-    pub(crate) fn positions(&self) -> &[D::Vector] {
-        &self.pos
     }
 }
 

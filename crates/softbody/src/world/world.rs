@@ -4,17 +4,15 @@
 //!
 //! A world with nothing physical in it — no gravity, walls, obstacles or particle collisions — is
 //! the thesis's void: each body takes its own [`Body::step`], and the release and plain continuous
-//! modes run their fast paths. Otherwise every continuous-mode body takes the physical step (see
-//! [`Body`]'s physical-step section), stage by stage, all bodies together:
+//! modes run their fast paths. Otherwise every continuous-mode body takes the physical step, whose
+//! stages `world::pipeline` alone orders (forces, predict, collide, fit, goals, plasticity,
+//! integrate), all bodies together, once per substep. This file owns what lasts between steps:
+//! the bodies, the obstacles and their scripted paths, the clock, the substep count, and the
+//! pipeline's scratch (obstacle frames, the particle-contact arrays), kept so that a step
+//! allocates nothing after the first.
 //!
-//! 1. *forces* and *predict*, per body;
-//! 2. *collide*, for the world: each body's predicted particles are pushed out of the walls and
-//!    obstacles (with restitution and friction), then, with particle collisions on, out of each
-//!    other (see `particle_contacts`);
-//! 3. *fit*, *goals*, *plasticity*, *integrate*, per body, with a last push out of walls and
-//!    obstacles.
-//!
-//! Release-mode bodies keep the thesis's behaviour and ignore the world.
+//! Release-mode bodies take their own step first; the world's forces and walls act on them too,
+//! but they are never shape-matched or integrated by the pipeline.
 //!
 //! **No tunnelling.** A particle's displacement per substep is capped at its collision radius (the
 //! *travel limit*), so it can neither skip over a wall or an obstacle (it is always detected before
@@ -23,22 +21,22 @@
 //! still sweep past particles in one substep, so the world adds substeps until no obstacle moves
 //! more than the smallest collision radius per substep (at most [`MAX_AUTO_SUBSTEPS`]).
 //!
-//! Per-body stages run on the bodies in parallel (with the `parallel` feature and enough particles);
-//! each body's arithmetic is its own, and the pair list of the collision stage is built in a fixed
-//! order, so results are bit-identical for any thread count.
+//! Per-body stages run on the bodies in parallel, and inside large bodies on fixed chunks (see
+//! `pipeline`); the pair list of the collision stage is built in a fixed order, so results are
+//! bit-identical for any thread count.
 
-use crate::body::{Body, Clamp};
+use crate::body::Body;
 use crate::clock::FixedClock;
 use crate::dim::Dim;
 use crate::dynamics::Mode;
 use crate::error::Error;
-use crate::parallel::PARALLEL_MIN;
 use crate::params::{DT, MAX_STEPS_PER_FRAME};
 use crate::stats::{Stage, StepStats};
 
-use super::contact::{ObstacleStep, Response, collide_surfaces};
+use super::contact::{ObstacleFrames, Surfaces};
 use super::obstacle::{Frame, Obstacle};
-use super::particle_contacts::{BodyView, ParticleContacts};
+use super::particle_contacts::ParticleContacts;
+use super::pipeline::{ExternalStage, NoExternal, Substep};
 use super::settings::WorldSettings;
 
 /// The most substeps a world adds on its own for fast obstacles.
@@ -83,6 +81,8 @@ pub struct World<D: Dim> {
     /// Simulated seconds (for scripted obstacle paths).
     time: f64,
     contacts: ParticleContacts<D>,
+    /// Each obstacle's frames over the current substep, in obstacle order.
+    frames: Vec<ObstacleFrames<D>>,
     /// The world's own stage time (collisions), last step and total.
     collide_time: (f64, f64),
     substeps_last: u32,
@@ -102,6 +102,7 @@ impl<D: Dim> World<D> {
             steps: 0,
             time: 0.0,
             contacts: ParticleContacts::default(),
+            frames: Vec::new(),
             collide_time: (0.0, 0.0),
             substeps_last: 1,
         })
@@ -209,8 +210,26 @@ impl<D: Dim> World<D> {
     /// # Errors
     /// Only if the step interval is invalid, which [`World::new`] prevents.
     pub fn step(&mut self) -> Result<(), Error> {
+        self.step_inner(&mut NoExternal, false)
+    }
+
+    /// One step of every body with a stage supplied from outside, run in every substep (see
+    /// [`ExternalStage`]). The step is physical even in an otherwise empty world: every
+    /// continuous-mode body takes the pipeline, so that the external stage sees it.
+    ///
+    /// # Errors
+    /// As [`World::step`].
+    pub fn step_with(&mut self, external: &mut dyn ExternalStage<D>) -> Result<(), Error> {
+        self.step_inner(external, true)
+    }
+
+    fn step_inner(
+        &mut self,
+        external: &mut dyn ExternalStage<D>,
+        physical: bool,
+    ) -> Result<(), Error> {
         let h = DT.check(self.clock.dt())?;
-        if !self.is_physical() {
+        if !physical && !self.is_physical() {
             for body in &mut self.bodies {
                 body.step(h)?;
             }
@@ -223,15 +242,13 @@ impl<D: Dim> World<D> {
         self.substeps_last = substeps;
         self.collide_time.0 = 0.0;
         let hs = h / substeps as f32;
-        for s in 0..substeps {
-            if s == 0 {
-                for body in &mut self.bodies {
-                    if body.mode() == Mode::Release {
-                        body.step(h)?;
-                    }
-                }
+        for body in &mut self.bodies {
+            if body.mode() == Mode::Release {
+                body.step(h)?;
             }
-            self.substep(hs, substeps - s, s + 1 == substeps, substeps);
+        }
+        for s in 0..substeps {
+            self.substep(hs, s, substeps, external);
         }
         self.steps += 1;
         Ok(())
@@ -268,85 +285,52 @@ impl<D: Dim> World<D> {
         }
     }
 
-    fn substep(&mut self, h: f32, left: u32, last: bool, substeps: u32) {
+    /// Substep `index` of `count`, of `h` seconds: the obstacles move along their paths, then the
+    /// pipeline runs.
+    fn substep(&mut self, h: f32, index: u32, count: u32, external: &mut dyn ExternalStage<D>) {
         let t1 = self.time + f64::from(h);
         let settings = self.settings;
-        let collides =
-            settings.bounds.is_some() || settings.particle_collisions || !self.obstacles.is_empty();
-        let poses: Vec<_> = self
-            .obstacles
-            .iter()
-            .map(|o| (o.simulated, o.next_pose(t1, left)))
-            .collect();
-        for (o, &(_, to)) in self.obstacles.iter_mut().zip(&poses) {
+        let left = count - index;
+        self.frames.clear();
+        for o in &mut self.obstacles {
+            let from = o.simulated;
+            let to = o.next_pose(t1, left);
             o.arrive(to);
-        }
-        let steps: Vec<ObstacleStep<'_, D>> = self
-            .obstacles
-            .iter()
-            .zip(&poses)
-            .map(|(o, &(from, to))| ObstacleStep {
-                shape: o.shape(),
+            self.frames.push(ObstacleFrames {
                 from: Frame::new(from.0, from.1),
                 to: Frame::new(to.0, to.1),
                 centre: to.0,
                 radius: o.shape().bounding_radius(),
-            })
-            .collect();
-        let bounds = settings.bounds;
-        let g = D::length_squared(settings.gravity).sqrt();
-        let parallel = self.bodies.iter().map(Body::len).sum::<usize>() >= PARALLEL_MIN;
-
-        for_bodies(&mut self.bodies, parallel, |b| {
-            let travel = collides.then(|| b.collision_radius());
-            b.begin_physical(h, settings.gravity, travel);
-        });
-
-        let start = crate::stats::now();
-        if bounds.is_some() || !steps.is_empty() {
-            for_bodies(&mut self.bodies, parallel, |b| {
-                let r = b.collision_radius();
-                let response = Response {
-                    h,
-                    restitution: settings.restitution,
-                    friction: settings.friction,
-                    bounce_threshold: 2.0 * g * h + 0.01 * r / h,
-                };
-                let (x, x0) = b.collision_view();
-                collide_surfaces(x, x0, r, bounds.as_ref(), &steps, Some(&response));
             });
         }
-        if settings.particle_collisions {
-            collide_particles(&mut self.bodies, &mut self.contacts, &settings);
-        }
-        let took = (crate::stats::now() - start).max(0.0);
+        let step = Substep {
+            h,
+            index,
+            count,
+            time: t1,
+            gravity: settings.gravity,
+            travel_limit: settings.bounds.is_some()
+                || settings.particle_collisions
+                || !self.obstacles.is_empty(),
+            restitution: settings.restitution,
+            friction: settings.friction,
+            particle_collisions: settings.particle_collisions,
+            collision_iterations: settings.collision_iterations,
+        };
+        let surfaces = Surfaces {
+            bounds: settings.bounds.as_ref(),
+            obstacles: &self.obstacles,
+            frames: &self.frames,
+        };
+        let took = super::pipeline::substep(
+            &mut self.bodies,
+            &step,
+            &surfaces,
+            &mut self.contacts,
+            external,
+        );
         self.collide_time.0 += took;
         self.collide_time.1 += took;
-
-        let clamp = |x: &mut [D::Vector], x0: &[D::Vector], r: f32| {
-            collide_surfaces(x, x0, r, bounds.as_ref(), &steps, None);
-        };
-        let clamp: Option<&Clamp<'_, D>> =
-            (bounds.is_some() || !steps.is_empty()).then_some(&clamp);
-        for_bodies(&mut self.bodies, parallel, |b| {
-            if b.mode() == Mode::Continuous {
-                b.pull_to_goals(h);
-            }
-        });
-        if settings.particle_collisions && self.contacts.pair_count() > 0 {
-            // The goals' pull may push contacts back together: one more projection pass on the
-            // same pairs, so that bodies pressed together do not end a step overlapping.
-            let start = crate::stats::now();
-            reproject_particles(&mut self.bodies, &mut self.contacts, &settings);
-            let took = (crate::stats::now() - start).max(0.0);
-            self.collide_time.0 += took;
-            self.collide_time.1 += took;
-        }
-        for_bodies(&mut self.bodies, parallel, |b| {
-            if b.mode() == Mode::Continuous {
-                b.end_physical(h, clamp.map(|c| c as _), last, substeps);
-            }
-        });
         self.time = t1;
     }
 
@@ -394,88 +378,15 @@ impl<D: Dim> World<D> {
         s
     }
 
-    /// Heap bytes held by the bodies and the collision stage's working arrays.
+    /// Heap bytes held by the bodies and the pipeline's working arrays.
     pub fn heap_bytes(&self) -> usize {
-        self.bodies.iter().map(Body::heap_bytes).sum::<usize>() + self.contacts.heap_bytes()
+        self.bodies.iter().map(Body::heap_bytes).sum::<usize>()
+            + self.contacts.heap_bytes()
+            + self.frames.capacity() * std::mem::size_of::<ObstacleFrames<D>>()
     }
 
     /// Particles looked at by the particle collision stage in the last substep.
     pub fn contact_candidates(&self) -> usize {
         self.contacts.candidate_count()
     }
-}
-
-fn collide_particles<D: Dim>(
-    bodies: &mut [Body<D>],
-    contacts: &mut ParticleContacts<D>,
-    settings: &WorldSettings<D>,
-) {
-    let views: Vec<BodyView<'_, D>> = bodies
-        .iter()
-        .filter(|b| b.mode() == Mode::Continuous)
-        .map(|b| {
-            let (positions, previous, offsets, masses) = b.rest_view();
-            BodyView {
-                positions,
-                previous,
-                offsets,
-                masses,
-                radius: b.collision_radius(),
-                self_collision: b.self_collision(),
-            }
-        })
-        .collect();
-    let index: Vec<usize> = bodies
-        .iter()
-        .enumerate()
-        .filter(|(_, b)| b.mode() == Mode::Continuous)
-        .map(|(i, _)| i)
-        .collect();
-    if !contacts.gather(&views) {
-        return;
-    }
-    drop(views);
-    contacts.find_pairs();
-    for _ in 0..settings.collision_iterations.max(1) {
-        contacts.project(settings.friction);
-    }
-    for (&(b, i), &p) in contacts.origin.iter().zip(contacts.positions()) {
-        bodies[index[b as usize]].positions_mut()[i as usize] = p;
-    }
-}
-
-/// Projects the particle contacts found this substep again, from the bodies' current positions.
-fn reproject_particles<D: Dim>(
-    bodies: &mut [Body<D>],
-    contacts: &mut ParticleContacts<D>,
-    settings: &WorldSettings<D>,
-) {
-    let index: Vec<usize> = bodies
-        .iter()
-        .enumerate()
-        .filter(|(_, b)| b.mode() == Mode::Continuous)
-        .map(|(i, _)| i)
-        .collect();
-    contacts.refresh(|b, i| bodies[index[b as usize]].positions()[i as usize]);
-    contacts.project(settings.friction);
-    for (&(b, i), &p) in contacts.origin.iter().zip(contacts.positions()) {
-        bodies[index[b as usize]].positions_mut()[i as usize] = p;
-    }
-}
-
-/// Runs `f` on every body, on the thread pool when `parallel` (each body on its own: the same bits
-/// either way).
-fn for_bodies<D: Dim>(
-    bodies: &mut [Body<D>],
-    parallel: bool,
-    f: impl Fn(&mut Body<D>) + Sync + Send,
-) {
-    #[cfg(feature = "parallel")]
-    if parallel && bodies.len() > 1 {
-        use rayon::prelude::*;
-        bodies.par_iter_mut().for_each(f);
-        return;
-    }
-    let _ = parallel;
-    bodies.iter_mut().for_each(f);
 }
