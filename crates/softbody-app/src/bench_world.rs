@@ -164,8 +164,9 @@ fn pile() -> Result<World<Dim2>, String> {
             world.add(body);
         }
     }
-    // Let them fall onto each other.
-    for _ in 0..90 {
+    // Let them fall onto each other and come to lie in a pile (4 s): the contacts of a pile at
+    // rest, not of bodies in flight, are what the row measures.
+    for _ in 0..240 {
         world.step().map_err(|e| e.to_string())?;
     }
     Ok(world)
@@ -177,11 +178,19 @@ pub(crate) fn measure_world(
     threads: usize,
     repeats: usize,
 ) -> Result<WorldMeasurement, String> {
-    let mut world = pool.install(pile)?;
+    // Every round times the same steps from the same landed pile, so that rounds (and thread
+    // counts) measure the same work: the pile would otherwise keep settling from round to round.
+    let landed = pool.install(pile)?;
     let steps = 30u64;
     let mut rates = Vec::new();
     let mut stages: Vec<Vec<f64>> = vec![Vec::new(); softbody::Stage::COUNT];
+    let mut world = landed.clone();
     for round in 0..=repeats {
+        if round > 0 {
+            world = landed.clone();
+        }
+        // One step untimed: the clone's working arrays grow to what the pile needs.
+        pool.install(|| world.step()).map_err(|e| e.to_string())?;
         let before = world.stats().total;
         let t0 = Instant::now();
         pool.install(|| world.step_many(steps))

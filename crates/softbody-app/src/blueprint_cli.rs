@@ -109,7 +109,7 @@ pub fn run(args: &BlueprintArgs) -> Result<ExitCode, String> {
             if let Some(out) = out {
                 crate::cli::check_writable(out)?;
             }
-            let o = softbody_scene::read_outline_file(outline)?;
+            let o = softbody_scene::read_outline_file(outline, &softbody_scene::files::Disk)?;
             let drawn = o
                 .to_blueprint(*spacing, *filled)
                 .map_err(|e| format!("{}: {e}", outline.display()))?;

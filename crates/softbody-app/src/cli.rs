@@ -7,7 +7,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use softbody::params::{PARAMS, markdown_table};
-use softbody_scene::{RunOptions, Scene, Scene3, scene_dimensions, write_atomic};
+use softbody_scene::files::Disk;
+use softbody_scene::{AnyScene, RunOptions, write_atomic};
 
 use crate::bench::{self, BenchArgs};
 use crate::render::{self, RenderArgs};
@@ -226,16 +227,14 @@ fn simulate(
     }
     // A 3D scene says so with "dimensions": 3.
     let traced = |e: softbody_scene::SceneError| e.in_file(Some(&scene.display().to_string()));
-    let result = match scene_dimensions(scene).map_err(|e| e.to_string())? {
-        3 => {
-            let mut s = Scene3::load(scene).map_err(|e| e.to_string())?;
+    let result = match softbody_scene::load(scene, &Disk).map_err(|e| e.to_string())? {
+        AnyScene::Three(mut s) => {
             if trace {
                 s.check_trace().map_err(|e| traced(e).to_string())?;
             }
             s.run(&RunOptions { trace })
         }
-        _ => {
-            let mut s = Scene::load(scene).map_err(|e| e.to_string())?;
+        AnyScene::Two(mut s) => {
             if trace {
                 s.check_trace().map_err(|e| traced(e).to_string())?;
             }

@@ -13,7 +13,8 @@ use softbody_render::{
     Texture, View, draw_body, draw_mesh, draw_rest_outline, draw_textured, draw_world,
     draw_world3d, load_image, rest_outline, world_bounds3d,
 };
-use softbody_scene::{Scene, Scene3, Stop, TextureSource, write_atomic};
+use softbody_scene::files::Disk;
+use softbody_scene::{AnyScene, Scene, Scene3, Stop, TextureSource, write_atomic};
 
 /// Arguments of `softbody render`.
 #[derive(Debug, clap::Args)]
@@ -281,10 +282,10 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
         Output::Frames(dir) => std::fs::create_dir_all(dir)
             .map_err(|e| format!("{}: cannot create the folder: {e}", dir.display()))?,
     }
-    if softbody_scene::scene_dimensions(&args.scene).is_ok_and(|d| d == 3) {
-        return run3d(args, output, width, height);
-    }
-    let scene = Scene::load(&args.scene).map_err(|e| e.to_string())?;
+    let scene = match softbody_scene::load(&args.scene, &Disk).map_err(|e| e.to_string())? {
+        AnyScene::Three(scene) => return run3d(args, scene, output, width, height),
+        AnyScene::Two(scene) => scene,
+    };
     let sources: Vec<Option<TextureSource>> = match &args.texture {
         Some(name) => vec![Some(texture_arg(name)); scene.bodies().len()],
         None => scene.textures.clone(),
@@ -446,7 +447,13 @@ impl Film for Deep {
 
 /// `softbody render` of a 3D scene: the orbit camera's three-quarter view of everything the run
 /// starts with (walls included), particles as shaded spheres, a ground grid.
-fn run3d(args: &RenderArgs, output: Output, width: u32, height: u32) -> Result<ExitCode, String> {
+fn run3d(
+    args: &RenderArgs,
+    scene: Scene3,
+    output: Output,
+    width: u32,
+    height: u32,
+) -> Result<ExitCode, String> {
     for (given, flag) in [
         (args.intro, "--intro"),
         (args.goals, "--goals"),
@@ -461,7 +468,6 @@ fn run3d(args: &RenderArgs, output: Output, width: u32, height: u32) -> Result<E
     if args.look.as_deref().is_some_and(|l| l != "points") {
         return Err("--look: 3D scenes are drawn as points (shaded spheres)".into());
     }
-    let scene = Scene3::load(&args.scene).map_err(|e| e.to_string())?;
     let (lo, hi) = world_bounds3d(&scene.world);
     let camera = Camera::looking_at(lo, hi);
     let dt = scene.world.dt();

@@ -1,6 +1,7 @@
 //! UI tests of the 3D view: the real app driven with simulated input through egui_kittest.
 #![allow(clippy::unwrap_used)] // Test code: a failed unwrap is a failed test.
 
+use softbody_scene::files::{Disk, Folder};
 use std::path::PathBuf;
 
 use egui_kittest::Harness;
@@ -377,7 +378,9 @@ fn a_3d_body_saves_as_a_3d_scene_that_simulate_reads_back() {
         .unwrap();
     let spec = app.scene_spec(true).unwrap();
     assert_eq!(spec.dimensions, Some(3));
-    let back = softbody_scene::Scene3::from_spec(&spec, std::path::Path::new(".")).unwrap();
+    let back =
+        softbody_scene::Scene3::from_spec(&spec, Folder::new(std::path::Path::new("."), &Disk))
+            .unwrap();
     let saved = back.world.bodies()[0].positions();
     let shown = app.space3().unwrap().world.bodies()[0].positions();
     assert_eq!(saved, shown, "the deformed positions, bit for bit");
@@ -475,13 +478,13 @@ fn a_voxel_file_opens_in_3d_and_saves_back_as_the_same_voxels() {
     let saved = dir.join("saved.txt");
     app.save_blueprint(&saved).unwrap();
     let (a, b) = (
-        softbody_scene::read_any_blueprint_file(&file).unwrap(),
-        softbody_scene::read_any_blueprint_file(&saved).unwrap(),
+        softbody_scene::read_any_blueprint_file(&file, &Disk).unwrap(),
+        softbody_scene::read_any_blueprint_file(&saved, &Disk).unwrap(),
     );
     assert_eq!(a, b);
     // As a scene, too, at the same positions.
     let spec = app.scene_spec(false).unwrap();
-    let back = softbody_scene::Scene3::from_spec(&spec, &dir).unwrap();
+    let back = softbody_scene::Scene3::from_spec(&spec, Folder::new(&dir, &Disk)).unwrap();
     assert_eq!(
         back.world.bodies()[0].positions(),
         app.space3().unwrap().world.bodies()[0].positions()

@@ -1,12 +1,14 @@
 //! What differs between a 2D and a 3D scene: how a body's blueprint is read.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use softbody::body::{MAX_BLUEPRINT_SIDE, VoxelBlueprint};
 use softbody::{Blueprint, BodyBuilder, Builtin, Dim, Dim2, Dim3, Error};
 
+use crate::convert::{core, to_points};
 use crate::error::SceneError;
-use crate::scene::{core, read_blueprint_file, read_text, to_points};
+use crate::files::Folder;
+use crate::read::{read_blueprint_file, read_text};
 use crate::spec::BlueprintSpec;
 
 /// A dimension a scene can be in: [`Dim2`] or [`Dim3`].
@@ -17,7 +19,7 @@ pub trait SceneDim: Dim {
     /// A [`SceneError`] naming the field at fault.
     fn blueprint_builder(
         spec: &BlueprintSpec,
-        base: &Path,
+        base: Folder<'_>,
         at: &str,
     ) -> Result<BodyBuilder<Self>, SceneError>;
 }
@@ -25,7 +27,7 @@ pub trait SceneDim: Dim {
 impl SceneDim for Dim2 {
     fn blueprint_builder(
         spec: &BlueprintSpec,
-        base: &Path,
+        base: Folder<'_>,
         at: &str,
     ) -> Result<BodyBuilder<Dim2>, SceneError> {
         flat_builder(spec, base, at)
@@ -35,7 +37,7 @@ impl SceneDim for Dim2 {
 impl SceneDim for Dim3 {
     fn blueprint_builder(
         spec: &BlueprintSpec,
-        base: &Path,
+        base: Folder<'_>,
         at: &str,
     ) -> Result<BodyBuilder<Dim3>, SceneError> {
         deep_builder(spec, base, at)
@@ -103,7 +105,7 @@ fn side(v: u64, field: &str, at: &str) -> Result<usize, SceneError> {
 /// single layer is extruded to `depth`), or points `[x, y, z]`.
 fn deep_builder(
     spec: &BlueprintSpec,
-    base: &Path,
+    base: Folder<'_>,
     at: &str,
 ) -> Result<BodyBuilder<Dim3>, SceneError> {
     one_source(spec, at)?;
@@ -193,7 +195,7 @@ fn deep_builder(
     } else if let Some(file) = &spec.file {
         let path: PathBuf = base.join(file);
         let shown = path.display().to_string();
-        let text = read_text(&path)
+        let text = read_text(&path, base.files)
             .map_err(|m| SceneError::at(format!("{at}.file"), format!("{shown}: {m}")))?;
         voxel_text(&text, depth()?)
             .map_err(|e| SceneError::at(format!("{at}.file"), format!("{shown}: {e}")))?
@@ -249,7 +251,7 @@ fn check_points(points: &[crate::spec::Coords], at: &str) -> Result<(), SceneErr
 /// A 2D body's builder from its `blueprint`.
 fn flat_builder(
     spec: &BlueprintSpec,
-    base: &Path,
+    base: Folder<'_>,
     at: &str,
 ) -> Result<BodyBuilder<Dim2>, SceneError> {
     if spec.depth.is_some() || spec.radius.is_some() {
@@ -300,7 +302,7 @@ fn flat_builder(
     if let Some(file) = &spec.file {
         let path: PathBuf = base.join(file);
         let shown = path.display().to_string();
-        let bp = read_blueprint_file(&path)
+        let bp = read_blueprint_file(&path, base.files)
             .map_err(|m| SceneError::at(format!("{at}.file"), format!("{shown}: {m}")))?;
         return Ok(BodyBuilder::from_blueprint(bp));
     }

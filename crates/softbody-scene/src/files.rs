@@ -1,102 +1,196 @@
-//! Reading input files: the file system, with in-memory files laid over it.
+//! Where input files come from: the file system, or files held in memory laid over it.
 //!
-//! A web page has no file system. The browser build of the app puts the example scenes (and the
-//! blueprints they name) here under `scenes/…`, and every file the user drops on the page or picks
-//! with the browser's file picker under `dropped/NAME`; then it opens them by those paths like any
-//! other file. Everything that reads a scene, a blueprint or an image — [`SceneOf::load`],
-//! [`read_blueprint_file`], [`scene_dimensions`], textures — asks here, so one code path serves
-//! the desktop and the page. A memory file hides a real file of the same path.
-//!
-//! [`SceneOf::load`]: crate::SceneOf::load
-//! [`read_blueprint_file`]: crate::read_blueprint_file
-//! [`scene_dimensions`]: crate::scene_dimensions
+//! Everything that reads a scene, a blueprint, an outline or a texture's existence —
+//! [`load`](crate::load), [`SceneOf::load_in`](crate::SceneOf::load_in),
+//! [`read_blueprint_file`](crate::read_blueprint_file), … — reads through a [`FileSource`] it is
+//! given, so one code path serves the desktop and the web page, and no state is global. [`Disk`]
+//! is the file system; [`MemoryFiles`] holds files by path (a web page's example scenes, the files
+//! a user drops on the app), each hiding a file of the same path on disk when it is layered over
+//! one ([`MemoryFiles::over_disk`]).
 
 use std::collections::BTreeMap;
 use std::io;
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, RwLock};
+use std::sync::Arc;
 
-static MEMORY: RwLock<BTreeMap<PathBuf, Arc<[u8]>>> = RwLock::new(BTreeMap::new());
+/// A source of input files, by path.
+pub trait FileSource {
+    /// The bytes of the file at `path`.
+    ///
+    /// # Errors
+    /// The source's error for a file it does not have or cannot read.
+    fn read(&self, path: &Path) -> io::Result<Vec<u8>>;
 
-/// Lays an in-memory file at `path` (replacing one that was there). Later reads of `path` get
-/// `bytes`.
-pub fn add_memory_file(path: impl Into<PathBuf>, bytes: impl Into<Arc<[u8]>>) {
-    let mut files = MEMORY
-        .write()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
-    files.insert(path.into(), bytes.into());
-}
+    /// The size of the file at `path`, in bytes, without reading it.
+    ///
+    /// # Errors
+    /// As [`FileSource::read`].
+    fn len(&self, path: &Path) -> io::Result<u64>;
 
-/// The in-memory files directly in folder `dir`, sorted by path.
-pub fn memory_files_in(dir: &Path) -> Vec<PathBuf> {
-    let files = MEMORY
-        .read()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
-    files
-        .keys()
-        .filter(|p| p.parent() == Some(dir))
-        .cloned()
-        .collect()
-}
+    /// Whether there is a file at `path`.
+    fn is_file(&self, path: &Path) -> bool {
+        self.len(path).is_ok()
+    }
 
-fn memory(path: &Path) -> Option<Arc<[u8]>> {
-    let files = MEMORY
-        .read()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
-    files.get(path).cloned()
-}
-
-/// Whether `path` is an in-memory file or a file on disk.
-pub fn is_file(path: &Path) -> bool {
-    memory(path).is_some() || path.is_file()
-}
-
-/// The size of the file at `path`, in bytes.
-///
-/// # Errors
-/// The file system's error for a file that is neither in memory nor on disk.
-pub fn file_len(path: &Path) -> io::Result<u64> {
-    match memory(path) {
-        Some(bytes) => Ok(bytes.len() as u64),
-        None => std::fs::metadata(path).map(|m| m.len()),
+    /// The file at `path` as text.
+    ///
+    /// # Errors
+    /// As [`FileSource::read`], or [`io::ErrorKind::InvalidData`] for text that is not UTF-8.
+    fn read_to_string(&self, path: &Path) -> io::Result<String> {
+        String::from_utf8(self.read(path)?)
+            .map_err(|_| io::Error::new(io::ErrorKind::InvalidData, "the file is not UTF-8 text"))
     }
 }
 
-/// The bytes of the file at `path`: the in-memory one, else the one on disk.
-///
-/// # Errors
-/// The file system's error for a file that is neither.
-pub fn read_file(path: &Path) -> io::Result<Vec<u8>> {
-    match memory(path) {
-        Some(bytes) => Ok(bytes.to_vec()),
-        None => std::fs::read(path),
+/// The file system.
+#[derive(Copy, Clone, Debug, Default)]
+pub struct Disk;
+
+impl FileSource for Disk {
+    fn read(&self, path: &Path) -> io::Result<Vec<u8>> {
+        std::fs::read(path)
+    }
+
+    fn len(&self, path: &Path) -> io::Result<u64> {
+        let meta = std::fs::metadata(path)?;
+        if meta.is_file() {
+            Ok(meta.len())
+        } else {
+            Err(io::Error::new(io::ErrorKind::InvalidInput, "not a file"))
+        }
+    }
+
+    fn is_file(&self, path: &Path) -> bool {
+        path.is_file()
     }
 }
 
-/// The file at `path` as text (see [`read_file`]).
+/// Files held in memory by path, optionally laid over the file system (a memory file then hides a
+/// file of the same path on disk). Cloning shares the bytes.
 ///
-/// # Errors
-/// As [`read_file`], or [`io::ErrorKind::InvalidData`] for text that is not UTF-8.
-pub fn read_file_to_string(path: &Path) -> io::Result<String> {
-    String::from_utf8(read_file(path)?)
-        .map_err(|_| io::Error::new(io::ErrorKind::InvalidData, "the file is not UTF-8 text"))
+/// ```
+/// use std::path::Path;
+/// use softbody_scene::files::{FileSource, MemoryFiles};
+/// let mut files = MemoryFiles::default();
+/// files.add("scenes/one.json", br#"{ "bodies": [] }"#.to_vec());
+/// assert!(files.is_file(Path::new("scenes/one.json")));
+/// assert!(!files.is_file(Path::new("Cargo.toml")), "not over the disk");
+/// assert_eq!(files.files_in(Path::new("scenes")).len(), 1);
+/// ```
+#[derive(Clone, Debug, Default)]
+pub struct MemoryFiles {
+    files: BTreeMap<PathBuf, Arc<[u8]>>,
+    over_disk: bool,
+}
+
+impl MemoryFiles {
+    /// No files, laid over the file system: paths not held here are read from disk.
+    pub fn over_disk() -> Self {
+        Self {
+            files: BTreeMap::new(),
+            over_disk: true,
+        }
+    }
+
+    /// Lays a file at `path` (replacing one that was there). Later reads of `path` get `bytes`.
+    pub fn add(&mut self, path: impl Into<PathBuf>, bytes: impl Into<Arc<[u8]>>) {
+        self.files.insert(path.into(), bytes.into());
+    }
+
+    /// The files held directly in folder `dir`, sorted by path.
+    pub fn files_in(&self, dir: &Path) -> Vec<PathBuf> {
+        self.files
+            .keys()
+            .filter(|p| p.parent() == Some(dir))
+            .cloned()
+            .collect()
+    }
+
+    fn held(&self, path: &Path) -> Option<&Arc<[u8]>> {
+        self.files.get(path)
+    }
+}
+
+impl FileSource for MemoryFiles {
+    fn read(&self, path: &Path) -> io::Result<Vec<u8>> {
+        match self.held(path) {
+            Some(bytes) => Ok(bytes.to_vec()),
+            None if self.over_disk => Disk.read(path),
+            None => Err(not_held(path)),
+        }
+    }
+
+    fn len(&self, path: &Path) -> io::Result<u64> {
+        match self.held(path) {
+            Some(bytes) => Ok(bytes.len() as u64),
+            None if self.over_disk => Disk.len(path),
+            None => Err(not_held(path)),
+        }
+    }
+}
+
+/// Where a scene's relative file names (blueprints, outlines, textures) are found: its folder, in
+/// a file source.
+#[derive(Copy, Clone)]
+pub struct Folder<'a> {
+    /// The folder, relative names are joined to it.
+    pub dir: &'a Path,
+    /// Where its files are read from.
+    pub files: &'a dyn FileSource,
+}
+
+impl<'a> Folder<'a> {
+    /// The folder `dir` in `files`.
+    pub fn new(dir: &'a Path, files: &'a dyn FileSource) -> Self {
+        Self { dir, files }
+    }
+
+    /// The path of the file `name` in this folder.
+    pub fn join(&self, name: impl AsRef<Path>) -> PathBuf {
+        self.dir.join(name)
+    }
+}
+
+impl std::fmt::Debug for Folder<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Folder")
+            .field("dir", &self.dir)
+            .finish_non_exhaustive()
+    }
+}
+
+fn not_held(path: &Path) -> io::Error {
+    io::Error::new(
+        io::ErrorKind::NotFound,
+        format!("no file {} here", path.display()),
+    )
 }
 
 #[cfg(test)]
 mod tests {
+    #![allow(clippy::unwrap_used)] // Test code: a failed unwrap is a failed test.
+
     use super::*;
 
     #[test]
     fn a_memory_file_is_read_by_its_path_and_hides_the_disk() {
-        let path = PathBuf::from("memory-test/one.txt");
-        assert!(!is_file(&path));
-        assert!(read_file(&path).is_err());
-        add_memory_file(path.clone(), b"##\n".to_vec());
-        assert!(is_file(&path));
-        assert_eq!(file_len(&path).unwrap(), 3);
-        assert_eq!(read_file_to_string(&path).unwrap(), "##\n");
-        add_memory_file(path.clone(), vec![0xff, 0xfe]);
-        assert!(read_file_to_string(&path).is_err(), "not UTF-8");
-        assert_eq!(memory_files_in(Path::new("memory-test")), vec![path]);
+        let path = PathBuf::from("Cargo.toml");
+        let mut files = MemoryFiles::over_disk();
+        assert!(files.is_file(&path), "read through to the disk");
+        let on_disk = files.read(&path).unwrap();
+        files.add(path.clone(), b"##\n".to_vec());
+        assert!(files.is_file(&path));
+        assert_eq!(files.len(&path).unwrap(), 3);
+        assert_eq!(files.read_to_string(&path).unwrap(), "##\n");
+        assert_ne!(on_disk, b"##\n");
+        files.add(path.clone(), vec![0xff, 0xfe]);
+        assert!(files.read_to_string(&path).is_err(), "not UTF-8");
+        assert_eq!(files.files_in(Path::new("")), vec![path]);
+        let alone = MemoryFiles::default();
+        assert!(
+            alone.read(Path::new("Cargo.toml")).is_err(),
+            "nothing but its own files"
+        );
+        assert!(!Disk.is_file(Path::new("src")), "a folder is not a file");
     }
 }

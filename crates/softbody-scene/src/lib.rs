@@ -21,6 +21,7 @@
 mod atomic;
 mod bounded;
 pub use bounded::MAX_DRAGS;
+mod convert;
 mod dims;
 mod error;
 pub mod files;
@@ -30,6 +31,11 @@ mod outline_file;
 pub use outline_file::{MAX_OUTLINE_BYTES, parse_outline, read_outline_file};
 mod physics;
 pub use physics::{coords, obstacle_spec, put_world};
+mod read;
+pub use read::{
+    AnyBlueprint, parse_any_blueprint, read_any_blueprint_file, read_blueprint_file,
+    scene_dimensions,
+};
 mod result;
 mod run;
 mod scene;
@@ -41,9 +47,8 @@ pub use error::SceneError;
 pub use result::{BodyResult, BodyTrace, ObstacleResult, RunResult};
 pub use run::RunOptions;
 pub use scene::{
-    AnyBlueprint, BUILTIN_TEXTURES, Drag, MAX_DRAG_WORK, MAX_MASS_RATIO, MAX_TRACE_ENTRIES,
-    MIN_PERIOD_STEPS, Scene, Scene3, SceneOf, Stop, TextureSource, parse_any_blueprint,
-    read_any_blueprint_file, read_blueprint_file, scene_dimensions,
+    AnyScene, BUILTIN_TEXTURES, Drag, MAX_DRAG_WORK, MAX_MASS_RATIO, MAX_TRACE_ENTRIES,
+    MIN_PERIOD_STEPS, Scene, Scene3, SceneOf, Stop, TextureSource, load,
 };
 pub use spec::{
     BlueprintSpec, BodySpec, BoundsSpec, Coords, DragSpec, FalloffSpec, KeySpec, MotionSpec,

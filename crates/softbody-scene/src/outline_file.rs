@@ -23,15 +23,21 @@ struct OutlineFile {
 /// # Errors
 /// A message naming the file and the place: unreadable, too large, bad JSON, or an outline the core
 /// rejects (fewer than 3 points in a loop, a point that is not finite, too many points).
-pub fn read_outline_file(path: &Path) -> Result<Outline, String> {
+pub fn read_outline_file(
+    path: &Path,
+    files: &dyn crate::files::FileSource,
+) -> Result<Outline, String> {
     let shown = path.display();
-    let len = crate::files::file_len(path).map_err(|e| format!("{shown}: cannot read: {e}"))?;
+    let len = files
+        .len(path)
+        .map_err(|e| format!("{shown}: cannot read: {e}"))?;
     if len > MAX_OUTLINE_BYTES {
         return Err(format!(
             "{shown}: the file is {len} bytes, over the limit of {MAX_OUTLINE_BYTES}"
         ));
     }
-    let text = crate::files::read_file_to_string(path)
+    let text = files
+        .read_to_string(path)
         .map_err(|e| format!("{shown}: cannot read: {e}"))?;
     parse_outline(&text).map_err(|e| format!("{shown}: {e}"))
 }

@@ -9,8 +9,8 @@ use softbody::params::{
 use softbody::world::{Bounds, Keyframe, Motion, Obstacle, Shape, WorldSettings};
 use softbody::{Body, Error, Plasticity};
 
+use crate::convert::{core, to_point};
 use crate::error::SceneError;
-use crate::scene::{core, to_point};
 use crate::spec::{BodySpec, Coords, MotionSpec, ObstacleSpec, SceneSpec, ShapeSpec};
 
 /// True when the scene asks for anything that only the continuous mode does.

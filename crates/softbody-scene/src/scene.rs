@@ -4,13 +4,16 @@ use std::path::{Path, PathBuf};
 
 use softbody::params::{DT, PICK_RADIUS, SPACING};
 use softbody::{
-    Blueprint, Body, BodyBuilder, Deformation, Dim, Dim2, Dim3, Error, Falloff, Mode,
-    RestTolerance, RotationEstimator, World,
+    Body, BodyBuilder, Deformation, Dim, Dim2, Dim3, Error, Falloff, Mode, RestTolerance,
+    RotationEstimator, World,
 };
 
+use crate::convert::{core, to_point, to_points};
 use crate::dims::SceneDim;
 use crate::error::SceneError;
-use crate::spec::{BodySpec, Coords, DragSpec, FalloffSpec, SceneSpec};
+use crate::files::{Disk, FileSource, Folder};
+use crate::read::read_scene_text;
+use crate::spec::{BodySpec, DragSpec, FalloffSpec, SceneSpec};
 use crate::{MAX_PARTICLE_STEPS, MAX_SCENE_BYTES, MAX_SCENE_CELLS, MAX_SCENE_PARTICLES, MAX_STEPS};
 
 /// When a run ends.
@@ -66,91 +69,6 @@ pub type Scene = SceneOf<Dim2>;
 /// A 3D scene.
 pub type Scene3 = SceneOf<Dim3>;
 
-/// The `dimensions` a scene file asks for (2 when it does not say), read without building it.
-///
-/// # Errors
-/// A [`SceneError`] for a file that cannot be read or is not JSON.
-pub fn scene_dimensions(path: &Path) -> Result<u64, SceneError> {
-    /// The one field looked at; the rest of the file is skipped without being kept.
-    #[derive(serde::Deserialize)]
-    struct Probe {
-        #[serde(default)]
-        dimensions: WholeNumber,
-    }
-    /// A whole number, or `None` for anything else (skipped, not kept: the scene's own reading
-    /// names the error).
-    #[derive(Default)]
-    struct WholeNumber(Option<u64>);
-    impl<'de> serde::Deserialize<'de> for WholeNumber {
-        fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-            struct V;
-            impl<'de> serde::de::Visitor<'de> for V {
-                type Value = WholeNumber;
-                fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                    f.write_str("anything")
-                }
-                fn visit_u64<E>(self, v: u64) -> Result<WholeNumber, E> {
-                    Ok(WholeNumber(Some(v)))
-                }
-                fn visit_i64<E>(self, _: i64) -> Result<WholeNumber, E> {
-                    Ok(WholeNumber(None))
-                }
-                fn visit_f64<E>(self, _: f64) -> Result<WholeNumber, E> {
-                    Ok(WholeNumber(None))
-                }
-                fn visit_bool<E>(self, _: bool) -> Result<WholeNumber, E> {
-                    Ok(WholeNumber(None))
-                }
-                fn visit_str<E>(self, _: &str) -> Result<WholeNumber, E> {
-                    Ok(WholeNumber(None))
-                }
-                fn visit_unit<E>(self) -> Result<WholeNumber, E> {
-                    Ok(WholeNumber(None))
-                }
-                fn visit_seq<A: serde::de::SeqAccess<'de>>(
-                    self,
-                    mut seq: A,
-                ) -> Result<WholeNumber, A::Error> {
-                    while seq.next_element::<serde::de::IgnoredAny>()?.is_some() {}
-                    Ok(WholeNumber(None))
-                }
-                fn visit_map<A: serde::de::MapAccess<'de>>(
-                    self,
-                    mut map: A,
-                ) -> Result<WholeNumber, A::Error> {
-                    while map
-                        .next_entry::<serde::de::IgnoredAny, serde::de::IgnoredAny>()?
-                        .is_some()
-                    {}
-                    Ok(WholeNumber(None))
-                }
-            }
-            d.deserialize_any(V)
-        }
-    }
-    let shown = path.display().to_string();
-    let text = read_scene_text(path)?;
-    let probe: Probe = serde_json::from_str(&text)
-        .map_err(|e| SceneError::at("", e.to_string()).in_file(Some(&shown)))?;
-    Ok(probe.dimensions.0.unwrap_or(2))
-}
-
-/// A scene file's text, refused past [`MAX_SCENE_BYTES`] before it is read.
-fn read_scene_text(path: &Path) -> Result<String, SceneError> {
-    let shown = path.display().to_string();
-    let len = crate::files::file_len(path)
-        .map_err(|e| SceneError::at("", format!("cannot read: {e}")).in_file(Some(&shown)))?;
-    if len > MAX_SCENE_BYTES {
-        return Err(SceneError::at(
-            "",
-            format!("the file is {len} bytes, over the limit of {MAX_SCENE_BYTES}"),
-        )
-        .in_file(Some(&shown)));
-    }
-    crate::files::read_file_to_string(path)
-        .map_err(|e| SceneError::at("", format!("cannot read: {e}")).in_file(Some(&shown)))
-}
-
 /// Where a body's texture comes from.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum TextureSource {
@@ -163,12 +81,12 @@ pub enum TextureSource {
 /// The built-in textures a scene may name.
 pub const BUILTIN_TEXTURES: [&str; 2] = ["checker", "face"];
 
-fn texture_source(name: &str, base: &Path, at: &str) -> Result<TextureSource, SceneError> {
+fn texture_source(name: &str, base: Folder<'_>, at: &str) -> Result<TextureSource, SceneError> {
     if BUILTIN_TEXTURES.contains(&name) {
         return Ok(TextureSource::Builtin(name.to_string()));
     }
     let path = base.join(name);
-    if !crate::files::is_file(&path) {
+    if !base.files.is_file(&path) {
         return Err(SceneError::at(
             at,
             format!(
@@ -180,68 +98,151 @@ fn texture_source(name: &str, base: &Path, at: &str) -> Result<TextureSource, Sc
     Ok(TextureSource::File(path))
 }
 
-/// A core error at a scene field. The field path already names the parameter, so a range error
-/// says only what was wrong with the value.
-pub(crate) fn core(location: impl Into<String>, e: Error) -> SceneError {
-    let message = match &e {
-        Error::InvalidParameter {
-            value, expected, ..
-        } => {
-            format!("{value} is not a valid value (expected a number in {expected})")
+/// A scene of either dimension, as a file says (`dimensions`), with its bodies' textures.
+#[derive(Clone, Debug)]
+pub enum AnyScene {
+    /// A 2D scene.
+    Two(Scene),
+    /// A 3D scene.
+    Three(Scene3),
+}
+
+impl AnyScene {
+    /// 2 or 3.
+    pub fn dimensions(&self) -> usize {
+        match self {
+            AnyScene::Two(_) => 2,
+            AnyScene::Three(_) => 3,
         }
-        _ => e.to_string(),
-    };
-    SceneError::at(location, message)
+    }
+
+    /// Builds a scene of either dimension from JSON text, parsed once. `file` is where the text
+    /// came from (for messages, and as the folder its relative file names are found in, in
+    /// `files`).
+    ///
+    /// # Errors
+    /// A [`SceneError`] naming the file and the field or line at fault.
+    pub fn from_json(
+        text: &str,
+        file: Option<&Path>,
+        files: &dyn FileSource,
+    ) -> Result<Self, SceneError> {
+        let spec = parse_spec(text, file)?;
+        let dir = folder_of(file);
+        let base = Folder::new(&dir, files);
+        let shown = file.map(|p| p.display().to_string());
+        match spec.dimensions {
+            Some(3) => Scene3::from_spec(&spec, base).map(AnyScene::Three),
+            _ => Scene::from_spec(&spec, base).map(AnyScene::Two),
+        }
+        .map_err(|e| e.in_file(shown.as_deref()))
+    }
+}
+
+/// Reads and builds the scene file at `path` from `files`: read once, parsed once, built as the
+/// 2D or 3D scene its `dimensions` field asks for.
+///
+/// ```
+/// use std::path::Path;
+/// use softbody_scene::files::MemoryFiles;
+/// use softbody_scene::{AnyScene, load};
+/// let mut files = MemoryFiles::default();
+/// files.add("drop.json", br#"{
+///     "dimensions": 3, "steps": 10,
+///     "bodies": [{ "blueprint": { "builtin": "box", "width": 3, "height": 3, "depth": 3 } }]
+/// }"#.to_vec());
+/// let AnyScene::Three(scene) = load(Path::new("drop.json"), &files).unwrap() else { panic!() };
+/// assert_eq!(scene.bodies()[0].len(), 27);
+/// ```
+///
+/// # Errors
+/// A [`SceneError`] naming the file and the field or line at fault.
+pub fn load(path: &Path, files: &dyn FileSource) -> Result<AnyScene, SceneError> {
+    let text = read_scene_text(path, files)?;
+    AnyScene::from_json(&text, Some(path), files)
+}
+
+/// The folder a scene file's relative names are found in (the current folder without a file).
+fn folder_of(file: Option<&Path>) -> PathBuf {
+    file.and_then(Path::parent)
+        .map(Path::to_path_buf)
+        .unwrap_or_default()
+}
+
+/// Parses scene JSON, refused past [`MAX_SCENE_BYTES`]; errors name `file`.
+fn parse_spec(text: &str, file: Option<&Path>) -> Result<SceneSpec, SceneError> {
+    let shown = file.map(|p| p.display().to_string());
+    if text.len() as u64 > MAX_SCENE_BYTES {
+        return Err(SceneError::at(
+            "",
+            format!(
+                "the scene is {} bytes, over the limit of {MAX_SCENE_BYTES}",
+                text.len()
+            ),
+        )
+        .in_file(shown.as_deref()));
+    }
+    serde_json::from_str(text).map_err(|e| {
+        let message = e.to_string();
+        // serde_json ends its messages with " at line L column C"; put the place first.
+        let (what, place) = match message.rfind(" at line ") {
+            Some(i) => (message[..i].to_string(), message[i + 4..].to_string()),
+            None => (message.clone(), String::new()),
+        };
+        SceneError::at(place, what).in_file(shown.as_deref())
+    })
 }
 
 impl<D: SceneDim> SceneOf<D> {
-    /// Reads and builds a scene file. Blueprint `file`s are found relative to the scene's folder.
+    /// Reads and builds a scene file from the file system (see [`load`] for a scene of either
+    /// dimension, from any [`FileSource`]). Blueprint `file`s are found relative to the scene's
+    /// folder.
     ///
     /// # Errors
     /// A [`SceneError`] naming the file and the field or line at fault.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
-        let text = read_scene_text(path)?;
-        Self::from_json(&text, Some(path))
+        Self::load_in(path, &Disk)
     }
 
-    /// Builds a scene from JSON text. `file` is where the text came from (for messages, and as the
-    /// folder blueprint `file`s are relative to; the current folder when `None`).
+    /// Reads and builds a scene file from `files`.
+    ///
+    /// # Errors
+    /// A [`SceneError`] naming the file and the field or line at fault.
+    pub fn load_in(path: &Path, files: &dyn FileSource) -> Result<Self, SceneError> {
+        let text = read_scene_text(path, files)?;
+        Self::from_json_in(&text, Some(path), files)
+    }
+
+    /// Builds a scene from JSON text, its relative file names read from the file system. `file`
+    /// is where the text came from (for messages, and as the folder blueprint `file`s are relative
+    /// to; the current folder when `None`).
     ///
     /// # Errors
     /// A [`SceneError`] naming the field or line at fault.
     pub fn from_json(text: &str, file: Option<&Path>) -> Result<Self, SceneError> {
-        let shown = file.map(|p| p.display().to_string());
-        if text.len() as u64 > MAX_SCENE_BYTES {
-            return Err(SceneError::at(
-                "",
-                format!(
-                    "the scene is {} bytes, over the limit of {MAX_SCENE_BYTES}",
-                    text.len()
-                ),
-            )
-            .in_file(shown.as_deref()));
-        }
-        let spec: SceneSpec = serde_json::from_str(text).map_err(|e| {
-            let message = e.to_string();
-            // serde_json ends its messages with " at line L column C"; put the place first.
-            let (what, place) = match message.rfind(" at line ") {
-                Some(i) => (message[..i].to_string(), message[i + 4..].to_string()),
-                None => (message.clone(), String::new()),
-            };
-            SceneError::at(place, what).in_file(shown.as_deref())
-        })?;
-        let base = file
-            .and_then(Path::parent)
-            .map(Path::to_path_buf)
-            .unwrap_or_default();
-        Self::from_spec(&spec, &base).map_err(|e| e.in_file(shown.as_deref()))
+        Self::from_json_in(text, file, &Disk)
     }
 
-    /// Builds a scene from its parsed form. Blueprint `file`s are relative to `base`.
+    /// Builds a scene from JSON text, its relative file names read from `files`.
+    ///
+    /// # Errors
+    /// A [`SceneError`] naming the field or line at fault.
+    pub fn from_json_in(
+        text: &str,
+        file: Option<&Path>,
+        files: &dyn FileSource,
+    ) -> Result<Self, SceneError> {
+        let spec = parse_spec(text, file)?;
+        let dir = folder_of(file);
+        let shown = file.map(|p| p.display().to_string());
+        Self::from_spec(&spec, Folder::new(&dir, files)).map_err(|e| e.in_file(shown.as_deref()))
+    }
+
+    /// Builds a scene from its parsed form. Relative file names are found in `base`.
     ///
     /// # Errors
     /// A [`SceneError`] naming the field at fault.
-    pub fn from_spec(spec: &SceneSpec, base: &Path) -> Result<Self, SceneError> {
+    pub fn from_spec(spec: &SceneSpec, base: Folder<'_>) -> Result<Self, SceneError> {
         let dims = spec.dimensions.unwrap_or(2);
         if dims != D::N as u64 {
             return Err(SceneError::at(
@@ -519,118 +520,6 @@ fn check_steps(field: &str, steps: u64) -> Result<(), SceneError> {
         ))
     } else {
         Ok(())
-    }
-}
-
-fn finite(v: f64, location: &str) -> Result<f32, SceneError> {
-    if v.is_finite() && v.abs() < 1e30 {
-        Ok(v as f32)
-    } else {
-        Err(SceneError::at(
-            location,
-            format!("{v} is not a finite coordinate"),
-        ))
-    }
-}
-
-/// A point of the scene's dimension, each component finite.
-pub(crate) fn to_point<D: Dim>(p: &Coords, location: &str) -> Result<D::Vector, SceneError> {
-    let c = p.components();
-    if c.len() != D::N {
-        return Err(SceneError::at(
-            location,
-            format!(
-                "{} numbers where a {}D scene has {} ({})",
-                c.len(),
-                D::N,
-                D::N,
-                if D::N == 2 { "[x, y]" } else { "[x, y, z]" }
-            ),
-        ));
-    }
-    let mut out = [0.0f32; 3];
-    for (o, &v) in out.iter_mut().zip(c) {
-        *o = finite(v, location)?;
-    }
-    Ok(D::from_slice(&out))
-}
-
-pub(crate) fn to_points<D: Dim>(
-    points: &[Coords],
-    location: &str,
-) -> Result<Vec<D::Vector>, SceneError> {
-    points
-        .iter()
-        .enumerate()
-        .map(|(i, p)| to_point::<D>(p, &format!("{location}[{i}]")))
-        .collect()
-}
-
-/// A blueprint file's text, refused past [`MAX_BLUEPRINT_BYTES`](softbody::body::MAX_BLUEPRINT_BYTES).
-///
-/// # Errors
-/// A message (without the path) for an unreadable or oversized file.
-pub(crate) fn read_text(path: &Path) -> Result<String, String> {
-    let len = crate::files::file_len(path).map_err(|e| format!("cannot read: {e}"))?;
-    if len > softbody::body::MAX_BLUEPRINT_BYTES as u64 {
-        return Err(format!(
-            "the file is {len} bytes, over the limit of {}",
-            softbody::body::MAX_BLUEPRINT_BYTES
-        ));
-    }
-    crate::files::read_file_to_string(path).map_err(|e| format!("cannot read: {e}"))
-}
-
-/// Reads a blueprint file: the message names the line at fault.
-///
-/// # Errors
-/// A message (without the path) for an unreadable, oversized or malformed file.
-pub fn read_blueprint_file(path: &Path) -> Result<Blueprint, String> {
-    Blueprint::parse(&read_text(path)?).map_err(line_of)
-}
-
-/// A blueprint error as "line N: message".
-fn line_of(e: Error) -> String {
-    match e {
-        Error::Blueprint {
-            line: Some(line),
-            message,
-        } => format!("line {line}: {message}"),
-        other => other.to_string(),
-    }
-}
-
-/// A blueprint file's contents: one grid (2D), or layers split by `---` (3D voxels).
-#[derive(Clone, Debug, PartialEq)]
-pub enum AnyBlueprint {
-    /// A 2D blueprint.
-    Flat(Blueprint),
-    /// A 3D voxel blueprint (docs/blueprint-format.md, "Voxel blueprints").
-    Voxels(softbody::body::VoxelBlueprint),
-}
-
-/// Reads a blueprint file of either kind: a file with a `---` line is a voxel blueprint, any
-/// other a 2D one. The message names the line at fault.
-///
-/// # Errors
-/// A message (without the path) for an unreadable, oversized or malformed file.
-pub fn read_any_blueprint_file(path: &Path) -> Result<AnyBlueprint, String> {
-    parse_any_blueprint(&read_text(path)?)
-}
-
-/// Reads blueprint text of either kind (see [`read_any_blueprint_file`]).
-///
-/// # Errors
-/// A message naming the line at fault.
-pub fn parse_any_blueprint(text: &str) -> Result<AnyBlueprint, String> {
-    if text.lines().any(|l| l.trim() == "---") {
-        softbody::body::VoxelBlueprint::parse(text)
-            .map(AnyBlueprint::Voxels)
-            .map_err(line_of)
-    } else {
-        Blueprint::parse(text)
-            .map(AnyBlueprint::Flat)
-            .map_err(line_of)
     }
 }
 

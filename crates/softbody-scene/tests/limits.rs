@@ -10,6 +10,7 @@
 mod common;
 
 use common::{BUDGET, peak_bytes_of};
+use softbody_scene::files::MemoryFiles;
 use softbody_scene::{Scene, Scene3, SceneError};
 
 /// Loads a 2D or 3D scene (by its `dimensions`), returning the error and the peak memory taken.
@@ -154,9 +155,10 @@ fn the_default_until_rest_cap_shrinks_to_the_work_limit_and_an_explicit_one_is_r
 fn deeply_nested_json_is_refused_by_the_parser_not_the_stack() {
     let _serial = common::serial();
     let deep = format!(r#"{{"x": {}{}}}"#, "[".repeat(100_000), "]".repeat(100_000));
-    softbody_scene::files::add_memory_file("limits/deep.json", deep.as_bytes().to_vec());
+    let mut files = MemoryFiles::default();
+    files.add("limits/deep.json", deep.as_bytes().to_vec());
     // Skipped without recursion where it is ignored, refused where it is read.
-    let dims = softbody_scene::scene_dimensions(std::path::Path::new("limits/deep.json"));
+    let dims = softbody_scene::scene_dimensions(std::path::Path::new("limits/deep.json"), &files);
     assert_eq!(dims.unwrap(), 2);
     let e = Scene::from_json(&deep, None).unwrap_err();
     assert!(e.to_string().contains("unknown field"), "{e}");
@@ -277,9 +279,10 @@ fn an_overlong_point_or_falloff_is_refused_as_it_is_read() {
         assert!(peak < 16 << 20, "{peak} bytes to refuse {e}");
     }
     let dims = format!(r#"{{"dimensions": [{zeros}], "bodies": []}}"#);
-    softbody_scene::files::add_memory_file("limits/dims.json", dims.into_bytes());
+    let mut files = MemoryFiles::default();
+    files.add("limits/dims.json", dims.into_bytes());
     let (d, peak) = peak_bytes_of(|| {
-        softbody_scene::scene_dimensions(std::path::Path::new("limits/dims.json"))
+        softbody_scene::scene_dimensions(std::path::Path::new("limits/dims.json"), &files)
     });
     assert_eq!(
         d.unwrap(),

@@ -13,7 +13,7 @@ fn scenes_dir() -> PathBuf {
 fn all_scenes() -> Vec<PathBuf> {
     all_files()
         .into_iter()
-        .filter(|p| softbody_scene::scene_dimensions(p).unwrap() == 2)
+        .filter(|p| softbody_scene::scene_dimensions(p, &softbody_scene::files::Disk).unwrap() == 2)
         .collect()
 }
 
@@ -198,7 +198,7 @@ fn the_tower_scene_shows_small_regions_floppier_than_large_ones() {
 fn the_3d_scenes_run_settle_and_keep_out_of_walls_obstacles_and_each_other() {
     let files: Vec<PathBuf> = all_files()
         .into_iter()
-        .filter(|p| softbody_scene::scene_dimensions(p).unwrap() == 3)
+        .filter(|p| softbody_scene::scene_dimensions(p, &softbody_scene::files::Disk).unwrap() == 3)
         .collect();
     assert!(files.len() >= 2, "the 3D example scenes");
     for path in files {

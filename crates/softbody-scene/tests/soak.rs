@@ -201,7 +201,8 @@ fn every_scene_survives_a_million_steps() {
     for path in paths {
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
         let t = std::time::Instant::now();
-        let (particles, s) = if scene_dimensions(&path).unwrap() == 3 {
+        let (particles, s) = if scene_dimensions(&path, &softbody_scene::files::Disk).unwrap() == 3
+        {
             let mut scene = Scene3::load(&path).unwrap();
             let n = scene.bodies().iter().map(softbody::Body::len).sum();
             (n, soak(&mut scene.world, steps, &name))

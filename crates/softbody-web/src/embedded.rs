@@ -3,14 +3,18 @@
 
 use std::path::Path;
 
+use softbody_scene::files::MemoryFiles;
+
 include!(concat!(env!("OUT_DIR"), "/embedded.rs"));
 
-/// Lays every embedded file in memory at its path (`scenes/…`), where the app's scene picker and
-/// scene loader find them ([`softbody_scene::files`]).
-pub fn install() {
+/// Every embedded file, held in memory at its path (`scenes/…`), where the app's scene picker and
+/// scene loader find them. The page has no file system: nothing else is there.
+pub fn files() -> MemoryFiles {
+    let mut files = MemoryFiles::default();
     for (path, bytes) in FILES {
-        softbody_scene::files::add_memory_file(Path::new(path), *bytes);
+        files.add(Path::new(path), *bytes);
     }
+    files
 }
 
 #[cfg(test)]
@@ -34,22 +38,18 @@ mod tests {
             })
             .count();
         assert_eq!(scenes.len(), on_disk, "every scene is embedded");
-        install();
-        // Read from memory: the paths are relative, and the loader must not need the disk.
+        let files = files();
+        // Read from memory alone: the paths are relative, and the loader must not need the disk.
         for path in scenes {
             let path = Path::new(path);
             assert!(
-                softbody_scene::files::memory_files_in(Path::new("scenes"))
+                files
+                    .files_in(Path::new("scenes"))
                     .contains(&path.to_path_buf())
             );
-            match softbody_scene::scene_dimensions(path).unwrap() {
-                3 => {
-                    softbody_scene::Scene3::load(path).unwrap();
-                }
-                _ => {
-                    softbody_scene::Scene::load(path).unwrap();
-                }
-            }
+            let dims = softbody_scene::scene_dimensions(path, &files).unwrap();
+            let scene = softbody_scene::load(path, &files).unwrap();
+            assert_eq!(scene.dimensions() as u64, dims, "{}", path.display());
         }
         // The scene that names a blueprint file finds it in memory too.
         assert!(

@@ -48,15 +48,11 @@ pub fn softbody_simulate(scene: &str, path: Option<String>) -> String {
     // are in memory under `scenes/`).
     let path = path.map(std::path::PathBuf::from);
     let path = path.as_deref();
-    let three = serde_json::from_str::<serde_json::Value>(scene)
-        .ok()
-        .and_then(|v| v.get("dimensions").and_then(serde_json::Value::as_u64))
-        == Some(3);
-    let result = if three {
-        softbody_scene::Scene3::from_json(scene, path).map(|mut s| s.run(&options))
-    } else {
-        softbody_scene::Scene::from_json(scene, path).map(|mut s| s.run(&options))
-    };
+    let files = crate::embedded::files();
+    let result = softbody_scene::AnyScene::from_json(scene, path, &files).map(|s| match s {
+        softbody_scene::AnyScene::Two(mut s) => s.run(&options),
+        softbody_scene::AnyScene::Three(mut s) => s.run(&options),
+    });
     match result {
         Ok(r) => r.to_json(),
         Err(e) => serde_json::json!({"error": e.to_string()}).to_string(),
@@ -67,7 +63,6 @@ pub fn softbody_simulate(scene: &str, path: Option<String>) -> String {
 #[wasm_bindgen(start)]
 pub fn start() {
     softbody::stats::set_time_source(|| performance_now() / 1000.0);
-    crate::embedded::install();
     wasm_bindgen_futures::spawn_local(async {
         if let Err(e) = run().await {
             web_sys::console::error_1(&e);
@@ -112,14 +107,15 @@ async fn run() -> Result<(), JsValue> {
         // No URL parameters: the last session in this browser, as the desktop app restores its own.
         Some(text) => {
             let path = std::path::Path::new("browser/state.json");
-            softbody_scene::files::add_memory_file(path, text.into_bytes());
-            SoftbodyApp::restore(path).or_else(|e| {
-                let mut app = SoftbodyApp::from_options(&options)?;
+            let mut files = crate::embedded::files();
+            files.add(path, text.into_bytes());
+            SoftbodyApp::restore_in(path, files).or_else(|e| {
+                let mut app = SoftbodyApp::from_options_in(&options, crate::embedded::files())?;
                 app.say(format!("could not restore the last session: {e}"));
                 Ok::<_, String>(app)
             })
         }
-        None => SoftbodyApp::from_options(&options),
+        None => SoftbodyApp::from_options_in(&options, crate::embedded::files()),
     }
     .map_err(|e| JsValue::from_str(&e))?;
     app.use_file_picker();

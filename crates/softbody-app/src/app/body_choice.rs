@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use glam::Vec2;
 use softbody::body::VoxelBlueprint;
 use softbody::{Blueprint, BodyBuilder, Builtin, Dim2, World};
+use softbody_scene::files::{FileSource, MemoryFiles};
 use softbody_scene::{AnyBlueprint, BlueprintSpec, Scene, read_any_blueprint_file};
 
 use super::settings::Settings;
@@ -238,10 +239,12 @@ impl BodyChoice {
 
     /// Whether this choice is shown in the 3D view: a 3D built-in, or a scene with
     /// `"dimensions": 3` (which reads the scene file's first bytes).
-    pub fn is_3d(&self) -> bool {
+    pub fn is_3d(&self, files: &dyn FileSource) -> bool {
         match self {
             BodyChoice::Solid(_) | BodyChoice::Voxels { .. } => true,
-            BodyChoice::Scene(path) => softbody_scene::scene_dimensions(path).is_ok_and(|d| d == 3),
+            BodyChoice::Scene(path) => {
+                softbody_scene::scene_dimensions(path, files).is_ok_and(|d| d == 3)
+            }
             _ => false,
         }
     }
@@ -251,8 +254,13 @@ impl BodyChoice {
     /// # Errors
     /// A message naming the file: unreadable, not PNG or JPEG, truncated, too large, or with no
     /// cell above the threshold.
-    pub fn from_image(path: &Path, columns: usize, threshold: f32) -> Result<Self, String> {
-        let image = read_image(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    pub fn from_image(
+        path: &Path,
+        columns: usize,
+        threshold: f32,
+        files: &dyn FileSource,
+    ) -> Result<Self, String> {
+        let image = read_image(path, files).map_err(|e| format!("{}: {e}", path.display()))?;
         let blueprint = softbody_render::blueprint_from_image(
             &image,
             columns,
@@ -270,8 +278,9 @@ impl BodyChoice {
     ///
     /// # Errors
     /// A message naming the file and, for a malformed one, the line.
-    pub fn from_file(path: &Path) -> Result<Self, String> {
-        let read = read_any_blueprint_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    pub fn from_file(path: &Path, files: &dyn FileSource) -> Result<Self, String> {
+        let read =
+            read_any_blueprint_file(path, files).map_err(|e| format!("{}: {e}", path.display()))?;
         let path = path.to_path_buf();
         Ok(match read {
             AnyBlueprint::Flat(blueprint) => BodyChoice::File { path, blueprint },
@@ -289,6 +298,7 @@ impl BodyChoice {
         &self,
         settings: &Settings,
         centre: Vec2,
+        files: &dyn FileSource,
     ) -> Result<(World<Dim2>, Settings), String> {
         let mut centre = centre;
         let blueprint = match self {
@@ -310,7 +320,9 @@ impl BodyChoice {
                 ));
             }
             BodyChoice::Scene(path) => {
-                let world = Scene::load(path).map_err(|e| e.to_string())?.world;
+                let world = Scene::load_in(path, files)
+                    .map_err(|e| e.to_string())?
+                    .world;
                 let shown = Settings::of_scene(&world, settings);
                 return Ok((world, shown));
             }
@@ -328,27 +340,27 @@ impl BodyChoice {
     }
 }
 
-/// Reads a PNG or JPEG through [`softbody_scene::files`] (a file on disk, or one the web page put
-/// in memory).
+/// Reads a PNG or JPEG from `files` (a file on disk, or one held in memory).
 ///
 /// # Errors
 /// As [`softbody_render::decode_image`], or the file cannot be read.
-pub fn read_image(path: &Path) -> Result<softbody_render::Image, String> {
-    let len = softbody_scene::files::file_len(path).map_err(|e| format!("cannot read: {e}"))?;
+pub fn read_image(path: &Path, files: &dyn FileSource) -> Result<softbody_render::Image, String> {
+    let len = files.len(path).map_err(|e| format!("cannot read: {e}"))?;
     if len > softbody_render::MAX_IMAGE_BYTES {
         return Err(format!(
             "the file is {len} bytes, over the limit of {} for an image",
             softbody_render::MAX_IMAGE_BYTES
         ));
     }
-    let bytes = softbody_scene::files::read_file(path).map_err(|e| format!("cannot read: {e}"))?;
+    let bytes = files.read(path).map_err(|e| format!("cannot read: {e}"))?;
     softbody_render::decode_image(&bytes)
 }
 
-/// The example scenes: those in memory under `scenes/` (the web page's), else the ones shipped in
-/// `scenes/` beside or above the current folder (or the program), sorted by name.
-pub fn example_scenes() -> Vec<PathBuf> {
-    let in_memory: Vec<PathBuf> = softbody_scene::files::memory_files_in(Path::new("scenes"))
+/// The example scenes: those held in `files` under `scenes/` (the web page's), else the ones
+/// shipped in `scenes/` beside or above the current folder (or the program), sorted by name.
+pub fn example_scenes(files: &MemoryFiles) -> Vec<PathBuf> {
+    let in_memory: Vec<PathBuf> = files
+        .files_in(Path::new("scenes"))
         .into_iter()
         .filter(|p| p.extension().is_some_and(|e| e == "json"))
         .collect();
@@ -370,7 +382,7 @@ pub fn example_scenes() -> Vec<PathBuf> {
         let mut found: Vec<PathBuf> = entries
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| p.extension().is_some_and(|e| e == "json"))
-            .filter(|p| softbody_scene::scene_dimensions(p).is_ok())
+            .filter(|p| softbody_scene::scene_dimensions(p, files).is_ok())
             .collect();
         if !found.is_empty() {
             found.sort();

@@ -63,7 +63,7 @@ impl SoftbodyApp {
     /// # Errors
     /// A message naming the file when it cannot be read as an image; the texture stays.
     pub fn use_texture_image(&mut self, path: &std::path::Path) -> Result<(), String> {
-        match super::body_choice::read_image(path) {
+        match super::body_choice::read_image(path, &self.files) {
             Ok(image) => {
                 let texture = Texture::from_image(image);
                 self.textures = Some(vec![texture; self.world.bodies().len()]);
@@ -89,7 +89,7 @@ impl SoftbodyApp {
 
     fn own_texture(&self, body: usize) -> Texture {
         match &self.choice {
-            BodyChoice::Image { path, .. } => super::body_choice::read_image(path)
+            BodyChoice::Image { path, .. } => super::body_choice::read_image(path, &self.files)
                 .map(Texture::from_image)
                 .unwrap_or_else(|_| Texture::checker(8)),
             BodyChoice::Builtin(Builtin::Human) => Texture::face(),
@@ -125,7 +125,7 @@ impl SoftbodyApp {
                     TextureChoice::Image => self
                         .texture_image
                         .as_ref()
-                        .and_then(|p| super::body_choice::read_image(p).ok())
+                        .and_then(|p| super::body_choice::read_image(p, &self.files).ok())
                         .map_or_else(|| Texture::checker(8), Texture::from_image),
                 })
                 .collect();

@@ -6,6 +6,7 @@
 //! drawn; `softbody` with no arguments reads it. A file that cannot be read or makes no sense is
 //! reported and the default body is shown; the file is left as it is.
 
+use softbody_scene::files::{FileSource, MemoryFiles};
 use std::path::{Path, PathBuf};
 
 use glam::Vec2;
@@ -81,7 +82,11 @@ fn choice_json(choice: &BodyChoice) -> Value {
     }
 }
 
-fn choice_from(v: &Value, settings: &Settings) -> Result<BodyChoice, String> {
+fn choice_from(
+    v: &Value,
+    settings: &Settings,
+    files: &dyn FileSource,
+) -> Result<BodyChoice, String> {
     let text = |k: &str| {
         v.get(k)
             .and_then(Value::as_str)
@@ -132,7 +137,7 @@ fn choice_from(v: &Value, settings: &Settings) -> Result<BodyChoice, String> {
         "file" => {
             let path = path("path")?;
             match (
-                BodyChoice::from_file(&path),
+                BodyChoice::from_file(&path, files),
                 v.get("grid").and_then(Value::as_array),
             ) {
                 (Ok(choice), _) => Ok(choice),
@@ -161,6 +166,7 @@ fn choice_from(v: &Value, settings: &Settings) -> Result<BodyChoice, String> {
             &path("path")?,
             settings.image_columns.round() as usize,
             settings.image_threshold,
+            files,
         ),
         "drawn" => {
             let rows: Vec<&str> = v
@@ -347,15 +353,25 @@ impl SoftbodyApp {
     /// # Errors
     /// A message naming the file and the field at fault.
     pub fn restore(path: &Path) -> Result<Self, String> {
+        Self::restore_in(path, MemoryFiles::over_disk())
+    }
+
+    /// The app as a state file in `files` left it, reading its files from there.
+    ///
+    /// # Errors
+    /// A message naming the file and the field at fault.
+    pub fn restore_in(path: &Path, files: MemoryFiles) -> Result<Self, String> {
         let shown = path.display();
-        let len = softbody_scene::files::file_len(path)
+        let len = files
+            .len(path)
             .map_err(|e| format!("{shown}: cannot read: {e}"))?;
         if len > 64 << 20 {
             return Err(format!(
                 "{shown}: {len} bytes, too large for a state file (the limit is 64 MiB)"
             ));
         }
-        let text = softbody_scene::files::read_file_to_string(path)
+        let text = files
+            .read_to_string(path)
             .map_err(|e| format!("{shown}: cannot read: {e}"))?;
         let v: Value = serde_json::from_str(&text).map_err(|e| format!("{shown}: {e}"))?;
         if v.get("version").and_then(Value::as_u64) != Some(VERSION) {
@@ -368,6 +384,7 @@ impl SoftbodyApp {
         let choice = choice_from(
             v.get("body").ok_or(format!("{shown}: body is missing"))?,
             &settings,
+            &files,
         )
         .map_err(|e| format!("{shown}: {e}"));
         // A body that cannot be had again (a file gone since) still leaves the settings restored.
@@ -376,7 +393,7 @@ impl SoftbodyApp {
             Err(e) => (BodyChoice::default(), Some(e)),
         };
         let what = shown.to_string();
-        let mut app = super::guard::guarded(&what, || Self::new(choice, settings))
+        let mut app = super::guard::guarded(&what, || Self::new_in(choice, settings, files))
             .map_err(|e| format!("{shown}: {e}"))?;
         app.apply_settings();
         if let Some(e) = lost {

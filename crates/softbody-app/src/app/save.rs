@@ -56,7 +56,7 @@ impl SoftbodyApp {
     pub fn scene_spec(&self, deformed: bool) -> Result<SceneSpec, String> {
         let mode = self.settings.mode();
         if let BodyChoice::Scene(path) = &self.choice {
-            let text = softbody_scene::files::read_file_to_string(path)
+            let text = softbody_scene::files::FileSource::read_to_string(&self.files, path)
                 .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
             let mut spec = serde_json::from_str::<SceneSpec>(&text)
                 .map_err(|e| format!("{}: {e}", path.display()))?;

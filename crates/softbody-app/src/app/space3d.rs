@@ -70,10 +70,14 @@ impl Space3 {
     ///
     /// # Errors
     /// A message for a scene or body that cannot be built, or a 2D choice.
-    pub fn build(choice: &BodyChoice, settings: &Settings) -> Result<(Self, Settings), String> {
+    pub fn build(
+        choice: &BodyChoice,
+        settings: &Settings,
+        files: &dyn softbody_scene::files::FileSource,
+    ) -> Result<(Self, Settings), String> {
         let (world, shown) = match choice {
             BodyChoice::Scene(path) => {
-                let world = softbody_scene::Scene3::load(path)
+                let world = softbody_scene::Scene3::load_in(path, files)
                     .map_err(|e| e.to_string())?
                     .world;
                 let shown = Settings::of_scene(&world, settings);

@@ -4,6 +4,7 @@ use glam::Vec2;
 use softbody::world::Bounds;
 use softbody::{BodyState, Builtin, Dim2, Falloff, FixedClock, Mode, World};
 use softbody_render::{Canvas, View};
+use softbody_scene::files::MemoryFiles;
 
 use super::body_choice::BodyChoice;
 use super::frame_stats::FrameStats;
@@ -81,6 +82,9 @@ pub struct SoftbodyApp {
     pub world: World<Dim2>,
     /// The 3D view and its world, while a 3D body or scene is on screen.
     pub(super) three: Option<Space3>,
+    /// Where files are read from: the disk with files opened by bytes laid over it, or the web
+    /// page's files.
+    pub(super) files: MemoryFiles,
     /// Every parameter.
     pub settings: Settings,
     /// The body (or scene) on screen.
@@ -164,12 +168,25 @@ impl SoftbodyApp {
     /// # Errors
     /// A message when the body cannot be built (a bad blueprint or scene file).
     pub fn new(choice: BodyChoice, settings: Settings) -> Result<Self, String> {
-        let (world, settings, three) = if choice.is_3d() {
-            let (space, settings) = Space3::build(&choice, &settings)?;
-            let (flat, _) = BodyChoice::default().build(&settings, CENTRE)?;
+        Self::new_in(choice, settings, MemoryFiles::over_disk())
+    }
+
+    /// The app on `choice` with `settings`, reading its files from `files` (and keeping them:
+    /// files opened later by bytes are laid there too).
+    ///
+    /// # Errors
+    /// A message when the body cannot be built (a bad blueprint or scene file).
+    pub fn new_in(
+        choice: BodyChoice,
+        settings: Settings,
+        files: MemoryFiles,
+    ) -> Result<Self, String> {
+        let (world, settings, three) = if choice.is_3d(&files) {
+            let (space, settings) = Space3::build(&choice, &settings, &files)?;
+            let (flat, _) = BodyChoice::default().build(&settings, CENTRE, &files)?;
             (flat, settings, Some(space))
         } else {
-            let (world, settings) = choice.build(&settings, CENTRE)?;
+            let (world, settings) = choice.build(&settings, CENTRE, &files)?;
             (world, settings, None)
         };
         let focus = focus_of(&world);
@@ -228,7 +245,8 @@ impl SoftbodyApp {
             measure: None,
             quit: false,
             scenes_3d: Vec::new(),
-            scenes: super::body_choice::example_scenes(),
+            scenes: super::body_choice::example_scenes(&files),
+            files,
             scene_bounds: None,
             window_bounds: None,
             obstacle_tool: false,
@@ -251,7 +269,7 @@ impl SoftbodyApp {
             app.scenes_3d = app
                 .scenes
                 .iter()
-                .map(|p| softbody_scene::scene_dimensions(p).is_ok_and(|d| d == 3))
+                .map(|p| softbody_scene::scene_dimensions(p, &app.files).is_ok_and(|d| d == 3))
                 .collect();
             app.after_new_world();
             app
@@ -342,7 +360,7 @@ impl SoftbodyApp {
     /// failure the current bodies stay and the error is shown.
     pub fn rebuild(&mut self) {
         if self.three.is_some() {
-            match Space3::build(&self.choice, &self.settings) {
+            match Space3::build(&self.choice, &self.settings, &self.files) {
                 Ok((mut space, settings)) => {
                     if let Some(old) = &self.three {
                         // A reset keeps the view.
@@ -357,7 +375,7 @@ impl SoftbodyApp {
             }
             return;
         }
-        match self.choice.build(&self.settings, CENTRE) {
+        match self.choice.build(&self.settings, CENTRE, &self.files) {
             Ok((world, settings)) => {
                 self.world = world;
                 self.settings = settings;
@@ -371,9 +389,10 @@ impl SoftbodyApp {
     /// Shows `choice` instead of the current body; on failure the current body stays.
     pub fn choose(&mut self, choice: BodyChoice) {
         let what = choice.label();
-        if choice.is_3d() {
+        let files = &self.files;
+        if choice.is_3d(files) {
             let settings = &self.settings;
-            match super::guard::guarded(&what, || Space3::build(&choice, settings)) {
+            match super::guard::guarded(&what, || Space3::build(&choice, settings, files)) {
                 Ok((space, settings)) => {
                     self.three = Some(space);
                     self.settings = settings;
@@ -387,7 +406,7 @@ impl SoftbodyApp {
             return;
         }
         let settings = &self.settings;
-        match super::guard::guarded(&what, || choice.build(settings, CENTRE)) {
+        match super::guard::guarded(&what, || choice.build(settings, CENTRE, files)) {
             Ok((world, settings)) => {
                 self.three = None;
                 self.world = world;
@@ -435,7 +454,7 @@ impl SoftbodyApp {
             .file_name()
             .map_or_else(|| "file".into(), |n| n.to_string_lossy().into_owned());
         let path = std::path::Path::new("dropped").join(name);
-        softbody_scene::files::add_memory_file(path.clone(), bytes.to_vec());
+        self.files.add(path.clone(), bytes.to_vec());
         self.open_path(&path);
     }
 
@@ -454,15 +473,18 @@ impl SoftbodyApp {
             let columns = self.settings.image_columns.round().max(1.0) as usize;
             let threshold = self.settings.image_threshold;
             let shown = path.display().to_string();
-            match super::guard::guarded(&shown, || BodyChoice::from_image(path, columns, threshold))
-            {
+            let files = &self.files;
+            match super::guard::guarded(&shown, || {
+                BodyChoice::from_image(path, columns, threshold, files)
+            }) {
                 Ok(choice) => self.choose(choice),
                 Err(e) => self.complain(e),
             }
             return;
         }
         let shown = path.display().to_string();
-        match super::guard::guarded(&shown, || BodyChoice::from_file(path)) {
+        let files = &self.files;
+        match super::guard::guarded(&shown, || BodyChoice::from_file(path, files)) {
             Ok(choice) => self.choose(choice),
             Err(e) => self.complain(e),
         }
@@ -472,9 +494,11 @@ impl SoftbodyApp {
         self.outlines = None;
         self.forget_looks();
         self.scene_textures = match &self.choice {
-            BodyChoice::Scene(path) if self.three.is_none() => softbody_scene::Scene::load(path)
-                .map(|s| s.textures)
-                .unwrap_or_default(),
+            BodyChoice::Scene(path) if self.three.is_none() => {
+                softbody_scene::Scene::load_in(path, &self.files)
+                    .map(|s| s.textures)
+                    .unwrap_or_default()
+            }
             _ => Vec::new(),
         };
         if self.scene_textures.iter().any(Option::is_some)

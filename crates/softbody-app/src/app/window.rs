@@ -1,5 +1,6 @@
 //! The window: eframe around [`SoftbodyApp`], a frame's order of work, and starting up.
 
+use softbody_scene::files::MemoryFiles;
 use std::path::PathBuf;
 
 use super::body_choice::BodyChoice;
@@ -30,11 +31,19 @@ impl SoftbodyApp {
     /// # Errors
     /// A message for an unreadable or malformed blueprint or scene (naming the line).
     pub fn from_options(options: &WindowOptions) -> Result<Self, String> {
+        Self::from_options_in(options, MemoryFiles::over_disk())
+    }
+
+    /// The app as the command line asks for it, reading its files from `files`.
+    ///
+    /// # Errors
+    /// A message for an unreadable or malformed blueprint or scene (naming the line).
+    pub fn from_options_in(options: &WindowOptions, files: MemoryFiles) -> Result<Self, String> {
         let mut settings = Settings::default();
         let choice = if let Some(path) = &options.scene {
             BodyChoice::Scene(path.clone())
         } else if let Some(path) = &options.blueprint {
-            BodyChoice::from_file(path)?
+            BodyChoice::from_file(path, &files)?
         } else if options.three_d {
             match options.particles {
                 Some(n) => {
@@ -59,10 +68,10 @@ impl SoftbodyApp {
         } else {
             // No arguments: the last session, when there is one.
             if let Some(path) = super::persist::state_path().filter(|p| p.is_file()) {
-                match SoftbodyApp::restore(&path) {
+                match SoftbodyApp::restore_in(&path, files.clone()) {
                     Ok(app) => return Ok(app),
                     Err(e) => {
-                        let mut app = SoftbodyApp::new(BodyChoice::default(), settings)?;
+                        let mut app = SoftbodyApp::new_in(BodyChoice::default(), settings, files)?;
                         app.complain(format!("could not restore the last session: {e}"));
                         return Ok(app);
                     }
@@ -70,7 +79,7 @@ impl SoftbodyApp {
             }
             BodyChoice::default()
         };
-        let mut app = SoftbodyApp::new(choice, settings)?;
+        let mut app = SoftbodyApp::new_in(choice, settings, files)?;
         if let Some(seconds) = options.measure_frames {
             if options.particles.is_some() && app.three.is_some() {
                 // Pull a corner out with a wide Gaussian drag and release: it settles meanwhile.
