@@ -266,18 +266,6 @@ fn bench_body(n: usize, mode: &str) -> Result<BenchBody, String> {
     Ok(BenchBody::Flat(Box::new(body), displaced))
 }
 
-/// The median, smallest and largest of `v` (not empty).
-pub(crate) fn median_and_spread(mut v: Vec<f64>) -> (f64, f64, f64) {
-    v.sort_by(f64::total_cmp);
-    let mid = v.len() / 2;
-    let median = if v.len() % 2 == 1 {
-        v[mid]
-    } else {
-        0.5 * (v[mid - 1] + v[mid])
-    };
-    (median, v[0], v[v.len() - 1])
-}
-
 /// One timed repetition: reset the body to the displaced lattice, release, step. Returns
 /// particle-steps per second.
 fn repetition<D: Dim>(
@@ -430,7 +418,7 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
         return Err("--repeats: at least 1".into());
     }
     if let Some(out) = &args.out {
-        crate::cli::check_writable(out)?;
+        crate::paths::check_writable(out)?;
     }
     let cores = std::thread::available_parallelism().map_or(1, usize::from);
     let mut threads: Vec<usize> = Vec::new();
@@ -521,7 +509,7 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
         let seed_rate = if seed_rates.is_empty() {
             None
         } else {
-            let (median, min, max) = median_and_spread(seed_rates);
+            let (median, min, max) = crate::measure::median_and_spread(seed_rates);
             seed.push(SeedMeasurement {
                 particles: n,
                 steps,
@@ -532,7 +520,7 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
             Some(median)
         };
         for (t, mode, body, rates) in configs {
-            let (median, min, max) = median_and_spread(rates);
+            let (median, min, max) = crate::measure::median_and_spread(rates);
             let m = Measurement {
                 particles: n,
                 mode,
@@ -667,7 +655,7 @@ fn measure_render(n: usize, repeats: usize) -> Result<RenderMeasurement, String>
         rates.push(frames as f64 / t0.elapsed().as_secs_f64().max(1e-9));
     }
     std::hint::black_box(canvas.pixels());
-    let (median, min, max) = median_and_spread(rates);
+    let (median, min, max) = crate::measure::median_and_spread(rates);
     Ok(RenderMeasurement {
         particles: n,
         width,

@@ -15,7 +15,7 @@ use serde::Serialize;
 use softbody::world::{Bounds, WorldSettings};
 use softbody::{Body, BodyBuilder, Builtin, Dim2, Falloff, Mode, World};
 
-use crate::bench::median_and_spread;
+use crate::measure::median_and_spread;
 
 /// One region width's cost.
 #[derive(Debug, Serialize)]

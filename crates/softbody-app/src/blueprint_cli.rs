@@ -71,7 +71,7 @@ fn emit(bp: &Blueprint, header: &str, out: Option<&Path>) -> Result<(), String> 
     );
     match out {
         Some(path) => {
-            crate::cli::check_writable(path)?;
+            crate::paths::check_writable(path)?;
             write_atomic(path, text.as_bytes())?;
             eprintln!(
                 "{}: {} × {} blueprint, {} particles",
@@ -107,7 +107,7 @@ pub fn run(args: &BlueprintArgs) -> Result<ExitCode, String> {
             out,
         }) => {
             if let Some(out) = out {
-                crate::cli::check_writable(out)?;
+                crate::paths::check_writable(out)?;
             }
             let o = softbody_scene::read_outline_file(outline, &softbody_scene::files::Disk)?;
             let drawn = o
@@ -128,7 +128,7 @@ pub fn run(args: &BlueprintArgs) -> Result<ExitCode, String> {
             out,
         }) => {
             if let Some(out) = out {
-                crate::cli::check_writable(out)?;
+                crate::paths::check_writable(out)?;
             }
             let cov = Coverage::from_name(coverage).ok_or_else(|| {
                 format!(

@@ -11,6 +11,7 @@ use softbody_scene::files::Disk;
 use softbody_scene::{AnyScene, RunOptions, write_atomic};
 
 use crate::bench::{self, BenchArgs};
+pub use crate::paths::check_writable;
 use crate::render::{self, RenderArgs};
 
 /// Real-time elastic bodies made of particles, by meshless shape matching.
@@ -282,26 +283,4 @@ fn simulate(
         }
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// Checks that `path`'s folder exists and `path` is not a folder.
-///
-/// # Errors
-/// A message naming the path.
-pub fn check_writable(path: &std::path::Path) -> Result<(), String> {
-    if path.is_dir() {
-        return Err(format!("{}: is a directory", path.display()));
-    }
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(std::path::Path::new("."));
-    if !dir.is_dir() {
-        return Err(format!(
-            "{}: the folder {} does not exist",
-            path.display(),
-            dir.display()
-        ));
-    }
-    Ok(())
 }

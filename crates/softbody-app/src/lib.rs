@@ -10,4 +10,6 @@ pub mod bench;
 mod bench_world;
 pub mod blueprint_cli;
 pub mod cli;
+mod measure;
+pub mod paths;
 pub mod render;

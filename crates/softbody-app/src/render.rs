@@ -278,7 +278,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
         ));
     }
     match &output {
-        Output::Png(p) | Output::Gif(p) => crate::cli::check_writable(p)?,
+        Output::Png(p) | Output::Gif(p) => crate::paths::check_writable(p)?,
         Output::Frames(dir) => std::fs::create_dir_all(dir)
             .map_err(|e| format!("{}: cannot create the folder: {e}", dir.display()))?,
     }

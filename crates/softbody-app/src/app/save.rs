@@ -153,7 +153,7 @@ impl SoftbodyApp {
             queue.push((name, bytes.to_vec()));
             return Ok(());
         }
-        crate::cli::check_writable(path)?;
+        crate::paths::check_writable(path)?;
         write_atomic(path, bytes)
     }
 

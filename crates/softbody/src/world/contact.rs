@@ -138,3 +138,115 @@ pub(crate) fn collide_surfaces<D: Dim>(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)] // Test code: a failed unwrap is a failed test.
+
+    use glam::Vec2;
+
+    use super::*;
+    use crate::Dim2;
+    use crate::world::Shape;
+
+    fn floor() -> Bounds<Dim2> {
+        Bounds::new(Vec2::new(-100.0, 0.0), Vec2::new(100.0, 100.0)).unwrap()
+    }
+
+    fn response(restitution: f32, friction: f32) -> Response {
+        Response {
+            h: 0.1,
+            restitution,
+            friction,
+            bounce_threshold: 1.0,
+        }
+    }
+
+    fn walls<'a>(bounds: &'a Bounds<Dim2>) -> Surfaces<'a, Dim2> {
+        Surfaces {
+            bounds: Some(bounds),
+            obstacles: &[],
+            frames: &[],
+        }
+    }
+
+    #[test]
+    fn a_particle_in_a_wall_is_pushed_out_to_its_radius() {
+        let bounds = floor();
+        let mut x = [Vec2::new(3.0, -0.5)];
+        let x0 = [Vec2::new(3.0, 0.5)];
+        collide_surfaces::<Dim2>(&mut x, &x0, 1.0, &walls(&bounds), None);
+        assert_eq!(x[0], Vec2::new(3.0, 1.0));
+    }
+
+    #[test]
+    fn restitution_sends_a_fast_particle_back_at_e_times_its_speed() {
+        let bounds = floor();
+        // Came down 4 units in a substep of 0.1 s: 40 units/s, far above the threshold.
+        let x0 = [Vec2::new(0.0, 3.0)];
+        for e in [0.0, 0.5, 1.0] {
+            let mut x = [Vec2::new(0.0, -1.0)];
+            collide_surfaces::<Dim2>(&mut x, &x0, 1.0, &walls(&bounds), Some(&response(e, 0.0)));
+            let out = (x[0].y - x0[0].y) / 0.1;
+            // Pushed out to the radius (the floor is at 0, the particle's centre at 1), then
+            // away at e × 40 relative to where it started the substep.
+            let expected = if e > 0.0 { e * 40.0 } else { (1.0 - 3.0) / 0.1 };
+            assert!((out - expected).abs() < 1e-3, "e {e}: {out} vs {expected}");
+            assert!(x[0].y >= 1.0 - 1e-6, "never left inside");
+        }
+    }
+
+    #[test]
+    fn friction_cuts_sliding_by_at_most_mu_times_the_push() {
+        let bounds = floor();
+        // Sliding 2 units along the floor while pressed 0.5 into it.
+        let x0 = [Vec2::new(0.0, 1.0)];
+        let mut slow = [Vec2::new(2.0, 0.5)];
+        collide_surfaces::<Dim2>(
+            &mut slow,
+            &x0,
+            1.0,
+            &walls(&bounds),
+            Some(&response(0.0, 0.4)),
+        );
+        // Coulomb: the tangential motion shrinks by μ × 0.5 = 0.2.
+        assert!((slow[0].x - 1.8).abs() < 1e-5, "{}", slow[0].x);
+        assert!((slow[0].y - 1.0).abs() < 1e-6);
+        let mut stuck = [Vec2::new(0.1, 0.5)];
+        collide_surfaces::<Dim2>(
+            &mut stuck,
+            &x0,
+            1.0,
+            &walls(&bounds),
+            Some(&response(0.0, 0.4)),
+        );
+        // Static friction: the slide (0.1) is below the cap (0.2) and is cut entirely.
+        assert!(stuck[0].x.abs() < 1e-6, "{}", stuck[0].x);
+    }
+
+    #[test]
+    fn a_moving_obstacle_carries_a_resting_particle_with_it() {
+        let ball = Obstacle::<Dim2>::new(Shape::ball(2.0).unwrap(), Vec2::ZERO).unwrap();
+        let frames = [ObstacleFrames {
+            from: Frame::new(Vec2::new(-1.0, 0.0), 0.0),
+            to: Frame::new(Vec2::ZERO, 0.0),
+            centre: Vec2::ZERO,
+            radius: 2.0,
+        }];
+        let surfaces = Surfaces {
+            bounds: None,
+            obstacles: std::slice::from_ref(&ball),
+            frames: &frames,
+        };
+        // A particle resting against the ball's right side; the ball moved right by 1 into it.
+        let x0 = [Vec2::new(2.0, 0.0)];
+        let mut x = x0;
+        collide_surfaces::<Dim2>(&mut x, &x0, 1.0, &surfaces, Some(&response(0.0, 0.0)));
+        assert!((x[0] - Vec2::new(3.0, 0.0)).length() < 1e-5, "{}", x[0]);
+        // Far away: untouched.
+        let far = [Vec2::new(10.0, 10.0)];
+        let mut y = far;
+        collide_surfaces::<Dim2>(&mut y, &far, 1.0, &surfaces, Some(&response(0.0, 0.0)));
+        assert_eq!(y, far);
+    }
+}

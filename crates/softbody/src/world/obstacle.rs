@@ -503,3 +503,86 @@ impl<D: Dim> Frame<D> {
         (d, self.rotation * n)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)] // Test code: a failed unwrap is a failed test.
+
+    use glam::{Vec2, Vec3};
+
+    use super::*;
+    use crate::{Dim2, Dim3};
+
+    /// The signed distance at `p` is `d` and its normal is a unit vector along `n`.
+    fn check<D: Dim>(shape: &Shape<D>, p: D::Vector, d: f32, n: D::Vector) {
+        let (got, normal) = shape.distance(p);
+        assert!((got - d).abs() < 1e-4, "distance {got}, expected {d}");
+        assert!(
+            (D::length_squared(normal) - 1.0).abs() < 1e-4,
+            "unit normal"
+        );
+        assert!(
+            D::length_squared(normal - n) < 1e-6,
+            "normal along the expected one"
+        );
+    }
+
+    #[test]
+    fn signed_distances_of_every_shape_in_2d() {
+        let ball = Shape::<Dim2>::ball(2.0).unwrap();
+        check(&ball, Vec2::new(5.0, 0.0), 3.0, Vec2::X);
+        check(&ball, Vec2::new(0.0, -1.5), -0.5, -Vec2::Y);
+        let cuboid = Shape::<Dim2>::cuboid(Vec2::new(3.0, 1.0)).unwrap();
+        check(&cuboid, Vec2::new(0.0, 4.0), 3.0, Vec2::Y);
+        check(&cuboid, Vec2::new(-5.0, 0.5), 2.0, -Vec2::X);
+        // Outside a corner: the distance to the corner, along the diagonal.
+        check(&cuboid, Vec2::new(6.0, 5.0), 5.0, Vec2::new(3.0, 4.0) / 5.0);
+        // Inside: the nearest face.
+        check(&cuboid, Vec2::new(2.5, 0.0), -0.5, Vec2::X);
+        let capsule = Shape::<Dim2>::capsule(4.0, 1.0).unwrap();
+        check(&capsule, Vec2::new(0.0, 3.0), 2.0, Vec2::Y);
+        check(&capsule, Vec2::new(7.0, 0.0), 2.0, Vec2::X);
+        check(&capsule, Vec2::new(2.0, -0.25), -0.75, -Vec2::Y);
+        let triangle = Shape::<Dim2>::convex_polygon(vec![
+            Vec2::new(-2.0, -1.0),
+            Vec2::new(2.0, -1.0),
+            Vec2::new(0.0, 3.0),
+        ])
+        .unwrap();
+        check(&triangle, Vec2::new(0.0, -4.0), 3.0, -Vec2::Y);
+        check(&triangle, Vec2::new(0.0, -0.5), -0.5, -Vec2::Y);
+        // Beyond a vertex: the distance to the vertex.
+        check(&triangle, Vec2::new(0.0, 5.0), 2.0, Vec2::Y);
+    }
+
+    #[test]
+    fn signed_distances_in_3d() {
+        let ball = Shape::<Dim3>::ball(1.0).unwrap();
+        check(&ball, Vec3::new(0.0, 0.0, 3.0), 2.0, Vec3::Z);
+        let cuboid = Shape::<Dim3>::cuboid(Vec3::new(1.0, 2.0, 3.0)).unwrap();
+        check(&cuboid, Vec3::new(0.0, 0.0, -5.0), 2.0, -Vec3::Z);
+        check(&cuboid, Vec3::new(0.0, 1.75, 0.0), -0.25, Vec3::Y);
+        let capsule = Shape::<Dim3>::capsule(2.0, 0.5).unwrap();
+        check(&capsule, Vec3::new(1.0, 0.0, 2.5), 2.0, Vec3::Z);
+    }
+
+    #[test]
+    fn a_turned_obstacle_measures_in_its_own_frame() {
+        // A long thin box turned upright: a point above its centre is near its end.
+        let bar = Obstacle::<Dim2>::new(
+            Shape::cuboid(Vec2::new(5.0, 0.5)).unwrap(),
+            Vec2::new(10.0, 0.0),
+        )
+        .unwrap()
+        .with_angle(std::f32::consts::FRAC_PI_2)
+        .unwrap();
+        let (d, n) = bar.distance(Vec2::new(10.0, 7.0));
+        assert!((d - 2.0).abs() < 1e-4, "{d}");
+        assert!((n - Vec2::Y).length() < 1e-4, "{n}");
+        let (d, n) = bar.distance(Vec2::new(12.0, 0.0));
+        assert!((d - 1.5).abs() < 1e-4, "{d}");
+        assert!((n - Vec2::X).length() < 1e-4, "{n}");
+        assert!(bar.contains(Vec2::new(10.2, 4.0)));
+        assert!(!bar.contains(Vec2::new(11.0, 0.0)));
+    }
+}

@@ -3,19 +3,34 @@
 #![allow(dead_code)]
 
 use glam::{DMat2, DVec2, Vec2};
-use softbody::{Body, Dim, Dim2};
+use softbody::{Body, Dim2};
 
 /// Fits the best rigid transform (optimal rotation about the centre of mass) of the body's current
 /// positions to its rest shape and returns (angle, centre, largest residual).
+///
+/// Computed here, independently of the solver: the centre of mass and the 2 × 2 moment matrix
+/// `A = Σ m (x − c) qᵀ` in f64, and the rotation maximising `trace(Rᵀ A)` in closed form,
+/// `θ = atan2(A₁₀ − A₀₁, A₀₀ + A₁₁)`.
 pub fn rigid_residual(body: &Body<Dim2>) -> (f64, DVec2, f64) {
     let rest = body.rest();
-    let c = body.centre_of_mass();
-    let mut apq = DMat2::ZERO;
-    for (i, &x) in body.positions().iter().enumerate() {
-        let m = f64::from(rest.mass(i));
-        apq += Dim2::outer(x.as_dvec2() - c, rest.offsets()[i].as_dvec2()) * m;
+    let mass = |i: usize| f64::from(rest.mass(i));
+    let total: f64 = (0..body.len()).map(mass).sum();
+    let c = body
+        .positions()
+        .iter()
+        .enumerate()
+        .fold(DVec2::ZERO, |s, (i, &x)| s + x.as_dvec2() * mass(i))
+        / total;
+    let (mut a00, mut a01, mut a10, mut a11) = (0.0, 0.0, 0.0, 0.0);
+    for (i, (&x, &q)) in body.positions().iter().zip(rest.offsets()).enumerate() {
+        let (p, q) = (x.as_dvec2() - c, q.as_dvec2());
+        let m = mass(i);
+        a00 += m * p.x * q.x;
+        a01 += m * p.x * q.y;
+        a10 += m * p.y * q.x;
+        a11 += m * p.y * q.y;
     }
-    let angle = Dim2::optimal_rotation(apq, 0.0) as f64;
+    let angle = (a10 - a01).atan2(a00 + a11);
     let r = DMat2::from_angle(angle);
     let worst = body
         .positions()
