@@ -19,7 +19,7 @@ use crate::render::{self, RenderArgs};
 /// With no subcommand, opens the window on a body: drag particles with the mouse, press s to release,
 /// h for every key.
 #[derive(Debug, Parser)]
-#[command(name = "softbody", version, about, long_about = None, after_help = HELP_FOOTER)]
+#[command(name = "softbody", version, about, long_about = None, after_help = crate::keys::help_footer())]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -45,13 +45,6 @@ struct Cli {
     #[arg(long = "3d", conflicts_with_all = ["scene", "blueprint"])]
     three_d: bool,
 }
-
-const HELP_FOOTER: &str = "In the window: drag = deform, q = single particle, s = release, l = live mode, \
-r = reset, space = pause, . = step, ctrl+z = undo, p = parameters, h = help.\n\
-In 3D (--3d, a 3D scene or voxel file): right-drag or alt+drag = orbit, wheel = zoom, f = reset view, \
-shift+drag = push along the view axis.\n\
-Scenes are JSON files (docs/scene-format.md); examples are in scenes/.\n\
-Every parameter, its unit, range and default: `softbody params`.";
 
 #[derive(Debug, Subcommand)]
 enum Command {

@@ -10,6 +10,7 @@ pub mod bench;
 mod bench_world;
 pub mod blueprint_cli;
 pub mod cli;
+pub mod keys;
 mod measure;
 pub mod paths;
 pub mod render;

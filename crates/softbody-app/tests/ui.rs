@@ -8,7 +8,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use glam::{DMat2, Vec2};
 use softbody::{Dim, Dim2};
-use softbody_app::app::{BodyChoice, Phase, Settings, SoftbodyApp};
+use softbody_app::app::{BodyChoice, Phase, Settings, SoftbodyApp, Tool};
 
 mod common;
 use common::harness;
@@ -476,7 +476,7 @@ fn the_obstacle_tool_places_moves_and_deletes_obstacles() {
     let mut h = harness(default_app());
     h.key_press(egui::Key::T);
     h.step();
-    assert!(h.state().obstacle_tool);
+    assert_eq!(h.state().tool, Tool::Obstacle);
     let spot = egui::pos2(80.0, 80.0);
     h.hover_at(spot);
     h.step();
@@ -584,7 +584,7 @@ fn d_then_a_drawn_loop_and_enter_make_a_body_and_v_cycles_the_look() {
     let mut h = harness(default_app());
     h.key_press(egui::Key::D);
     h.step();
-    assert!(h.state().draw_tool);
+    assert_eq!(h.state().tool, Tool::Draw);
     // A freehand loop: a circle of radius 60 points around (256, 120) on screen.
     let centre = egui::pos2(256.0, 120.0);
     let at = |k: usize| {
@@ -614,7 +614,7 @@ fn d_then_a_drawn_loop_and_enter_make_a_body_and_v_cycles_the_look() {
         "{:?}",
         app.status()
     );
-    assert!(!app.draw_tool);
+    assert_eq!(app.tool, Tool::Grab);
     let body = &app.world.bodies()[0];
     let s = app.settings.spacing;
     let expected = std::f32::consts::PI * 3600.0 / (s * s);

@@ -13,7 +13,7 @@ use super::body_choice::{BodyChoice, Solid};
 use super::look::TextureChoice;
 use super::obstacle_tool::ObstacleKind;
 use super::settings::{DeformationKind, FalloffKind, PHYSICS_DT};
-use super::state::SoftbodyApp;
+use super::state::{SoftbodyApp, Tool};
 
 /// A slider over `spec`'s slider range, labelled with its unit, with the table's text as tooltip.
 /// Returns whether the value changed.
@@ -229,7 +229,7 @@ fn authoring_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     ui.heading("Make and save");
     let flat = app.space3().is_none();
     ui.add_enabled_ui(flat, |ui| ui.horizontal(|ui| {
-        let mut on = app.draw_tool;
+        let mut on = app.tool == Tool::Draw;
         if ui
             .checkbox(&mut on, "draw a body (d)")
             .on_hover_text("Drag to draw a loop, or click corners (click the first to close). A loop inside another cuts a hole. Enter makes the body, Backspace takes a corner back, Escape cancels.")
@@ -241,7 +241,7 @@ fn authoring_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         ui.radio_value(&mut app.settings.draw_filled, false, "hollow")
             .on_hover_text("Particles along the outline only, at the spacing.");
     }));
-    if app.draw_tool {
+    if app.tool == Tool::Draw {
         ui.horizontal(|ui| {
             if ui.button("make the body (Enter)").clicked() {
                 app.make_drawn_body();
@@ -380,7 +380,7 @@ fn world_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     }
     let flat = app.space3().is_none();
     ui.add_enabled_ui(flat, |ui| ui.horizontal(|ui| {
-        let mut tool = app.obstacle_tool;
+        let mut tool = app.tool == Tool::Obstacle;
         if ui
             .checkbox(&mut tool, "obstacle tool (t)")
             .on_hover_text("Click to place an obstacle, drag one to move it (it pushes bodies), right-click or Delete to remove it.")
@@ -392,7 +392,7 @@ fn world_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
             app.clear_obstacles();
         }
     }));
-    if app.obstacle_tool {
+    if app.tool == Tool::Obstacle {
         ui.horizontal_wrapped(|ui| {
             for kind in ObstacleKind::ALL {
                 ui.radio_value(&mut app.obstacle_kind, kind, kind.name());

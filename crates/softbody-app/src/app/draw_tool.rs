@@ -10,7 +10,7 @@ use glam::Vec2;
 use softbody::body::Outline;
 
 use super::body_choice::BodyChoice;
-use super::state::SoftbodyApp;
+use super::state::{SoftbodyApp, Tool};
 
 /// An outline being drawn: closed loops, and the open one under the pointer.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -38,9 +38,12 @@ const CLOSE_RADIUS: f32 = 8.0;
 impl SoftbodyApp {
     /// Turns the drawing tool on or off (`d`).
     pub fn toggle_draw_tool(&mut self) {
-        self.draw_tool = !self.draw_tool;
-        if self.draw_tool {
-            self.obstacle_tool = false;
+        self.tool = if self.tool == Tool::Draw {
+            Tool::Grab
+        } else {
+            Tool::Draw
+        };
+        if self.tool == Tool::Draw {
             self.say("drawing (d): drag to draw a loop, or click corners; Enter makes the body, Escape cancels");
         } else {
             self.say("drawing tool off (d)");
@@ -156,7 +159,7 @@ impl SoftbodyApp {
                 if matches!(self.choice, BodyChoice::Drawn { .. }) {
                     self.focus = focus;
                     self.drawing = Drawing::default();
-                    self.draw_tool = false;
+                    self.tool = Tool::Grab;
                     // A drawn body is kept for the next start at once.
                     self.save_state_quietly();
                 }

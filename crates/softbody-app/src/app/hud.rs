@@ -1,66 +1,6 @@
 //! The heads-up display and the key help.
 
-use super::state::{Phase, SoftbodyApp};
-
-/// Every key, for the help overlay.
-pub const KEYS: &[(&str, &str)] = &[
-    (
-        "drag",
-        "grab the particle nearest the pointer and move it; nearby particles follow",
-    ),
-    (
-        "q",
-        "single-particle mode on/off: only the grabbed particle moves (the thesis's q)",
-    ),
-    (
-        "s",
-        "release: fit the pose, fix the goals, settle back (the thesis's s)",
-    ),
-    (
-        "l",
-        "live mode on/off: simulate continuously, a grabbed particle pulls the body",
-    ),
-    ("r", "reset the body to its rest shape"),
-    ("space", "pause / resume"),
-    (".", "one step (while paused)"),
-    ("ctrl+z", "undo the last drag"),
-    (
-        "ctrl+o",
-        "open a blueprint, scene or image (the file picker in the browser)",
-    ),
-    (
-        "ctrl+s",
-        "save the scene (to the panel's file name; a download in the browser)",
-    ),
-    ("p", "show / hide the parameter panel"),
-    (
-        "w",
-        "physical world on/off: gravity and walls at the window's edges (live mode)",
-    ),
-    (
-        "t",
-        "obstacle tool on/off: click to place, drag to move, right-click or Delete to remove",
-    ),
-    (
-        "g / o / c",
-        "overlays: goal positions / rest shape at the fitted pose / centre of mass",
-    ),
-    (
-        "d",
-        "drawing tool on/off: drag or click an outline, Enter makes the body, Escape cancels",
-    ),
-    ("v", "look: points / mesh / textured mesh"),
-    (
-        "3D: right-drag, alt+drag",
-        "orbit the camera; middle-drag pans, the wheel zooms",
-    ),
-    (
-        "3D: shift+drag",
-        "push the grabbed particle along the view axis",
-    ),
-    ("f, Home", "3D: reset the view"),
-    ("h, F1", "this help"),
-];
+use super::state::{Phase, SoftbodyApp, Tool};
 
 /// The HUD line and the status message, over the drawing area.
 pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
@@ -101,10 +41,10 @@ pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
     if app.is_physical() {
         line2.push_str(" · physics");
     }
-    if app.obstacle_tool {
+    if app.tool == Tool::Obstacle {
         line2.push_str(" · obstacle tool (t)");
     }
-    if app.draw_tool {
+    if app.tool == Tool::Draw {
         line2.push_str(if app.settings.draw_filled {
             " · drawing a filled body (d)"
         } else {
@@ -164,7 +104,7 @@ pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
         rect.right_bottom()
             + egui::vec2(-8.0, -8.0 - if app.status.is_some() { 16.0 } else { 0.0 }),
         egui::Align2::RIGHT_BOTTOM,
-        "h: help · p: parameters",
+        crate::keys::hud_hint(),
         font,
         dim,
     );
@@ -180,7 +120,12 @@ pub(super) fn help(app: &mut SoftbodyApp, ctx: &egui::Context) {
         .anchor(egui::Align2::CENTER_CENTER, egui::vec2(0.0, 0.0))
         .show(ctx, |ui| {
             egui::Grid::new("keys").striped(true).show(ui, |ui| {
-                for (key, what) in KEYS {
+                for crate::keys::Binding {
+                    keys: key,
+                    does: what,
+                    ..
+                } in crate::keys::BINDINGS
+                {
                     ui.monospace(*key);
                     ui.label(*what);
                     ui.end_row();

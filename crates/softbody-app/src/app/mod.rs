@@ -41,5 +41,5 @@ pub use obstacle_tool::ObstacleKind;
 pub use persist::state_path;
 pub use settings::{FalloffKind, Settings};
 pub use space3d::Space3;
-pub use state::{Phase, SoftbodyApp};
+pub use state::{Phase, SoftbodyApp, Tool};
 pub use window::{WindowOptions, run_window};

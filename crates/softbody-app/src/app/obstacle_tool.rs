@@ -3,7 +3,7 @@
 use glam::Vec2;
 use softbody::world::{Obstacle, Shape};
 
-use super::state::SoftbodyApp;
+use super::state::{SoftbodyApp, Tool};
 
 /// The shape the tool places.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -83,9 +83,13 @@ pub(super) struct HeldObstacle {
 impl SoftbodyApp {
     /// Turns the obstacle tool on or off (`t`).
     pub fn toggle_obstacle_tool(&mut self) {
-        self.obstacle_tool = !self.obstacle_tool;
+        self.tool = if self.tool == Tool::Obstacle {
+            Tool::Grab
+        } else {
+            Tool::Obstacle
+        };
         self.held_obstacle = None;
-        self.say(if self.obstacle_tool {
+        self.say(if self.tool == Tool::Obstacle {
             "obstacle tool (t): click to place, drag to move, right-click or Delete to remove"
         } else {
             "obstacle tool off (t): drag particles again"

@@ -126,8 +126,8 @@ pub struct SoftbodyApp {
     pub(super) scene_bounds: Option<Bounds<Dim2>>,
     /// The window's edges in world units, the walls when no scene brought its own.
     pub(super) window_bounds: Option<Bounds<Dim2>>,
-    /// The obstacle tool is on (`t`): the pointer places, moves and deletes obstacles.
-    pub obstacle_tool: bool,
+    /// What the pointer does: grab particles, draw an outline, or place obstacles.
+    pub tool: Tool,
     /// What the obstacle tool places.
     pub obstacle_kind: ObstacleKind,
     /// Its size, world units.
@@ -139,8 +139,6 @@ pub struct SoftbodyApp {
     pub(super) textures: Option<Vec<softbody_render::Texture>>,
     /// A scene's textures, by body.
     pub(super) scene_textures: Vec<Option<softbody_scene::TextureSource>>,
-    /// The drawing tool is on (`d`).
-    pub draw_tool: bool,
     pub(super) drawing: super::draw_tool::Drawing,
     /// Where the panel's Save buttons write.
     pub save_field: String,
@@ -161,6 +159,18 @@ pub const CENTRE: Vec2 = Vec2::new(256.0, 256.0);
 
 /// At most this many drags can be undone.
 pub(super) const UNDO_DEPTH: usize = 64;
+
+/// What the pointer does in the drawing area; one at a time.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub enum Tool {
+    /// Grab and drag particles (the thesis's interaction).
+    #[default]
+    Grab,
+    /// Draw an outline that becomes a body (`d`).
+    Draw,
+    /// Place, move and delete obstacles (`t`).
+    Obstacle,
+}
 
 impl SoftbodyApp {
     /// The app on `choice` with `settings`.
@@ -249,14 +259,13 @@ impl SoftbodyApp {
             files,
             scene_bounds: None,
             window_bounds: None,
-            obstacle_tool: false,
+            tool: Tool::Grab,
             obstacle_kind: ObstacleKind::Circle,
             obstacle_size: 30.0,
             held_obstacle: None,
             meshes: None,
             textures: None,
             scene_textures: Vec::new(),
-            draw_tool: false,
             drawing: super::draw_tool::Drawing::default(),
             save_field: "saved.json".into(),
             save_deformed: true,
@@ -510,8 +519,7 @@ impl SoftbodyApp {
         self.held_obstacle = None;
         if self.three.is_some() {
             self.settings.look = softbody_render::Look::Points;
-            self.obstacle_tool = false;
-            self.draw_tool = false;
+            self.tool = Tool::Grab;
         }
         self.scene_bounds = match self.choice {
             BodyChoice::Scene(_) if self.three.is_none() => self.world.settings().bounds,

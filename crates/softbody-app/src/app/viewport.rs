@@ -4,7 +4,7 @@ use glam::Vec2;
 use softbody_render::{Canvas, Style, View, draw_world};
 
 use super::hud;
-use super::state::SoftbodyApp;
+use super::state::{SoftbodyApp, Tool};
 
 /// Converts a position in egui points to physical pixels inside `rect`.
 fn to_pixels(pos: egui::Pos2, rect: egui::Rect, ppp: f32) -> Vec2 {
@@ -41,7 +41,7 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     // and move obstacles, and a right-click deletes one.
     let pointer = response.interact_pointer_pos().or(response.hover_pos());
     let world_at = |p: egui::Pos2| view.to_world(to_pixels(p, rect, ppp));
-    if app.draw_tool {
+    if app.tool == Tool::Draw {
         if response.drag_started_by(egui::PointerButton::Primary)
             && let Some(p) = response.interact_pointer_pos()
         {
@@ -60,7 +60,7 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         if response.drag_stopped() {
             app.draw_end();
         }
-    } else if app.obstacle_tool {
+    } else if app.tool == Tool::Obstacle {
         if response.drag_started_by(egui::PointerButton::Primary)
             && let Some(p) = response.interact_pointer_pos()
         {
@@ -121,7 +121,7 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     app.advance(elapsed);
 
     // Draw on the CPU, upload as one texture.
-    let hovered = if app.obstacle_tool || app.draw_tool {
+    let hovered = if matches!(app.tool, Tool::Obstacle | Tool::Draw) {
         None
     } else if app.grab.is_none() {
         pointer.and_then(|p| app.pick(world_at(p), scale))
@@ -139,10 +139,10 @@ pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     app.draw_bodies(&mut owned, &view, &style, hovered);
     app.canvas = Some(owned);
     present(app, ui, rect);
-    if app.draw_tool {
+    if app.tool == Tool::Draw {
         draw_outline(app, ui, &view, rect, ppp, pointer);
         ui.ctx().set_cursor_icon(egui::CursorIcon::Crosshair);
-    } else if app.obstacle_tool {
+    } else if app.tool == Tool::Obstacle {
         let over = pointer.and_then(|p| app.obstacle_at(world_at(p), 3.0 / scale));
         ui.ctx().set_cursor_icon(match (over, app.held_obstacle) {
             (_, Some(_)) => egui::CursorIcon::Grabbing,

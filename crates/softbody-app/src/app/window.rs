@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use super::body_choice::BodyChoice;
 use super::settings::Settings;
-use super::state::{SoftbodyApp, on_world_ref};
+use super::state::{SoftbodyApp, Tool, on_world_ref};
 use super::{controls, hud, viewport};
 
 /// How the window opens (the command line's options).
@@ -236,18 +236,18 @@ impl SoftbodyApp {
                 }
                 Key::F | Key::Home => self.reset_view(),
                 Key::T => {
-                    if self.draw_tool {
+                    if self.tool == Tool::Draw {
                         self.toggle_draw_tool();
                     }
                     self.toggle_obstacle_tool();
                 }
                 Key::D => self.toggle_draw_tool(),
                 Key::V => self.cycle_look(),
-                Key::Enter if self.draw_tool => self.make_drawn_body(),
-                Key::Backspace if self.draw_tool => self.draw_undo(),
+                Key::Enter if self.tool == Tool::Draw => self.make_drawn_body(),
+                Key::Backspace if self.tool == Tool::Draw => self.draw_undo(),
                 Key::Escape => {
                     self.show_help = false;
-                    if self.draw_tool {
+                    if self.tool == Tool::Draw {
                         self.draw_cancel();
                     }
                 }
