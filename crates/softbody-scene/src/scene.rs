@@ -128,14 +128,10 @@ impl AnyScene {
         files: &dyn FileSource,
     ) -> Result<Self, SceneError> {
         let spec = parse_spec(text, file)?;
-        let dir = folder_of(file);
-        let base = Folder::new(&dir, files);
-        let shown = file.map(|p| p.display().to_string());
         match spec.dimensions {
-            Some(3) => Scene3::from_spec(&spec, base).map(AnyScene::Three),
-            _ => Scene::from_spec(&spec, base).map(AnyScene::Two),
+            Some(3) => build_in(&spec, file, files).map(AnyScene::Three),
+            _ => build_in(&spec, file, files).map(AnyScene::Two),
         }
-        .map_err(|e| e.in_file(shown.as_deref()))
     }
 }
 
@@ -162,11 +158,19 @@ pub fn load(path: &Path, files: &dyn FileSource) -> Result<AnyScene, SceneError>
     AnyScene::from_json(&text, Some(path), files)
 }
 
-/// The folder a scene file's relative names are found in (the current folder without a file).
-fn folder_of(file: Option<&Path>) -> PathBuf {
-    file.and_then(Path::parent)
+/// Builds the scene `spec` read from `file`: its relative names are found in the file's folder
+/// (the current folder without a file) in `files`, and errors name the file.
+fn build_in<D: SceneDim>(
+    spec: &SceneSpec,
+    file: Option<&Path>,
+    files: &dyn FileSource,
+) -> Result<SceneOf<D>, SceneError> {
+    let dir = file
+        .and_then(Path::parent)
         .map(Path::to_path_buf)
-        .unwrap_or_default()
+        .unwrap_or_default();
+    let shown = file.map(|p| p.display().to_string());
+    SceneOf::from_spec(spec, Folder::new(&dir, files)).map_err(|e| e.in_file(shown.as_deref()))
 }
 
 /// Parses scene JSON, refused past [`MAX_SCENE_BYTES`]; errors name `file`.
@@ -232,10 +236,7 @@ impl<D: SceneDim> SceneOf<D> {
         file: Option<&Path>,
         files: &dyn FileSource,
     ) -> Result<Self, SceneError> {
-        let spec = parse_spec(text, file)?;
-        let dir = folder_of(file);
-        let shown = file.map(|p| p.display().to_string());
-        Self::from_spec(&spec, Folder::new(&dir, files)).map_err(|e| e.in_file(shown.as_deref()))
+        build_in(&parse_spec(text, file)?, file, files)
     }
 
     /// Builds a scene from its parsed form. Relative file names are found in `base`.

@@ -218,38 +218,6 @@ where
         .fold(0, |x, y| x | y)
 }
 
-/// Runs `f(start, …)` on matching chunks of one mutable and two shared slices (of one length) and
-/// stores its results, in chunk order, in `out` (reusing its allocation).
-pub(crate) fn zip3s_map<A, B, C, T, F>(a: &mut [A], b: &[B], c: &[C], out: &mut Vec<T>, f: F)
-where
-    A: Send,
-    B: Sync,
-    C: Sync,
-    T: Send,
-    F: Fn(usize, &mut [A], &[B], &[C]) -> T + Sync + Send,
-{
-    debug_assert!(a.len() == b.len() && b.len() == c.len());
-    out.clear();
-    #[cfg(feature = "parallel")]
-    if a.len() >= PARALLEL_MIN {
-        use rayon::prelude::*;
-        a.par_chunks_mut(CHUNK)
-            .zip(b.par_chunks(CHUNK))
-            .zip(c.par_chunks(CHUNK))
-            .enumerate()
-            .map(|(k, ((a, b), c))| f(k * CHUNK, a, b, c))
-            .collect_into_vec(out);
-        return;
-    }
-    out.extend(
-        a.chunks_mut(CHUNK)
-            .zip(b.chunks(CHUNK))
-            .zip(c.chunks(CHUNK))
-            .enumerate()
-            .map(|(k, ((a, b), c))| f(k * CHUNK, a, b, c)),
-    );
-}
-
 /// Runs `f(start, end, slot)` on every chunk `start..end` of `0..n`, with `out[k]` as chunk `k`'s
 /// slot: `out` keeps one slot per chunk, and the slots keep their allocations from call to call.
 pub(crate) fn fill_chunks<T, F>(n: usize, out: &mut Vec<T>, f: F)

@@ -43,7 +43,7 @@
 use crate::body::Body;
 use crate::dim::Dim;
 use crate::dynamics::Mode;
-use crate::parallel::{PARALLEL_MIN, chunks_or, zip2_or, zip3s_map};
+use crate::parallel::{CHUNK, PARALLEL_MIN, chunks_or, zip2_or, zip3_map};
 use crate::shape::write_goals;
 use crate::stats::{Stage, StageTimer, now};
 
@@ -333,14 +333,15 @@ fn finish<D: Dim>(b: &mut Body<D>, step: &Substep<D>, surfaces: &Surfaces<'_, D>
     // f32 step of the positions still decays.
     let inv_h = 1.0 / h;
     let rest = &b.rest;
-    zip3s_map(
+    zip3_map(
         &mut p.velocities,
-        &p.positions,
+        &mut p.positions,
         &p.previous,
         &mut b.scratch.chunk_momenta,
-        |start, vs, xs, x0s| {
+        |k, vs, xs, x0s| {
+            let start = k * CHUNK;
             let mut momentum = D::DVector::default();
-            for (i, ((v, &x), &x0)) in vs.iter_mut().zip(xs).zip(x0s).enumerate() {
+            for (i, ((v, &mut x), &x0)) in vs.iter_mut().zip(xs).zip(x0s).enumerate() {
                 let predicted = x0 + *v * h;
                 *v += (x - predicted) * inv_h;
                 momentum += D::widen(*v) * f64::from(rest.mass(start + i));
