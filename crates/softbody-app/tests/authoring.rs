@@ -207,7 +207,7 @@ fn a_textured_render_matches_the_reference_image() {
 }
 
 fn app() -> SoftbodyApp {
-    SoftbodyApp::new(BodyChoice::default(), Settings::default()).unwrap()
+    common::default_app()
 }
 
 #[test]

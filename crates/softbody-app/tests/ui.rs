@@ -6,16 +6,11 @@ use std::sync::Arc;
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use glam::{DMat2, Vec2};
-use softbody::{Dim, Dim2};
+use glam::Vec2;
 use softbody_app::app::{BodyChoice, Phase, Settings, SoftbodyApp, Tool};
 
 mod common;
-use common::harness;
-
-fn default_app() -> SoftbodyApp {
-    SoftbodyApp::new(BodyChoice::default(), Settings::default()).unwrap()
-}
+use common::{default_app, harness};
 
 /// Where particle `i` of body 0 is on screen.
 fn screen_of(h: &Harness<'_, SoftbodyApp>, i: usize) -> egui::Pos2 {
@@ -50,21 +45,8 @@ fn positions(h: &Harness<'_, SoftbodyApp>) -> Vec<Vec2> {
     h.state().world.bodies()[0].positions().to_vec()
 }
 
-/// Largest distance of the body from the best rigid transform of its rest shape.
 fn rigid_residual(app: &SoftbodyApp) -> f64 {
-    let body = &app.world.bodies()[0];
-    let rest = body.rest();
-    let c = body.centre_of_mass();
-    let mut apq = DMat2::ZERO;
-    for (&x, &q) in body.positions().iter().zip(rest.offsets()) {
-        apq += Dim2::outer(x.as_dvec2() - c, q.as_dvec2());
-    }
-    let r = DMat2::from_angle(f64::from(Dim2::optimal_rotation(apq, 0.0)));
-    body.positions()
-        .iter()
-        .zip(rest.offsets())
-        .map(|(&x, &q)| (x.as_dvec2() - (r * q.as_dvec2() + c)).length())
-        .fold(0.0, f64::max)
+    common::rigid_residual2(&app.world.bodies()[0])
 }
 
 #[test]

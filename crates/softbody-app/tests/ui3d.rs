@@ -1,13 +1,12 @@
 //! UI tests of the 3D view: the real app driven with simulated input through egui_kittest.
 #![allow(clippy::unwrap_used)] // Test code: a failed unwrap is a failed test.
 
-use softbody_scene::files::{Disk, Folder};
 use std::path::PathBuf;
 
 use egui_kittest::Harness;
-use glam::{DMat3, Vec3};
-use softbody::{Dim, Dim3};
+use glam::Vec3;
 use softbody_app::app::{BodyChoice, Phase, Settings, SoftbodyApp, Solid};
+use softbody_scene::files::{Disk, Folder};
 
 mod common;
 use common::{harness, temp_dir};
@@ -82,21 +81,8 @@ fn drag_with(
     h.step();
 }
 
-/// Largest distance of the body from the best rigid transform of its rest shape.
 fn rigid_residual(app: &SoftbodyApp) -> f64 {
-    let body = &app.space3().unwrap().world.bodies()[0];
-    let rest = body.rest();
-    let c = body.centre_of_mass();
-    let mut apq = DMat3::ZERO;
-    for (&x, &q) in body.positions().iter().zip(rest.offsets()) {
-        apq += Dim3::outer(x.as_dvec3() - c, q.as_dvec3());
-    }
-    let r = Dim3::rotation_matrix(Dim3::optimal_rotation(apq, Default::default()));
-    body.positions()
-        .iter()
-        .zip(rest.offsets())
-        .map(|(&x, &q)| (x.as_dvec3() - (r * q.as_dvec3() + c)).length())
-        .fold(0.0, f64::max)
+    common::rigid_residual3(&app.space3().unwrap().world.bodies()[0])
 }
 
 #[test]
