@@ -24,7 +24,7 @@
 use crate::body::Body;
 use crate::dim::Dim;
 use crate::dynamics::Mode;
-use crate::parallel::{PARALLEL_MIN, fill_chunks, zip2_or};
+use crate::parallel::fill_chunks;
 
 /// Extra reach of the pair search beyond touching, as a fraction of the largest radius: pairs that
 /// come into contact during the projection passes are still found.
@@ -52,56 +52,14 @@ pub(crate) struct ParticleContacts<D: Dim> {
     sorted: Vec<u32>,
     /// Each gathered body's box, grown by the contact reach.
     boxes: Vec<Aabb>,
-    /// Each member body's overlaps with the others' boxes and its particles that take part.
-    chosen: Vec<Chosen>,
+    overlaps: Vec<Aabb>,
     chunk_pairs: Vec<Vec<(u32, u32)>>,
     pairs: Vec<(u32, u32)>,
-    /// The parallel projection's slabs (empty below [`PARALLEL_MIN`] particles).
-    slabs: Vec<Slab<D>>,
-    /// Pairs projected after the slabs.
-    tail: Vec<(u32, u32)>,
-    /// `(slab, local index)` of each particle while the slabs are filled.
-    stamp: Vec<(u32, u32)>,
-    /// The gathered particles as the pair search reads them, in the order of `sorted`.
-    by_cell: Vec<Candidate<D>>,
     /// Indices of the bodies that take part (those in the continuous mode), in body order.
     members: Vec<u32>,
 }
 
 type Aabb = ([f32; 3], [f32; 3]);
-
-/// One member body's part in the gathering: the overlaps of its box with the others', and which
-/// of its particles lie in one.
-#[derive(Clone, Debug, Default)]
-struct Chosen {
-    overlaps: Vec<Aabb>,
-    particles: Vec<u32>,
-}
-
-/// Runs `f(index, item)` on every item, on the thread pool when `parallel`.
-fn each_mut<T: Send>(items: &mut [T], parallel: bool, f: impl Fn(usize, &mut T) + Sync + Send) {
-    #[cfg(feature = "parallel")]
-    if parallel {
-        use rayon::prelude::*;
-        items.par_iter_mut().enumerate().for_each(|(i, t)| f(i, t));
-        return;
-    }
-    let _ = parallel;
-    items.iter_mut().enumerate().for_each(|(i, t)| f(i, t));
-}
-
-/// A gathered particle as the pair search reads it.
-#[derive(Copy, Clone, Debug)]
-struct Candidate<D: Dim> {
-    cell: [i32; 3],
-    pos: D::Vector,
-    rest: D::Vector,
-    radius: f32,
-    /// The body's index, twice, plus one with self-collision.
-    body: u32,
-    /// The index among the gathered particles.
-    index: u32,
-}
 
 impl<D: Dim> ParticleContacts<D> {
     /// Number of contact pairs found in the last substep.
@@ -126,27 +84,9 @@ impl<D: Dim> ParticleContacts<D> {
                 + self.fill.capacity()
                 + self.sorted.capacity())
                 * 4
-            + self.boxes.capacity() * std::mem::size_of::<Aabb>()
-            + self
-                .chosen
-                .iter()
-                .map(|c| {
-                    c.overlaps.capacity() * std::mem::size_of::<Aabb>() + c.particles.capacity() * 4
-                })
-                .sum::<usize>()
+            + (self.boxes.capacity() + self.overlaps.capacity()) * std::mem::size_of::<Aabb>()
             + self.pairs.capacity() * 8
             + self.members.capacity() * 4
-            + self.by_cell.capacity() * std::mem::size_of::<Candidate<D>>()
-            + (self.tail.capacity() + self.stamp.capacity()) * 8
-            + self
-                .slabs
-                .iter()
-                .map(|s| {
-                    s.pairs.capacity() * 8
-                        + s.touched.capacity() * 4
-                        + s.pos.capacity() * std::mem::size_of::<D::Vector>()
-                })
-                .sum::<usize>()
             + self
                 .chunk_pairs
                 .iter()
@@ -206,7 +146,7 @@ impl<D: Dim> ParticleContacts<D> {
     }
 
     fn gather_from(&mut self, all: &[Body<D>], members: &[u32]) -> bool {
-        let body = |m: usize| &all[members[m] as usize];
+        let bodies = || members.iter().map(|&k| &all[k as usize]);
         self.pairs.clear();
         self.pos.clear();
         self.prev.clear();
@@ -218,21 +158,14 @@ impl<D: Dim> ParticleContacts<D> {
         // A particle can touch another body when it is within the largest contact distance of
         // that body's box: grow every box by it, and a particle inside its own box lies in an
         // overlap exactly when it is that close to the other box.
-        let r_max = (0..members.len())
-            .map(|m| body(m).collision_radius())
-            .fold(0.0f32, f32::max);
+        let r_max = bodies().map(Body::collision_radius).fold(0.0f32, f32::max);
         let reach = r_max * (2.0 + SEARCH_MARGIN);
-        let parallel = members
-            .iter()
-            .map(|&k| all[k as usize].len())
-            .sum::<usize>()
-            >= PARALLEL_MIN;
-        self.boxes.clear();
-        self.boxes.resize(members.len(), ([0.0; 3], [0.0; 3]));
-        each_mut(&mut self.boxes, parallel, |m, bx| {
+        let mut boxes = std::mem::take(&mut self.boxes);
+        boxes.clear();
+        boxes.extend(bodies().map(|b| {
             let mut lo = [f32::INFINITY; 3];
             let mut hi = [f32::NEG_INFINITY; 3];
-            for &p in body(m).positions() {
+            for &p in b.positions() {
                 for k in 0..D::N {
                     let c = D::component(p, k);
                     lo[k] = lo[k].min(c);
@@ -243,17 +176,14 @@ impl<D: Dim> ParticleContacts<D> {
                 lo[k] -= reach;
                 hi[k] += reach;
             }
-            *bx = (lo, hi);
-        });
-        // Which particles of each body take part: in parallel over the bodies, each into its own
-        // kept list, then copied out in body order.
-        self.chosen.truncate(members.len());
-        self.chosen.resize_with(members.len(), Chosen::default);
-        let boxes = &self.boxes;
-        each_mut(&mut self.chosen, parallel, |bi, chosen| {
-            let b = body(bi);
-            chosen.particles.clear();
-            chosen.overlaps.clear();
+            (lo, hi)
+        }));
+        let mut overlaps = std::mem::take(&mut self.overlaps);
+        for (bi, b) in bodies().enumerate() {
+            let self_collision = b.self_collision();
+            let (radius, masses) = (b.collision_radius(), b.rest.masses());
+            let (offsets, previous) = (b.rest.offsets(), &b.particles.previous);
+            overlaps.clear();
             for (ci, c) in boxes.iter().enumerate() {
                 if ci == bi {
                     continue;
@@ -268,14 +198,12 @@ impl<D: Dim> ParticleContacts<D> {
                     empty |= lo[k] > hi[k];
                 }
                 if !empty {
-                    chosen.overlaps.push((lo, hi));
+                    overlaps.push((lo, hi));
                 }
             }
-            let self_collision = b.self_collision();
-            if chosen.overlaps.is_empty() && !self_collision {
-                return;
+            if overlaps.is_empty() && !self_collision {
+                continue;
             }
-            let overlaps = &chosen.overlaps;
             for (i, &p) in b.positions().iter().enumerate() {
                 let take = self_collision
                     || overlaps.iter().any(|(lo, hi)| {
@@ -285,27 +213,18 @@ impl<D: Dim> ParticleContacts<D> {
                         })
                     });
                 if take {
-                    chosen.particles.push(i as u32);
+                    self.pos.push(p);
+                    self.prev.push(previous[i]);
+                    self.rest.push(offsets[i]);
+                    self.weight.push(1.0 / masses.map_or(1.0, |m| m[i]));
+                    self.radius.push(radius);
+                    self.body.push(bi as u32 * 2 + u32::from(self_collision));
+                    self.origin.push((bi as u32, i as u32));
                 }
             }
-        });
-        for (bi, chosen) in self.chosen.iter().enumerate() {
-            let b = body(bi);
-            let self_collision = b.self_collision();
-            let (radius, masses) = (b.collision_radius(), b.rest.masses());
-            let (positions, offsets, previous) =
-                (b.positions(), b.rest.offsets(), &b.particles.previous);
-            for &i in &chosen.particles {
-                let i = i as usize;
-                self.pos.push(positions[i]);
-                self.prev.push(previous[i]);
-                self.rest.push(offsets[i]);
-                self.weight.push(1.0 / masses.map_or(1.0, |m| m[i]));
-                self.radius.push(radius);
-                self.body.push(bi as u32 * 2 + u32::from(self_collision));
-                self.origin.push((bi as u32, i as u32));
-            }
         }
+        self.boxes = boxes;
+        self.overlaps = overlaps;
         self.pos.len() >= 2
     }
 
@@ -318,23 +237,15 @@ impl<D: Dim> ParticleContacts<D> {
         let table = (2 * n).next_power_of_two();
         let mask = (table - 1) as u32;
         self.cells.clear();
-        self.cells.resize(n, [0; 3]);
-        zip2_or(&mut self.cells, &self.pos, |_, cells, pos| {
-            for (c, &p) in cells.iter_mut().zip(pos) {
-                for (k, ck) in c.iter_mut().enumerate().take(D::N) {
-                    *ck = (D::component(p, k) * inv).floor() as i32;
-                }
-            }
-            0
-        });
         self.keys.clear();
-        self.keys.resize(n, 0);
-        zip2_or(&mut self.keys, &self.cells, |_, keys, cells| {
-            for (key, &c) in keys.iter_mut().zip(cells) {
-                *key = hash(c) & mask;
+        for &p in &self.pos {
+            let mut c = [0i32; 3];
+            for (k, ck) in c.iter_mut().enumerate().take(D::N) {
+                *ck = (D::component(p, k) * inv).floor() as i32;
             }
-            0
-        });
+            self.cells.push(c);
+            self.keys.push(hash(c) & mask);
+        }
         self.starts.clear();
         self.starts.resize(table + 1, 0);
         for &k in &self.keys {
@@ -351,36 +262,6 @@ impl<D: Dim> ParticleContacts<D> {
             self.sorted[self.fill[k as usize] as usize] = i as u32;
             self.fill[k as usize] += 1;
         }
-        // What the search reads of a candidate, in cell order: a cell's candidates lie together.
-        let mut by_cell = std::mem::take(&mut self.by_cell);
-        by_cell.clear();
-        by_cell.resize(
-            n,
-            Candidate {
-                cell: [0; 3],
-                pos: D::zero(),
-                rest: D::zero(),
-                radius: 0.0,
-                body: 0,
-                index: 0,
-            },
-        );
-        let this = &*self;
-        zip2_or(&mut by_cell, &self.sorted, |_, out, sorted| {
-            for (cand, &j) in out.iter_mut().zip(sorted) {
-                let ju = j as usize;
-                *cand = Candidate {
-                    cell: this.cells[ju],
-                    pos: this.pos[ju],
-                    rest: this.rest[ju],
-                    radius: this.radius[ju],
-                    body: this.body[ju],
-                    index: j,
-                };
-            }
-            0
-        });
-        self.by_cell = by_cell;
 
         let mut chunk_pairs = std::mem::take(&mut self.chunk_pairs);
         let this = &*self;
@@ -408,30 +289,31 @@ impl<D: Dim> ParticleContacts<D> {
                     let key = hash(c) & mask;
                     let (a, b) = (this.starts[key as usize], this.starts[key as usize + 1]);
                     let own = o == &[0, 0, 0];
-                    for cand in &this.by_cell[a as usize..b as usize] {
+                    for &j in &this.sorted[a as usize..b as usize] {
                         visits += 1;
                         if visits > MAX_CANDIDATES {
                             break 'cells;
                         }
-                        let j = cand.index;
+                        let ju = j as usize;
                         // In its own cell a pair is taken once, from its lower index; a pair across
                         // two cells once, from the first of them.
-                        if (own && j as usize <= i) || cand.cell != c {
+                        if (own && ju <= i) || this.cells[ju] != c {
                             continue;
                         }
-                        let reach = ri + cand.radius;
-                        if bi == cand.body {
+                        let bj = this.body[ju];
+                        let reach = ri + this.radius[ju];
+                        if bi == bj {
                             // The same body: only with self-collision, and never lattice neighbours.
                             if bi & 1 == 0 {
                                 continue;
                             }
                             let lim = reach * SELF_EXCLUSION;
-                            if D::length_squared(this.rest[i] - cand.rest) < lim * lim {
+                            if D::length_squared(this.rest[i] - this.rest[ju]) < lim * lim {
                                 continue;
                             }
                         }
                         let lim = reach + r_max * SEARCH_MARGIN;
-                        if D::length_squared(pi - cand.pos) < lim * lim {
+                        if D::length_squared(pi - this.pos[ju]) < lim * lim {
                             out.push((i as u32, j));
                         }
                     }
@@ -443,184 +325,34 @@ impl<D: Dim> ParticleContacts<D> {
             self.pairs.extend_from_slice(c);
         }
         self.chunk_pairs = chunk_pairs;
-        self.split_into_slabs();
     }
 
-    /// Splits the pairs into slabs for a parallel projection when there are enough particles
-    /// ([`PARALLEL_MIN`]; the split depends on the particles alone, never on the thread count).
-    ///
-    /// Space is cut across its longest axis into [`SLABS`] slabs of `w ≥ 2` cells, and a pair
-    /// goes to the slab of its first particle's cell. A pair's two cells are neighbours, so a
-    /// slab's pairs touch only particles of its own cells and of the one cell on either side; with
-    /// `w ≥ 2`, slabs two apart never share a particle. Even slabs are therefore projected side by
-    /// side, each on its own copy of the particles it touches and in list order, then odd slabs;
-    /// a pair whose cells are not neighbours along the axis (coordinates wrapped far out) is
-    /// projected after them, alone.
-    fn split_into_slabs(&mut self) {
-        self.tail.clear();
-        let n = self.pos.len();
-        if n < PARALLEL_MIN {
-            self.slabs.clear();
-            return;
-        }
-        let mut lo = [i64::MAX; 3];
-        let mut hi = [i64::MIN; 3];
-        for c in &self.cells {
-            for k in 0..D::N {
-                lo[k] = lo[k].min(i64::from(c[k]));
-                hi[k] = hi[k].max(i64::from(c[k]));
-            }
-        }
-        let axis = (0..D::N)
-            .max_by_key(|&k| (hi[k] - lo[k], -(k as i64)))
-            .unwrap_or(0);
-        let width = ((hi[axis] - lo[axis] + 1).div_euclid(SLABS as i64) + 1).max(2);
-        let slab_of = |c: &[i32; 3]| ((i64::from(c[axis]) - lo[axis]) / width) as usize;
-        self.slabs.truncate(SLABS);
-        self.slabs.resize_with(SLABS, Slab::default);
-        for slab in &mut self.slabs {
-            slab.pairs.clear();
-            slab.touched.clear();
-        }
-        // Each particle's local index in the slab being filled (stamped by slab).
-        self.stamp.clear();
-        self.stamp.resize(n, (u32::MAX, 0));
+    /// One projection pass over the pairs, in list order.
+    fn project(&mut self, friction: f32) {
         for &(a, b) in &self.pairs {
-            let (ca, cb) = (&self.cells[a as usize], &self.cells[b as usize]);
-            if (i64::from(ca[axis]) - i64::from(cb[axis])).abs() > 1 {
-                self.tail.push((a, b));
+            let (a, b) = (a as usize, b as usize);
+            let d = self.pos[a] - self.pos[b];
+            let reach = self.radius[a] + self.radius[b];
+            let l2 = D::length_squared(d);
+            if l2 >= reach * reach || l2 <= 0.0 {
                 continue;
             }
-            let k = slab_of(ca);
-            let slab = &mut self.slabs[k];
-            let mut local = |g: u32| {
-                let (owner, l) = self.stamp[g as usize];
-                if owner == k as u32 {
-                    l
-                } else {
-                    let l = slab.touched.len() as u32;
-                    slab.touched.push(g);
-                    self.stamp[g as usize] = (k as u32, l);
-                    l
-                }
-            };
-            let pair = (local(a), local(b));
-            slab.pairs.push(pair);
-        }
-    }
-
-    /// One projection pass over the pairs: in list order, or slab by slab (see
-    /// [`ParticleContacts::split_into_slabs`]).
-    fn project(&mut self, friction: f32) {
-        if self.slabs.is_empty() {
-            let pos = &mut self.pos;
-            let at = |i: usize| (self.prev[i], self.weight[i], self.radius[i]);
-            project_pairs::<D>(pos, &self.pairs, |i| i, at, friction);
-            return;
-        }
-        let Self {
-            pos,
-            prev,
-            weight,
-            radius,
-            slabs,
-            tail,
-            ..
-        } = self;
-        let at = |g: usize| (prev[g], weight[g], radius[g]);
-        for phase in 0..2 {
-            let global: &[D::Vector] = pos;
-            let run = |slab: &mut Slab<D>| {
-                slab.pos.clear();
-                slab.pos
-                    .extend(slab.touched.iter().map(|&g| global[g as usize]));
-                let touched = &slab.touched;
-                project_pairs::<D>(
-                    &mut slab.pos,
-                    &slab.pairs,
-                    |l| touched[l] as usize,
-                    at,
-                    friction,
-                );
-            };
-            #[cfg(feature = "parallel")]
-            {
-                use rayon::prelude::*;
-                slabs.par_iter_mut().skip(phase).step_by(2).for_each(run);
-            }
-            #[cfg(not(feature = "parallel"))]
-            slabs.iter_mut().skip(phase).step_by(2).for_each(run);
-            for slab in slabs.iter().skip(phase).step_by(2) {
-                for (&g, &p) in slab.touched.iter().zip(&slab.pos) {
-                    pos[g as usize] = p;
-                }
+            let l = l2.sqrt();
+            let n = d * (1.0 / l);
+            let pen = reach - l;
+            let (wa, wb) = (self.weight[a], self.weight[b]);
+            let (sa, sb) = (wa / (wa + wb), wb / (wa + wb));
+            self.pos[a] += n * (pen * sa);
+            self.pos[b] -= n * (pen * sb);
+            let rel = (self.pos[a] - self.prev[a]) - (self.pos[b] - self.prev[b]);
+            let tangent = rel - n * D::dot(rel, n);
+            let slide = D::length_squared(tangent).sqrt();
+            if slide > 0.0 {
+                let cut = tangent * (friction * pen / slide).min(1.0);
+                self.pos[a] -= cut * sa;
+                self.pos[b] += cut * sb;
             }
         }
-        project_pairs::<D>(pos, tail, |i| i, at, friction);
-    }
-}
-
-/// Slabs of the parallel projection.
-const SLABS: usize = 64;
-
-/// One slab of the parallel projection: its pairs in local indices, the gathered particles they
-/// touch, and a copy of those particles' positions.
-#[derive(Clone, Debug)]
-struct Slab<D: Dim> {
-    pairs: Vec<(u32, u32)>,
-    touched: Vec<u32>,
-    pos: Vec<D::Vector>,
-}
-
-impl<D: Dim> Default for Slab<D> {
-    fn default() -> Self {
-        Self {
-            pairs: Vec::new(),
-            touched: Vec::new(),
-            pos: Vec::new(),
-        }
-    }
-}
-
-/// Projects `pairs` of indices into `pos`, in order: the two particles are pushed apart along
-/// their axis in inverse proportion to their masses, and their relative sliding is cut by Coulomb
-/// friction. `global` maps an index to the gathered particle's, whose start-of-substep position,
-/// inverse mass and radius `at` gives.
-#[inline]
-fn project_pairs<D: Dim>(
-    pos: &mut [D::Vector],
-    pairs: &[(u32, u32)],
-    global: impl Fn(usize) -> usize,
-    at: impl Fn(usize) -> (D::Vector, f32, f32),
-    friction: f32,
-) {
-    for &(a, b) in pairs {
-        let (a, b) = (a as usize, b as usize);
-        let (prev_a, wa, ra) = at(global(a));
-        let (prev_b, wb, rb) = at(global(b));
-        let (mut pa, mut pb) = (pos[a], pos[b]);
-        let d = pa - pb;
-        let reach = ra + rb;
-        let l2 = D::length_squared(d);
-        if l2 >= reach * reach || l2 <= 0.0 {
-            continue;
-        }
-        let l = l2.sqrt();
-        let n = d * (1.0 / l);
-        let pen = reach - l;
-        let (sa, sb) = (wa / (wa + wb), wb / (wa + wb));
-        pa += n * (pen * sa);
-        pb -= n * (pen * sb);
-        let rel = (pa - prev_a) - (pb - prev_b);
-        let tangent = rel - n * D::dot(rel, n);
-        let slide = D::length_squared(tangent).sqrt();
-        if slide > 0.0 {
-            let cut = tangent * (friction * pen / slide).min(1.0);
-            pa -= cut * sa;
-            pb += cut * sb;
-        }
-        pos[a] = pa;
-        pos[b] = pb;
     }
 }
 
@@ -702,7 +434,7 @@ mod tests {
     }
 
     #[test]
-    fn slab_projection_separates_and_keeps_momentum() {
+    fn projection_separates_and_keeps_momentum() {
         let mut bodies = overlapping(320, 60);
         let before: Vec<_> = bodies.iter().map(Body::centre_of_mass).collect();
         let mut c = ParticleContacts::<Dim2> {
@@ -711,10 +443,7 @@ mod tests {
         };
         assert!(c.gather(&bodies));
         c.find_pairs();
-        assert!(c.pos.len() >= PARALLEL_MIN, "{} gathered", c.pos.len());
-        assert_eq!(c.slabs.len(), SLABS, "the slab path runs");
-        let spread = c.slabs.iter().filter(|s| !s.pairs.is_empty()).count();
-        assert!(spread > SLABS / 2, "pairs spread over {spread} slabs");
+        assert!(c.pos.len() >= 20_000, "{} gathered", c.pos.len());
         let start = worst(&c);
         for _ in 0..4 {
             c.project(0.3);
@@ -735,21 +464,5 @@ mod tests {
             total.length() < 1e-4 * moved[0].length().max(1.0),
             "{total:?}"
         );
-    }
-
-    #[test]
-    fn small_sets_keep_the_list_order() {
-        // Below PARALLEL_MIN the pairs are projected in list order: no slabs.
-        let bodies = overlapping(20, 10);
-        let mut c = ParticleContacts::<Dim2> {
-            members: vec![0, 1],
-            ..Default::default()
-        };
-        assert!(c.gather(&bodies));
-        c.find_pairs();
-        assert!(c.slabs.is_empty());
-        let start = worst(&c);
-        c.project(0.3);
-        assert!(start > 0.5 && worst(&c) < start, "{start} → {}", worst(&c));
     }
 }
