@@ -687,3 +687,11 @@ fn ctrl_o_asks_for_a_file_and_ctrl_s_saves_the_scene() {
     h.state_mut().open_bytes("tee.txt", b"###\n.#.\n.#.\n");
     assert_eq!(h.state().world.bodies()[0].len(), 5);
 }
+
+#[test]
+fn a_textured_scene_opens_wearing_its_textures_from_one_reading() {
+    let path = common::repo().join("scenes/textured-human.json");
+    let app = SoftbodyApp::new(BodyChoice::Scene(path), Settings::default()).unwrap();
+    assert_ne!(Settings::default().look, softbody_render::Look::Texture);
+    assert_eq!(app.settings.look, softbody_render::Look::Texture);
+}

@@ -6,7 +6,7 @@ use glam::Vec2;
 use softbody::body::VoxelBlueprint;
 use softbody::{Blueprint, BodyBuilder, Builtin, Dim2, World};
 use softbody_scene::files::{FileSource, MemoryFiles};
-use softbody_scene::{AnyBlueprint, BlueprintSpec, Scene, read_any_blueprint_file};
+use softbody_scene::{AnyBlueprint, BlueprintSpec, Scene, TextureSource, read_any_blueprint_file};
 
 use super::settings::Settings;
 
@@ -289,8 +289,8 @@ impl BodyChoice {
     }
 
     /// Builds the world this choice shows, with the bodies' rest centre of mass at `centre`
-    /// (scenes keep their own coordinates). Returns the world and the settings to show (a scene's
-    /// bodies bring their own parameters).
+    /// (scenes keep their own coordinates). Returns the world, the settings to show (a scene's
+    /// bodies bring their own parameters) and a scene's textures, from one reading of its file.
     ///
     /// # Errors
     /// A message for a blueprint or scene that cannot be used.
@@ -299,7 +299,7 @@ impl BodyChoice {
         settings: &Settings,
         centre: Vec2,
         files: &dyn FileSource,
-    ) -> Result<(World<Dim2>, Settings), String> {
+    ) -> Result<Built, String> {
         let mut centre = centre;
         let blueprint = match self {
             BodyChoice::Builtin(builtin) => builtin.blueprint(),
@@ -320,11 +320,13 @@ impl BodyChoice {
                 ));
             }
             BodyChoice::Scene(path) => {
-                let world = Scene::load_in(path, files)
-                    .map_err(|e| e.to_string())?
-                    .world;
-                let shown = Settings::of_scene(&world, settings);
-                return Ok((world, shown));
+                let scene = Scene::load_in(path, files).map_err(|e| e.to_string())?;
+                let settings = Settings::of_scene(&scene.world, settings);
+                return Ok(Built {
+                    world: scene.world,
+                    settings,
+                    textures: scene.textures,
+                });
             }
         }
         .map_err(|e| e.to_string())?;
@@ -336,8 +338,24 @@ impl BodyChoice {
         settings.apply(&mut body).map_err(|e| e.to_string())?;
         let mut world = World::new(f64::from(settings.dt)).map_err(|e| e.to_string())?;
         world.add(body);
-        Ok((world, settings.clone()))
+        Ok(Built {
+            world,
+            settings: settings.clone(),
+            textures: Vec::new(),
+        })
     }
+}
+
+/// What [`BodyChoice::build`] makes: the 2D world, the settings to show, and each body's
+/// texture source (a scene's `texture` fields; none otherwise).
+#[derive(Debug)]
+pub struct Built {
+    /// The bodies on their clock.
+    pub world: World<Dim2>,
+    /// The settings to show.
+    pub settings: Settings,
+    /// Each body's texture, as a scene names it.
+    pub textures: Vec<Option<TextureSource>>,
 }
 
 /// Reads a PNG or JPEG from `files` (a file on disk, or one held in memory).

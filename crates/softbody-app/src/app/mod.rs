@@ -33,7 +33,7 @@ mod state;
 mod viewport;
 mod window;
 
-pub use body_choice::{BodyChoice, Solid};
+pub use body_choice::{BodyChoice, Built, Solid};
 pub use draw_tool::Drawing;
 pub use frame_stats::FrameStats;
 pub use look::TextureChoice;

@@ -191,13 +191,13 @@ impl SoftbodyApp {
         settings: Settings,
         files: MemoryFiles,
     ) -> Result<Self, String> {
-        let (world, settings, three) = if choice.is_3d(&files) {
+        let (world, settings, three, scene_textures) = if choice.is_3d(&files) {
             let (space, settings) = Space3::build(&choice, &settings, &files)?;
-            let (flat, _) = BodyChoice::default().build(&settings, CENTRE, &files)?;
-            (flat, settings, Some(space))
+            let flat = BodyChoice::default().build(&settings, CENTRE, &files)?;
+            (flat.world, settings, Some(space), Vec::new())
         } else {
-            let (world, settings) = choice.build(&settings, CENTRE, &files)?;
-            (world, settings, None)
+            let built = choice.build(&settings, CENTRE, &files)?;
+            (built.world, built.settings, None, built.textures)
         };
         let focus = focus_of(&world);
         let rect_size = match choice {
@@ -265,7 +265,7 @@ impl SoftbodyApp {
             held_obstacle: None,
             meshes: None,
             textures: None,
-            scene_textures: Vec::new(),
+            scene_textures,
             drawing: super::draw_tool::Drawing::default(),
             save_field: "saved.json".into(),
             save_deformed: true,
@@ -385,9 +385,10 @@ impl SoftbodyApp {
             return;
         }
         match self.choice.build(&self.settings, CENTRE, &self.files) {
-            Ok((world, settings)) => {
-                self.world = world;
-                self.settings = settings;
+            Ok(built) => {
+                self.world = built.world;
+                self.settings = built.settings;
+                self.scene_textures = built.textures;
                 self.focus = focus_of(&self.world);
                 self.after_new_world();
             }
@@ -416,10 +417,11 @@ impl SoftbodyApp {
         }
         let settings = &self.settings;
         match super::guard::guarded(&what, || choice.build(settings, CENTRE, files)) {
-            Ok((world, settings)) => {
+            Ok(built) => {
                 self.three = None;
-                self.world = world;
-                self.settings = settings;
+                self.world = built.world;
+                self.settings = built.settings;
+                self.scene_textures = built.textures;
                 self.focus = focus_of(&self.world);
                 if let BodyChoice::Builtin(Builtin::Rectangle { width, height }) = choice {
                     self.rect_size = (width, height);
@@ -502,14 +504,10 @@ impl SoftbodyApp {
     fn after_new_world(&mut self) {
         self.outlines = None;
         self.forget_looks();
-        self.scene_textures = match &self.choice {
-            BodyChoice::Scene(path) if self.three.is_none() => {
-                softbody_scene::Scene::load_in(path, &self.files)
-                    .map(|s| s.textures)
-                    .unwrap_or_default()
-            }
-            _ => Vec::new(),
-        };
+        if self.three.is_some() {
+            // The 3D view draws spheres: a scene's textures belong to the 2D one.
+            self.scene_textures.clear();
+        }
         if self.scene_textures.iter().any(Option::is_some)
             || matches!(self.choice, BodyChoice::Image { .. })
         {

@@ -50,19 +50,13 @@ pub fn default_app() -> softbody_app::app::SoftbodyApp {
 }
 
 /// Largest distance of a 2D body from the best rigid transform of its rest shape, computed here,
-/// independently of the solver: the centre of mass and `A = Σ m (x − c) qᵀ` in f64, and the
+/// independently of the solver's fit: `A = Σ m (x − c) qᵀ` in f64 about the centre of mass, and the
 /// rotation maximising `trace(Rᵀ A)` in closed form, `θ = atan2(A₁₀ − A₀₁, A₀₀ + A₁₁)`.
 pub fn rigid_residual2(body: &softbody::Body<softbody::Dim2>) -> f64 {
-    use glam::{DMat2, DVec2};
+    use glam::DMat2;
     let rest = body.rest();
     let m = |i: usize| f64::from(rest.mass(i));
-    let total: f64 = (0..body.len()).map(m).sum();
-    let c = body
-        .positions()
-        .iter()
-        .enumerate()
-        .fold(DVec2::ZERO, |s, (i, &x)| s + x.as_dvec2() * m(i))
-        / total;
+    let c = body.centre_of_mass();
     let mut a = [[0.0f64; 2]; 2];
     for (i, (&x, &q)) in body.positions().iter().zip(rest.offsets()).enumerate() {
         let (p, q) = (x.as_dvec2() - c, q.as_dvec2());
@@ -85,16 +79,10 @@ pub fn rigid_residual2(body: &softbody::Body<softbody::Dim2>) -> f64 {
 /// Newton's iteration `R ← (R + R⁻ᵀ)/2` from `R = A` (Higham), which converges for any
 /// invertible `A` (a body with particles off one plane).
 pub fn rigid_residual3(body: &softbody::Body<softbody::Dim3>) -> f64 {
-    use glam::{DMat3, DVec3};
+    use glam::DMat3;
     let rest = body.rest();
     let m = |i: usize| f64::from(rest.mass(i));
-    let total: f64 = (0..body.len()).map(m).sum();
-    let c = body
-        .positions()
-        .iter()
-        .enumerate()
-        .fold(DVec3::ZERO, |s, (i, &x)| s + x.as_dvec3() * m(i))
-        / total;
+    let c = body.centre_of_mass();
     let mut a = DMat3::ZERO;
     for (i, (&x, &q)) in body.positions().iter().zip(rest.offsets()).enumerate() {
         let (p, q) = (x.as_dvec3() - c, q.as_dvec3());
