@@ -19,7 +19,7 @@ pub(crate) fn core(location: impl Into<String>, e: Error) -> SceneError {
     SceneError::at(location, message)
 }
 
-pub(crate) fn finite(v: f64, location: &str) -> Result<f32, SceneError> {
+fn finite(v: f64, location: &str) -> Result<f32, SceneError> {
     if v.is_finite() && v.abs() < 1e30 {
         Ok(v as f32)
     } else {
