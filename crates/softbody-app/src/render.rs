@@ -9,9 +9,9 @@ use glam::Vec2;
 use indicatif::{ProgressBar, ProgressStyle};
 use softbody::{Body, Dim2, World};
 use softbody_render::{
-    BUILTIN_TEXTURES, Camera, Canvas, GifWriter, Look, MAX_SUBDIVISIONS, Mesh, Overlays, Style,
-    Texture, View, draw_body, draw_mesh, draw_rest_outline, draw_textured, draw_world,
-    draw_world3d, load_image, rest_outline, world_bounds3d,
+    BUILTIN_TEXTURES, Camera, Canvas, GifWriter, Look, MAX_SUBDIVISIONS, Mesh, Overlays,
+    Perspective, Style, Texture, View, draw_body, draw_mesh, draw_overlays, draw_rest_outline,
+    draw_textured, draw_world, draw_world3d, load_image, rest_outline, world_bounds3d,
 };
 use softbody_scene::files::Disk;
 use softbody_scene::{AnyScene, Scene, Scene3, Stop, TextureSource, write_atomic};
@@ -420,6 +420,8 @@ struct Deep {
     camera: Camera,
     canvas: Canvas,
     style: Style,
+    /// Goals, rest shape at the fitted pose, centre of mass: drawn over the spheres.
+    overlays: Overlays,
 }
 
 impl Film for Deep {
@@ -432,6 +434,16 @@ impl Film for Deep {
             &self.style,
             None,
         );
+        let perspective = Perspective::of_canvas(self.camera, &self.canvas);
+        for body in self.scene.world.bodies() {
+            draw_overlays(
+                &mut self.canvas,
+                &perspective,
+                body,
+                &self.style,
+                &self.overlays,
+            );
+        }
         Ok(&self.canvas)
     }
     fn step(&mut self, n: u64) -> Result<(), String> {
@@ -456,9 +468,6 @@ fn run3d(
 ) -> Result<ExitCode, String> {
     for (given, flag) in [
         (args.intro, "--intro"),
-        (args.goals, "--goals"),
-        (args.rest, "--rest"),
-        (args.centre, "--centre"),
         (args.texture.is_some(), "--texture"),
     ] {
         if given {
@@ -478,6 +487,12 @@ fn run3d(
         camera,
         canvas: Canvas::new(width, height)?,
         style,
+        overlays: Overlays {
+            goals: args.goals,
+            rest: args.rest,
+            centre: args.centre,
+            highlight: None,
+        },
     };
     shoot(
         &mut film,

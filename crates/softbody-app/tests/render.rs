@@ -278,3 +278,49 @@ fn a_3d_scene_renders_with_its_bodies_in_view() {
     ]);
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--intro"));
 }
+
+#[test]
+fn a_3d_scene_renders_its_goals_and_centre_of_mass_when_asked() {
+    let dir = temp_dir("render3d-overlays");
+    let count = |path: &Path, rgb: [u8; 3]| {
+        let (_, _, pixels) = decode_png(path);
+        pixels
+            .chunks(4)
+            .filter(|p| p[..3].iter().zip(rgb).all(|(&a, b)| a.abs_diff(b) <= 8))
+            .count()
+    };
+    let render = |out: &Path, extra: &[&str]| {
+        let mut args: Vec<String> = vec![
+            "render".into(),
+            repo()
+                .join("scenes/3d-drop.json")
+                .to_str()
+                .unwrap()
+                .to_owned(),
+            "--out".into(),
+            out.to_str().unwrap().to_owned(),
+            "--size".into(),
+            "320x240".into(),
+        ];
+        args.extend(extra.iter().map(|s| (*s).to_owned()));
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = softbody(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    let (plain, marked) = (dir.join("plain.png"), dir.join("marked.png"));
+    render(&plain, &[]);
+    render(&marked, &["--goals", "--centre", "--rest"]);
+    let (goal, centre) = ([90, 200, 250], [255, 90, 90]);
+    assert_eq!(count(&plain, goal), 0, "no goal colour without --goals");
+    assert!(
+        count(&marked, goal) > 20,
+        "{} goal pixels",
+        count(&marked, goal)
+    );
+    assert!(
+        count(&marked, centre) > 10,
+        "{} centre pixels",
+        count(&marked, centre)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -3,6 +3,7 @@
 use softbody::{Body, Dim2};
 
 use crate::canvas::Canvas;
+use crate::projection::{draw_pose_marks, draw_top_marks};
 use crate::style::Style;
 use crate::view::View;
 
@@ -28,25 +29,8 @@ pub fn draw_body(
     style: &Style,
     overlays: &Overlays,
 ) {
-    let size = (style.point_size * view.scale.sqrt().clamp(0.25, 4.0)).max(1.0);
-    let pose = body.pose();
-    if overlays.rest {
-        let rest = body.rest();
-        let r = glam::Mat2::from_angle(pose.rotation);
-        let c = pose.centre.as_vec2();
-        for &q in rest.offsets() {
-            canvas.disc(
-                view.to_pixel(r * q + c),
-                size * 0.55,
-                style.rest.with_alpha(170),
-            );
-        }
-    }
-    if overlays.goals {
-        for &g in body.goals() {
-            canvas.disc(view.to_pixel(g), size * 0.45, style.goal);
-        }
-    }
+    let size = view.point_diameter(style);
+    draw_pose_marks(canvas, view, body, style, overlays);
     if body.len() > style.fast_points_above {
         let side = size.round().max(1.0) as u32;
         for &p in body.positions() {
@@ -57,15 +41,5 @@ pub fn draw_body(
             canvas.disc(view.to_pixel(p), size, style.particle);
         }
     }
-    if overlays.centre {
-        let c = view.to_pixel(body.centre_of_mass().as_vec2());
-        canvas.cross(c, 7.0, 2.0, style.centre);
-    }
-    if let Some(i) = overlays.highlight
-        && let Some(&p) = body.positions().get(i)
-    {
-        let c = view.to_pixel(p);
-        canvas.disc(c, size * 1.8, style.highlight.with_alpha(90));
-        canvas.disc(c, size * 1.15, style.highlight);
-    }
+    draw_top_marks(canvas, view, body, style, overlays);
 }

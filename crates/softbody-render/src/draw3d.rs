@@ -7,13 +7,15 @@ use softbody::{Dim3, World};
 
 use crate::camera::Camera;
 use crate::canvas::Canvas;
+use crate::projection::{Perspective, Projection, draw_highlight};
 use crate::style::{Rgba, Style};
 
 /// The direction light comes from (towards the light), in camera terms: up, left, towards the viewer.
 const LIGHT: [f32; 3] = [-0.4, 0.6, 0.7];
 
 /// Draws `world` seen by `camera`: the ground grid (on the walls' floor, or under the bodies), the
-/// walls and obstacles as wireframes, and every body's particles as spheres of 0.9 spacings,
+/// walls and obstacles as wireframes, and every body's particles as spheres of
+/// [`SPHERE_SPACINGS`](crate::SPHERE_SPACINGS) spacings,
 /// shaded by a light from the upper left, far ones first (plain squares past
 /// `style.fast_points_above` particles). `highlight` is a (body, particle) to ring.
 pub fn draw_world3d(
@@ -66,14 +68,15 @@ pub fn draw_world3d(
     // Every particle of every body, far ones first. The sort key is the depth's bits inverted
     // (positive floats order as their bits do), then the particle's place in the world, so the
     // order is total and the picture the same whatever the sort.
+    let perspective = Perspective::new(*camera, w, h);
     let mut splats: Vec<(u64, Vec2, f32, u32, u32)> = Vec::new();
     let mut index = 0u64;
     for (bi, body) in world.bodies().iter().enumerate() {
-        let diameter = body.spacing() * 0.9;
         for (i, &p) in body.positions().iter().enumerate() {
-            if let Some(pr) = camera.project(p, w, h) {
+            if let Some(pr) = perspective.project(p) {
                 let key = (u64::from(!pr.depth.to_bits()) << 32) | (index & 0xffff_ffff);
-                splats.push((key, pr.pixel, diameter * pr.scale, bi as u32, i as u32));
+                let size = perspective.particle_diameter(body.spacing(), &pr, style);
+                splats.push((key, pr.pixel, size, bi as u32, i as u32));
             }
             index += 1;
         }
@@ -102,8 +105,7 @@ pub fn draw_world3d(
             sphere(canvas, pixel, size, style.particle);
         }
         if highlight == Some((bi as usize, i as usize)) {
-            canvas.disc(pixel, size * 1.8, style.highlight.with_alpha(90));
-            canvas.disc(pixel, size * 1.1, style.highlight);
+            draw_highlight(canvas, pixel, size, style);
         }
     }
 }

@@ -27,6 +27,7 @@ mod encode;
 mod image_io;
 mod mesh;
 mod outline;
+mod projection;
 mod style;
 mod texture;
 mod textured;
@@ -44,6 +45,10 @@ pub use image_io::{
 };
 pub use mesh::{Mesh, TRIM_EDGE};
 pub use outline::{draw_rest_outline, rest_outline};
+pub use projection::{
+    HIGHLIGHT_HALO, HIGHLIGHT_RING, Perspective, Projection, SPHERE_SPACINGS, draw_highlight,
+    draw_overlays, draw_pose_marks, draw_top_marks, pick,
+};
 pub use style::{Rgba, Style};
 pub use texture::{BUILTIN_TEXTURES, Texture};
 pub use textured::{Look, MAX_SUBDIVISIONS, draw_mesh, draw_textured};

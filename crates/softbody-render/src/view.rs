@@ -2,6 +2,8 @@
 
 use glam::Vec2;
 
+use crate::style::Style;
+
 /// A view of the world: world point `origin` at the bottom-left pixel corner, `scale` pixels per
 /// world unit, y up in the world and down in the image.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -70,6 +72,12 @@ impl View {
         } else {
             Self::fit(min, max, width, height, 0.06 * width.min(height) as f32)
         }
+    }
+
+    /// The diameter in pixels that particles are drawn at: the style's point size, grown gently
+    /// with the zoom (the thesis drew enlarged points at one size, whatever the spacing).
+    pub fn point_diameter(&self, style: &Style) -> f32 {
+        (style.point_size * self.scale.sqrt().clamp(0.25, 4.0)).max(1.0)
     }
 
     /// The pixel coordinates (x right, y down, continuous: pixel `(i, j)` covers `[i, i+1) × [j, j+1)`)
