@@ -214,7 +214,7 @@ fn app() -> SoftbodyApp {
 fn saving_a_scene_and_loading_it_gives_the_same_scene_bit_for_bit() {
     let dir = temp_dir("save");
     let mut a = app();
-    let corner = a.world.bodies()[0].positions()[0];
+    let corner = a.world2().unwrap().bodies()[0].positions()[0];
     assert!(a.press(corner, 1.0));
     a.drag_to(corner + Vec2::new(-25.0, 18.0));
     a.let_go();
@@ -228,11 +228,11 @@ fn saving_a_scene_and_loading_it_gives_the_same_scene_bit_for_bit() {
     };
     assert_eq!(
         bits(scene.bodies()[0].positions()),
-        bits(a.world.bodies()[0].positions())
+        bits(a.world2().unwrap().bodies()[0].positions())
     );
     assert_eq!(
         bits(scene.bodies()[0].rest().offsets()),
-        bits(a.world.bodies()[0].rest().offsets()),
+        bits(a.world2().unwrap().bodies()[0].rest().offsets()),
         "the same rest shape"
     );
     // Opened in the app and saved again: the same file.
@@ -262,12 +262,15 @@ fn saving_a_scene_and_loading_it_gives_the_same_scene_bit_for_bit() {
     a.save_scene(&world, false).unwrap();
     let w = Scene::load(&world).unwrap();
     assert_eq!(w.world.obstacles().len(), 1);
-    assert_eq!(w.world.settings().gravity, a.world.settings().gravity);
+    assert_eq!(
+        w.world.settings().gravity,
+        a.world2().unwrap().settings().gravity
+    );
     // The blueprint saves in the text format.
     let bp = dir.join("body.txt");
     a.save_blueprint(&bp).unwrap();
     let read = softbody::Blueprint::parse(&std::fs::read_to_string(&bp).unwrap()).unwrap();
-    assert_eq!(read.particle_count(), a.world.bodies()[0].len());
+    assert_eq!(read.particle_count(), a.world2().unwrap().bodies()[0].len());
 }
 
 #[test]
@@ -312,7 +315,7 @@ fn a_drawn_outline_becomes_a_body_where_it_was_drawn() {
     ] {
         a.draw_click(Vec2::from(p), 1.0);
     }
-    assert_eq!(a.drawing().loops.len(), 1);
+    assert_eq!(a.drawing().unwrap().loops.len(), 1);
     // A freehand hole inside it.
     a.draw_start(Vec2::new(250.0, 220.0));
     for k in 0..=40 {
@@ -323,14 +326,14 @@ fn a_drawn_outline_becomes_a_body_where_it_was_drawn() {
         );
     }
     a.draw_end();
-    assert_eq!(a.drawing().loops.len(), 2);
+    assert_eq!(a.drawing().unwrap().loops.len(), 2);
     a.make_drawn_body();
     assert!(
         matches!(a.choice, BodyChoice::Drawn { .. }),
         "{}",
         a.status().unwrap_or_default()
     );
-    let body = &a.world.bodies()[0];
+    let body = &a.world2().unwrap().bodies()[0];
     let c = body.centre_of_mass();
     assert!(
         (c.x - 260.0).abs() < 3.0 && (c.y - 230.0).abs() < 3.0,
@@ -378,11 +381,11 @@ fn the_last_session_is_kept_for_the_next_start() {
     let b = SoftbodyApp::restore(&path).unwrap();
     assert_eq!(b.choice, a.choice);
     assert_eq!(
-        b.world.bodies()[0].positions(),
-        a.world.bodies()[0].positions()
+        b.world2().unwrap().bodies()[0].positions(),
+        a.world2().unwrap().bodies()[0].positions()
     );
     assert!((b.settings.stiffness - 0.37).abs() < 1e-6 && b.settings.gravity_on);
-    assert!((b.world.bodies()[0].stiffness() - 0.37).abs() < 1e-6);
+    assert!((b.world2().unwrap().bodies()[0].stiffness() - 0.37).abs() < 1e-6);
     // A body that cannot be had again leaves the settings restored, the default body shown and
     // the reason on screen.
     std::fs::write(
@@ -404,12 +407,12 @@ fn the_last_session_is_kept_for_the_next_start() {
     std::fs::write(&file, "###\n#.#\n").unwrap();
     let mut d = app();
     d.open_path(&file);
-    assert_eq!(d.world.bodies()[0].len(), 5);
+    assert_eq!(d.world2().unwrap().bodies()[0].len(), 5);
     d.save_state(&path).unwrap();
     std::fs::remove_file(&file).unwrap();
     let e = SoftbodyApp::restore(&path).unwrap();
     assert_eq!(e.choice, d.choice);
-    assert_eq!(e.world.bodies()[0].len(), 5);
+    assert_eq!(e.world2().unwrap().bodies()[0].len(), 5);
     // A broken state file is an error naming it; the file stays.
     std::fs::write(&path, "{\"version\": 1, \"body\": {\"kind\": \"builtin\", \"name\": \"human\"}, \"settings\": {\"stiffness\": 7}}").unwrap();
     let e = SoftbodyApp::restore(&path).err().unwrap();
@@ -429,7 +432,7 @@ fn an_opened_image_becomes_a_textured_body() {
         ]
     });
     let mut a = app();
-    a.settings.image_columns = 30.0;
+    a.settings.image_columns = 30;
     a.open_path(&path);
     assert!(
         matches!(a.choice, BodyChoice::Image { .. }),
@@ -437,13 +440,13 @@ fn an_opened_image_becomes_a_textured_body() {
         a.status()
     );
     assert_eq!(a.settings.look, softbody_render::Look::Texture);
-    assert!(a.world.bodies()[0].len() > 100);
+    assert!(a.world2().unwrap().bodies()[0].len() > 100);
     // A broken image keeps the body and says why.
-    let before = a.world.bodies()[0].len();
+    let before = a.world2().unwrap().bodies()[0].len();
     std::fs::write(dir.join("broken.png"), b"\x89PNG\r\n\x1a\nnope").unwrap();
     a.open_path(&dir.join("broken.png"));
     assert!(a.status().unwrap().contains("broken.png"));
-    assert_eq!(a.world.bodies()[0].len(), before);
+    assert_eq!(a.world2().unwrap().bodies()[0].len(), before);
 }
 
 #[test]

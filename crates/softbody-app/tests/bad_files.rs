@@ -58,7 +58,7 @@ fn deform(app: &mut SoftbodyApp) {
             .drag(0, Vec3::new(4.0, 2.0, -1.0), softbody::Falloff::Individual)
             .unwrap();
     } else {
-        app.world.bodies_mut()[0]
+        app.flat_mut().unwrap().world.bodies_mut()[0]
             .drag(0, Vec2::new(9.0, -4.0), softbody::Falloff::Individual)
             .unwrap();
     }
@@ -71,7 +71,7 @@ fn snapshot(app: &SoftbodyApp) -> (Vec<f32>, Settings, String) {
             .iter()
             .flat_map(|p| p.to_array())
             .collect(),
-        None => app.world.bodies()[0]
+        None => app.world2().unwrap().bodies()[0]
             .positions()
             .iter()
             .flat_map(|p| p.to_array())

@@ -16,7 +16,7 @@ use common::{default_app, harness};
 fn screen_of(h: &Harness<'_, SoftbodyApp>, i: usize) -> egui::Pos2 {
     let app = h.state();
     app.screen_of(
-        app.world.bodies()[0].positions()[i],
+        app.world2().unwrap().bodies()[0].positions()[i],
         h.ctx.pixels_per_point(),
     )
     .expect("drawn once")
@@ -42,11 +42,11 @@ fn drag(h: &mut Harness<'_, SoftbodyApp>, from: egui::Pos2, to: egui::Pos2) {
 }
 
 fn positions(h: &Harness<'_, SoftbodyApp>) -> Vec<Vec2> {
-    h.state().world.bodies()[0].positions().to_vec()
+    h.state().world2().unwrap().bodies()[0].positions().to_vec()
 }
 
 fn rigid_residual(app: &SoftbodyApp) -> f64 {
-    common::rigid_residual2(&app.world.bodies()[0])
+    common::rigid_residual2(&app.world2().unwrap().bodies()[0])
 }
 
 #[test]
@@ -173,7 +173,7 @@ fn a_slider_change_reaches_the_core() {
     assert!(h.state().show_panel);
     slider(&h, "Stiffness α").set_value_accesskit(0.35);
     h.run_steps(2);
-    let body = &h.state().world.bodies()[0];
+    let body = &h.state().world2().unwrap().bodies()[0];
     assert!(
         (body.stiffness() - 0.35).abs() < 1e-6,
         "stiffness in the core: {}",
@@ -181,11 +181,11 @@ fn a_slider_change_reaches_the_core() {
     );
     slider(&h, "Damping 1 per step").set_value_accesskit(0.4);
     h.run_steps(2);
-    assert!((h.state().world.bodies()[0].damping() - 0.4).abs() < 1e-6);
+    assert!((h.state().world2().unwrap().bodies()[0].damping() - 0.4).abs() < 1e-6);
     // Spacing rebuilds the body at the new spacing.
     slider(&h, "Particle spacing world units").set_value_accesskit(9.0);
     h.run_steps(2);
-    let body = &h.state().world.bodies()[0];
+    let body = &h.state().world2().unwrap().bodies()[0];
     assert_eq!(body.spacing(), 9.0);
     let p = body.positions();
     assert!((p[1] - p[0]).length() - 9.0 < 1e-3);
@@ -211,10 +211,10 @@ fn keys_pause_step_reset_undo_and_live_mode() {
     let paused = positions(&h);
     h.run_steps(5);
     assert_eq!(positions(&h), paused, "paused: nothing moves");
-    let steps = h.state().world.steps();
+    let steps = h.state().world2().unwrap().steps();
     h.key_press(egui::Key::Period);
     h.step();
-    assert_eq!(h.state().world.steps(), steps + 1, "one step");
+    assert_eq!(h.state().world2().unwrap().steps(), steps + 1, "one step");
     assert_ne!(positions(&h), paused);
     h.key_press(egui::Key::R);
     h.step();
@@ -226,7 +226,7 @@ fn keys_pause_step_reset_undo_and_live_mode() {
     h.key_press(egui::Key::L);
     h.step();
     assert!(h.state().is_live());
-    let c0 = h.state().world.bodies()[0].centre_of_mass();
+    let c0 = h.state().world2().unwrap().bodies()[0].centre_of_mass();
     let middle = 10 * 30 + 15;
     let from = screen_of(&h, middle);
     h.hover_at(from);
@@ -236,9 +236,9 @@ fn keys_pause_step_reset_undo_and_live_mode() {
         h.hover_at(from + egui::vec2(4.0 * k as f32, 0.0));
         h.step();
     }
-    let moved = h.state().world.bodies()[0].centre_of_mass() - c0;
+    let moved = h.state().world2().unwrap().bodies()[0].centre_of_mass() - c0;
     assert!(moved.x > 20.0, "the body followed: {moved:?}");
-    let held = h.state().world.bodies()[0].positions()[middle];
+    let held = h.state().world2().unwrap().bodies()[0].positions()[middle];
     assert!(
         (screen_of(&h, middle) - (from + egui::vec2(80.0, 0.0))).length() < 1.0,
         "the particle is at the pointer: {held}"
@@ -278,13 +278,13 @@ fn dropping_a_blueprint_opens_it_and_a_bad_one_names_the_line_and_keeps_the_body
         .dropped_files
         .push(Arc::new(Dropped(good.clone())));
     h.run_steps(2);
-    assert_eq!(h.state().world.bodies()[0].len(), 5);
+    assert_eq!(h.state().world2().unwrap().bodies()[0].len(), 5);
     h.input_mut()
         .dropped_files
         .push(Arc::new(Dropped(bad.clone())));
     h.run_steps(2);
     assert_eq!(
-        h.state().world.bodies()[0].len(),
+        h.state().world2().unwrap().bodies()[0].len(),
         5,
         "the current body stays"
     );
@@ -310,7 +310,7 @@ fn simulation_speed_does_not_depend_on_the_frame_rate() {
             .build_ui_state(|ui, app: &mut SoftbodyApp| app.ui(ui), app);
         let frames = (2.0 * fps).round() as usize;
         h.run_steps(frames);
-        h.state().world.steps()
+        h.state().world2().unwrap().steps()
     };
     let at30 = steps_after_two_seconds(30.0);
     let at144 = steps_after_two_seconds(144.0);
@@ -327,7 +327,7 @@ fn the_particle_under_the_cursor_is_highlighted_before_a_click() {
     let pixel = |h: &Harness<'_, SoftbodyApp>| {
         let app = h.state();
         let view = app.view().unwrap();
-        let p = view.to_pixel(app.world.bodies()[0].positions()[target]);
+        let p = view.to_pixel(app.world2().unwrap().bodies()[0].positions()[target]);
         app.canvas().unwrap().get(p.x as u32, p.y as u32).unwrap()
     };
     let style = softbody_render::Style::default();
@@ -364,7 +364,7 @@ fn open_reads_the_typed_path_and_a_bad_file_keeps_the_body() {
     h.get_by_label("Open…").click();
     h.run_steps(2);
     assert_eq!(
-        h.state().world.bodies()[0].len(),
+        h.state().world2().unwrap().bodies()[0].len(),
         8,
         "{:?}",
         h.state().status()
@@ -372,7 +372,7 @@ fn open_reads_the_typed_path_and_a_bad_file_keeps_the_body() {
     // A missing file: an error on screen, the bar stays.
     h.state_mut().open_path(&dir.join("missing.txt"));
     h.run_steps(1);
-    assert_eq!(h.state().world.bodies()[0].len(), 8);
+    assert_eq!(h.state().world2().unwrap().bodies()[0].len(), 8);
     assert!(h.state().status().unwrap().contains("missing.txt"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -394,7 +394,7 @@ fn the_panel_lists_the_example_scenes_and_opens_one() {
         app.choice
     );
     assert_eq!(
-        app.world.bodies()[0].len(),
+        app.world2().unwrap().bodies()[0].len(),
         softbody::Builtin::GlassHollow
             .blueprint()
             .unwrap()
@@ -417,14 +417,20 @@ fn w_drops_the_body_onto_the_bottom_edge_and_the_walls_hold_it() {
         "the physical world runs in the live mode"
     );
     assert!(h.state().is_physical());
-    let bounds = h.state().world.settings().bounds.expect("walls");
-    let top = h.state().world.bodies()[0]
+    let bounds = h
+        .state()
+        .world2()
+        .unwrap()
+        .settings()
+        .bounds
+        .expect("walls");
+    let top = h.state().world2().unwrap().bodies()[0]
         .positions()
         .iter()
         .map(|p| p.y)
         .fold(f32::MIN, f32::max);
     h.run_steps(200);
-    let body = &h.state().world.bodies()[0];
+    let body = &h.state().world2().unwrap().bodies()[0];
     let r = body.collision_radius();
     let lowest = body
         .positions()
@@ -466,9 +472,13 @@ fn the_obstacle_tool_places_moves_and_deletes_obstacles() {
     h.step();
     h.drop_at(spot);
     h.run_steps(2);
-    assert_eq!(h.state().world.obstacles().len(), 1, "placed by a click");
+    assert_eq!(
+        h.state().world2().unwrap().obstacles().len(),
+        1,
+        "placed by a click"
+    );
     assert!(h.state().is_live(), "obstacles need the live mode");
-    let at = h.state().world.obstacles()[0].position();
+    let at = h.state().world2().unwrap().obstacles()[0].position();
     let shown = h.state().screen_of(at, h.ctx.pixels_per_point()).unwrap();
     assert!(
         (shown - spot).length() < 1.0,
@@ -478,10 +488,10 @@ fn the_obstacle_tool_places_moves_and_deletes_obstacles() {
     let target = screen_of(&h, 10 * 30 + 15);
     drag(&mut h, spot, target);
     h.run_steps(5);
-    let o = &h.state().world.obstacles()[0];
+    let o = &h.state().world2().unwrap().obstacles()[0];
     let moved = o.position() - at;
     assert!(moved.length() > 100.0, "moved by the drag: {moved}");
-    for &p in h.state().world.bodies()[0].positions() {
+    for &p in h.state().world2().unwrap().bodies()[0].positions() {
         assert!(o.distance(p).0 > 0.0, "a particle inside the obstacle: {p}");
     }
     // A right-click on it deletes it.
@@ -505,7 +515,10 @@ fn the_obstacle_tool_places_moves_and_deletes_obstacles() {
         modifiers: egui::Modifiers::NONE,
     });
     h.run_steps(2);
-    assert!(h.state().world.obstacles().is_empty(), "deleted");
+    assert!(
+        h.state().world2().unwrap().obstacles().is_empty(),
+        "deleted"
+    );
 }
 
 #[test]
@@ -521,22 +534,30 @@ fn the_world_panel_reaches_the_core() {
     h.run_steps(2);
     slider(&h, "Region half-width w lattice cells").set_value_accesskit(3.0);
     h.run_steps(2);
-    assert_eq!(h.state().world.bodies()[0].region_width(), Some(3));
+    assert_eq!(
+        h.state().world2().unwrap().bodies()[0].region_width(),
+        Some(3)
+    );
     assert!(h.state().is_live());
     h.get_by_label("plasticity").click();
     h.run_steps(2);
     slider(&h, "Plastic creep 1/s").set_value_accesskit(7.0);
     h.run_steps(2);
-    let p = h.state().world.bodies()[0].plasticity().expect("plastic");
+    let p = h.state().world2().unwrap().bodies()[0]
+        .plasticity()
+        .expect("plastic");
     assert!((p.creep - 7.0).abs() < 1e-4);
     h.get_by_label("gravity").click();
     h.run_steps(2);
     slider(&h, "Gravity (down) world units/s²").set_value_accesskit(250.0);
     h.run_steps(2);
-    assert_eq!(h.state().world.settings().gravity, Vec2::new(0.0, -250.0));
+    assert_eq!(
+        h.state().world2().unwrap().settings().gravity,
+        Vec2::new(0.0, -250.0)
+    );
     slider(&h, "Friction").set_value_accesskit(0.8);
     h.run_steps(2);
-    assert!((h.state().world.settings().friction - 0.8).abs() < 1e-6);
+    assert!((h.state().world2().unwrap().settings().friction - 0.8).abs() < 1e-6);
 }
 
 #[test]
@@ -544,18 +565,18 @@ fn a_physical_example_scene_opens_with_its_walls_and_obstacles() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/paddle.json");
     let mut h = harness(SoftbodyApp::new(BodyChoice::Scene(path), Settings::default()).unwrap());
     let app = h.state();
-    assert_eq!(app.world.obstacles().len(), 3);
+    assert_eq!(app.world2().unwrap().obstacles().len(), 3);
     assert!(app.settings.walls && app.settings.gravity_on && app.settings.particle_collisions);
-    let bounds = app.world.settings().bounds.unwrap();
+    let bounds = app.world2().unwrap().settings().bounds.unwrap();
     assert_eq!((bounds.min, bounds.max), (Vec2::ZERO, Vec2::splat(512.0)));
-    let x0 = app.world.obstacles()[0].position().x;
+    let x0 = app.world2().unwrap().obstacles()[0].position().x;
     h.run_steps(20);
     assert!(
-        h.state().world.obstacles()[0].position().x > x0,
+        h.state().world2().unwrap().obstacles()[0].position().x > x0,
         "the paddle moves"
     );
     assert_eq!(
-        h.state().world.settings().bounds.unwrap().max,
+        h.state().world2().unwrap().settings().bounds.unwrap().max,
         Vec2::splat(512.0),
         "the scene's walls stay, not the window's"
     );
@@ -584,7 +605,7 @@ fn d_then_a_drawn_loop_and_enter_make_a_body_and_v_cycles_the_look() {
     h.drop_at(at(48));
     h.step();
     assert_eq!(
-        h.state().drawing().loops.len(),
+        h.state().drawing().unwrap().loops.len(),
         1,
         "the stroke closed into a loop"
     );
@@ -597,7 +618,7 @@ fn d_then_a_drawn_loop_and_enter_make_a_body_and_v_cycles_the_look() {
         app.status()
     );
     assert_eq!(app.tool, Tool::Grab);
-    let body = &app.world.bodies()[0];
+    let body = &app.world2().unwrap().bodies()[0];
     let s = app.settings.spacing;
     let expected = std::f32::consts::PI * 3600.0 / (s * s);
     assert!(
@@ -685,7 +706,7 @@ fn ctrl_o_asks_for_a_file_and_ctrl_s_saves_the_scene() {
     assert_ne!(h.state().phase(), Phase::Settling, "still not s");
     // Opening a file's bytes (as the page does with a dropped or picked file).
     h.state_mut().open_bytes("tee.txt", b"###\n.#.\n.#.\n");
-    assert_eq!(h.state().world.bodies()[0].len(), 5);
+    assert_eq!(h.state().world2().unwrap().bodies()[0].len(), 5);
 }
 
 #[test]

@@ -31,7 +31,7 @@ fn screen_of(h: &Harness<'_, SoftbodyApp>, i: usize) -> egui::Pos2 {
 /// The particle nearest the camera: the front of the body, under nothing.
 fn front_particle(h: &Harness<'_, SoftbodyApp>) -> usize {
     let space = h.state().space3().unwrap();
-    let eye = space.camera.eye();
+    let eye = space.view.camera.eye();
     let body = &space.world.bodies()[0];
     (0..body.len())
         .min_by(|&a, &b| {
@@ -112,7 +112,7 @@ fn a_3d_body_opens_in_the_3d_view_with_shaded_spheres() {
 fn the_camera_orbits_with_right_drag_and_alt_drag_zooms_with_the_wheel_and_f_resets_it() {
     let mut h = harness(sphere_app());
     let before = positions(&h);
-    let home = h.state().space3().unwrap().camera;
+    let home = h.state().space3().unwrap().view.camera;
     let (a, b) = (egui::pos2(100.0, 300.0), egui::pos2(200.0, 260.0));
     drag_with(
         &mut h,
@@ -121,7 +121,7 @@ fn the_camera_orbits_with_right_drag_and_alt_drag_zooms_with_the_wheel_and_f_res
         a,
         b,
     );
-    let cam = h.state().space3().unwrap().camera;
+    let cam = h.state().space3().unwrap().view.camera;
     assert!(
         (cam.yaw - (home.yaw - 0.8)).abs() < 0.05,
         "yaw {} from {}",
@@ -143,7 +143,7 @@ fn the_camera_orbits_with_right_drag_and_alt_drag_zooms_with_the_wheel_and_f_res
         b,
         a,
     );
-    let back = h.state().space3().unwrap().camera;
+    let back = h.state().space3().unwrap().view.camera;
     assert!(
         (back.yaw - home.yaw).abs() < 0.05,
         "alt+drag back: yaw {}",
@@ -161,7 +161,7 @@ fn the_camera_orbits_with_right_drag_and_alt_drag_zooms_with_the_wheel_and_f_res
         modifiers: egui::Modifiers::NONE,
     });
     h.run_steps(20);
-    let near = h.state().space3().unwrap().camera.distance;
+    let near = h.state().space3().unwrap().view.camera.distance;
     assert!(
         near < home.distance * 0.9,
         "zoomed in: {near} from {}",
@@ -170,7 +170,7 @@ fn the_camera_orbits_with_right_drag_and_alt_drag_zooms_with_the_wheel_and_f_res
     // f: the home view again.
     h.key_press(egui::Key::F);
     h.step();
-    assert_eq!(h.state().space3().unwrap().camera, home);
+    assert_eq!(h.state().space3().unwrap().view.camera, home);
 }
 
 #[test]
@@ -189,7 +189,7 @@ fn a_picked_particle_follows_the_pointer_in_the_plane_facing_the_camera() {
     );
     let after = positions(&h);
     let moved = after[i] - before[i];
-    let cam = h.state().space3().unwrap().camera;
+    let cam = h.state().space3().unwrap().view.camera;
     assert!(moved.length() > 5.0, "the grabbed particle moved: {moved}");
     assert!(
         moved.dot(cam.forward()).abs() < 1e-3 * moved.length(),
@@ -250,7 +250,7 @@ fn shift_drag_pushes_the_particle_along_the_view_axis() {
     h.step();
     h.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
     let after = positions(&h);
-    let cam = h.state().space3().unwrap().camera;
+    let cam = h.state().space3().unwrap().view.camera;
     let pushed = after[i] - start;
     assert!(
         pushed.dot(cam.forward()) > 5.0,
@@ -383,11 +383,11 @@ fn a_press_grabs_the_visible_front_of_the_body() {
     let space = app.space3().unwrap();
     let body = &space.world.bodies()[0];
     let centre = body.centre_of_mass().as_vec3();
-    let eye = space.camera.eye();
+    let eye = space.view.camera.eye();
     // The middle of the picture is over the body's centre; behind the front there are more
     // particles on that ray, and the press takes the front one.
-    let (w, h_px) = space.size;
-    let mid = space.camera.project(centre, w, h_px).unwrap().pixel;
+    let (w, h_px) = space.view.size;
+    let mid = space.view.camera.project(centre, w, h_px).unwrap().pixel;
     let (_, p) = space
         .pick(mid, app.settings.pick_radius)
         .expect("the body is under the middle");
@@ -430,7 +430,7 @@ fn w_drops_a_3d_body_onto_the_floor_of_its_room() {
     h.key_press(egui::Key::W);
     h.step();
     assert!(h.state().is_physical());
-    let floor = h.state().space3().unwrap().room.min.y;
+    let floor = h.state().space3().unwrap().view.room.min.y;
     let lowest = |h: &Harness<'_, SoftbodyApp>| {
         positions(h)
             .iter()

@@ -3,22 +3,9 @@
 use softbody::{Body, Dim2};
 
 use crate::canvas::Canvas;
-use crate::projection::{draw_pose_marks, draw_top_marks};
+use crate::projection::{Overlays, draw_pose_marks, draw_top_marks};
 use crate::style::Style;
 use crate::view::View;
-
-/// Optional layers over the particles.
-#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
-pub struct Overlays {
-    /// The goal position of every particle (where it is pulled).
-    pub goals: bool,
-    /// The rest shape placed at the fitted pose: where a rigid body comes to rest.
-    pub rest: bool,
-    /// The centre of mass.
-    pub centre: bool,
-    /// A particle to highlight (under the cursor, or grabbed).
-    pub highlight: Option<usize>,
-}
 
 /// Draws `body` as seen through `view`: overlays below, particles, then the centre and highlight
 /// on top.

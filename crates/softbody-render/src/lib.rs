@@ -36,7 +36,7 @@ mod world_draw;
 
 pub use camera::{Camera, Projected};
 pub use canvas::{Canvas, MAX_SIDE};
-pub use draw::{Overlays, draw_body};
+pub use draw::draw_body;
 pub use draw3d::{draw_world3d, world_bounds3d};
 pub use encode::GifWriter;
 pub use image_io::{
@@ -46,8 +46,8 @@ pub use image_io::{
 pub use mesh::{Mesh, TRIM_EDGE};
 pub use outline::{draw_rest_outline, rest_outline};
 pub use projection::{
-    HIGHLIGHT_HALO, HIGHLIGHT_RING, Perspective, Projection, SPHERE_SPACINGS, draw_highlight,
-    draw_overlays, draw_pose_marks, draw_top_marks, pick,
+    HIGHLIGHT_HALO, HIGHLIGHT_RING, Overlays, Perspective, Projection, SPHERE_SPACINGS,
+    draw_highlight, draw_overlays, draw_pose_marks, draw_top_marks, pick,
 };
 pub use style::{Rgba, Style};
 pub use texture::{BUILTIN_TEXTURES, Texture};

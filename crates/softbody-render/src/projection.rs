@@ -17,9 +17,21 @@ use softbody::{Body, Dim, Dim2, Dim3};
 
 use crate::camera::{Camera, Projected};
 use crate::canvas::Canvas;
-use crate::draw::Overlays;
 use crate::style::Style;
 use crate::view::View;
+
+/// Optional layers over the particles.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub struct Overlays {
+    /// The goal position of every particle (where it is pulled).
+    pub goals: bool,
+    /// The rest shape placed at the fitted pose: where a rigid body comes to rest.
+    pub rest: bool,
+    /// The centre of mass.
+    pub centre: bool,
+    /// A particle to highlight (under the cursor, or grabbed).
+    pub highlight: Option<usize>,
+}
 
 /// Drawn 3D spheres are this many particle spacings across.
 pub const SPHERE_SPACINGS: f32 = 0.9;
@@ -131,7 +143,8 @@ pub fn pick<D: Dim, P: Projection<D>>(
                 continue;
             };
             let d = pr.pixel.distance(pixel);
-            if !(d <= radius) {
+            // (A NaN distance, from a point at infinity, is never within the radius.)
+            if d.is_nan() || d > radius {
                 continue;
             }
             let drawn = projection.particle_diameter(body.spacing(), &pr, style) * 0.5;

@@ -215,7 +215,7 @@ impl Page {
         };
         let grab = match app.space3() {
             Some(space) => space.world.bodies().first().and_then(|b| {
-                let eye = space.camera.eye();
+                let eye = space.view.camera.eye();
                 let (i, front) = b
                     .positions()
                     .iter()
@@ -223,7 +223,7 @@ impl Page {
                     .min_by(|(_, p), (_, q)| p.distance(eye).total_cmp(&q.distance(eye)))?;
                 Some((i, app.screen_of3(*front, ppp)?))
             }),
-            None => app.world.bodies().first().and_then(|b| {
+            None => app.world2().and_then(|w| w.bodies().first()).and_then(|b| {
                 // The top-right particle: the rightmost of the top row.
                 let top = b.positions().iter().map(|p| p.y).fold(f32::MIN, f32::max);
                 let (i, p) = b
@@ -242,7 +242,7 @@ impl Page {
                     let p = *space.world.bodies().first()?.positions().get(i)?;
                     app.screen_of3(p, ppp)
                 }
-                None => app.screen_of(*app.world.bodies().first()?.positions().get(i)?, ppp),
+                None => app.screen_of(*app.world2()?.bodies().first()?.positions().get(i)?, ppp),
             });
         serde_json::json!({
             "ready": true,

@@ -7,22 +7,29 @@ use softbody::params::{
     STIFFNESS, SUBSTEPS,
 };
 use softbody::{Builtin, RotationEstimator};
-use softbody_render::{Look, MAX_SUBDIVISIONS};
+use softbody_render::Look;
 
 use super::body_choice::{BodyChoice, Solid};
-use super::look::TextureChoice;
 use super::obstacle_tool::ObstacleKind;
-use super::settings::{DeformationKind, FalloffKind, PHYSICS_DT};
-use super::state::{SoftbodyApp, Tool};
+use super::settings::TextureChoice;
+use super::settings::{
+    DeformationKind, FalloffKind, IMAGE_COLUMNS, IMAGE_THRESHOLD, PHYSICS_DT, SUBDIVISIONS,
+};
+use super::space::Tool;
+use super::state::SoftbodyApp;
 
 /// A slider over `spec`'s slider range, labelled with its unit, with the table's text as tooltip.
 /// Returns whether the value changed.
-pub(super) fn param_slider(ui: &mut egui::Ui, spec: &ParamSpec, value: &mut f32) -> bool {
+pub(super) fn param_slider<T: egui::emath::Numeric>(
+    ui: &mut egui::Ui,
+    spec: &ParamSpec,
+    value: &mut T,
+) -> bool {
     let low = match spec.min_bound {
         Bound::Inclusive => spec.min,
         Bound::Exclusive => spec.slider_max * 1e-3,
     };
-    let range = (low as f32)..=(spec.slider_max as f32);
+    let range = T::from_f64(low)..=T::from_f64(spec.slider_max);
     let unit = if spec.unit == "1" {
         String::new()
     } else {
@@ -206,21 +213,7 @@ fn look_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
                 }
             }
         });
-        let spec = ParamSpec {
-            key: "subdivisions",
-            label: "Render subdivisions",
-            unit: "per side",
-            min: 1.0,
-            min_bound: Bound::Inclusive,
-            max: f64::from(MAX_SUBDIVISIONS),
-            max_bound: Bound::Inclusive,
-            slider_max: f64::from(MAX_SUBDIVISIONS),
-            logarithmic: false,
-            default: 4.0,
-            effect: "Each lattice square is drawn as n × n bilinear pieces that follow its four particles: higher is smoother, 1 is the bare mesh. Drawing only.",
-            thesis: "the thesis's compromise between quality and speed",
-        };
-        param_slider(ui, &spec, &mut app.settings.subdivisions);
+        param_slider(ui, &SUBDIVISIONS, &mut app.settings.subdivisions);
     }
 }
 
@@ -251,36 +244,8 @@ fn authoring_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
             }
         });
     }
-    let columns = ParamSpec {
-        key: "image_columns",
-        label: "Image columns",
-        unit: "cells",
-        min: 1.0,
-        min_bound: Bound::Inclusive,
-        max: 4096.0,
-        max_bound: Bound::Inclusive,
-        slider_max: 200.0,
-        logarithmic: true,
-        default: 48.0,
-        effect: "An opened PNG or JPEG becomes a blueprint this many cells across (rows keep its aspect); the image is the body's texture.",
-        thesis: "",
-    };
-    let threshold = ParamSpec {
-        key: "image_threshold",
-        label: "Image threshold",
-        unit: "1",
-        min: 0.0,
-        min_bound: Bound::Inclusive,
-        max: 1.0,
-        max_bound: Bound::Inclusive,
-        slider_max: 1.0,
-        logarithmic: false,
-        default: 0.5,
-        effect: "The coverage (opacity, or darkness for an opaque image) a cell needs to become a particle.",
-        thesis: "",
-    };
-    let a = param_slider(ui, &columns, &mut app.settings.image_columns);
-    let b = param_slider(ui, &threshold, &mut app.settings.image_threshold);
+    let a = param_slider(ui, &IMAGE_COLUMNS, &mut app.settings.image_columns);
+    let b = param_slider(ui, &IMAGE_THRESHOLD, &mut app.settings.image_threshold);
     if (a || b)
         && let BodyChoice::Image { path, .. } = &app.choice
     {
@@ -367,7 +332,6 @@ fn world_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     if app.settings.regions {
         let before = app.settings.region_width;
         param_slider(ui, &REGION_WIDTH, &mut app.settings.region_width);
-        app.settings.region_width = app.settings.region_width.round();
         changed |= app.settings.region_width != before;
     }
     if changed {

@@ -10,7 +10,10 @@ use glam::Vec2;
 use softbody::body::Outline;
 
 use super::body_choice::BodyChoice;
-use super::state::{SoftbodyApp, Tool};
+use softbody_render::View;
+
+use super::settings::Settings;
+use super::space::Area;
 
 /// An outline being drawn: closed loops, and the open one under the pointer.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -23,148 +26,145 @@ pub struct Drawing {
     pub stroke: bool,
 }
 
-impl Drawing {
-    /// Nothing drawn.
-    pub fn is_empty(&self) -> bool {
-        self.loops.is_empty() && self.current.is_empty()
-    }
-}
-
 /// Corners of a freehand stroke are at least this many screen pixels apart.
 const STROKE_STEP: f32 = 3.0;
 /// A click this close (screen pixels) to a loop's first corner closes it.
 const CLOSE_RADIUS: f32 = 8.0;
 
-impl SoftbodyApp {
-    /// Turns the drawing tool on or off (`d`).
-    pub fn toggle_draw_tool(&mut self) {
-        self.tool = if self.tool == Tool::Draw {
-            Tool::Grab
-        } else {
-            Tool::Draw
-        };
-        if self.tool == Tool::Draw {
-            self.say("drawing (d): drag to draw a loop, or click corners; Enter makes the body, Escape cancels");
-        } else {
-            self.say("drawing tool off (d)");
-        }
+impl Drawing {
+    /// Nothing drawn.
+    pub fn is_empty(&self) -> bool {
+        self.loops.is_empty() && self.current.is_empty()
     }
 
-    /// The outline drawn so far.
-    pub fn drawing(&self) -> &Drawing {
-        &self.drawing
-    }
-
-    /// A freehand stroke starts at `at`.
-    pub fn draw_start(&mut self, at: Vec2) {
-        if !self.drawing.current.is_empty() && !self.drawing.stroke {
-            // A drag while clicking corners adds a corner where it starts.
-            self.drawing.current.push(at);
+    /// A drag starts at world point `at`: a freehand stroke begins there (or, while clicking
+    /// corners, a corner is added).
+    pub fn start(&mut self, at: Vec2) {
+        if !self.current.is_empty() && !self.stroke {
+            self.current.push(at);
             return;
         }
-        self.drawing.current = vec![at];
-        self.drawing.stroke = true;
+        self.current = vec![at];
+        self.stroke = true;
     }
 
-    /// The pointer moved to `at` during a stroke (`scale` pixels per world unit).
-    pub fn draw_move(&mut self, at: Vec2, scale: f32) {
-        if !self.drawing.stroke {
+    /// The stroke goes on to `at` (`scale` pixels per world unit): a corner every
+    /// three pixels.
+    pub fn extend(&mut self, at: Vec2, scale: f32) {
+        if !self.stroke {
             return;
         }
         let far = self
-            .drawing
             .current
             .last()
             .is_none_or(|&p| p.distance(at) * scale >= STROKE_STEP);
         if far {
-            self.drawing.current.push(at);
+            self.current.push(at);
         }
     }
 
-    /// The stroke ended: it closes into a loop (or is dropped when it has fewer than 3 corners).
-    pub fn draw_end(&mut self) {
-        if self.drawing.stroke {
-            self.drawing.stroke = false;
-            self.close_loop();
+    /// The drag ends: a freehand stroke closes. Returns the message to show, if any.
+    pub fn end(&mut self) -> Option<String> {
+        if self.stroke {
+            self.stroke = false;
+            return self.close_loop();
         }
+        None
     }
 
-    /// A click at `at`: a corner, or — on the first corner — the loop's end.
-    pub fn draw_click(&mut self, at: Vec2, scale: f32) {
-        let first = self.drawing.current.first().copied();
-        if let Some(first) = first
-            && self.drawing.current.len() >= 3
+    /// A click at `at`: a corner, or — near the first corner of a loop of three or more — the
+    /// loop closes. Returns the message to show, if any.
+    pub fn click(&mut self, at: Vec2, scale: f32) -> Option<String> {
+        if let Some(&first) = self.current.first()
+            && self.current.len() >= 3
             && first.distance(at) * scale <= CLOSE_RADIUS
         {
+            return self.close_loop();
+        }
+        self.stroke = false;
+        self.current.push(at);
+        None
+    }
+
+    /// Closes the current loop (of three corners or more). Returns the message to show, if any.
+    pub fn close_loop(&mut self) -> Option<String> {
+        let current = std::mem::take(&mut self.current);
+        if current.len() < 3 {
+            return None;
+        }
+        self.loops.push(current);
+        let n = self.loops.len();
+        Some(if n == 1 {
+            "a loop: Enter makes the body; draw another inside it for a hole".to_string()
+        } else {
+            format!("{n} loops: Enter makes the body")
+        })
+    }
+
+    /// Takes the last corner back (Backspace), or reopens the last loop.
+    pub fn undo(&mut self) {
+        if self.current.pop().is_none() {
+            self.current = self.loops.pop().unwrap_or_default();
+        }
+    }
+
+    /// The body the drawing outlines, at the settings' spacing, filled or hollow as they say (an
+    /// open loop of three corners or more is closed first).
+    ///
+    /// # Errors
+    /// Why the drawing gives no body; the drawing stays.
+    pub fn make_body(&mut self, settings: &Settings) -> Result<BodyChoice, String> {
+        if self.current.len() >= 3 {
             self.close_loop();
-            return;
         }
-        self.drawing.stroke = false;
-        self.drawing.current.push(at);
-    }
-
-    /// Closes the loop being drawn, if it has 3 corners or more.
-    pub fn close_loop(&mut self) {
-        let current = std::mem::take(&mut self.drawing.current);
-        if current.len() >= 3 {
-            self.drawing.loops.push(current);
-            let n = self.drawing.loops.len();
-            self.say(if n == 1 {
-                "a loop: Enter makes the body; draw another inside it for a hole".to_string()
-            } else {
-                format!("{n} loops: Enter makes the body")
-            });
-        }
-    }
-
-    /// Takes the last corner back (Backspace).
-    pub fn draw_undo(&mut self) {
-        if self.drawing.current.pop().is_none() {
-            self.drawing.current = self.drawing.loops.pop().unwrap_or_default();
-        }
-    }
-
-    /// Throws the drawing away (Escape).
-    pub fn draw_cancel(&mut self) {
-        self.drawing = Drawing::default();
-    }
-
-    /// Enter: closes the open loop and makes the body from every loop: filled or hollow, at the
-    /// current spacing, where it was drawn. A drawing that gives no body says why and stays.
-    pub fn make_drawn_body(&mut self) {
-        if self.drawing.current.len() >= 3 {
-            self.close_loop();
-        }
-        if self.drawing.loops.is_empty() {
-            self.complain("draw a loop of at least 3 corners first");
-            return;
+        if self.loops.is_empty() {
+            return Err("draw a loop of at least 3 corners first".into());
         }
         let loops = self
-            .drawing
             .loops
             .iter()
             .map(|l| l.iter().map(|p| [p.x, p.y]).collect())
             .collect();
-        let made = Outline::new(loops)
-            .and_then(|o| o.to_blueprint(self.settings.spacing, self.settings.draw_filled));
-        match made {
-            Ok(drawn) => {
-                let choice = BodyChoice::Drawn {
-                    blueprint: drawn.blueprint,
-                    centre: Vec2::from(drawn.centre),
-                };
-                // The view stays put: the body appears where it was drawn.
-                let focus = self.focus;
-                self.choose(choice);
-                if matches!(self.choice, BodyChoice::Drawn { .. }) {
-                    self.focus = focus;
-                    self.drawing = Drawing::default();
-                    self.tool = Tool::Grab;
-                    // A drawn body is kept for the next start at once.
-                    self.save_state_quietly();
-                }
+        let drawn = Outline::new(loops)
+            .and_then(|o| o.to_blueprint(settings.spacing, settings.draw_filled))
+            .map_err(|e| format!("no body from this drawing: {e}"))?;
+        Ok(BodyChoice::Drawn {
+            blueprint: drawn.blueprint,
+            centre: Vec2::from(drawn.centre),
+        })
+    }
+
+    /// Draws the outline over the picture: closed loops white, the open one yellow, with a line
+    /// to the pointer and a ring on the first corner where a click closes it.
+    pub fn show(&self, ui: &egui::Ui, view: &View, area: &Area, pointer: Option<egui::Pos2>) {
+        let painter = ui.painter();
+        let screen = |p: Vec2| area.to_pos(view.to_pixel(p));
+        let closed = egui::Stroke::new(2.0, egui::Color32::WHITE);
+        for lp in &self.loops {
+            let mut pts: Vec<egui::Pos2> = lp.iter().map(|&p| screen(p)).collect();
+            if let Some(&first) = pts.first() {
+                pts.push(first);
             }
-            Err(e) => self.complain(format!("no body from this drawing: {e}")),
+            painter.add(egui::Shape::line(pts, closed));
+        }
+        let open = egui::Stroke::new(2.0, egui::Color32::from_rgb(255, 220, 90));
+        let mut pts: Vec<egui::Pos2> = self.current.iter().map(|&p| screen(p)).collect();
+        if let (Some(&p), false) = (pointer.as_ref(), self.stroke)
+            && !pts.is_empty()
+        {
+            pts.push(p);
+        }
+        if pts.len() >= 2 {
+            painter.add(egui::Shape::line(pts, open));
+        }
+        for &p in &self.current {
+            painter.circle_filled(screen(p), 2.5, open.color);
+        }
+        if let Some(&first) = self.current.first()
+            && self.current.len() >= 3
+            && !self.stroke
+        {
+            painter.circle_stroke(screen(first), 8.0, open);
         }
     }
 }

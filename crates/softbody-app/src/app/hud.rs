@@ -1,6 +1,7 @@
 //! The heads-up display and the key help.
 
-use super::state::{Phase, SoftbodyApp, Tool};
+use super::space::Tool;
+use super::state::{Phase, SoftbodyApp};
 
 /// The HUD line and the status message, over the drawing area.
 pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
@@ -20,7 +21,7 @@ pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
         Phase::AtRest => "at rest",
         Phase::Paused => "paused",
     };
-    let idle = app.phase() == Phase::AtRest && app.grabbed().is_none() && app.grabbed3().is_none();
+    let idle = app.phase() == Phase::AtRest && app.grabbed().is_none();
     let line1 = if idle {
         format!(
             "idle · step {:.3} ms · {particles} particles",

@@ -17,17 +17,23 @@
 //! [`run_window`] opens the window.
 
 mod body_choice;
+mod commands;
 mod controls;
 mod draw_tool;
+mod flat;
 mod frame_stats;
 mod guard;
+mod hands;
 mod hud;
 mod look;
 mod obstacle_tool;
 mod persist;
 mod physics;
 mod save;
+mod screen;
 mod settings;
+mod shown;
+mod space;
 mod space3d;
 mod state;
 mod viewport;
@@ -35,11 +41,16 @@ mod window;
 
 pub use body_choice::{BodyChoice, Built, Solid};
 pub use draw_tool::Drawing;
+pub use flat::Flat;
 pub use frame_stats::FrameStats;
-pub use look::TextureChoice;
+pub use look::Looks;
 pub use obstacle_tool::ObstacleKind;
 pub use persist::state_path;
+pub use screen::Screen;
+pub use settings::TextureChoice;
 pub use settings::{FalloffKind, Settings};
-pub use space3d::Space3;
-pub use state::{Phase, SoftbodyApp, Tool};
+pub use shown::{Shown, Space2, Space3};
+pub use space::{Area, Event, Frame, Pointer, Space, SpaceOf, SpaceView, Tool};
+pub use space3d::Orbit;
+pub use state::{Phase, SoftbodyApp};
 pub use window::{WindowOptions, run_window};

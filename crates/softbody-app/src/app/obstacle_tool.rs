@@ -3,7 +3,7 @@
 use glam::Vec2;
 use softbody::world::{Obstacle, Shape};
 
-use super::state::{SoftbodyApp, Tool};
+use softbody::{Dim2, World};
 
 /// The shape the tool places.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -80,98 +80,14 @@ pub(super) struct HeldObstacle {
     pub offset: Vec2,
 }
 
-impl SoftbodyApp {
-    /// Turns the obstacle tool on or off (`t`).
-    pub fn toggle_obstacle_tool(&mut self) {
-        self.tool = if self.tool == Tool::Obstacle {
-            Tool::Grab
-        } else {
-            Tool::Obstacle
-        };
-        self.held_obstacle = None;
-        self.say(if self.tool == Tool::Obstacle {
-            "obstacle tool (t): click to place, drag to move, right-click or Delete to remove"
-        } else {
-            "obstacle tool off (t): drag particles again"
-        });
-    }
-
-    /// The obstacle under world point `at` (within `slack` world units of its surface), the most
-    /// recently placed first.
-    pub fn obstacle_at(&self, at: Vec2, slack: f32) -> Option<usize> {
-        self.world
-            .obstacles()
-            .iter()
-            .enumerate()
-            .rev()
-            .find(|(_, o)| o.distance(at).0 <= slack)
-            .map(|(i, _)| i)
-    }
-
-    /// A press with the tool at world point `at`: grabs the obstacle there, or places a new one.
-    pub fn tool_press(&mut self, at: Vec2, scale: f32) {
-        if let Some(index) = self.obstacle_at(at, 3.0 / scale.max(1e-6)) {
-            let offset = at - self.world.obstacles()[index].position();
-            self.held_obstacle = Some(HeldObstacle { index, offset });
-            return;
-        }
-        match self.settings_obstacle().build(self.obstacle_size, at) {
-            Ok(o) => {
-                let index = self.world.add_obstacle(o);
-                self.held_obstacle = Some(HeldObstacle {
-                    index,
-                    offset: Vec2::ZERO,
-                });
-                self.apply_physics();
-                self.say(format!(
-                    "placed a {}; {} obstacles",
-                    self.obstacle_kind.name(),
-                    self.world.obstacles().len()
-                ));
-            }
-            Err(e) => self.complain(e),
-        }
-    }
-
-    fn settings_obstacle(&self) -> ObstacleKind {
-        self.obstacle_kind
-    }
-
-    /// The pointer moved to `at` with an obstacle held: it travels there over the next step,
-    /// pushing bodies out of its way.
-    pub fn tool_drag(&mut self, at: Vec2) {
-        let Some(held) = self.held_obstacle else {
-            return;
-        };
-        if let Some(o) = self.world.obstacles_mut().get_mut(held.index)
-            && let Err(e) = o.move_to(at - held.offset)
-        {
-            self.complain(e.to_string());
-        }
-    }
-
-    /// The pointer let go of the held obstacle.
-    pub fn tool_release(&mut self) {
-        self.held_obstacle = None;
-    }
-
-    /// Removes the obstacle under `at`, if any; returns whether one was removed.
-    pub fn delete_obstacle_at(&mut self, at: Vec2, scale: f32) -> bool {
-        let Some(index) = self.obstacle_at(at, 3.0 / scale.max(1e-6)) else {
-            return false;
-        };
-        self.world.remove_obstacle(index);
-        self.held_obstacle = None;
-        self.say(format!(
-            "removed an obstacle; {} left",
-            self.world.obstacles().len()
-        ));
-        true
-    }
-
-    /// Removes every obstacle.
-    pub fn clear_obstacles(&mut self) {
-        while self.world.remove_obstacle(0).is_some() {}
-        self.held_obstacle = None;
-    }
+/// The obstacle of `world` at world point `at`, within `slack` world units: the last placed
+/// of those there (the one drawn on top).
+pub(super) fn obstacle_at(world: &World<Dim2>, at: Vec2, slack: f32) -> Option<usize> {
+    world
+        .obstacles()
+        .iter()
+        .enumerate()
+        .rev()
+        .find(|(_, o)| o.distance(at).0 <= slack)
+        .map(|(i, _)| i)
 }

@@ -19,7 +19,9 @@ use softbody::{Blueprint, Builtin, RotationEstimator};
 use softbody_render::Look;
 
 use super::body_choice::{BodyChoice, Solid};
-use super::settings::{DeformationKind, FalloffKind, Settings};
+use super::settings::{
+    DeformationKind, FalloffKind, IMAGE_COLUMNS, IMAGE_THRESHOLD, SUBDIVISIONS, Settings,
+};
 use super::state::SoftbodyApp;
 
 /// The version of the state file's layout.
@@ -164,7 +166,7 @@ fn choice_from(
         "scene" => Ok(BodyChoice::Scene(path("path")?)),
         "image" => BodyChoice::from_image(
             &path("path")?,
-            settings.image_columns.round() as usize,
+            settings.image_columns,
             settings.image_threshold,
             files,
         ),
@@ -219,15 +221,35 @@ fn numbers(s: &mut Settings) -> Vec<(&'static str, &mut f32, Option<&'static Par
         ("gravity", &mut s.gravity, None),
         ("restitution", &mut s.restitution, Some(&RESTITUTION)),
         ("friction", &mut s.friction, Some(&FRICTION)),
-        ("substeps", &mut s.substeps, Some(&SUBSTEPS)),
         ("plastic_yield", &mut s.plastic_yield, Some(&PLASTIC_YIELD)),
         ("plastic_creep", &mut s.plastic_creep, Some(&PLASTIC_CREEP)),
         ("plastic_max", &mut s.plastic_max, Some(&PLASTIC_MAX)),
-        ("region_width", &mut s.region_width, Some(&REGION_WIDTH)),
-        ("subdivisions", &mut s.subdivisions, None),
-        ("image_columns", &mut s.image_columns, None),
-        ("image_threshold", &mut s.image_threshold, None),
+        (
+            "image_threshold",
+            &mut s.image_threshold,
+            Some(&IMAGE_THRESHOLD),
+        ),
     ]
+}
+
+/// The settings that are whole numbers, with their ranges.
+fn counts(s: &Settings) -> [(&'static str, u64, &'static ParamSpec); 4] {
+    [
+        ("substeps", u64::from(s.substeps), &SUBSTEPS),
+        ("region_width", s.region_width as u64, &REGION_WIDTH),
+        ("subdivisions", u64::from(s.subdivisions), &SUBDIVISIONS),
+        ("image_columns", s.image_columns as u64, &IMAGE_COLUMNS),
+    ]
+}
+
+/// Puts the whole number `k` read from a state file into `s`.
+fn set_count(s: &mut Settings, k: &str, n: u64) {
+    match k {
+        "substeps" => s.substeps = n as u32,
+        "region_width" => s.region_width = n as usize,
+        "subdivisions" => s.subdivisions = n as u32,
+        _ => s.image_columns = n as usize,
+    }
 }
 
 fn flags(s: &mut Settings) -> Vec<(&'static str, &mut bool)> {
@@ -251,6 +273,9 @@ fn settings_json(settings: &Settings) -> Value {
     let mut m = Map::new();
     for (k, v, _) in numbers(&mut s) {
         m.insert(k.into(), json!(*v));
+    }
+    for (k, n, _) in counts(&s) {
+        m.insert(k.into(), json!(n));
     }
     for (k, v) in flags(&mut s) {
         m.insert(k.into(), json!(*v));
@@ -281,6 +306,26 @@ fn settings_from(v: &Value) -> Result<Settings, String> {
                 return Err(format!("settings.{k}: {x} is out of range"));
             }
             *slot = x as f32;
+        }
+    }
+    for (k, _, spec) in counts(&Settings::default()) {
+        if let Some(x) = v.get(k) {
+            // A whole number (state files of earlier versions wrote them as 2.0).
+            let n = x
+                .as_u64()
+                .or_else(|| {
+                    x.as_f64()
+                        .filter(|f| f.fract() == 0.0 && (0.0..1e7).contains(f))
+                        .map(|f| f as u64)
+                })
+                .ok_or(format!("settings.{k} is not a whole number"))?;
+            if !spec.contains(n as f64) {
+                return Err(format!(
+                    "settings.{k}: {n} is out of range {}",
+                    spec.range_text()
+                ));
+            }
+            set_count(&mut s, k, n);
         }
     }
     for (k, slot) in flags(&mut s) {

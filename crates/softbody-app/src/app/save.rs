@@ -8,7 +8,8 @@ use softbody::{Builtin, Deformation, Dim, Mode, World};
 use softbody_scene::{BlueprintSpec, BodySpec, Coords, SceneSpec, coords, put_world, write_atomic};
 
 use super::body_choice::BodyChoice;
-use super::state::{CENTRE, SoftbodyApp, on_world_ref};
+use super::shown::Shown;
+use super::state::{CENTRE, SoftbodyApp};
 
 impl SoftbodyApp {
     /// Saves the body's blueprint to `path` in the text format (a 3D body's voxels as layers).
@@ -61,7 +62,10 @@ impl SoftbodyApp {
             let mut spec = serde_json::from_str::<SceneSpec>(&text)
                 .map_err(|e| format!("{}: {e}", path.display()))?;
             if deformed {
-                on_world_ref!(self, |w| put_positions(&mut spec, w));
+                match self.shown() {
+                    Shown::Flat(s) => put_positions(&mut spec, &s.world),
+                    Shown::Solid(s) => put_positions(&mut spec, &s.world),
+                }
             }
             return Ok(spec);
         }
@@ -81,6 +85,9 @@ impl SoftbodyApp {
             };
             return Ok(world_spec(spec, &space.world, mode, deformed));
         }
+        let Some(world) = self.world2() else {
+            return Err("nothing on screen to save".into());
+        };
         let blueprint = match &self.choice {
             BodyChoice::Builtin(Builtin::Rectangle { width, height }) => BlueprintSpec {
                 builtin: Some("rectangle".into()),
@@ -109,10 +116,10 @@ impl SoftbodyApp {
         };
         let origin = [f64::from(origin.x), f64::from(origin.y)].into();
         let spec = SceneSpec {
-            bodies: vec![body_spec(&self.world, blueprint, origin, texture)],
+            bodies: vec![body_spec(world, blueprint, origin, texture)],
             ..SceneSpec::default()
         };
-        Ok(world_spec(spec, &self.world, mode, deformed))
+        Ok(world_spec(spec, world, mode, deformed))
     }
 
     /// Saves the scene on screen to `path` (see [`SoftbodyApp::scene_spec`]).

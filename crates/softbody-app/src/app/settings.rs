@@ -1,8 +1,9 @@
 //! The app's settings: every parameter the panel shows, in one place.
 
 use softbody::params::{
-    BETA, DAMPING, DT, FALLOFF_LENGTH, FRICTION, GAUSSIAN_RADIUS, PICK_RADIUS, PLASTIC_CREEP,
-    PLASTIC_MAX, PLASTIC_YIELD, REGION_WIDTH, RESTITUTION, SPACING, STIFFNESS, SUBSTEPS,
+    BETA, Bound, DAMPING, DT, FALLOFF_LENGTH, FRICTION, GAUSSIAN_RADIUS, PICK_RADIUS,
+    PLASTIC_CREEP, PLASTIC_MAX, PLASTIC_YIELD, ParamSpec, REGION_WIDTH, RESTITUTION, SPACING,
+    STIFFNESS, SUBSTEPS,
 };
 use softbody::{
     Body, Deformation, Dim, Error, Falloff, Mode, Plasticity, RotationEstimator, World,
@@ -15,6 +16,38 @@ pub enum FalloffKind {
     InverseDistance,
     /// `exp(−(d/r)²)`.
     Gaussian,
+}
+
+/// Which texture a textured body wears.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum TextureChoice {
+    /// The body's own: a scene's, an image body's image, the face for the human, else the checker.
+    Own,
+    /// The checkerboard.
+    Checker,
+    /// The face.
+    Face,
+    /// An image file (PNG, JPEG).
+    Image,
+}
+
+impl TextureChoice {
+    /// Every choice, for the panel.
+    pub const ALL: [TextureChoice; 3] = [
+        TextureChoice::Own,
+        TextureChoice::Checker,
+        TextureChoice::Face,
+    ];
+
+    /// A short name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            TextureChoice::Own => "its own",
+            TextureChoice::Checker => "checker",
+            TextureChoice::Face => "face",
+            TextureChoice::Image => "image…",
+        }
+    }
 }
 
 /// Which deformation mode, without its β.
@@ -78,7 +111,7 @@ pub struct Settings {
     /// Particles of different bodies collide.
     pub particle_collisions: bool,
     /// Substeps per step.
-    pub substeps: f32,
+    pub substeps: u32,
     /// Plasticity on.
     pub plastic: bool,
     /// Plastic yield.
@@ -90,20 +123,69 @@ pub struct Settings {
     /// Lattice regions on.
     pub regions: bool,
     /// Region half-width w.
-    pub region_width: f32,
+    pub region_width: usize,
     /// How bodies are drawn (`v`).
     pub look: softbody_render::Look,
     /// Which texture a textured body wears.
-    pub texture: super::look::TextureChoice,
+    pub texture: TextureChoice,
     /// Bilinear pieces per lattice square along each side, for the texture look.
-    pub subdivisions: f32,
+    pub subdivisions: u32,
     /// Drawn bodies are filled (else hollow: particles along the outline).
     pub draw_filled: bool,
     /// Columns of the blueprint made from an opened image.
-    pub image_columns: f32,
+    pub image_columns: usize,
     /// The coverage an image cell needs to become a particle.
     pub image_threshold: f32,
 }
+
+/// Bilinear pieces per lattice square along each side, for the texture look (a drawing setting
+/// of the app; `softbody render --subdivisions` takes the same range).
+pub const SUBDIVISIONS: ParamSpec = ParamSpec {
+    key: "subdivisions",
+    label: "Render subdivisions",
+    unit: "per side",
+    min: 1.0,
+    min_bound: Bound::Inclusive,
+    max: softbody_render::MAX_SUBDIVISIONS as f64,
+    max_bound: Bound::Inclusive,
+    slider_max: softbody_render::MAX_SUBDIVISIONS as f64,
+    logarithmic: false,
+    default: 4.0,
+    effect: "Each lattice square is drawn as n × n bilinear pieces that follow its four particles: higher is smoother, 1 is the bare mesh. Drawing only.",
+    thesis: "the thesis's compromise between quality and speed",
+};
+
+/// Columns of the blueprint made from an opened image.
+pub const IMAGE_COLUMNS: ParamSpec = ParamSpec {
+    key: "image_columns",
+    label: "Image columns",
+    unit: "cells",
+    min: 1.0,
+    min_bound: Bound::Inclusive,
+    max: softbody_render::MAX_IMAGE_COLUMNS as f64,
+    max_bound: Bound::Inclusive,
+    slider_max: 200.0,
+    logarithmic: true,
+    default: 48.0,
+    effect: "An opened PNG or JPEG becomes a blueprint this many cells across (rows keep its aspect); the image is the body's texture.",
+    thesis: "",
+};
+
+/// The coverage an image cell needs to become a particle.
+pub const IMAGE_THRESHOLD: ParamSpec = ParamSpec {
+    key: "image_threshold",
+    label: "Image threshold",
+    unit: "1",
+    min: 0.0,
+    min_bound: Bound::Inclusive,
+    max: 1.0,
+    max_bound: Bound::Inclusive,
+    slider_max: 1.0,
+    logarithmic: false,
+    default: 0.5,
+    effect: "The coverage (opacity, or darkness for an opaque image) a cell needs to become a particle.",
+    thesis: "",
+};
 
 /// The gravity the app turns on (world units/s², about a window height fallen in 1.6 s).
 pub const APP_GRAVITY: f32 = 400.0;
@@ -137,18 +219,18 @@ impl Default for Settings {
             restitution: RESTITUTION.default_f32(),
             friction: FRICTION.default_f32(),
             particle_collisions: false,
-            substeps: 2.0,
+            substeps: 2,
             plastic: false,
             plastic_yield: PLASTIC_YIELD.default_f32(),
             plastic_creep: PLASTIC_CREEP.default_f32(),
             plastic_max: PLASTIC_MAX.default_f32(),
             regions: false,
-            region_width: REGION_WIDTH.default_f32(),
+            region_width: REGION_WIDTH.default as usize,
             look: softbody_render::Look::Points,
-            texture: super::look::TextureChoice::Own,
-            subdivisions: 4.0,
+            texture: TextureChoice::Own,
+            subdivisions: SUBDIVISIONS.default as u32,
             draw_filled: true,
-            image_columns: 48.0,
+            image_columns: IMAGE_COLUMNS.default as usize,
             image_threshold: 0.5,
         }
     }
@@ -232,7 +314,7 @@ impl Settings {
         }
         let width = self
             .regions
-            .then(|| self.region_width.round().clamp(1.0, 5.0) as usize);
+            .then(|| self.region_width.clamp(1, REGION_WIDTH.max as usize));
         if width != body.region_width() {
             body.set_regions(width)?;
         }
@@ -252,7 +334,9 @@ impl Settings {
         if on {
             self.live = true;
             self.dt = PHYSICS_DT;
-            self.substeps = SUBSTEPS.check(f64::from(self.substeps)).unwrap_or(2.0);
+            if !SUBSTEPS.contains(f64::from(self.substeps)) {
+                self.substeps = 2;
+            }
         }
     }
 
@@ -267,7 +351,7 @@ impl Settings {
         self.restitution = s.restitution;
         self.friction = s.friction;
         self.particle_collisions = s.particle_collisions;
-        self.substeps = s.substeps as f32;
+        self.substeps = s.substeps;
         if let Some(body) = world.bodies().first() {
             self.plastic = body.plasticity().is_some();
             if let Some(p) = body.plasticity() {
@@ -277,7 +361,7 @@ impl Settings {
             }
             self.regions = body.region_width().is_some();
             if let Some(w) = body.region_width() {
-                self.region_width = w as f32;
+                self.region_width = w;
             }
         }
         self

@@ -1,50 +1,25 @@
 //! The app's state and what happens in a frame, apart from drawing.
+//!
+//! [`SoftbodyApp`] is built from parts, each with its own state: the space on screen
+//! ([`Shown`]: the world, the hands on it and its view, 2D or 3D behind one interface,
+//! [`super::space::Space`]), the settings, the picture ([`Screen`]), the frame timing. The parts
+//! report to the app through [`Event`]s; the app alone decides what the status line says and
+//! when a settle is over.
 
 use glam::Vec2;
-use softbody::world::Bounds;
-use softbody::{BodyState, Builtin, Dim2, Falloff, FixedClock, Mode, World};
-use softbody_render::{Canvas, View};
+use softbody::{BodyState, Builtin, Dim2, FixedClock, World};
+use softbody_render::View;
 use softbody_scene::files::MemoryFiles;
 
 use super::body_choice::BodyChoice;
+use super::flat::Flat;
 use super::frame_stats::FrameStats;
-use super::obstacle_tool::{HeldObstacle, ObstacleKind};
+use super::look::Looks;
+use super::obstacle_tool::ObstacleKind;
+use super::screen::Screen;
 use super::settings::Settings;
-use super::space3d::Space3;
-
-/// Runs `$e` with `$w` bound to the world on screen, mutably: the 3D one while the 3D view is
-/// shown, else the 2D one. The expression is written once and compiled for both.
-macro_rules! on_world {
-    ($app:expr, |$w:ident| $e:expr) => {
-        match $app.three.as_mut() {
-            Some(space) => {
-                let $w = &mut space.world;
-                $e
-            }
-            None => {
-                let $w = &mut $app.world;
-                $e
-            }
-        }
-    };
-}
-
-/// As [`on_world!`], with `$w` bound to the world on screen for reading.
-macro_rules! on_world_ref {
-    ($app:expr, |$w:ident| $e:expr) => {
-        match $app.three.as_ref() {
-            Some(space) => {
-                let $w = &space.world;
-                $e
-            }
-            None => {
-                let $w = &$app.world;
-                $e
-            }
-        }
-    };
-}
-pub(super) use on_world_ref;
+use super::shown::{Shown, Space2, Space3};
+use super::space::{Event, Frame, Space, SpaceOf, Tool};
 
 /// What the user sees the body doing.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -59,15 +34,6 @@ pub enum Phase {
     Paused,
 }
 
-/// A particle held by the pointer.
-#[derive(Copy, Clone, Debug, PartialEq)]
-pub(super) struct Grab {
-    pub body: usize,
-    pub particle: usize,
-    /// Where the pointer was, in world units, at the last drag event.
-    pub last: Vec2,
-}
-
 /// A message shown on screen.
 #[derive(Clone, Debug, PartialEq)]
 pub(super) struct Status {
@@ -75,13 +41,11 @@ pub(super) struct Status {
     pub error: bool,
 }
 
-/// The whole app: the world on screen, the settings, and the interaction state. One call of
+/// The whole app: the space on screen, the settings, and the interaction state. One call of
 /// [`SoftbodyApp::ui`] is one frame.
 pub struct SoftbodyApp {
-    /// The 2D bodies (on screen unless the 3D view is shown).
-    pub world: World<Dim2>,
-    /// The 3D view and its world, while a 3D body or scene is on screen.
-    pub(super) three: Option<Space3>,
+    /// The space on screen: a 2D or a 3D world, the hands on it, and its view.
+    pub(super) space: Shown,
     /// Where files are read from: the disk with files opened by bytes laid over it, or the web
     /// page's files.
     pub(super) files: MemoryFiles,
@@ -97,20 +61,12 @@ pub struct SoftbodyApp {
     pub show_panel: bool,
     /// Lines the app printed to standard output (the at-rest reports), kept for tests.
     pub printed: Vec<String>,
-    /// World point shown at the centre of the view.
-    pub(super) focus: Vec2,
     pub(super) clock: FixedClock,
-    pub(super) grab: Option<Grab>,
-    pub(super) undo: Vec<Vec<Vec<Vec2>>>,
     pub(super) status: Option<Status>,
     /// Step count at the last `s`, while the settle it started is running.
     pub(super) settling_since: Option<u64>,
-    pub(super) canvas: Option<Canvas>,
-    pub(super) texture: Option<egui::TextureHandle>,
-    pub(super) view: Option<View>,
-    pub(super) area: Option<egui::Rect>,
-    /// Rest-shape outlines of the bodies, computed when the overlay is first shown.
-    pub(super) outlines: Option<Vec<Vec<(u32, u32)>>>,
+    /// The picture of the last frame.
+    pub(super) screen: Screen,
     pub(super) frames: FrameStats,
     pub(super) last_frame: Option<web_time::Instant>,
     pub(super) file_field: String,
@@ -122,30 +78,16 @@ pub struct SoftbodyApp {
     pub(super) scenes: Vec<std::path::PathBuf>,
     /// Which of them are 3D.
     pub(super) scenes_3d: Vec<bool>,
-    /// The walls a scene brought (kept when the walls are toggled).
-    pub(super) scene_bounds: Option<Bounds<Dim2>>,
-    /// The window's edges in world units, the walls when no scene brought its own.
-    pub(super) window_bounds: Option<Bounds<Dim2>>,
     /// What the pointer does: grab particles, draw an outline, or place obstacles.
     pub tool: Tool,
     /// What the obstacle tool places.
     pub obstacle_kind: ObstacleKind,
     /// Its size, world units.
     pub obstacle_size: f32,
-    pub(super) held_obstacle: Option<HeldObstacle>,
-    /// Each body's mesh, made when first drawn as a mesh or a texture.
-    pub(super) meshes: Option<Vec<softbody_render::Mesh>>,
-    /// Each body's texture, made when first drawn textured.
-    pub(super) textures: Option<Vec<softbody_render::Texture>>,
-    /// A scene's textures, by body.
-    pub(super) scene_textures: Vec<Option<softbody_scene::TextureSource>>,
-    pub(super) drawing: super::draw_tool::Drawing,
     /// Where the panel's Save buttons write.
     pub save_field: String,
     /// Save scenes with the current deformed positions.
     pub save_deformed: bool,
-    /// The image worn as a texture, when the texture choice is an image.
-    pub(super) texture_image: Option<std::path::PathBuf>,
     /// Saves queued as downloads, when saves are downloads (the web page).
     pub(super) downloads: Option<Vec<(String, Vec<u8>)>>,
     /// Files are opened with the host's file picker (the web page) rather than a typed path.
@@ -154,22 +96,30 @@ pub struct SoftbodyApp {
     pub(super) file_request: bool,
 }
 
+/// The app's parts that a frame of the space uses, borrowed apart.
+pub(super) struct Parts<'a> {
+    pub space: &'a mut Shown,
+    pub screen: &'a mut Screen,
+    pub clock: &'a mut FixedClock,
+    pub paused: bool,
+    pub cx: Frame<'a>,
+}
+
 /// The default world point bodies are built around: the middle of a 512 × 512 window at zoom 1.
 pub const CENTRE: Vec2 = Vec2::new(256.0, 256.0);
 
-/// At most this many drags can be undone.
-pub(super) const UNDO_DEPTH: usize = 64;
-
-/// What the pointer does in the drawing area; one at a time.
-#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
-pub enum Tool {
-    /// Grab and drag particles (the thesis's interaction).
-    #[default]
-    Grab,
-    /// Draw an outline that becomes a body (`d`).
-    Draw,
-    /// Place, move and delete obstacles (`t`).
-    Obstacle,
+/// The 2D space of a freshly built world.
+fn flat_space(
+    world: World<Dim2>,
+    choice: &BodyChoice,
+    textures: Vec<Option<softbody_scene::TextureSource>>,
+) -> Space2 {
+    let scene_bounds = match choice {
+        BodyChoice::Scene(_) => world.settings().bounds,
+        _ => None,
+    };
+    let view = Flat::new(&world, scene_bounds, Looks::new(textures));
+    SpaceOf::new(world, view)
 }
 
 impl SoftbodyApp {
@@ -191,21 +141,22 @@ impl SoftbodyApp {
         settings: Settings,
         files: MemoryFiles,
     ) -> Result<Self, String> {
-        let (world, settings, three, scene_textures) = if choice.is_3d(&files) {
+        let (space, settings) = if choice.is_3d(&files) {
             let (space, settings) = Space3::build(&choice, &settings, &files)?;
-            let flat = BodyChoice::default().build(&settings, CENTRE, &files)?;
-            (flat.world, settings, Some(space), Vec::new())
+            (Shown::Solid(space), settings)
         } else {
             let built = choice.build(&settings, CENTRE, &files)?;
-            (built.world, built.settings, None, built.textures)
+            (
+                Shown::Flat(flat_space(built.world, &choice, built.textures)),
+                built.settings,
+            )
         };
-        let focus = focus_of(&world);
         let rect_size = match choice {
             BodyChoice::Builtin(Builtin::Rectangle { width, height }) => (width, height),
             _ => (30, 20),
         };
         let clock = FixedClock::new(
-            three.as_ref().map_or(world.dt(), |s| s.world.dt()),
+            space.get().dt(),
             softbody::params::MAX_STEPS_PER_FRAME.default as u32,
         )
         .map_err(|e| e.to_string())?;
@@ -217,9 +168,9 @@ impl SoftbodyApp {
         };
         // A scene's bodies are already released: their settle is running.
         let settling_since = matches!(choice, BodyChoice::Scene(_)).then_some(0);
-        let text = if three.is_some() {
+        let text = if space.get().dimensions() == 3 {
             "3D: right-drag orbits · wheel zooms · f resets the view"
-        } else if world.is_physical() {
+        } else if space.get().is_physical() {
             "drag a body to throw it around · t: obstacle tool · p: parameters"
         } else {
             "drag any particle with the mouse, then press s to release it"
@@ -229,25 +180,17 @@ impl SoftbodyApp {
             error: false,
         });
         Ok(Self {
-            world,
-            three,
+            space,
             settings,
             choice,
             paused: false,
             show_help: false,
             show_panel: false,
             printed: Vec::new(),
-            focus,
             clock,
-            grab: None,
-            undo: Vec::new(),
             status,
+            screen: Screen::default(),
             settling_since,
-            canvas: None,
-            texture: None,
-            view: None,
-            area: None,
-            outlines: None,
             frames: FrameStats::default(),
             last_frame: None,
             file_field,
@@ -257,19 +200,11 @@ impl SoftbodyApp {
             scenes_3d: Vec::new(),
             scenes: super::body_choice::example_scenes(&files),
             files,
-            scene_bounds: None,
-            window_bounds: None,
             tool: Tool::Grab,
             obstacle_kind: ObstacleKind::Circle,
             obstacle_size: 30.0,
-            held_obstacle: None,
-            meshes: None,
-            textures: None,
-            scene_textures,
-            drawing: super::draw_tool::Drawing::default(),
             save_field: "saved.json".into(),
             save_deformed: true,
-            texture_image: None,
             downloads: None,
             file_picker: false,
             file_request: false,
@@ -306,24 +241,156 @@ impl SoftbodyApp {
         self.status.as_ref().map(|s| s.text.as_str())
     }
 
-    /// The view of the last frame (world ↔ physical pixels of the drawing area), once drawn.
+    /// The space on screen, whatever its dimension.
+    pub fn space(&self) -> &dyn Space {
+        self.space.get()
+    }
+
+    /// The space on screen, 2D or 3D.
+    pub fn shown(&self) -> &Shown {
+        &self.space
+    }
+
+    /// The 2D space, while a 2D body or scene is on screen.
+    pub fn flat(&self) -> Option<&Space2> {
+        match &self.space {
+            Shown::Flat(s) => Some(s),
+            Shown::Solid(_) => None,
+        }
+    }
+
+    /// The 2D space, mutable.
+    pub fn flat_mut(&mut self) -> Option<&mut Space2> {
+        match &mut self.space {
+            Shown::Flat(s) => Some(s),
+            Shown::Solid(_) => None,
+        }
+    }
+
+    /// The 2D world, while a 2D body or scene is on screen.
+    pub fn world2(&self) -> Option<&World<Dim2>> {
+        self.flat().map(|s| &s.world)
+    }
+
+    /// The 3D space, while a 3D body or scene is on screen.
+    pub fn space3(&self) -> Option<&Space3> {
+        match &self.space {
+            Shown::Solid(s) => Some(s),
+            Shown::Flat(_) => None,
+        }
+    }
+
+    /// The 3D space, mutable (to move its camera, say).
+    pub fn space3_mut(&mut self) -> Option<&mut Space3> {
+        match &mut self.space {
+            Shown::Solid(s) => Some(s),
+            Shown::Flat(_) => None,
+        }
+    }
+
+    /// The space, the picture and the clock, and what the space may read of the app, for one
+    /// call.
+    pub(super) fn parts(&mut self) -> Parts<'_> {
+        Parts {
+            space: &mut self.space,
+            screen: &mut self.screen,
+            clock: &mut self.clock,
+            paused: self.paused,
+            cx: Frame::new(
+                &self.settings,
+                self.tool,
+                (self.obstacle_kind, self.obstacle_size),
+                &self.choice,
+                &self.files,
+            ),
+        }
+    }
+
+    /// Runs `f` on the space on screen, then acts on what it reported.
+    pub(super) fn with_space<R>(&mut self, f: impl FnOnce(&mut dyn Space, &mut Frame) -> R) -> R {
+        let Parts { space, mut cx, .. } = self.parts();
+        let r = f(space.get_mut(), &mut cx);
+        let events = cx.events;
+        self.handle(events);
+        r
+    }
+
+    /// Runs `f` on the 2D space, if it is on screen, then acts on what it reported.
+    pub(super) fn with_flat<R>(
+        &mut self,
+        f: impl FnOnce(&mut Space2, &mut Frame) -> R,
+    ) -> Option<R> {
+        let Parts { space, mut cx, .. } = self.parts();
+        let Shown::Flat(flat) = space else {
+            return None;
+        };
+        let r = f(flat, &mut cx);
+        let events = cx.events;
+        self.handle(events);
+        Some(r)
+    }
+
+    /// Runs `f` on the 3D space, if it is on screen, then acts on what it reported.
+    pub(super) fn with_solid<R>(
+        &mut self,
+        f: impl FnOnce(&mut Space3, &mut Frame) -> R,
+    ) -> Option<R> {
+        let Parts { space, mut cx, .. } = self.parts();
+        let Shown::Solid(solid) = space else {
+            return None;
+        };
+        let r = f(solid, &mut cx);
+        let events = cx.events;
+        self.handle(events);
+        Some(r)
+    }
+
+    /// Acts on what a part reported.
+    pub(super) fn handle(&mut self, events: Vec<Event>) {
+        for event in events {
+            match event {
+                Event::Say(text) => self.say(text),
+                Event::Complain(text) => self.complain(text),
+                Event::DeformStarted => self.settling_since = None,
+                Event::ObstaclesChanged => self.apply_physics(),
+                Event::Drawn(choice) => self.show_drawn(choice),
+            }
+        }
+    }
+
+    /// Shows a body made with the drawing tool where it was drawn, and keeps it for the next start.
+    pub(super) fn show_drawn(&mut self, choice: BodyChoice) {
+        let focus = self.flat().map(|s| s.view.focus);
+        self.choose(choice);
+        if matches!(self.choice, BodyChoice::Drawn { .. }) {
+            if let (Some(flat), Some(focus)) = (self.flat_mut(), focus) {
+                // The view stays put: the body appears where it was drawn.
+                flat.view.focus = focus;
+                flat.view.drawing = super::draw_tool::Drawing::default();
+            }
+            self.tool = Tool::Grab;
+            self.save_state_quietly();
+        }
+    }
+
+    /// The 2D view of the last frame (world ↔ physical pixels of the drawing area), once drawn.
     pub fn view(&self) -> Option<View> {
-        self.view
+        self.flat().and_then(|s| s.view.view)
     }
 
     /// The picture of the last frame (what the window shows, before egui's HUD text).
-    pub fn canvas(&self) -> Option<&Canvas> {
-        self.canvas.as_ref()
+    pub fn canvas(&self) -> Option<&softbody_render::Canvas> {
+        self.screen.last()
     }
 
     /// The drawing area of the last frame, in egui points.
     pub fn area(&self) -> Option<egui::Rect> {
-        self.area
+        self.screen.area()
     }
 
-    /// Where world point `p` was on screen in the last frame, in egui points.
+    /// Where 2D world point `p` was on screen in the last frame, in egui points.
     pub fn screen_of(&self, p: Vec2, pixels_per_point: f32) -> Option<egui::Pos2> {
-        let (view, area) = (self.view?, self.area?);
+        let (view, area) = (self.view()?, self.area()?);
         let q = view.to_pixel(p) / pixels_per_point;
         Some(area.min + egui::vec2(q.x, q.y))
     }
@@ -333,8 +400,7 @@ impl SoftbodyApp {
         if self.paused {
             return Phase::Paused;
         }
-        let states: Vec<BodyState> =
-            on_world_ref!(self, |w| w.bodies().iter().map(|b| b.state()).collect());
+        let states = self.space().body_states();
         if states.iter().all(|s| matches!(s, BodyState::AtRest { .. })) {
             Phase::AtRest
         } else if states.contains(&BodyState::Moving) {
@@ -368,15 +434,13 @@ impl SoftbodyApp {
     /// Rebuilds the bodies from the current choice and settings (reset, new body, new spacing). On
     /// failure the current bodies stay and the error is shown.
     pub fn rebuild(&mut self) {
-        if self.three.is_some() {
+        if let Some(old) = self.space3() {
+            let view = (old.view.camera, old.view.size);
             match Space3::build(&self.choice, &self.settings, &self.files) {
                 Ok((mut space, settings)) => {
-                    if let Some(old) = &self.three {
-                        // A reset keeps the view.
-                        space.camera = old.camera;
-                        space.size = old.size;
-                    }
-                    self.three = Some(space);
+                    // A reset keeps the view.
+                    (space.view.camera, space.view.size) = view;
+                    self.space = Shown::Solid(space);
                     self.settings = settings;
                     self.after_new_world();
                 }
@@ -386,50 +450,56 @@ impl SoftbodyApp {
         }
         match self.choice.build(&self.settings, CENTRE, &self.files) {
             Ok(built) => {
-                self.world = built.world;
+                let space = flat_space(built.world, &self.choice, built.textures);
+                self.show_flat(space);
                 self.settings = built.settings;
-                self.scene_textures = built.textures;
-                self.focus = focus_of(&self.world);
                 self.after_new_world();
             }
             Err(e) => self.complain(e),
         }
     }
 
+    /// Puts `space` on screen. From a 2D space before it, it keeps what belongs to the window
+    /// rather than the bodies: the window's walls, the last frame's view and an outline being
+    /// drawn.
+    fn show_flat(&mut self, mut space: Space2) {
+        if let Shown::Flat(old) = &mut self.space {
+            space.view.window_bounds = old.view.window_bounds;
+            space.view.view = old.view.view;
+            space.view.drawing = std::mem::take(&mut old.view.drawing);
+        }
+        self.space = Shown::Flat(space);
+    }
+
     /// Shows `choice` instead of the current body; on failure the current body stays.
     pub fn choose(&mut self, choice: BodyChoice) {
         let what = choice.label();
         let files = &self.files;
+        let settings = &self.settings;
         if choice.is_3d(files) {
-            let settings = &self.settings;
             match super::guard::guarded(&what, || Space3::build(&choice, settings, files)) {
                 Ok((space, settings)) => {
-                    self.three = Some(space);
+                    self.space = Shown::Solid(space);
                     self.settings = settings;
-                    let label = choice.label();
                     self.choice = choice;
                     self.after_new_world();
-                    self.say(format!("{label} in 3D: right-drag orbits, f resets"));
+                    self.say(format!("{what} in 3D: right-drag orbits, f resets"));
                 }
                 Err(e) => self.complain(e),
             }
             return;
         }
-        let settings = &self.settings;
         match super::guard::guarded(&what, || choice.build(settings, CENTRE, files)) {
             Ok(built) => {
-                self.three = None;
-                self.world = built.world;
+                let space = flat_space(built.world, &choice, built.textures);
+                self.show_flat(space);
                 self.settings = built.settings;
-                self.scene_textures = built.textures;
-                self.focus = focus_of(&self.world);
                 if let BodyChoice::Builtin(Builtin::Rectangle { width, height }) = choice {
                     self.rect_size = (width, height);
                 }
-                let label = choice.label();
                 self.choice = choice;
                 self.after_new_world();
-                self.say(format!("showing {label}"));
+                self.say(format!("showing {what}"));
             }
             Err(e) => self.complain(e),
         }
@@ -481,7 +551,7 @@ impl SoftbodyApp {
             return;
         }
         if matches!(ext.as_str(), "png" | "jpg" | "jpeg") {
-            let columns = self.settings.image_columns.round().max(1.0) as usize;
+            let columns = self.settings.image_columns.max(1);
             let threshold = self.settings.image_threshold;
             let shown = path.display().to_string();
             let files = &self.files;
@@ -502,51 +572,31 @@ impl SoftbodyApp {
     }
 
     fn after_new_world(&mut self) {
-        self.outlines = None;
-        self.forget_looks();
-        if self.three.is_some() {
-            // The 3D view draws spheres: a scene's textures belong to the 2D one.
-            self.scene_textures.clear();
-        }
-        if self.scene_textures.iter().any(Option::is_some)
-            || matches!(self.choice, BodyChoice::Image { .. })
-        {
-            self.settings.look = softbody_render::Look::Texture;
-        }
-        self.grab = None;
-        self.held_obstacle = None;
-        if self.three.is_some() {
+        self.space.get_mut().new_world();
+        let textured = self
+            .flat()
+            .is_some_and(|s| s.view.looks.has_scene_textures())
+            || matches!(self.choice, BodyChoice::Image { .. });
+        if self.space3().is_some() {
+            // The 3D view draws spheres, and its tools are the grab and the camera.
             self.settings.look = softbody_render::Look::Points;
             self.tool = Tool::Grab;
+        } else if textured {
+            self.settings.look = softbody_render::Look::Texture;
         }
-        self.scene_bounds = match self.choice {
-            BodyChoice::Scene(_) if self.three.is_none() => self.world.settings().bounds,
-            _ => None,
-        };
         if !matches!(self.choice, BodyChoice::Scene(_)) {
             // A built-in or file body enters the world the panel describes.
             self.apply_physics();
         }
-        self.undo.clear();
         self.settling_since = matches!(self.choice, BodyChoice::Scene(_)).then_some(0);
         self.clock.reset();
-        let dt = on_world_ref!(self, |w| w.dt());
-        let _ = self.clock.set_dt(dt);
+        let _ = self.clock.set_dt(self.space().dt());
     }
 
     /// Puts the settings into every body and the clock (after a slider moved).
     pub fn apply_settings(&mut self) {
-        let mut error = None;
-        let settings = &self.settings;
-        on_world!(self, |w| for body in w.bodies_mut() {
-            if let Err(e) = settings.apply_basic(body) {
-                error = Some(e.to_string());
-            }
-        });
-        let dt = f64::from(self.settings.dt);
-        if let Err(e) = self.clock.set_dt(dt) {
-            error = Some(e.to_string());
-        } else if let Err(e) = on_world!(self, |w| w.clock_mut().set_dt(dt)) {
+        let mut error = self.space.get_mut().apply_settings(&self.settings).err();
+        if let Err(e) = self.clock.set_dt(f64::from(self.settings.dt)) {
             error = Some(e.to_string());
         }
         if let Some(e) = error {
@@ -558,14 +608,7 @@ impl SoftbodyApp {
     pub fn set_live(&mut self, live: bool) {
         self.settings.live = live;
         let mode = self.settings.mode();
-        on_world!(self, |w| for body in w.bodies_mut() {
-            body.unpin();
-            body.set_mode(mode);
-        });
-        self.grab = None;
-        if let Some(space) = &mut self.three {
-            space.grab = None;
-        }
+        self.space.get_mut().set_mode(mode);
         self.settling_since = None;
         self.say(if live {
             "live mode: the body is simulated continuously; drag it around"
@@ -589,53 +632,25 @@ impl SoftbodyApp {
         if self.settings.live {
             return;
         }
-        let steps = on_world!(self, |w| {
-            for body in w.bodies_mut() {
-                body.release();
-            }
-            w.steps()
-        });
-        self.grab = None;
-        if let Some(space) = &mut self.three {
-            space.grab = None;
-        }
-        self.settling_since = Some(steps);
+        self.space.get_mut().release();
+        self.settling_since = Some(self.space().steps());
         self.say("released: settling back");
     }
 
     /// Undoes the last drag (ctrl+z).
     pub fn undo(&mut self) {
-        if let Some(space) = &mut self.three {
-            let Some(positions) = space.undo.pop() else {
-                self.say("nothing to undo");
-                return;
-            };
-            for (body, p) in space.world.bodies_mut().iter_mut().zip(&positions) {
-                let _ = body.set_positions(p);
-            }
-            space.grab = None;
+        if self.space.get_mut().undo() {
             self.settling_since = None;
             self.say("undid the last drag");
-            return;
-        }
-        let Some(positions) = self.undo.pop() else {
+        } else {
             self.say("nothing to undo");
-            return;
-        };
-        for (body, p) in self.world.bodies_mut().iter_mut().zip(&positions) {
-            if body.set_positions(p).is_err() {
-                continue;
-            }
         }
-        self.grab = None;
-        self.settling_since = None;
-        self.say("undid the last drag");
     }
 
     /// One step now, paused or not (`.`).
     pub fn step_once(&mut self) {
-        if let Err(e) = on_world!(self, |w| w.step()) {
-            self.complain(e.to_string());
+        if let Err(e) = self.space.get_mut().step(1) {
+            self.complain(e);
         }
         self.check_rest();
     }
@@ -647,15 +662,17 @@ impl SoftbodyApp {
         }
         let n = self.clock.advance(elapsed);
         if n > 0
-            && let Err(e) = on_world!(self, |w| w.step_many(u64::from(n)))
+            && let Err(e) = self.space.get_mut().step(u64::from(n))
         {
-            self.complain(e.to_string());
+            self.complain(e);
         }
         self.check_rest();
     }
 
-    fn check_rest(&mut self) {
-        let (at_rest, now, dt) = on_world_ref!(self, |w| (w.is_at_rest(), w.steps(), w.dt()));
+    /// Reports the end of a settle started by `s`, once: on the status line and standard output.
+    pub(super) fn check_rest(&mut self) {
+        let space = self.space();
+        let (at_rest, now, dt) = (space.is_at_rest(), space.steps(), space.dt());
         if let Some(since) = self.settling_since
             && at_rest
         {
@@ -669,124 +686,71 @@ impl SoftbodyApp {
         }
     }
 
-    /// The particle nearest `world` within the pick radius (screen pixels at `scale` pixels per
-    /// world unit), as (body, particle).
+    /// The particle of the 2D world nearest world point `world` within the pick radius (screen
+    /// pixels at `scale` pixels per world unit), as (body, particle).
     pub fn pick(&self, world: Vec2, scale: f32) -> Option<(usize, usize)> {
-        let radius = self.settings.pick_radius / scale.max(1e-6);
-        let mut best: Option<(usize, usize, f32)> = None;
-        for (b, body) in self.world.bodies().iter().enumerate() {
-            if let Some(i) = body.pick(world, radius) {
-                let d = body.positions()[i].distance(world);
-                if best.is_none_or(|(_, _, bd)| d < bd) {
-                    best = Some((b, i, d));
-                }
-            }
-        }
-        best.map(|(b, i, _)| (b, i))
+        let flat = self.flat()?;
+        let view = View {
+            origin: Vec2::ZERO,
+            scale,
+            height: 0,
+        };
+        softbody_render::pick(
+            &view,
+            flat.world.bodies(),
+            view.to_pixel(world),
+            self.settings.pick_radius,
+            &softbody_render::Style::default(),
+        )
     }
 
-    /// Pointer pressed at world point `at`: grabs the nearest particle within the pick radius.
-    /// Returns whether something was grabbed.
+    /// Pointer pressed at 2D world point `at`: grabs the nearest particle within the pick radius
+    /// (`scale` pixels per world unit). Returns whether something was grabbed.
     pub fn press(&mut self, at: Vec2, scale: f32) -> bool {
-        let Some((b, particle)) = self.pick(at, scale) else {
+        let Some(found) = self.pick(at, scale) else {
             return false;
         };
-        if !self.settings.live {
-            if self.undo.len() == UNDO_DEPTH {
-                self.undo.remove(0);
-            }
-            self.undo.push(
-                self.world
-                    .bodies()
-                    .iter()
-                    .map(|b| b.positions().to_vec())
-                    .collect(),
-            );
-            // Grabbing while a body settles stops the settle: a new deformation starts from here.
-            let body = &mut self.world.bodies_mut()[b];
-            if body.state() == BodyState::Moving {
-                let _ = body.drag(particle, Vec2::ZERO, Falloff::Individual);
-            }
-            self.settling_since = None;
-        } else {
-            let _ = self.world.bodies_mut()[b].pin(particle, at);
-        }
-        self.grab = Some(Grab {
-            body: b,
-            particle,
-            last: at,
-        });
-        true
+        self.with_flat(|s, cx| s.press_at(found, at, cx))
+            .unwrap_or(false)
     }
 
-    /// Pointer moved to world point `at` while pressed: drags the grabbed particle.
+    /// Pointer moved to 2D world point `at` while pressed: drags the grabbed particle.
     pub fn drag_to(&mut self, at: Vec2) {
-        let Some(grab) = self.grab else { return };
-        let falloff = self.settings.falloff();
-        let live = self.settings.live;
-        let body = &mut self.world.bodies_mut()[grab.body];
-        let result = if live {
-            body.pin(grab.particle, at)
-        } else {
-            body.drag(grab.particle, at - grab.last, falloff)
-        };
-        if let Err(e) = result {
-            self.complain(e.to_string());
-        }
-        self.grab = Some(Grab { last: at, ..grab });
+        self.with_flat(|s, cx| s.drag_to(at, cx));
     }
 
     /// Pointer released: lets go.
     pub fn let_go(&mut self) {
-        if let Some(grab) = self.grab.take() {
-            self.world.bodies_mut()[grab.body].unpin();
-        }
-        if let Some(space) = &mut self.three
-            && let Some(grab) = space.grab.take()
-        {
-            space.world.bodies_mut()[grab.body].unpin();
-        }
+        self.space.get_mut().let_go();
     }
 
     /// The grabbed particle, as (body, particle).
     pub fn grabbed(&self) -> Option<(usize, usize)> {
-        self.grab.map(|g| (g.body, g.particle))
+        self.space().held()
     }
 
     /// Whether the body's mode is the live (continuous) one.
     pub fn is_live(&self) -> bool {
-        on_world_ref!(self, |w| w
-            .bodies()
-            .first()
-            .is_some_and(|b| b.mode() == Mode::Continuous))
+        self.space().is_live()
     }
 
     /// The stage timers of the last step of the world on screen.
     pub fn step_stats(&self) -> softbody::StepStats {
-        on_world_ref!(self, |w| w.stats())
+        self.space().stats()
     }
 
     /// How many particles are on screen.
     pub fn particle_count(&self) -> usize {
-        on_world_ref!(self, |w| w.bodies().iter().map(|b| b.len()).sum())
+        self.space().particle_count()
     }
 
     /// Whether every body on screen is at rest.
     pub fn is_at_rest(&self) -> bool {
-        on_world_ref!(self, |w| w.is_at_rest())
+        self.space().is_at_rest()
     }
-}
 
-/// The middle of the walls, or of the bodies' rest shapes.
-fn focus_of(world: &World<Dim2>) -> Vec2 {
-    if let Some(b) = world.settings().bounds {
-        return (b.min + b.max) * 0.5;
+    /// Whether the bodies step through the physical world (the live mode with something physical).
+    pub fn is_physical(&self) -> bool {
+        self.space().is_physical()
     }
-    let n = world.bodies().len().max(1) as f32;
-    world
-        .bodies()
-        .iter()
-        .map(|b| b.rest().centre().as_vec2())
-        .sum::<Vec2>()
-        / n
 }

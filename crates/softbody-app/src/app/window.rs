@@ -5,8 +5,9 @@ use std::path::PathBuf;
 
 use super::body_choice::BodyChoice;
 use super::settings::Settings;
-use super::state::{SoftbodyApp, Tool, on_world_ref};
-use super::{controls, hud, viewport};
+use super::space::Tool;
+use super::state::SoftbodyApp;
+use super::{controls, hud};
 
 /// How the window opens (the command line's options).
 #[derive(Clone, Debug, Default)]
@@ -81,12 +82,12 @@ impl SoftbodyApp {
         };
         let mut app = SoftbodyApp::new_in(choice, settings, files)?;
         if let Some(seconds) = options.measure_frames {
-            if options.particles.is_some() && app.three.is_some() {
+            if options.particles.is_some() && app.space3().is_some() {
                 // Pull a corner out with a wide Gaussian drag and release: it settles meanwhile.
                 app.settings.stiffness = 0.02;
                 app.settings.damping = 0.01;
                 app.apply_settings();
-                if let Some(space) = app.three.as_mut() {
+                if let Some(space) = app.space3_mut() {
                     let (lo, hi) = softbody_render::world_bounds3d(&space.world);
                     let size = (hi - lo).max_element();
                     let _ = space.world.bodies_mut()[0].drag(
@@ -103,8 +104,10 @@ impl SoftbodyApp {
                 app.settings.stiffness = 0.02;
                 app.settings.damping = 0.01;
                 app.apply_settings();
-                let corner = app.world.bodies()[0].positions()[0];
-                if app.press(corner, 1.0) {
+                let corner = app.world2().map(|w| w.bodies()[0].positions()[0]);
+                if let Some(corner) = corner
+                    && app.press(corner, 1.0)
+                {
                     app.drag_to(corner + glam::Vec2::new(-60.0, 40.0));
                     app.let_go();
                 }
@@ -139,7 +142,7 @@ impl SoftbodyApp {
         }
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
-            .show(ui, |ui| viewport::show(self, ui));
+            .show(ui, |ui| self.viewport(ui));
         if self.show_help {
             hud::help(self, &ctx);
         }
@@ -157,15 +160,9 @@ impl SoftbodyApp {
             }
         }
         // Animate while anything moves; otherwise a slow tick keeps the HUD fresh.
-        let scripted = on_world_ref!(self, |w| w.obstacles().iter().any(|o| o.is_scripted()));
-        let grabbed = self.grab.is_some() || self.grabbed3().is_some();
-        if self.paused
-            || (self.is_at_rest()
-                && !grabbed
-                && self.held_obstacle.is_none()
-                && !scripted
-                && self.measure.is_none())
-        {
+        let (_, scripted) = self.space().obstacles();
+        let holding = self.space().is_holding();
+        if self.paused || (self.is_at_rest() && !holding && !scripted && self.measure.is_none()) {
             ctx.request_repaint_after(std::time::Duration::from_millis(250));
         } else {
             ctx.request_repaint();
@@ -229,12 +226,11 @@ impl SoftbodyApp {
                 Key::C => self.settings.show_centre = !self.settings.show_centre,
                 Key::H | Key::F1 => self.show_help = !self.show_help,
                 Key::W => self.toggle_physics(),
-                Key::T | Key::D | Key::V if self.three.is_some() => {
+                Key::T | Key::D | Key::V if self.space3().is_some() => {
                     self.say(
                         "the obstacle tool, drawing and the mesh looks are 2D: 3D bodies are shaded spheres",
                     );
                 }
-                Key::F | Key::Home => self.reset_view(),
                 Key::T => {
                     if self.tool == Tool::Draw {
                         self.toggle_draw_tool();
@@ -243,15 +239,14 @@ impl SoftbodyApp {
                 }
                 Key::D => self.toggle_draw_tool(),
                 Key::V => self.cycle_look(),
-                Key::Enter if self.tool == Tool::Draw => self.make_drawn_body(),
-                Key::Backspace if self.tool == Tool::Draw => self.draw_undo(),
                 Key::Escape => {
                     self.show_help = false;
-                    if self.tool == Tool::Draw {
-                        self.draw_cancel();
-                    }
+                    self.with_space(|s, cx| s.key(key, cx));
                 }
-                _ => {}
+                _ => {
+                    // Keys of the space's view: the drawing tool's, the 3D camera's.
+                    self.with_space(|s, cx| s.key(key, cx));
+                }
             }
         }
     }

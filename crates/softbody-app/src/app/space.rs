@@ -1,0 +1,631 @@
+//! The space on screen: a world of bodies in 2D or 3D, the user's hands on it and how it is seen.
+//!
+//! # Design
+//!
+//! The app shows one space at a time, [`Shown::Flat`](super::Shown::Flat) (2D) or
+//! [`Shown::Solid`](super::Shown::Solid) (3D), and talks to
+//! it through [`Space`], one interface whatever the dimension: step it, put the settings in,
+//! release, undo, and draw it with the pointer on it ([`Space::ui`]). Each space owns its state:
+//! the world, the hands (the held particle and the undo history, [`Hands`]) and its view
+//! ([`Flat`](super::Flat): the 2D view, its tools and looks; [`Orbit`](super::Orbit): the 3D
+//! camera).
+//!
+//! [`SpaceOf`] is written once for both dimensions; what differs — how the pointer maps into the
+//! world, what the tools do, how bodies are drawn — is its view's [`SpaceView`]. Picking, particle
+//! sizes and overlays come from `softbody-render`'s projection ([`softbody_render::Projection`]),
+//! so what is drawn under the pointer is what a press takes.
+//!
+//! A space reports what the app must know (a message, a settle stopped by a grab, a drawn body to
+//! show) as [`Event`]s in its [`Frame`], and never reaches into the app.
+
+use glam::Vec2;
+use softbody::world::{Bounds, WorldSettings};
+use softbody::{BodyState, Dim, FixedClock, Mode, StepStats, World};
+use softbody_render::{Canvas, Style};
+use softbody_scene::files::MemoryFiles;
+
+use super::body_choice::BodyChoice;
+use super::hands::{Hands, Pressed};
+use super::obstacle_tool::ObstacleKind;
+use super::screen::Screen;
+use super::settings::Settings;
+
+/// What the pointer does in the drawing area; one at a time.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub enum Tool {
+    /// Grab and drag particles (the thesis's interaction).
+    #[default]
+    Grab,
+    /// Draw an outline that becomes a body (`d`, 2D).
+    Draw,
+    /// Place, move and delete obstacles (`t`, 2D).
+    Obstacle,
+}
+
+/// A world of dimension `D`, the hands on it, and its view `V`.
+#[derive(Clone, Debug)]
+pub struct SpaceOf<D: Dim, V> {
+    /// The bodies, obstacles and walls.
+    pub world: World<D>,
+    /// How the world is seen, and what the pointer does in it.
+    pub view: V,
+    pub(super) hands: Hands<D>,
+}
+
+impl<D: Dim, V> SpaceOf<D, V> {
+    /// `world` seen through `view`, nothing held.
+    pub fn new(world: World<D>, view: V) -> Self {
+        Self {
+            world,
+            view,
+            hands: Hands::default(),
+        }
+    }
+
+    /// The held particle, as (body, particle).
+    pub fn grabbed(&self) -> Option<(usize, usize)> {
+        self.hands.grab().map(|g| (g.body, g.particle))
+    }
+}
+
+/// The drawing area of a frame.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Area {
+    /// Where, in egui points.
+    pub rect: egui::Rect,
+    /// Physical pixels per point.
+    pub ppp: f32,
+    /// Size in physical pixels (capped at [`softbody_render::MAX_SIDE`]).
+    pub width: u32,
+    /// Size in physical pixels.
+    pub height: u32,
+}
+
+impl Area {
+    /// The area of `rect` at `ppp` physical pixels per point.
+    pub fn new(rect: egui::Rect, ppp: f32) -> Self {
+        let side =
+            |points: f32| ((points * ppp).round() as u32).clamp(1, softbody_render::MAX_SIDE);
+        Self {
+            rect,
+            ppp,
+            width: side(rect.width()),
+            height: side(rect.height()),
+        }
+    }
+
+    /// A position in egui points as physical pixels inside the area.
+    pub fn to_pixel(&self, pos: egui::Pos2) -> Vec2 {
+        Vec2::new(
+            (pos.x - self.rect.min.x) * self.ppp,
+            (pos.y - self.rect.min.y) * self.ppp,
+        )
+    }
+
+    /// Physical pixels inside the area as a position in egui points.
+    pub fn to_pos(&self, pixel: Vec2) -> egui::Pos2 {
+        self.rect.min + egui::vec2(pixel.x, pixel.y) / self.ppp
+    }
+}
+
+/// Something a space tells the app.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Event {
+    /// A message for the status line.
+    Say(String),
+    /// An error for the status line.
+    Complain(String),
+    /// A drag started in the release mode: the settle that was running (if any) is over.
+    DeformStarted,
+    /// The world's obstacles changed: the physical settings must be put in again.
+    ObstaclesChanged,
+    /// A body drawn with the drawing tool, to be shown.
+    Drawn(BodyChoice),
+}
+
+/// What a space may read of the app in a frame, and the events it reports back.
+pub struct Frame<'a> {
+    /// Every parameter.
+    pub settings: &'a Settings,
+    /// What the pointer does.
+    pub tool: Tool,
+    /// What the obstacle tool places, and its size (world units).
+    pub obstacle: (ObstacleKind, f32),
+    /// The body (or scene) on screen.
+    pub choice: &'a BodyChoice,
+    /// Where files are read from.
+    pub files: &'a MemoryFiles,
+    /// What the space reported.
+    pub events: Vec<Event>,
+}
+
+impl<'a> Frame<'a> {
+    /// A frame with nothing reported yet.
+    pub fn new(
+        settings: &'a Settings,
+        tool: Tool,
+        obstacle: (ObstacleKind, f32),
+        choice: &'a BodyChoice,
+        files: &'a MemoryFiles,
+    ) -> Self {
+        Self {
+            settings,
+            tool,
+            obstacle,
+            choice,
+            files,
+            events: Vec::new(),
+        }
+    }
+
+    /// Reports a message.
+    pub fn say(&mut self, text: impl Into<String>) {
+        self.events.push(Event::Say(text.into()));
+    }
+
+    /// Reports an error.
+    pub fn complain(&mut self, text: impl Into<String>) {
+        self.events.push(Event::Complain(text.into()));
+    }
+
+    /// The style of the drawing, sized for `ppp` physical pixels per point.
+    pub fn style(&self, ppp: f32) -> Style {
+        Style {
+            point_size: self.settings.point_size * ppp,
+            ..Style::default()
+        }
+    }
+}
+
+/// What the pointer did in a space's view this frame, before the hands see it.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Pointer {
+    /// Free for grabbing particles.
+    Free,
+    /// Taken by the view (a tool, or the camera).
+    Taken,
+}
+
+/// What differs between the 2D and the 3D space: how the pointer maps into the world, the tools,
+/// and the drawing. [`SpaceOf`] does the rest once.
+pub trait SpaceView<D: Dim> {
+    /// The walls the physical world uses when `settings.walls` is on.
+    fn walls(&self) -> Option<Bounds<D>>;
+
+    /// Lays out the frame in `area` and handles the pointer's uses other than grabbing (the
+    /// camera, the tools), before the hands see it.
+    fn input(
+        &mut self,
+        world: &mut World<D>,
+        ui: &egui::Ui,
+        response: &egui::Response,
+        area: &Area,
+        cx: &mut Frame,
+    ) -> Pointer;
+
+    /// The particle drawn under `pixel` within `radius` pixels, as (body, particle).
+    fn pick(
+        &self,
+        world: &World<D>,
+        pixel: Vec2,
+        radius: f32,
+        style: &Style,
+    ) -> Option<(usize, usize)>;
+
+    /// Where a press at `pixel` on particle `at` takes hold, world units.
+    fn grab_point(&self, pixel: Vec2, at: D::Vector) -> D::Vector;
+
+    /// Where the pointer at `pixel` drags a particle held at `last`; `push` (3D, shift held)
+    /// moves it along the view axis by that many pixels of vertical motion instead.
+    fn drag_target(&self, pixel: Vec2, last: D::Vector, push: Option<f32>) -> D::Vector;
+
+    /// Draws the world into `canvas`, `hovered` highlighted.
+    fn paint(
+        &mut self,
+        world: &World<D>,
+        canvas: &mut Canvas,
+        style: &Style,
+        hovered: Option<(usize, usize)>,
+        cx: &mut Frame,
+    );
+
+    /// Draws over the picture with egui (the outline being drawn), and says which cursor the
+    /// pointer shows, if the view decides it.
+    fn decorate(
+        &self,
+        world: &World<D>,
+        ui: &egui::Ui,
+        area: &Area,
+        pointer: Option<egui::Pos2>,
+        cx: &Frame,
+    ) -> Option<egui::CursorIcon>;
+
+    /// A key for the view (the tools' keys, the camera's). Returns whether it was used.
+    fn key(&mut self, world: &mut World<D>, key: egui::Key, cx: &mut Frame) -> bool;
+
+    /// Whether the view holds something (an obstacle being moved): the app keeps animating.
+    fn is_holding(&self) -> bool;
+
+    /// Forgets what was made from the bodies (meshes, textures): they changed.
+    fn forget_looks(&mut self);
+
+    /// The world changed whole (new bodies): drop what referred to the old one.
+    fn new_world(&mut self);
+}
+
+/// The app's interface to the space on screen, the same in 2D and 3D.
+pub trait Space {
+    /// 2 or 3.
+    fn dimensions(&self) -> usize;
+    /// Every body's state.
+    fn body_states(&self) -> Vec<BodyState>;
+    /// Whether every body is at rest.
+    fn is_at_rest(&self) -> bool;
+    /// Steps taken.
+    fn steps(&self) -> u64;
+    /// The world's step, seconds.
+    fn dt(&self) -> f64;
+    /// The stage timers of the last step.
+    fn stats(&self) -> StepStats;
+    /// Particles in every body.
+    fn particle_count(&self) -> usize;
+    /// Whether the bodies step through the physical world (the live mode with something physical).
+    fn is_physical(&self) -> bool;
+    /// Whether the first body runs in the live (continuous) mode.
+    fn is_live(&self) -> bool;
+    /// Whether there are obstacles, and whether any moves by a script.
+    fn obstacles(&self) -> (bool, bool);
+    /// Runs `n` steps.
+    ///
+    /// # Errors
+    /// The world's message.
+    fn step(&mut self, n: u64) -> Result<(), String>;
+    /// Puts the basic settings (stiffness, damping, deformation, …) into every body and the step
+    /// into the world's clock.
+    ///
+    /// # Errors
+    /// The first value a body refused.
+    fn apply_settings(&mut self, settings: &Settings) -> Result<(), String>;
+    /// Puts the physical settings into the world and its bodies: gravity, walls, restitution,
+    /// friction, collisions, substeps, plasticity, regions.
+    ///
+    /// # Errors
+    /// The first value refused.
+    fn apply_physics(&mut self, settings: &Settings) -> Result<(), String>;
+    /// Every body to `mode`, unpinned; nothing held.
+    fn set_mode(&mut self, mode: Mode);
+    /// The thesis's `s`: every body fits its pose, fixes its goals and settles. Nothing held.
+    fn release(&mut self);
+    /// Undoes the last drag. Returns whether there was one.
+    fn undo(&mut self) -> bool;
+    /// Lets go of the held particle.
+    fn let_go(&mut self);
+    /// The held particle, as (body, particle).
+    fn held(&self) -> Option<(usize, usize)>;
+    /// Whether anything is held (a particle, an obstacle).
+    fn is_holding(&self) -> bool;
+    /// Forgets the meshes and textures made from the bodies.
+    fn forget_looks(&mut self);
+    /// The world is new: nothing held, no undo, no looks.
+    fn new_world(&mut self);
+    /// A key for the space's view. Returns whether it was used.
+    fn key(&mut self, key: egui::Key, cx: &mut Frame) -> bool;
+    /// One frame in the space left in `ui`: the pointer (tools, camera, grabbing), the steps the
+    /// `clock` says are due (none while `paused`), and the picture into `screen`. Returns the
+    /// drawing area.
+    fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        screen: &mut Screen,
+        clock: &mut FixedClock,
+        paused: bool,
+        cx: &mut Frame,
+    ) -> egui::Rect;
+}
+
+impl<D: Dim, V: SpaceView<D>> SpaceOf<D, V> {
+    /// Pointer pressed at `pixel`: takes hold of the particle drawn under it. Returns whether it did.
+    pub(super) fn press_pixel(&mut self, pixel: Vec2, style: &Style, cx: &mut Frame) -> bool {
+        let radius = cx.settings.pick_radius;
+        let Some(found) = self.view.pick(&self.world, pixel, radius, style) else {
+            return false;
+        };
+        let at = self.world.bodies()[found.0].positions()[found.1];
+        let at = self.view.grab_point(pixel, at);
+        self.press_at(found, at, cx)
+    }
+
+    /// Takes hold of `found` = (body, particle) with the pointer at world point `at`.
+    pub(super) fn press_at(
+        &mut self,
+        found: (usize, usize),
+        at: D::Vector,
+        cx: &mut Frame,
+    ) -> bool {
+        match self
+            .hands
+            .press(&mut self.world, found, at, cx.settings.live)
+        {
+            Some(Pressed::Deforming) => {
+                cx.events.push(Event::DeformStarted);
+                true
+            }
+            Some(Pressed::Pinned) => true,
+            None => false,
+        }
+    }
+
+    /// Drags the held particle to world point `target`.
+    pub(super) fn drag_to(&mut self, target: D::Vector, cx: &mut Frame) {
+        let (falloff, live) = (cx.settings.falloff(), cx.settings.live);
+        if let Err(e) = self.hands.drag_to(&mut self.world, target, falloff, live) {
+            cx.complain(e);
+        }
+    }
+
+    /// Drags the held particle to where the pointer at `pixel` asks (see
+    /// [`SpaceView::drag_target`]).
+    pub(super) fn drag_pixel(&mut self, pixel: Vec2, push: Option<f32>, cx: &mut Frame) {
+        let Some(grab) = self.hands.grab() else {
+            return;
+        };
+        let target = self.view.drag_target(pixel, grab.last, push);
+        self.drag_to(target, cx);
+    }
+
+    /// The grab tool: presses take hold, drags drag, the release lets go.
+    fn grab_input(
+        &mut self,
+        ui: &egui::Ui,
+        response: &egui::Response,
+        area: &Area,
+        style: &Style,
+        cx: &mut Frame,
+    ) {
+        let shift = ui.input(|i| i.modifiers.shift);
+        let motion = ui.input(|i| i.pointer.delta().y) * area.ppp;
+        if response.drag_started_by(egui::PointerButton::Primary)
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            // The press position, not where the pointer is once the drag threshold is passed.
+            let press = ui.input(|i| i.pointer.press_origin()).unwrap_or(p);
+            if self.press_pixel(area.to_pixel(press), style, cx) {
+                self.drag_pixel(area.to_pixel(p), None, cx);
+            }
+        } else if response.dragged_by(egui::PointerButton::Primary)
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            self.drag_pixel(area.to_pixel(p), shift.then_some(motion), cx);
+        }
+        if response.drag_stopped() {
+            // The pointer may have moved in the frame it was released in (fast drags, a browser
+            // that batches events): the particle goes there before it is let go.
+            if self.hands.grab().is_some()
+                && !shift
+                && let Some(p) = ui.input(|i| i.pointer.latest_pos())
+            {
+                self.drag_pixel(area.to_pixel(p), None, cx);
+            }
+            self.hands.let_go(&mut self.world);
+        }
+    }
+}
+
+impl<D: Dim, V: SpaceView<D>> Space for SpaceOf<D, V> {
+    fn dimensions(&self) -> usize {
+        D::N
+    }
+
+    fn body_states(&self) -> Vec<BodyState> {
+        self.world.bodies().iter().map(|b| b.state()).collect()
+    }
+
+    fn is_at_rest(&self) -> bool {
+        self.world.is_at_rest()
+    }
+
+    fn steps(&self) -> u64 {
+        self.world.steps()
+    }
+
+    fn dt(&self) -> f64 {
+        self.world.dt()
+    }
+
+    fn stats(&self) -> StepStats {
+        self.world.stats()
+    }
+
+    fn particle_count(&self) -> usize {
+        self.world.bodies().iter().map(|b| b.len()).sum()
+    }
+
+    fn is_physical(&self) -> bool {
+        self.world.is_physical()
+            && self
+                .world
+                .bodies()
+                .iter()
+                .any(|b| b.mode() == Mode::Continuous)
+    }
+
+    fn is_live(&self) -> bool {
+        self.world
+            .bodies()
+            .first()
+            .is_some_and(|b| b.mode() == Mode::Continuous)
+    }
+
+    fn obstacles(&self) -> (bool, bool) {
+        let o = self.world.obstacles();
+        (!o.is_empty(), o.iter().any(|o| o.is_scripted()))
+    }
+
+    fn step(&mut self, n: u64) -> Result<(), String> {
+        self.world.step_many(n).map_err(|e| e.to_string())
+    }
+
+    fn apply_settings(&mut self, settings: &Settings) -> Result<(), String> {
+        let mut error = None;
+        for body in self.world.bodies_mut() {
+            if let Err(e) = settings.apply_basic(body) {
+                error = Some(e.to_string());
+            }
+        }
+        if let Err(e) = self.world.clock_mut().set_dt(f64::from(settings.dt)) {
+            error = Some(e.to_string());
+        }
+        error.map_or(Ok(()), Err)
+    }
+
+    fn apply_physics(&mut self, settings: &Settings) -> Result<(), String> {
+        let bounds = if settings.walls {
+            self.view.walls()
+        } else {
+            None
+        };
+        let physical = physical_settings(settings, bounds, self.world.settings());
+        let mut error = self
+            .world
+            .set_settings(physical)
+            .err()
+            .map(|e| e.to_string());
+        for body in self.world.bodies_mut() {
+            if let Err(e) = settings.apply_body_physics(body) {
+                error = Some(e.to_string());
+            }
+        }
+        error.map_or(Ok(()), Err)
+    }
+
+    fn set_mode(&mut self, mode: Mode) {
+        for body in self.world.bodies_mut() {
+            body.unpin();
+            body.set_mode(mode);
+        }
+        self.hands.drop_grab();
+    }
+
+    fn release(&mut self) {
+        for body in self.world.bodies_mut() {
+            body.release();
+        }
+        self.hands.drop_grab();
+    }
+
+    fn undo(&mut self) -> bool {
+        self.hands.undo(&mut self.world)
+    }
+
+    fn let_go(&mut self) {
+        self.hands.let_go(&mut self.world);
+    }
+
+    fn held(&self) -> Option<(usize, usize)> {
+        self.grabbed()
+    }
+
+    fn is_holding(&self) -> bool {
+        self.hands.grab().is_some() || self.view.is_holding()
+    }
+
+    fn forget_looks(&mut self) {
+        self.view.forget_looks();
+    }
+
+    fn new_world(&mut self) {
+        self.hands.clear();
+        self.view.new_world();
+    }
+
+    fn key(&mut self, key: egui::Key, cx: &mut Frame) -> bool {
+        self.view.key(&mut self.world, key, cx)
+    }
+
+    fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        screen: &mut Screen,
+        clock: &mut FixedClock,
+        paused: bool,
+        cx: &mut Frame,
+    ) -> egui::Rect {
+        let rect = ui.available_rect_before_wrap();
+        let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+        let area = Area::new(rect, ui.ctx().pixels_per_point());
+        let style = cx.style(area.ppp);
+        if self.view.input(&mut self.world, ui, &response, &area, cx) == Pointer::Free
+            && cx.tool == Tool::Grab
+        {
+            self.grab_input(ui, &response, &area, &style, cx);
+        } else if response.drag_stopped() {
+            // Let go however the drag ended (alt pressed during it, say).
+            self.hands.let_go(&mut self.world);
+        }
+
+        // Simulation time: the frame's wall time through the fixed-step clock.
+        if !paused {
+            let elapsed = f64::from(ui.input(|i| i.unstable_dt)).clamp(0.0, 0.5);
+            let n = clock.advance(elapsed);
+            if n > 0
+                && let Err(e) = self.step(u64::from(n))
+            {
+                cx.complain(e);
+            }
+        }
+
+        // Draw on the CPU, upload as one texture.
+        let pointer = response.interact_pointer_pos().or(response.hover_pos());
+        let hovered = if cx.tool != Tool::Grab {
+            None
+        } else if let Some(held) = self.grabbed() {
+            Some(held)
+        } else {
+            pointer.and_then(|p| {
+                self.view.pick(
+                    &self.world,
+                    area.to_pixel(p),
+                    cx.settings.pick_radius,
+                    &style,
+                )
+            })
+        };
+        let canvas = screen.canvas(area.width, area.height);
+        canvas.clear(style.background);
+        self.view.paint(&self.world, canvas, &style, hovered, cx);
+        screen.present(ui, rect);
+        let cursor = self
+            .view
+            .decorate(&self.world, ui, &area, pointer, cx)
+            .or(hovered.map(|_| {
+                if self.grabbed().is_some() {
+                    egui::CursorIcon::Grabbing
+                } else {
+                    egui::CursorIcon::Grab
+                }
+            }));
+        if let Some(cursor) = cursor {
+            ui.ctx().set_cursor_icon(cursor);
+        }
+        rect
+    }
+}
+
+/// The physical settings for a world of dimension `D`: gravity down (−y), the given walls, and
+/// the panel's restitution, friction, collisions and substeps over `base`.
+pub(super) fn physical_settings<D: Dim>(
+    s: &Settings,
+    bounds: Option<Bounds<D>>,
+    base: WorldSettings<D>,
+) -> WorldSettings<D> {
+    let g = if s.gravity_on { -s.gravity } else { 0.0 };
+    WorldSettings {
+        gravity: D::from_slice(&[0.0, g, 0.0][..D::N]),
+        bounds,
+        restitution: s.restitution,
+        friction: s.friction,
+        particle_collisions: s.particle_collisions,
+        substeps: s.substeps.clamp(1, 64),
+        ..base
+    }
+}
