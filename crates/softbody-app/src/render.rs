@@ -226,6 +226,18 @@ impl Sink {
     }
 }
 
+impl RenderArgs {
+    /// The overlays `--goals`, `--rest` and `--centre` ask for.
+    fn overlays(&self) -> Overlays {
+        Overlays {
+            goals: self.goals,
+            rest: self.rest,
+            centre: self.centre,
+            highlight: None,
+        }
+    }
+}
+
 /// Runs `softbody render`.
 ///
 /// # Errors
@@ -332,12 +344,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
         canvas: Canvas::new(width, height)?,
         view: View::for_points(&points, width, height),
         style,
-        overlays: Overlays {
-            goals: args.goals,
-            rest: args.rest,
-            centre: args.centre,
-            highlight: None,
-        },
+        overlays: args.overlays(),
         outlines: if args.rest {
             scene.bodies().iter().map(rest_outline).collect()
         } else {
@@ -487,12 +494,7 @@ fn run3d(
         camera,
         canvas: Canvas::new(width, height)?,
         style,
-        overlays: Overlays {
-            goals: args.goals,
-            rest: args.rest,
-            centre: args.centre,
-            highlight: None,
-        },
+        overlays: args.overlays(),
     };
     shoot(
         &mut film,

@@ -34,7 +34,10 @@ fn drag_first(app: &mut SoftbodyApp, by: f32) {
         let perspective = space.view.perspective();
         use softbody_render::Projection;
         let at = perspective.project(p).unwrap();
-        assert!(app.press3(at.pixel), "the particle under its own pixel is picked");
+        assert!(
+            app.press3(at.pixel),
+            "the particle under its own pixel is picked"
+        );
         app.drag3_to(at.pixel + Vec2::new(by * at.scale, 0.0), None);
     } else {
         let p = app.world2().unwrap().bodies()[0].positions()[0];
@@ -62,11 +65,18 @@ fn the_same_commands_deform_undo_release_and_settle_in_2d_and_in_3d() {
         drag_first(&mut app, 20.0);
         let dragged = positions(&app);
         let moved = (dragged[0] - rest[0]).abs();
-        assert!(moved > 5.0, "{dims}D: the grabbed particle moved by {moved}");
+        assert!(
+            moved > 5.0,
+            "{dims}D: the grabbed particle moved by {moved}"
+        );
         assert_eq!(app.grabbed(), None, "{dims}D: let go");
         // Undo puts every particle back, bit for bit.
         app.undo();
-        assert_eq!(positions(&app), rest, "{dims}D: undo restores the rest positions");
+        assert_eq!(
+            positions(&app),
+            rest,
+            "{dims}D: undo restores the rest positions"
+        );
         app.undo();
         assert_eq!(app.status(), Some("nothing to undo"));
         // Deform again, release, and the body settles back to its shape.
@@ -92,7 +102,10 @@ fn the_same_commands_deform_undo_release_and_settle_in_2d_and_in_3d() {
         let n = rest.len() / dims;
         for j in [1, n / 2, n - 1] {
             let (a, b) = (d(&rest, 0, j), d(&now, 0, j));
-            assert!((a - b).abs() < 0.02 * a.max(1.0), "{dims}D: |p0 - p{j}| {a} → {b}");
+            assert!(
+                (a - b).abs() < 0.02 * a.max(1.0),
+                "{dims}D: |p0 - p{j}| {a} → {b}"
+            );
         }
     }
 }

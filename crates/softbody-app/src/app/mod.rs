@@ -27,6 +27,7 @@ mod hands;
 mod hud;
 mod look;
 mod obstacle_tool;
+mod open;
 mod persist;
 mod physics;
 mod save;

@@ -306,13 +306,18 @@ impl SoftbodyApp {
         }
     }
 
-    /// Runs `f` on the space on screen, then acts on what it reported.
-    pub(super) fn with_space<R>(&mut self, f: impl FnOnce(&mut dyn Space, &mut Frame) -> R) -> R {
+    /// Runs `f` on the space on screen, 2D or 3D, then acts on what it reported.
+    fn with_shown<R>(&mut self, f: impl FnOnce(&mut Shown, &mut Frame) -> R) -> R {
         let Parts { space, mut cx, .. } = self.parts();
-        let r = f(space.get_mut(), &mut cx);
+        let r = f(space, &mut cx);
         let events = cx.events;
         self.handle(events);
         r
+    }
+
+    /// Runs `f` on the space on screen, then acts on what it reported.
+    pub(super) fn with_space<R>(&mut self, f: impl FnOnce(&mut dyn Space, &mut Frame) -> R) -> R {
+        self.with_shown(|s, cx| f(s.get_mut(), cx))
     }
 
     /// Runs `f` on the 2D space, if it is on screen, then acts on what it reported.
@@ -320,14 +325,10 @@ impl SoftbodyApp {
         &mut self,
         f: impl FnOnce(&mut Space2, &mut Frame) -> R,
     ) -> Option<R> {
-        let Parts { space, mut cx, .. } = self.parts();
-        let Shown::Flat(flat) = space else {
-            return None;
-        };
-        let r = f(flat, &mut cx);
-        let events = cx.events;
-        self.handle(events);
-        Some(r)
+        self.with_shown(|s, cx| match s {
+            Shown::Flat(flat) => Some(f(flat, cx)),
+            Shown::Solid(_) => None,
+        })
     }
 
     /// Runs `f` on the 3D space, if it is on screen, then acts on what it reported.
@@ -335,14 +336,10 @@ impl SoftbodyApp {
         &mut self,
         f: impl FnOnce(&mut Space3, &mut Frame) -> R,
     ) -> Option<R> {
-        let Parts { space, mut cx, .. } = self.parts();
-        let Shown::Solid(solid) = space else {
-            return None;
-        };
-        let r = f(solid, &mut cx);
-        let events = cx.events;
-        self.handle(events);
-        Some(r)
+        self.with_shown(|s, cx| match s {
+            Shown::Solid(solid) => Some(f(solid, cx)),
+            Shown::Flat(_) => None,
+        })
     }
 
     /// Acts on what a part reported.
@@ -501,72 +498,6 @@ impl SoftbodyApp {
                 self.after_new_world();
                 self.say(format!("showing {what}"));
             }
-            Err(e) => self.complain(e),
-        }
-    }
-
-    /// Files are picked with the host's file picker (the web page): the panel's Open button asks
-    /// for one ([`SoftbodyApp::take_file_request`]) instead of reading a typed path.
-    pub fn use_file_picker(&mut self) {
-        self.file_picker = true;
-    }
-
-    /// ctrl+O, or the panel's Open button: with a file picker (the web page), asks for it; else
-    /// opens the panel, where a path is typed beside Open….
-    pub fn ask_for_file(&mut self) {
-        if self.file_picker {
-            self.file_request = true;
-        } else {
-            self.show_panel = true;
-            self.say("type a path beside Open… (or drop a file on the window)");
-        }
-    }
-
-    /// Whether the Open button was pressed since the last call (with [`SoftbodyApp::use_file_picker`]).
-    pub fn take_file_request(&mut self) -> bool {
-        std::mem::take(&mut self.file_request)
-    }
-
-    /// Opens a file given by its name and bytes (dropped on the web page, or picked there): it is
-    /// laid in memory as `dropped/NAME` ([`softbody_scene::files`]) and opened as
-    /// [`SoftbodyApp::open_path`] opens a file.
-    pub fn open_bytes(&mut self, name: &str, bytes: &[u8]) {
-        let name = std::path::Path::new(name)
-            .file_name()
-            .map_or_else(|| "file".into(), |n| n.to_string_lossy().into_owned());
-        let path = std::path::Path::new("dropped").join(name);
-        self.files.add(path.clone(), bytes.to_vec());
-        self.open_path(&path);
-    }
-
-    /// Opens a blueprint file (`.txt`) or a scene (`.json`); errors name the file and line and keep
-    /// the current body.
-    pub fn open_path(&mut self, path: &std::path::Path) {
-        let ext = path
-            .extension()
-            .map(|e| e.to_string_lossy().to_ascii_lowercase())
-            .unwrap_or_default();
-        if ext == "json" {
-            self.choose(BodyChoice::Scene(path.to_path_buf()));
-            return;
-        }
-        if matches!(ext.as_str(), "png" | "jpg" | "jpeg") {
-            let columns = self.settings.image_columns.max(1);
-            let threshold = self.settings.image_threshold;
-            let shown = path.display().to_string();
-            let files = &self.files;
-            match super::guard::guarded(&shown, || {
-                BodyChoice::from_image(path, columns, threshold, files)
-            }) {
-                Ok(choice) => self.choose(choice),
-                Err(e) => self.complain(e),
-            }
-            return;
-        }
-        let shown = path.display().to_string();
-        let files = &self.files;
-        match super::guard::guarded(&shown, || BodyChoice::from_file(path, files)) {
-            Ok(choice) => self.choose(choice),
             Err(e) => self.complain(e),
         }
     }
