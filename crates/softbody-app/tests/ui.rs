@@ -51,7 +51,10 @@ fn rigid_residual(app: &SoftbodyApp) -> f64 {
 
 #[test]
 fn dragging_a_particle_moves_it_by_the_drag_and_its_neighbours_less() {
-    let mut h = harness(default_app());
+    // The thesis's falloff, min(1, L/d).
+    let mut app = default_app();
+    app.settings.falloff = softbody_app::app::FalloffKind::InverseDistance;
+    let mut h = harness(app);
     let corner = 29; // top row, last column of the 30 × 20 rectangle
     let before = positions(&h);
     let from = screen_of(&h, corner);
@@ -715,4 +718,131 @@ fn a_textured_scene_opens_wearing_its_textures_from_one_reading() {
     let app = SoftbodyApp::new(BodyChoice::Scene(path), Settings::default()).unwrap();
     assert_ne!(Settings::default().look, softbody_render::Look::Texture);
     assert_eq!(app.settings.look, softbody_render::Look::Texture);
+}
+
+/// The bodies' extent: (width, height) of body 0's particles.
+fn extent(app: &SoftbodyApp) -> Vec2 {
+    let ps = app.world2().unwrap().bodies()[0].positions();
+    let lo = ps.iter().copied().fold(Vec2::splat(f32::MAX), Vec2::min);
+    let hi = ps.iter().copied().fold(Vec2::splat(f32::MIN), Vec2::max);
+    hi - lo
+}
+
+#[test]
+fn leaving_the_live_mode_in_the_physical_world_keeps_the_body_whole() {
+    let mut h = harness(default_app());
+    let rest = extent(h.state());
+    h.key_press(egui::Key::W);
+    h.run_steps(90);
+    assert!(h.state().is_physical(), "w: the physical world");
+    // `l`: back to the thesis's deform mode. The body keeps its shape (it used to lie flat on the
+    // floor, its goals hanging above), and the physical world is off, as the panel shows.
+    h.key_press(egui::Key::L);
+    h.run_steps(120);
+    let app = h.state();
+    assert!(!app.is_live() && !app.is_physical());
+    assert!(!app.settings.gravity_on && !app.settings.walls);
+    let now = extent(app);
+    assert!(
+        now.y > 0.8 * rest.y && now.x > 0.8 * rest.x,
+        "the body keeps its shape: {rest} → {now}"
+    );
+    assert!(
+        app.status().unwrap().contains("physical world is off"),
+        "{:?}",
+        app.status()
+    );
+    // Dragged and released, it settles back to its shape where it is.
+    let from = screen_of(&h, 29);
+    drag(&mut h, from, from + egui::vec2(30.0, 0.0));
+    h.key_press(egui::Key::S);
+    let mut frames = 0;
+    while h.state().phase() != Phase::AtRest && frames < 3000 {
+        h.step();
+        frames += 1;
+    }
+    assert!(common::rigid_residual2(&h.state().world2().unwrap().bodies()[0]) < 0.05);
+}
+
+#[test]
+fn opening_the_panel_leaves_the_walls_where_they_are_and_the_body_in_sight() {
+    let mut h = harness(default_app());
+    h.key_press(egui::Key::W);
+    h.run_steps(150);
+    let walls = h.state().world2().unwrap().settings().bounds.unwrap();
+    let before = extent(h.state());
+    let centre = h.state().world2().unwrap().bodies()[0]
+        .centre_of_mass()
+        .as_vec2();
+    h.key_press(egui::Key::P);
+    h.run_steps(60);
+    let app = h.state();
+    assert!(app.show_panel);
+    assert_eq!(
+        app.world2().unwrap().settings().bounds,
+        Some(walls),
+        "the panel does not move the walls"
+    );
+    let now = extent(app);
+    assert!(
+        (now.x - before.x).abs() < 0.02 * before.x,
+        "the body is not squashed: {before} → {now}"
+    );
+    let moved = app.world2().unwrap().bodies()[0].centre_of_mass().as_vec2() - centre;
+    assert!(moved.length() < 1.0, "nor pushed: {moved}");
+    // The view zooms out to keep the walls, and the body, in the area beside the panel.
+    let area = app.area().unwrap();
+    let ppp = h.ctx.pixels_per_point();
+    for &p in app.world2().unwrap().bodies()[0].positions() {
+        let s = app.screen_of(p, ppp).unwrap();
+        assert!(area.expand(0.5).contains(s), "{s:?} outside {area:?}");
+    }
+    for corner in [walls.min, walls.max] {
+        let s = app.screen_of(corner, ppp).unwrap();
+        assert!(
+            area.expand(1.0).contains(s),
+            "wall corner {s:?} outside {area:?}"
+        );
+    }
+    assert!(
+        area.width() > 0.4 * 512.0,
+        "the panel leaves the body room: {} of 512 points",
+        area.width()
+    );
+}
+
+#[test]
+fn the_first_drag_of_the_default_body_bends_it_visibly() {
+    // The default falloff is a Gaussian a few spacings wide: the particles around the grabbed
+    // one follow most of the way, the far side of the body stays.
+    let mut h = harness(default_app());
+    assert_eq!(
+        h.state().settings.falloff,
+        softbody_app::app::FalloffKind::Gaussian
+    );
+    let corner = 29;
+    let before = positions(&h);
+    let from = screen_of(&h, corner);
+    drag(&mut h, from, from + egui::vec2(40.0, 30.0));
+    let after = positions(&h);
+    let moved = |i: usize| (after[i] - before[i]).length();
+    let grabbed = moved(corner);
+    assert!(grabbed > 45.0, "the grabbed particle: {grabbed}");
+    assert!(
+        moved(corner - 1) > 0.8 * grabbed,
+        "its neighbour: {}",
+        moved(corner - 1)
+    );
+    // Three spacings along the row, and three rows down.
+    assert!(moved(corner - 3) > 0.5 * grabbed, "{}", moved(corner - 3));
+    assert!(
+        moved(corner + 3 * 30) > 0.5 * grabbed,
+        "{}",
+        moved(corner + 3 * 30)
+    );
+    assert!(
+        moved(600 - 30) < 0.05 * grabbed,
+        "the far corner: {}",
+        moved(600 - 30)
+    );
 }

@@ -581,3 +581,45 @@ fn bad_world_input_is_rejected_naming_the_field() {
     assert!(msg(w.set_settings(s).unwrap_err()).contains("restitution"));
     assert_eq!(w.settings(), before);
 }
+
+#[test]
+fn a_release_mode_body_settles_in_a_physical_world_as_it_does_alone() {
+    // The thesis's settle: deformed, released, and left to its fixed goals. Gravity, walls, an
+    // obstacle and a falling continuous body around it change nothing of it.
+    let deformed = || {
+        let mut b = block_damped(8, 5, [100.0, 100.0], 0.1);
+        b.set_mode(Mode::Release);
+        b.drag(0, Vec2::new(-12.0, 7.0), Falloff::Gaussian { radius: 20.0 })
+            .unwrap();
+        b.release();
+        b
+    };
+    let mut alone = deformed();
+    let mut w = world(-400.0, Some(([0.0, 0.0], [300.0, 300.0])), true);
+    w.add(deformed());
+    w.add(block(6, 3, [200.0, 150.0]));
+    w.add_obstacle(Obstacle::new(Shape::ball(10.0).unwrap(), Vec2::new(100.0, 60.0)).unwrap());
+    let bits = |b: &Body<Dim2>| -> Vec<u32> {
+        b.positions()
+            .iter()
+            .flat_map(|p| [p.x.to_bits(), p.y.to_bits()])
+            .collect()
+    };
+    for step in 0..1000 {
+        alone.step(DT as f32).unwrap();
+        w.step().unwrap();
+        assert_eq!(
+            bits(&w.bodies()[0]),
+            bits(&alone),
+            "step {step}: the released body moved by its settle alone"
+        );
+    }
+    assert!(alone.is_at_rest(), "it settled");
+    // Meanwhile the continuous body fell onto the floor.
+    let low = w.bodies()[1]
+        .positions()
+        .iter()
+        .map(|p| p.y)
+        .fold(f32::MAX, f32::min);
+    assert!(low < 10.0, "the live body fell to the floor: {low}");
+}

@@ -48,147 +48,216 @@ pub(super) fn param_slider<T: egui::emath::Numeric>(
             format!("\nthesis: {}", spec.thesis)
         }
     );
+    // The name above its slider, so that a narrow panel cuts neither.
+    let label = ui.label(format!("{}{unit}", spec.label));
     ui.add(
         egui::Slider::new(value, range)
             .logarithmic(spec.logarithmic)
-            .text(format!("{}{unit}", spec.label))
             .clamping(egui::SliderClamping::Always),
     )
+    .labelled_by(label.id)
     .on_hover_text(tooltip)
     .changed()
 }
 
 /// The panel's contents.
 pub(super) fn show(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
-    egui::ScrollArea::vertical().show(ui, |ui| {
-        ui.heading("Body");
-        body_picker(app, ui);
-        ui.separator();
+    egui::ScrollArea::vertical()
+        .auto_shrink([false, false])
+        .show(ui, |ui| {
+            // Sliders as wide as the panel leaves room for, beside their value.
+            ui.spacing_mut().slider_width = (ui.available_width() - 70.0).clamp(80.0, 220.0);
+            section(ui, "Body", true, |ui| body_picker(app, ui));
+            section(ui, "Mode", true, |ui| mode_section(app, ui));
+            section(ui, "Parameters", true, |ui| parameters_section(app, ui));
+            section(ui, "World", true, |ui| world_section(app, ui));
+            section(ui, "Look", false, |ui| look_section(app, ui));
+            section(ui, "Make and save", false, |ui| authoring_section(app, ui));
+            section(ui, "Show", false, |ui| {
+                ui.checkbox(&mut app.settings.show_goals, "goal positions (g)");
+                ui.checkbox(
+                    &mut app.settings.show_rest,
+                    "rest shape at the fitted pose (o)",
+                );
+                ui.checkbox(&mut app.settings.show_centre, "centre of mass (c)");
+            });
+        });
+}
 
-        ui.heading("Mode");
-        ui.horizontal(|ui| {
-            let mut live = app.settings.live;
-            if ui.radio_value(&mut live, false, "deform, then release (s)").on_hover_text("The thesis: drag particles, press s, the body settles back at the fixed interval.").changed()
-                || ui.radio_value(&mut live, true, "live (l)").on_hover_text("Simulated continuously: a grabbed particle pulls the body along.").changed()
-            {
-                app.set_live(live);
-            }
-        });
-        let mut single = app.settings.single;
-        if ui.checkbox(&mut single, "single particle (q)").on_hover_text("Only the grabbed particle moves (the thesis's q).").changed() {
-            app.toggle_single();
-        }
-        ui.horizontal(|ui| {
-            if ui.button("release (s)").clicked() {
-                app.release();
-            }
-            if ui.button("reset (r)").clicked() {
-                app.rebuild();
-            }
-            if ui.button(if app.paused { "resume (space)" } else { "pause (space)" }).clicked() {
-                app.paused = !app.paused;
-            }
-            if ui.button("step (.)").clicked() {
-                app.step_once();
-            }
-            if ui.button("undo (ctrl+z)").clicked() {
-                app.undo();
-            }
-        });
-        ui.separator();
+/// A section of the panel that folds away under its title.
+fn section(ui: &mut egui::Ui, title: &str, open: bool, add: impl FnOnce(&mut egui::Ui)) {
+    egui::CollapsingHeader::new(egui::RichText::new(title).strong())
+        .default_open(open)
+        .show(ui, add);
+}
 
-        ui.heading("Parameters");
-        let mut changed = false;
-        changed |= param_slider(ui, &STIFFNESS, &mut app.settings.stiffness);
-        changed |= param_slider(ui, &DAMPING, &mut app.settings.damping);
-        changed |= param_slider(ui, &DT, &mut app.settings.dt);
-        ui.horizontal(|ui| {
-            ui.label("Rotation").on_hover_text("How the rotation of the deformed body is estimated.");
-            changed |= ui.radio_value(&mut app.settings.rotation, RotationEstimator::Optimal, "optimal")
-                .on_hover_text("The least-squares rotation (Müller et al. 2005): never a reflection, any angle.")
-                .changed();
-            changed |= ui.radio_value(&mut app.settings.rotation, RotationEstimator::AverageAngle, "average angle")
-                .on_hover_text("The thesis's estimator: the mean of per-particle angles, made robust.")
-                .changed();
-        });
-        ui.horizontal(|ui| {
-            ui.label("Deformation").on_hover_text("What the goals keep besides a rotation (Müller et al. 2005).");
-            for (kind, name, tip) in [
-                (DeformationKind::Rigid, "rigid", "Back to the exact rest shape."),
-                (DeformationKind::Linear, "linear", "Keeps β of an area-preserving linear fit (shear, stretch)."),
-                (DeformationKind::Quadratic, "quadratic", "Keeps β of a quadratic fit (bending, twisting)."),
-            ] {
-                changed |= ui.radio_value(&mut app.settings.deformation, kind, name).on_hover_text(tip).changed();
-            }
-        });
-        if app.settings.deformation != DeformationKind::Rigid {
-            changed |= param_slider(ui, &BETA, &mut app.settings.beta);
+/// The mode: deform-and-release or live, single particle, and the step buttons.
+fn mode_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
+    ui.horizontal_wrapped(|ui| {
+        let mut live = app.settings.live;
+        if ui
+            .radio_value(&mut live, false, "deform, then release (s)")
+            .on_hover_text(
+                "The thesis: drag particles, press s, the body settles back at the fixed interval.",
+            )
+            .changed()
+            || ui
+                .radio_value(&mut live, true, "live (l)")
+                .on_hover_text("Simulated continuously: a grabbed particle pulls the body along.")
+                .changed()
+        {
+            app.set_live(live);
         }
-        ui.horizontal(|ui| {
-            ui.label("Falloff").on_hover_text("How nearby particles follow a dragged one.");
-            ui.radio_value(&mut app.settings.falloff, FalloffKind::InverseDistance, "inverse distance")
-                .on_hover_text("The thesis's: a particle at rest distance d moves by min(1, L/d) of the drag.");
-            ui.radio_value(&mut app.settings.falloff, FalloffKind::Gaussian, "Gaussian")
-                .on_hover_text("A smooth bump: exp(−(d/r)²).");
-        });
-        match app.settings.falloff {
-            FalloffKind::InverseDistance => {
-                param_slider(ui, &FALLOFF_LENGTH, &mut app.settings.falloff_length);
-            }
-            FalloffKind::Gaussian => {
-                param_slider(ui, &GAUSSIAN_RADIUS, &mut app.settings.gaussian_radius);
-            }
+    });
+    let mut single = app.settings.single;
+    if ui
+        .checkbox(&mut single, "single particle (q)")
+        .on_hover_text("Only the grabbed particle moves (the thesis's q).")
+        .changed()
+    {
+        app.toggle_single();
+    }
+    ui.horizontal_wrapped(|ui| {
+        if ui.button("release (s)").clicked() {
+            app.release();
         }
-        let mut pick = PICK_RADIUS;
-        pick.unit = "px";
-        param_slider(ui, &pick, &mut app.settings.pick_radius);
-        let point = ParamSpec {
-            key: "point_size",
-            label: "Point size",
-            unit: "px",
-            min: 0.5,
-            min_bound: Bound::Inclusive,
-            max: 64.0,
-            max_bound: Bound::Inclusive,
-            slider_max: 24.0,
-            logarithmic: false,
-            default: f64::from(softbody_render::Style::default().point_size),
-            effect: "How large particles are drawn (the thesis enlarged its points). Drawing only.",
-            thesis: "`pointSize`",
-        };
-        param_slider(ui, &point, &mut app.settings.point_size);
-        if changed {
-            app.apply_settings();
-        }
-        let spacing_before = app.settings.spacing;
-        if param_slider(ui, &SPACING, &mut app.settings.spacing) && app.settings.spacing != spacing_before {
+        if ui.button("reset (r)").clicked() {
             app.rebuild();
         }
-        ui.separator();
-
-        world_section(app, ui);
-        ui.separator();
-
-        look_section(app, ui);
-        ui.separator();
-        authoring_section(app, ui);
-        ui.separator();
-
-        ui.heading("Show");
-        ui.checkbox(&mut app.settings.show_goals, "goal positions (g)");
-        ui.checkbox(&mut app.settings.show_rest, "rest shape at the fitted pose (o)");
-        ui.checkbox(&mut app.settings.show_centre, "centre of mass (c)");
+        if ui
+            .button(if app.paused {
+                "resume (space)"
+            } else {
+                "pause (space)"
+            })
+            .clicked()
+        {
+            app.paused = !app.paused;
+        }
+        if ui.button("step (.)").clicked() {
+            app.step_once();
+        }
+        if ui.button("undo (ctrl+z)").clicked() {
+            app.undo();
+        }
     });
+}
+
+/// The body's parameters: stiffness, damping, step, rotation, deformation, falloff, sizes.
+fn parameters_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
+    let mut changed = false;
+    changed |= param_slider(ui, &STIFFNESS, &mut app.settings.stiffness);
+    changed |= param_slider(ui, &DAMPING, &mut app.settings.damping);
+    changed |= param_slider(ui, &DT, &mut app.settings.dt);
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Rotation")
+            .on_hover_text("How the rotation of the deformed body is estimated.");
+        changed |= ui
+            .radio_value(
+                &mut app.settings.rotation,
+                RotationEstimator::Optimal,
+                "optimal",
+            )
+            .on_hover_text(
+                "The least-squares rotation (Müller et al. 2005): never a reflection, any angle.",
+            )
+            .changed();
+        changed |= ui
+            .radio_value(
+                &mut app.settings.rotation,
+                RotationEstimator::AverageAngle,
+                "average angle",
+            )
+            .on_hover_text("The thesis's estimator: the mean of per-particle angles, made robust.")
+            .changed();
+    });
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Deformation")
+            .on_hover_text("What the goals keep besides a rotation (Müller et al. 2005).");
+        for (kind, name, tip) in [
+            (
+                DeformationKind::Rigid,
+                "rigid",
+                "Back to the exact rest shape.",
+            ),
+            (
+                DeformationKind::Linear,
+                "linear",
+                "Keeps β of an area-preserving linear fit (shear, stretch).",
+            ),
+            (
+                DeformationKind::Quadratic,
+                "quadratic",
+                "Keeps β of a quadratic fit (bending, twisting).",
+            ),
+        ] {
+            changed |= ui
+                .radio_value(&mut app.settings.deformation, kind, name)
+                .on_hover_text(tip)
+                .changed();
+        }
+    });
+    if app.settings.deformation != DeformationKind::Rigid {
+        changed |= param_slider(ui, &BETA, &mut app.settings.beta);
+    }
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Falloff")
+            .on_hover_text("How nearby particles follow a dragged one.");
+        ui.radio_value(&mut app.settings.falloff, FalloffKind::Gaussian, "Gaussian")
+            .on_hover_text("The default: a smooth bump; a particle at rest distance d moves by exp(−(d/r)²) of the drag, so a drag bends the body around it.");
+        ui.radio_value(
+            &mut app.settings.falloff,
+            FalloffKind::InverseDistance,
+            "the thesis's min(1, L/d)",
+        )
+        .on_hover_text(
+            "The thesis's rule: a particle at rest distance d moves by min(1, L/d) of the drag (with the thesis's L = 1 world unit, neighbours a spacing away follow by 1/spacing).",
+        );
+    });
+    match app.settings.falloff {
+        FalloffKind::InverseDistance => {
+            param_slider(ui, &FALLOFF_LENGTH, &mut app.settings.falloff_length);
+        }
+        FalloffKind::Gaussian => {
+            param_slider(ui, &GAUSSIAN_RADIUS, &mut app.settings.gaussian_radius);
+        }
+    }
+    let mut pick = PICK_RADIUS;
+    pick.unit = "px";
+    param_slider(ui, &pick, &mut app.settings.pick_radius);
+    let point = ParamSpec {
+        key: "point_size",
+        label: "Point size",
+        unit: "px",
+        min: 0.5,
+        min_bound: Bound::Inclusive,
+        max: 64.0,
+        max_bound: Bound::Inclusive,
+        slider_max: 24.0,
+        logarithmic: false,
+        default: f64::from(softbody_render::Style::default().point_size),
+        effect: "How large particles are drawn (the thesis enlarged its points). Drawing only.",
+        thesis: "`pointSize`",
+    };
+    param_slider(ui, &point, &mut app.settings.point_size);
+    if changed {
+        app.apply_settings();
+    }
+    let spacing_before = app.settings.spacing;
+    if param_slider(ui, &SPACING, &mut app.settings.spacing)
+        && app.settings.spacing != spacing_before
+    {
+        app.rebuild();
+    }
 }
 
 /// How bodies are drawn.
 fn look_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
-    ui.heading("Look");
     if app.space3().is_some() {
         ui.label("3D bodies are drawn as shaded spheres, far to near, over a ground grid.");
         return;
     }
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         for look in Look::ALL {
             if ui
                 .radio(app.settings.look == look, look.name())
@@ -202,7 +271,7 @@ fn look_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         }
     });
     if app.settings.look == Look::Texture {
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             ui.label("texture");
             for t in TextureChoice::ALL {
                 if ui.radio(app.settings.texture == t, t.name()).clicked()
@@ -219,9 +288,8 @@ fn look_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
 
 /// Drawing a body, bodies from images, saving.
 fn authoring_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
-    ui.heading("Make and save");
     let flat = app.space3().is_none();
-    ui.add_enabled_ui(flat, |ui| ui.horizontal(|ui| {
+    ui.add_enabled_ui(flat, |ui| ui.horizontal_wrapped(|ui| {
         let mut on = app.tool == Tool::Draw;
         if ui
             .checkbox(&mut on, "draw a body (d)")
@@ -235,7 +303,7 @@ fn authoring_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
             .on_hover_text("Particles along the outline only, at the spacing.");
     }));
     if app.tool == Tool::Draw {
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             if ui.button("make the body (Enter)").clicked() {
                 app.make_drawn_body();
             }
@@ -252,7 +320,7 @@ fn authoring_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         let path = path.clone();
         app.open_path(&path);
     }
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.add(
             egui::TextEdit::singleline(&mut app.save_field)
                 .hint_text("file to save to")
@@ -281,7 +349,6 @@ fn authoring_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
 
 /// The physical world: gravity, walls, contacts, plasticity, regions, the obstacle tool.
 fn world_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
-    ui.heading("World");
     let mut physical = app.settings.gravity_on && app.settings.walls;
     if ui
         .checkbox(&mut physical, "physical world (w)")
@@ -293,7 +360,7 @@ fn world_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         app.toggle_physics();
     }
     let mut changed = false;
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         changed |= ui
             .checkbox(&mut app.settings.gravity_on, "gravity")
             .on_hover_text(GRAVITY.effect)
@@ -343,7 +410,7 @@ fn world_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         app.apply_physics();
     }
     let flat = app.space3().is_none();
-    ui.add_enabled_ui(flat, |ui| ui.horizontal(|ui| {
+    ui.add_enabled_ui(flat, |ui| ui.horizontal_wrapped(|ui| {
         let mut tool = app.tool == Tool::Obstacle;
         if ui
             .checkbox(&mut tool, "obstacle tool (t)")
@@ -431,7 +498,7 @@ fn body_picker(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
             }
         }
     });
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label("rectangle");
         let (mut w, mut h) = app.rect_size;
         let a = ui.add(egui::DragValue::new(&mut w).range(1..=2048).suffix(" wide"));
@@ -486,7 +553,7 @@ fn body_picker(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         }
         return;
     }
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.add(
             egui::TextEdit::singleline(&mut app.file_field)
                 .hint_text("blueprint .txt, scene .json, image .png")

@@ -20,8 +20,12 @@ pub struct Flat {
     pub view: Option<View>,
     /// The walls a scene brought (kept when the walls are toggled).
     pub scene_bounds: Option<Bounds<Dim2>>,
-    /// The window's edges in world units: the walls when no scene brought its own.
+    /// The walls when no scene brought its own: the visible world rectangle when they were first
+    /// needed, and fixed from then on. They are the world's: opening the panel or resizing the
+    /// window does not move them (the view zooms out to keep them in sight instead).
     pub window_bounds: Option<Bounds<Dim2>>,
+    /// The world rectangle the last frame showed.
+    pub visible: Option<Bounds<Dim2>>,
     /// The outline being drawn with the drawing tool.
     pub drawing: Drawing,
     /// The obstacle being moved with the obstacle tool.
@@ -39,6 +43,7 @@ impl Flat {
             view: None,
             scene_bounds,
             window_bounds: None,
+            visible: None,
             drawing: Drawing::default(),
             held_obstacle: None,
             looks,
@@ -54,20 +59,38 @@ impl Flat {
         })
     }
 
-    /// Keeps the walls at the window's edges (unless a scene brought its own), given the visible
-    /// world rectangle.
-    fn follow_window(&mut self, world: &mut World<Dim2>, min: Vec2, max: Vec2, walls: bool) {
+    /// Notes the world rectangle the frame shows; with the walls on and none yet (no scene's,
+    /// none fixed before), they are set there.
+    fn remember_visible(&mut self, world: &mut World<Dim2>, min: Vec2, max: Vec2, walls: bool) {
         let Ok(window) = Bounds::new(min, max) else {
             return;
         };
-        if self.window_bounds == Some(window) {
-            return;
-        }
-        self.window_bounds = Some(window);
-        if walls && self.scene_bounds.is_none() {
+        self.visible = Some(window);
+        if walls && self.scene_bounds.is_none() && self.window_bounds.is_none() {
+            self.window_bounds = Some(window);
             let mut s = world.settings();
             s.bounds = Some(window);
             let _ = world.set_settings(s);
+        }
+    }
+
+    /// The view of a `width × height` pixel area at `ppp` pixels per point: the focus at the
+    /// centre, one world unit per point — zoomed out, centred on them, where the walls fixed from
+    /// the window would not fit.
+    fn view_for(&self, width: u32, height: u32, ppp: f32) -> View {
+        let room = Vec2::new(width as f32, height as f32);
+        let (mut scale, mut centre) = (ppp, self.focus);
+        if let Some(w) = self.window_bounds.filter(|_| self.scene_bounds.is_none()) {
+            let fit = (room / (w.max - w.min).max(Vec2::splat(1e-6))).min_element();
+            if fit.is_finite() && fit > 0.0 && fit < scale {
+                scale = fit;
+                centre = (w.min + w.max) * 0.5;
+            }
+        }
+        View {
+            origin: centre - room * 0.5 / scale,
+            scale,
+            height,
         }
     }
 }
@@ -87,7 +110,11 @@ pub(super) fn focus_of(world: &World<Dim2>) -> Vec2 {
 }
 
 impl SpaceView<Dim2> for Flat {
-    fn walls(&self) -> Option<Bounds<Dim2>> {
+    fn walls(&mut self) -> Option<Bounds<Dim2>> {
+        if self.scene_bounds.is_none() && self.window_bounds.is_none() {
+            // The walls are fixed where the window shows the world now.
+            self.window_bounds = self.visible;
+        }
         self.scene_bounds.or(self.window_bounds)
     }
 
@@ -99,18 +126,11 @@ impl SpaceView<Dim2> for Flat {
         area: &Area,
         cx: &mut Frame,
     ) -> Pointer {
-        // The view: the focus point at the centre, one world unit per point.
-        let scale = area.ppp;
-        let half = Vec2::new(area.width as f32, area.height as f32) * 0.5 / scale;
-        let view = View {
-            origin: self.focus - half,
-            scale,
-            height: area.height,
-        };
+        let view = self.view_for(area.width, area.height, area.ppp);
+        let scale = view.scale;
         self.view = Some(view);
-        // The walls follow the window's edges.
         let top_right = view.to_world(Vec2::new(area.width as f32, 0.0));
-        self.follow_window(world, view.origin, top_right, cx.settings.walls);
+        self.remember_visible(world, view.origin, top_right, cx.settings.walls);
 
         let world_at = |p: egui::Pos2| view.to_world(area.to_pixel(p));
         let pressed = response.drag_started_by(egui::PointerButton::Primary);

@@ -69,46 +69,73 @@ pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
     let font = egui::FontId::monospace(12.0);
     let text = egui::Color32::from_rgb(230, 230, 235);
     let dim = egui::Color32::from_rgb(150, 150, 160);
+    let wrap = (rect.width() - 16.0).max(40.0);
     let at = rect.min + egui::vec2(8.0, 6.0);
-    painter.text(at, egui::Align2::LEFT_TOP, line1, font.clone(), dim);
-    painter.text(
-        at + egui::vec2(0.0, 16.0),
-        egui::Align2::LEFT_TOP,
-        line2,
-        font.clone(),
-        text,
-    );
-    for (k, line) in line3.into_iter().enumerate() {
-        painter.text(
-            at + egui::vec2(0.0, 32.0 + 16.0 * k as f32),
+    let mut y = at.y;
+    let mut lines = vec![(line1, dim), (line2, text)];
+    lines.extend(line3.into_iter().map(|l| (l, dim)));
+    for (line, colour) in lines {
+        y = label(
+            painter,
+            egui::pos2(at.x, y),
             egui::Align2::LEFT_TOP,
             line,
-            font.clone(),
-            dim,
-        );
+            &font,
+            colour,
+            wrap,
+        )
+        .max
+        .y;
     }
+    let mut bottom = rect.bottom() - 6.0;
     if let Some(status) = &app.status {
         let colour = if status.error {
             egui::Color32::from_rgb(255, 110, 110)
         } else {
             egui::Color32::from_rgb(140, 220, 140)
         };
-        painter.text(
-            rect.left_bottom() + egui::vec2(8.0, -8.0),
+        let shown = label(
+            painter,
+            egui::pos2(rect.left() + 8.0, bottom),
             egui::Align2::LEFT_BOTTOM,
-            &status.text,
-            font.clone(),
+            status.text.clone(),
+            &font,
             colour,
+            wrap,
         );
+        bottom = shown.min.y - 2.0;
     }
-    painter.text(
-        rect.right_bottom()
-            + egui::vec2(-8.0, -8.0 - if app.status.is_some() { 16.0 } else { 0.0 }),
+    label(
+        painter,
+        egui::pos2(rect.right() - 8.0, bottom),
         egui::Align2::RIGHT_BOTTOM,
-        crate::keys::hud_hint(),
-        font,
+        crate::keys::hud_hint().to_string(),
+        &font,
         dim,
+        wrap,
     );
+}
+
+/// A line of HUD text at `at` (anchored by `align`), wrapped at `wrap` points, on a dark backdrop
+/// so it reads over the bodies. Returns the rectangle it covers.
+fn label(
+    painter: &egui::Painter,
+    at: egui::Pos2,
+    align: egui::Align2,
+    text: String,
+    font: &egui::FontId,
+    colour: egui::Color32,
+    wrap: f32,
+) -> egui::Rect {
+    let galley = painter.layout(text, font.clone(), colour, wrap);
+    let rect = align.anchor_size(at, galley.size());
+    painter.rect_filled(
+        rect.expand(2.0),
+        3.0,
+        egui::Color32::from_rgba_unmultiplied(22, 24, 30, 170),
+    );
+    painter.galley(rect.min, galley, colour);
+    rect
 }
 
 /// The help overlay.

@@ -202,7 +202,7 @@ impl Default for Settings {
             deformation: DeformationKind::Rigid,
             beta: BETA.default_f32(),
             rotation: RotationEstimator::Optimal,
-            falloff: FalloffKind::InverseDistance,
+            falloff: FalloffKind::Gaussian,
             falloff_length: FALLOFF_LENGTH.default_f32(),
             gaussian_radius: GAUSSIAN_RADIUS.default_f32(),
             single: false,
@@ -338,6 +338,16 @@ impl Settings {
                 self.substeps = 2;
             }
         }
+    }
+
+    /// Everything physical off (gravity, walls, particle collisions, plasticity, regions): the
+    /// release mode has none of it.
+    pub fn leave_physical(&mut self) {
+        self.gravity_on = false;
+        self.walls = false;
+        self.particle_collisions = false;
+        self.plastic = false;
+        self.regions = false;
     }
 
     /// Settings that match a world's physical settings and its first body (for a scene).

@@ -189,8 +189,9 @@ pub enum Pointer {
 /// What differs between the 2D and the 3D space: how the pointer maps into the world, the tools,
 /// and the drawing. [`SpaceOf`] does the rest once.
 pub trait SpaceView<D: Dim> {
-    /// The walls the physical world uses when `settings.walls` is on.
-    fn walls(&self) -> Option<Bounds<D>>;
+    /// The walls the physical world uses when `settings.walls` is on (the 2D view fixes them
+    /// where the window shows the world, the first time).
+    fn walls(&mut self) -> Option<Bounds<D>>;
 
     /// Lays out the frame in `area` and handles the pointer's uses other than grabbing (the
     /// camera, the tools), before the hands see it.

@@ -148,7 +148,7 @@ impl Orbit {
 }
 
 impl SpaceView<Dim3> for Orbit {
-    fn walls(&self) -> Option<Bounds<Dim3>> {
+    fn walls(&mut self) -> Option<Bounds<Dim3>> {
         Some(self.room)
     }
 

@@ -462,6 +462,7 @@ impl SoftbodyApp {
     fn show_flat(&mut self, mut space: Space2) {
         if let Shown::Flat(old) = &mut self.space {
             space.view.window_bounds = old.view.window_bounds;
+            space.view.visible = old.view.visible;
             space.view.view = old.view.view;
             space.view.drawing = std::mem::take(&mut old.view.drawing);
         }
@@ -536,13 +537,27 @@ impl SoftbodyApp {
     }
 
     /// Switches between the thesis's deform-then-release mode and the live mode.
+    ///
+    /// The physical world (gravity, walls, collisions, plasticity, regions) acts in the live mode
+    /// only: leaving it turns those off, so the thesis's deform-and-release works on the body
+    /// where it is (a body left in gravity would fall without its shape to hold it).
     pub fn set_live(&mut self, live: bool) {
         self.settings.live = live;
         let mode = self.settings.mode();
         self.space.get_mut().set_mode(mode);
         self.settling_since = None;
+        let physical = self.settings.is_physical();
+        if !live && physical {
+            self.settings.leave_physical();
+            if let Err(e) = self.space.get_mut().apply_physics(&self.settings) {
+                self.complain(e);
+                return;
+            }
+        }
         self.say(if live {
             "live mode: the body is simulated continuously; drag it around"
+        } else if physical {
+            "deform mode: the physical world is off (it acts in the live mode); drag particles, then press s"
         } else {
             "deform mode: drag particles, then press s to release"
         });

@@ -135,9 +135,12 @@ impl SoftbodyApp {
             self.open_path(file.path());
         }
         if self.show_panel {
+            // At most 45 % of the window: the body stays in sight beside it.
+            let room = ui.available_width();
             egui::Panel::left("softbody-controls")
                 .resizable(true)
-                .default_size(300.0)
+                .default_size(250.0f32.min(0.45 * room))
+                .max_size(0.45 * room)
                 .show(ui, |ui| controls::show(self, ui));
         }
         egui::CentralPanel::default()

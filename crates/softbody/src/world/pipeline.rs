@@ -22,6 +22,10 @@
 //!             with v̄ the body's mean velocity; the rest test
 //! ```
 //!
+//! Bodies in the release mode take none of these stages: they settle by the thesis's rule
+//! ([`Body::step`], run once per step before the substeps), untouched by gravity, walls, obstacles
+//! or other bodies until they are switched to the continuous mode.
+//!
 //! With no collisions this is the semi-implicit Euler step of [`Body::step`] with the goals taken
 //! at the predicted rather than the current positions, which is as stable and lets contacts act
 //! before the shape springs back. A lone body that needs this step (plasticity, regions) takes it
@@ -145,7 +149,13 @@ pub(crate) fn substep<D: Dim>(
     external: &mut dyn ExternalStage<D>,
 ) -> f64 {
     let parallel = bodies.iter().map(Body::len).sum::<usize>() >= PARALLEL_MIN;
-    for_bodies(bodies, parallel, |b| forces_and_predict(b, step));
+    // Release-mode bodies are the thesis's settle (their goals fixed at `s`, stepped by
+    // `Body::step` before the substeps): the world's forces and contacts act on the others.
+    for_bodies(bodies, parallel, |b| {
+        if b.mode() == Mode::Continuous {
+            forces_and_predict(b, step);
+        }
+    });
     let start = now();
     collide(bodies, step, surfaces, contacts, parallel);
     external.collide(step, bodies);
@@ -248,6 +258,9 @@ fn collide<D: Dim>(
         let g = D::length_squared(step.gravity).sqrt();
         let h = step.h;
         for_bodies(bodies, parallel, |b| {
+            if b.mode() != Mode::Continuous {
+                return;
+            }
             let r = b.collision_radius();
             let response = Response {
                 h,

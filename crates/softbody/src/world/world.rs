@@ -11,8 +11,8 @@
 //! pipeline's scratch (obstacle frames, the particle-contact arrays), kept so that a step
 //! allocates nothing after the first.
 //!
-//! Release-mode bodies take their own step first; the world's forces and walls act on them too,
-//! but they are never shape-matched or integrated by the pipeline.
+//! Release-mode bodies take their own step (the thesis's settle) and none of the pipeline's
+//! stages: gravity, walls, obstacles and other bodies act on continuous-mode bodies only.
 //!
 //! **No tunnelling.** A particle's displacement per substep is capped at its collision radius (the
 //! *travel limit*), so it can neither skip over a wall or an obstacle (it is always detected before
