@@ -188,3 +188,81 @@ fn whole_number_settings_stay_whole_numbers_through_the_state_file() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_settle_that_does_not_end_says_why() {
+    let mut settings = Settings::default();
+    settings.damping = 0.0;
+    let mut app = SoftbodyApp::new(BodyChoice::default(), settings).unwrap();
+    drag_first(&mut app, 30.0);
+    app.release();
+    assert_eq!(app.why_not_at_rest(), None, "nothing to say at once");
+    for _ in 0..240 {
+        app.advance(1.0 / 60.0);
+    }
+    assert!(!app.is_at_rest());
+    let why = app.why_not_at_rest().unwrap();
+    assert!(
+        why.contains("from its goal") && why.contains("damping 0"),
+        "{why}"
+    );
+    // With damping it settles, and then there is nothing to say.
+    app.settings.damping = 0.3;
+    app.apply_settings();
+    for _ in 0..2000 {
+        app.advance(1.0 / 60.0);
+        if app.is_at_rest() {
+            break;
+        }
+    }
+    assert!(app.is_at_rest());
+    assert_eq!(app.why_not_at_rest(), None);
+}
+
+#[test]
+fn small_things_a_newcomer_trips_on() {
+    let dir = temp_dir("small-things");
+    let mut app = SoftbodyApp::new(BodyChoice::default(), Settings::default()).unwrap();
+    // Undoing every drag leaves the body as it was: not "deforming — press s".
+    drag_first(&mut app, 20.0);
+    drag_first(&mut app, 10.0);
+    app.undo();
+    assert_eq!(app.phase(), softbody_app::app::Phase::Deforming);
+    app.undo();
+    assert_eq!(app.status(), Some("undid every drag"));
+    let mut frames = 0;
+    while app.phase() != softbody_app::app::Phase::AtRest && frames < 600 {
+        app.advance(1.0 / 60.0);
+        frames += 1;
+    }
+    assert!(frames < 30, "at rest at once, not after {frames} frames");
+    assert!(app.printed.is_empty(), "no settle to report");
+    // One obstacle is "1 obstacle", and a new body keeps the obstacles around the old one.
+    app.obstacle_size = 20.0;
+    app.tool_press(Vec2::new(60.0, 60.0), 1.0);
+    app.tool_release();
+    assert!(
+        app.status().unwrap().ends_with("; 1 obstacle"),
+        "{:?}",
+        app.status()
+    );
+    app.choose(BodyChoice::Builtin(softbody::Builtin::Human));
+    assert_eq!(app.world2().unwrap().obstacles().len(), 1);
+    app.rebuild();
+    assert_eq!(
+        app.world2().unwrap().obstacles().len(),
+        1,
+        "a reset keeps them too"
+    );
+    // A saved scene writes the shortest decimals that read back (0.3, not 0.30000001192092896).
+    app.settings.stiffness = 0.3;
+    app.apply_settings();
+    let path = dir.join("saved.json");
+    app.save_scene(&path, false).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(
+        text.contains("0.3") && !text.contains("0.30000001"),
+        "{text}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -846,3 +846,95 @@ fn the_first_drag_of_the_default_body_bends_it_visibly() {
         moved(600 - 30)
     );
 }
+
+#[test]
+fn a_hollow_body_in_the_mesh_look_is_drawn_as_points_and_says_so() {
+    use softbody::Builtin;
+    let particle = softbody_render::Style::default().particle;
+    let particle_pixels = |h: &Harness<'_, SoftbodyApp>| {
+        let c = h.state().canvas().unwrap();
+        c.pixels()
+            .iter()
+            .filter(|p| p[..3] == particle.0[..3])
+            .count()
+    };
+    for (builtin, hollow) in [
+        (Builtin::GlassHollow, true),
+        (Builtin::Glass, false),
+        (Builtin::Human, false),
+        (
+            Builtin::Rectangle {
+                width: 30,
+                height: 20,
+            },
+            false,
+        ),
+    ] {
+        let app = SoftbodyApp::new(BodyChoice::Builtin(builtin), Settings::default()).unwrap();
+        let mut h = harness(app);
+        let n = h.state().particle_count();
+        let points = particle_pixels(&h);
+        h.state_mut().set_look(softbody_render::Look::Mesh);
+        h.run_steps(2);
+        let status = h.state().status().unwrap_or_default().to_string();
+        let shown = particle_pixels(&h);
+        if hollow {
+            // Its particles are still drawn (and can be seen where they are dragged).
+            assert!(
+                shown * 10 >= points * 9,
+                "{builtin:?}: {shown} particle pixels in the mesh look, {points} as points"
+            );
+            assert!(status.contains("drawn as points"), "{builtin:?}: {status}");
+        } else {
+            assert!(
+                !status.contains("drawn as points"),
+                "{builtin:?} ({n} particles) has a mesh: {status}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_huge_rectangle_is_asked_twice_and_what_does_not_fit_is_zoomed_to_fit() {
+    let mut h = harness(default_app());
+    // Past 500 000 particles the body on screen stays until asked again.
+    assert!(!h.state_mut().request_rectangle(1000, 1000));
+    assert_eq!(h.state().large_request(), Some((1000, 1000)));
+    assert_eq!(h.state().particle_count(), 600);
+    assert!(h.state().status().unwrap().contains("large"));
+    h.state_mut().cancel_request();
+    assert_eq!(h.state().large_request(), None);
+    // A large body that still may be built at once is shown whole.
+    assert!(h.state_mut().request_rectangle(300, 200));
+    h.run_steps(2);
+    let on_screen = |h: &Harness<'_, SoftbodyApp>| {
+        let app = h.state();
+        let ppp = h.ctx.pixels_per_point();
+        let ps: Vec<egui::Pos2> = app.world2().unwrap().bodies()[0]
+            .positions()
+            .iter()
+            .map(|&p| app.screen_of(p, ppp).unwrap())
+            .collect();
+        let lo = ps
+            .iter()
+            .fold(egui::pos2(f32::MAX, f32::MAX), |a, p| a.min(*p));
+        let hi = ps
+            .iter()
+            .fold(egui::pos2(f32::MIN, f32::MIN), |a, p| a.max(*p));
+        (egui::Rect::from_min_max(lo, hi), app.area().unwrap())
+    };
+    let (body, area) = on_screen(&h);
+    assert!(area.expand(1.0).contains_rect(body), "{body:?} in {area:?}");
+    assert!(body.width() > 0.5 * area.width(), "and large: {body:?}");
+    // A body built at a tiny spacing is enlarged to be seen.
+    let mut tiny = default_app();
+    tiny.settings.spacing = 0.05;
+    tiny.rebuild();
+    let mut h = harness(tiny);
+    h.run_steps(2);
+    let (body, area) = on_screen(&h);
+    assert!(
+        body.width() > 0.2 * area.width(),
+        "a speck is enlarged: {body:?} in {area:?}"
+    );
+}

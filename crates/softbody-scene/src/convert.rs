@@ -62,3 +62,40 @@ pub(crate) fn to_points<D: Dim>(
         .map(|(i, p)| to_point::<D>(p, &format!("{location}[{i}]")))
         .collect()
 }
+
+/// `x` as the scene file writes it: the shortest decimal that reads back as the same `f32`
+/// (`0.3`, not `0.30000001192092896`).
+pub fn shortest(x: f32) -> f64 {
+    if !x.is_finite() {
+        return f64::from(x);
+    }
+    // Rust prints an f32 as the shortest decimal that parses back to it.
+    format!("{x}").parse::<f64>().unwrap_or(f64::from(x))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::shortest;
+
+    #[test]
+    fn written_numbers_are_short_and_read_back_exactly() {
+        for x in [
+            0.3f32,
+            0.1,
+            1.0 / 3.0,
+            6.0,
+            -2.5e-7,
+            123_456.79,
+            f32::MAX,
+            f32::MIN_POSITIVE,
+        ] {
+            let w = shortest(x);
+            assert_eq!(w as f32, x, "{x} reads back");
+            assert!(
+                format!("{w}").len() <= format!("{x}").len() + 2,
+                "{x} → {w}"
+            );
+        }
+        assert_eq!(format!("{}", shortest(0.3)), "0.3");
+    }
+}

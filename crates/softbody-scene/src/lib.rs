@@ -30,6 +30,7 @@ pub use limits::{Limit, PAIRS, limits, limits_markdown};
 mod outline_file;
 pub use outline_file::{MAX_OUTLINE_BYTES, parse_outline, read_outline_file};
 mod physics;
+pub use convert::shortest;
 pub use physics::{coords, obstacle_spec, put_world};
 mod read;
 pub use read::{

@@ -9,7 +9,7 @@ use softbody::params::{
 use softbody::world::{Bounds, Keyframe, Motion, Obstacle, Shape, WorldSettings};
 use softbody::{Body, Error, Plasticity};
 
-use crate::convert::{core, to_point};
+use crate::convert::{core, shortest, to_point};
 use crate::error::SceneError;
 use crate::spec::{BodySpec, Coords, MotionSpec, ObstacleSpec, SceneSpec, ShapeSpec};
 
@@ -345,7 +345,7 @@ pub fn obstacle_spec<D: Dim>(o: &Obstacle<D>) -> ObstacleSpec {
     let shape = match o.shape() {
         Shape::Ball { radius } => ShapeSpec {
             kind: "circle".into(),
-            radius: Some(f64::from(*radius)),
+            radius: Some(shortest(*radius)),
             ..ShapeSpec::default()
         },
         Shape::Cuboid { half } => ShapeSpec {
@@ -358,8 +358,8 @@ pub fn obstacle_spec<D: Dim>(o: &Obstacle<D>) -> ObstacleSpec {
             radius,
         } => ShapeSpec {
             kind: "capsule".into(),
-            half_length: Some(f64::from(*half_length)),
-            radius: Some(f64::from(*radius)),
+            half_length: Some(shortest(*half_length)),
+            radius: Some(shortest(*radius)),
             ..ShapeSpec::default()
         },
         Shape::Convex { vertices, .. } => ShapeSpec {
@@ -378,13 +378,13 @@ pub fn obstacle_spec<D: Dim>(o: &Obstacle<D>) -> ObstacleSpec {
         Motion::Line { to, period } => Some(MotionSpec {
             kind: "line".into(),
             to: Some(p2(*to)),
-            period: Some(f64::from(*period)),
+            period: Some(shortest(*period)),
             ..MotionSpec::default()
         }),
         Motion::Circle { centre, period } => Some(MotionSpec {
             kind: "circle".into(),
             centre: Some(p2(*centre)),
-            period: Some(f64::from(*period)),
+            period: Some(shortest(*period)),
             ..MotionSpec::default()
         }),
         Motion::Keyframes { keys, repeat } => Some(MotionSpec {
@@ -392,9 +392,9 @@ pub fn obstacle_spec<D: Dim>(o: &Obstacle<D>) -> ObstacleSpec {
             keys: Some(
                 keys.iter()
                     .map(|k| crate::spec::KeySpec {
-                        time: f64::from(k.time),
+                        time: shortest(k.time),
                         position: p2(k.position),
-                        angle: Some(f64::from(k.angle)),
+                        angle: Some(shortest(k.angle)),
                     })
                     .collect(),
             ),
@@ -405,7 +405,7 @@ pub fn obstacle_spec<D: Dim>(o: &Obstacle<D>) -> ObstacleSpec {
     ObstacleSpec {
         shape,
         position: Some(p2(position)),
-        angle: (angle != 0.0).then_some(f64::from(angle)),
+        angle: (angle != 0.0).then_some(shortest(angle)),
         motion,
     }
 }
@@ -422,8 +422,8 @@ pub fn put_world<D: Dim>(spec: &mut SceneSpec, world: &softbody::World<D>) {
     });
     spec.obstacles = world.obstacles().iter().map(obstacle_spec::<D>).collect();
     spec.particle_collisions = s.particle_collisions.then_some(true);
-    spec.restitution = (s.restitution != d.restitution).then_some(f64::from(s.restitution));
-    spec.friction = (s.friction != d.friction).then_some(f64::from(s.friction));
+    spec.restitution = (s.restitution != d.restitution).then_some(shortest(s.restitution));
+    spec.friction = (s.friction != d.friction).then_some(shortest(s.friction));
     spec.substeps = (s.substeps != d.substeps).then_some(u64::from(s.substeps));
     spec.collision_iterations = (s.collision_iterations != d.collision_iterations)
         .then_some(u64::from(s.collision_iterations));
@@ -431,7 +431,7 @@ pub fn put_world<D: Dim>(spec: &mut SceneSpec, world: &softbody::World<D>) {
 
 /// A vector as the scene file writes it: `[x, y]` or `[x, y, z]`.
 pub fn coords<D: Dim>(v: D::Vector) -> Coords {
-    let c = |k: usize| f64::from(D::component(v, k));
+    let c = |k: usize| shortest(D::component(v, k));
     if D::N == 2 {
         Coords::Two([c(0), c(1)])
     } else {

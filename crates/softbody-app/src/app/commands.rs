@@ -9,7 +9,55 @@ use super::settings::TextureChoice;
 use super::space::Tool;
 use super::state::SoftbodyApp;
 
+/// Bodies of more particles than this are built only when asked twice.
+pub const LARGE_BODY: usize = 500_000;
+
 impl SoftbodyApp {
+    /// The rectangle at `width × height`: built at once up to [`LARGE_BODY`] particles; a larger
+    /// one waits for [`SoftbodyApp::build_requested`] (the panel warns and asks). Returns whether
+    /// it was built.
+    pub fn request_rectangle(&mut self, width: usize, height: usize) -> bool {
+        self.rect_size = (width, height);
+        if width.saturating_mul(height) > LARGE_BODY {
+            self.large_request = Some((width, height));
+            self.say(format!(
+                "{width} × {height}: a large body, slow to build and to step; build it anyway?"
+            ));
+            return false;
+        }
+        self.large_request = None;
+        self.choose(super::body_choice::BodyChoice::Builtin(
+            softbody::Builtin::Rectangle { width, height },
+        ));
+        true
+    }
+
+    /// The large rectangle waiting to be built, if any.
+    pub fn large_request(&self) -> Option<(usize, usize)> {
+        self.large_request
+    }
+
+    /// Builds the large rectangle asked for.
+    pub fn build_requested(&mut self) {
+        if let Some((width, height)) = self.large_request.take() {
+            self.choose(super::body_choice::BodyChoice::Builtin(
+                softbody::Builtin::Rectangle { width, height },
+            ));
+        }
+    }
+
+    /// Forgets the large rectangle asked for; the size fields show the body on screen again.
+    pub fn cancel_request(&mut self) {
+        self.large_request = None;
+        if let super::body_choice::BodyChoice::Builtin(softbody::Builtin::Rectangle {
+            width,
+            height,
+        }) = self.choice
+        {
+            self.rect_size = (width, height);
+        }
+    }
+
     /// The next look: points → mesh → texture → points (`v`).
     pub fn cycle_look(&mut self) {
         let all = Look::ALL;

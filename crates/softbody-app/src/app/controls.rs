@@ -505,13 +505,27 @@ fn body_picker(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         ui.label("×");
         let b = ui.add(egui::DragValue::new(&mut h).range(1..=2048).suffix(" high"));
         if (a.changed() || b.changed()) && (w, h) != app.rect_size {
-            app.rect_size = (w, h);
-            app.choose(BodyChoice::Builtin(Builtin::Rectangle {
-                width: w,
-                height: h,
-            }));
+            app.request_rectangle(w, h);
         }
     });
+    if let Some((w, h)) = app.large_request() {
+        ui.colored_label(
+            egui::Color32::from_rgb(240, 200, 120),
+            format!(
+                "{w} × {h} = {} particles: more than {}, slow to build and to step",
+                w * h,
+                super::commands::LARGE_BODY
+            ),
+        );
+        ui.horizontal_wrapped(|ui| {
+            if ui.button("build it anyway").clicked() {
+                app.build_requested();
+            }
+            if ui.button("cancel").clicked() {
+                app.cancel_request();
+            }
+        });
+    }
     if !app.scenes.is_empty() {
         let current = match &app.choice {
             BodyChoice::Scene(p) => p.file_stem().map(|s| s.to_string_lossy().into_owned()),
@@ -554,17 +568,20 @@ fn body_picker(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         return;
     }
     ui.horizontal_wrapped(|ui| {
-        ui.add(
+        let field = ui.add(
             egui::TextEdit::singleline(&mut app.file_field)
                 .hint_text("blueprint .txt, scene .json, image .png")
                 .desired_width(170.0),
         );
+        // Enter in the field opens the file, as the button does.
+        let entered = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
         if ui
             .button("Open…")
             .on_hover_text(
-                "Open the blueprint, scene or image (PNG, JPEG) at this path; or drop a file onto the window.",
+                "Open the blueprint, scene or image (PNG, JPEG) at this path (or press Enter in the field); or drop a file onto the window.",
             )
             .clicked()
+            || entered
         {
             let path = std::path::PathBuf::from(app.file_field.trim());
             app.open_path(&path);

@@ -26,6 +26,9 @@ pub struct Flat {
     pub window_bounds: Option<Bounds<Dim2>>,
     /// The world rectangle the last frame showed.
     pub visible: Option<Bounds<Dim2>>,
+    /// The bodies' bounds when they were built: the view zooms to fit them when they would not
+    /// fit the window at one world unit per point, or would be a speck in it.
+    pub extent: Option<(Vec2, Vec2)>,
     /// The outline being drawn with the drawing tool.
     pub drawing: Drawing,
     /// The obstacle being moved with the obstacle tool.
@@ -44,6 +47,7 @@ impl Flat {
             scene_bounds,
             window_bounds: None,
             visible: None,
+            extent: extent_of(world),
             drawing: Drawing::default(),
             held_obstacle: None,
             looks,
@@ -80,10 +84,22 @@ impl Flat {
     fn view_for(&self, width: u32, height: u32, ppp: f32) -> View {
         let room = Vec2::new(width as f32, height as f32);
         let (mut scale, mut centre) = (ppp, self.focus);
+        let fit =
+            |size: Vec2, share: f32| (room * share / size.max(Vec2::splat(1e-6))).min_element();
+        if let Some((lo, hi)) = self.extent.filter(|_| self.scene_bounds.is_none()) {
+            // Bodies too large for the window at zoom 1 are shown whole; a speck is enlarged.
+            let size = hi - lo;
+            let whole = fit(size, 0.9);
+            if whole.is_finite() && whole > 0.0 && whole < scale {
+                scale = whole;
+            } else if (size * scale).max_element() < 0.05 * room.min_element() {
+                scale = fit(size, 0.5).min(1e4 * ppp);
+            }
+        }
         if let Some(w) = self.window_bounds.filter(|_| self.scene_bounds.is_none()) {
-            let fit = (room / (w.max - w.min).max(Vec2::splat(1e-6))).min_element();
-            if fit.is_finite() && fit > 0.0 && fit < scale {
-                scale = fit;
+            let walls = fit(w.max - w.min, 1.0);
+            if walls.is_finite() && walls > 0.0 && walls < scale {
+                scale = walls;
                 centre = (w.min + w.max) * 0.5;
             }
         }
@@ -93,6 +109,19 @@ impl Flat {
             height,
         }
     }
+}
+
+/// The bounds of every particle of `world`, if it has any.
+fn extent_of(world: &World<Dim2>) -> Option<(Vec2, Vec2)> {
+    let mut lo = Vec2::splat(f32::INFINITY);
+    let mut hi = Vec2::splat(f32::NEG_INFINITY);
+    for b in world.bodies() {
+        for &p in b.positions() {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+    }
+    (lo.is_finite() && hi.is_finite()).then_some((lo, hi))
 }
 
 /// The middle of the walls, or of the bodies' rest shapes.
@@ -227,7 +256,7 @@ impl SpaceView<Dim2> for Flat {
     ) {
         let view = self.last_view();
         draw_world(canvas, &view, world, style);
-        self.looks.draw_bodies(
+        let uncovered = self.looks.draw_bodies(
             world,
             canvas,
             &view,
@@ -237,6 +266,20 @@ impl SpaceView<Dim2> for Flat {
             cx.choice,
             cx.files,
         );
+        // Said once per look: a hollow body has no surface for the mesh to span.
+        let look = (uncovered > 0).then_some(cx.settings.look);
+        if look.is_some() && self.looks.told != look {
+            cx.say(format!(
+                "the {} look needs a filled body: {} drawn as points (hollow, one particle thick)",
+                cx.settings.look.name(),
+                if uncovered == 1 {
+                    "this body is".to_string()
+                } else {
+                    format!("{uncovered} bodies are")
+                }
+            ));
+        }
+        self.looks.told = look;
     }
 
     fn decorate(
@@ -308,6 +351,15 @@ impl SpaceView<Dim2> for Flat {
     }
 }
 
+/// "1 obstacle", "3 obstacles", "no obstacles".
+fn obstacles(n: usize) -> String {
+    match n {
+        0 => "no obstacles".into(),
+        1 => "1 obstacle".into(),
+        n => format!("{n} obstacles"),
+    }
+}
+
 /// The obstacle tool's press at world point `at`: takes hold of the obstacle there, or places a
 /// new one.
 fn obstacle_press(
@@ -332,9 +384,9 @@ fn obstacle_press(
             });
             cx.events.push(Event::ObstaclesChanged);
             cx.say(format!(
-                "placed a {}; {} obstacles",
+                "placed a {}; {}",
                 kind.name(),
-                world.obstacles().len()
+                obstacles(world.obstacles().len())
             ));
         }
         Err(e) => cx.complain(e),
@@ -366,7 +418,7 @@ fn delete_obstacle(
     *held = None;
     cx.say(format!(
         "removed an obstacle; {} left",
-        world.obstacles().len()
+        obstacles(world.obstacles().len())
     ));
     true
 }

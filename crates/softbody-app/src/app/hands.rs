@@ -146,6 +146,11 @@ impl<D: Dim> Hands<D> {
         true
     }
 
+    /// Whether a drag can be undone.
+    pub fn can_undo(&self) -> bool {
+        !self.undo.is_empty()
+    }
+
     /// The held particle.
     pub fn grab(&self) -> Option<Grab<D>> {
         self.grab

@@ -16,6 +16,7 @@ pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
         "deform · falloff"
     };
     let phase = match app.phase() {
+        Phase::Deforming if app.settings.live => "held",
         Phase::Deforming => "deforming — press s to release",
         Phase::Settling => "settling",
         Phase::AtRest => "at rest",
@@ -73,6 +74,9 @@ pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
     let at = rect.min + egui::vec2(8.0, 6.0);
     let mut y = at.y;
     let mut lines = vec![(line1, dim), (line2, text)];
+    if let Some(why) = app.why_not_at_rest() {
+        lines.push((why, egui::Color32::from_rgb(240, 200, 120)));
+    }
     lines.extend(line3.into_iter().map(|l| (l, dim)));
     for (line, colour) in lines {
         y = label(

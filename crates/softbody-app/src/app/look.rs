@@ -24,6 +24,36 @@ pub struct Looks {
     pub(super) scene_textures: Vec<Option<softbody_scene::TextureSource>>,
     /// The image worn as a texture, when the texture choice is an image.
     pub(super) texture_image: Option<std::path::PathBuf>,
+    /// Per body, whether its mesh covers it (made with the meshes): a hollow body's particles
+    /// along a wall one particle thick span almost no triangles, so it is drawn as points.
+    pub(super) meshable: Vec<bool>,
+    /// The look for which the fall-back to points was last said.
+    pub(super) told: Option<Look>,
+}
+
+/// A mesh that spans at least this share of a body's particles draws it; below, the body is
+/// drawn as points.
+const MESH_COVERAGE: f32 = 0.8;
+
+/// Whether `mesh` spans at least [`MESH_COVERAGE`] of the `n` particles of its body.
+fn covers(mesh: &Mesh, n: usize) -> bool {
+    let mut used = vec![false; n];
+    for t in &mesh.triangles {
+        for &i in t {
+            if let Some(u) = used.get_mut(i as usize) {
+                *u = true;
+            }
+        }
+    }
+    for q in &mesh.quads {
+        for &i in q {
+            if let Some(u) = used.get_mut(i as usize) {
+                *u = true;
+            }
+        }
+    }
+    let spanned = used.iter().filter(|&&u| u).count();
+    spanned as f32 >= MESH_COVERAGE * n as f32
 }
 
 impl Looks {
@@ -38,6 +68,7 @@ impl Looks {
     /// Forgets the meshes, textures and outlines (new bodies, or a new texture choice).
     pub fn forget(&mut self) {
         self.meshes = None;
+        self.meshable.clear();
         self.textures = None;
         self.outlines = None;
     }
@@ -64,7 +95,8 @@ impl Looks {
     }
 
     /// Draws every body of `world` into `canvas` as `settings` say, with the overlays and the
-    /// highlighted particle.
+    /// highlighted particle. Returns how many bodies the mesh or texture look could not cover
+    /// (drawn as points instead).
     #[allow(clippy::too_many_arguments)]
     pub fn draw_bodies(
         &mut self,
@@ -76,11 +108,18 @@ impl Looks {
         settings: &Settings,
         choice: &BodyChoice,
         files: &MemoryFiles,
-    ) {
+    ) -> usize {
         let look = settings.look;
         if look != Look::Points && self.meshes.is_none() {
-            self.meshes = Some(world.bodies().iter().map(Mesh::of).collect());
+            let meshes: Vec<Mesh> = world.bodies().iter().map(Mesh::of).collect();
+            self.meshable = meshes
+                .iter()
+                .zip(world.bodies())
+                .map(|(m, b)| covers(m, b.len()))
+                .collect();
+            self.meshes = Some(meshes);
         }
+        let mut uncovered = 0;
         if look == Look::Texture && self.textures.is_none() {
             let textures = (0..world.bodies().len())
                 .map(|b| match settings.texture {
@@ -111,7 +150,15 @@ impl Looks {
                 centre: settings.show_centre,
                 highlight: hovered.filter(|&(hb, _)| hb == b).map(|(_, i)| i),
             };
-            let mesh = self.meshes.as_ref().and_then(|m| m.get(b));
+            let meshable = self.meshable.get(b).copied().unwrap_or(false);
+            let mesh = self
+                .meshes
+                .as_ref()
+                .and_then(|m| m.get(b))
+                .filter(|_| meshable);
+            if look != Look::Points && mesh.is_none() {
+                uncovered += 1;
+            }
             match (look, mesh) {
                 (Look::Texture, Some(mesh)) => {
                     if let Some(t) = self.textures.as_ref().and_then(|t| t.get(b)) {
@@ -122,11 +169,12 @@ impl Looks {
                 _ => {}
             }
             let mut style = *style;
-            if look != Look::Points {
+            if mesh.is_some() {
                 // Over a mesh or a texture only the overlays and the highlight are drawn.
                 style.particle = style.particle.with_alpha(0);
             }
             draw_body(canvas, view, body, &style, &overlays);
         }
+        uncovered
     }
 }

@@ -51,7 +51,7 @@ pub use screen::Screen;
 pub use settings::TextureChoice;
 pub use settings::{FalloffKind, Settings};
 pub use shown::{Shown, Space2, Space3};
-pub use space::{Area, Event, Frame, Pointer, Space, SpaceOf, SpaceView, Tool};
+pub use space::{Area, Event, Frame, Pointer, Space, SpaceOf, SpaceView, Tool, Unrest};
 pub use space3d::Orbit;
 pub use state::{Phase, SoftbodyApp};
 pub use window::{WindowOptions, run_window};

@@ -11,14 +11,19 @@ impl SoftbodyApp {
         self.file_picker = true;
     }
 
-    /// ctrl+O, or the panel's Open button: with a file picker (the web page), asks for it; else
-    /// opens the panel, where a path is typed beside Open….
+    /// ctrl+O, or the panel's Open button: with a file picker (the web page), asks for it; with a
+    /// path typed in the open panel, opens it; else opens the panel, where a path is typed beside
+    /// Open….
     pub fn ask_for_file(&mut self) {
         if self.file_picker {
             self.file_request = true;
+        } else if !self.file_field.trim().is_empty() && self.show_panel {
+            // A path is typed: open it.
+            let path = std::path::PathBuf::from(self.file_field.trim());
+            self.open_path(&path);
         } else {
             self.show_panel = true;
-            self.say("type a path beside Open… (or drop a file on the window)");
+            self.say("type a path beside Open… and press Enter (or drop a file on the window)");
         }
     }
 

@@ -8,6 +8,8 @@ use softbody::{Builtin, Deformation, Dim, Mode, World};
 use softbody_scene::{BlueprintSpec, BodySpec, Coords, SceneSpec, coords, put_world, write_atomic};
 
 use super::body_choice::BodyChoice;
+use softbody_scene::shortest;
+
 use super::shown::Shown;
 use super::state::{CENTRE, SoftbodyApp};
 
@@ -114,7 +116,7 @@ impl SoftbodyApp {
             BodyChoice::Image { path, .. } => Some(path.display().to_string()),
             _ => None,
         };
-        let origin = [f64::from(origin.x), f64::from(origin.y)].into();
+        let origin = [shortest(origin.x), shortest(origin.y)].into();
         let spec = SceneSpec {
             bodies: vec![body_spec(world, blueprint, origin, texture)],
             ..SceneSpec::default()
@@ -193,18 +195,18 @@ fn body_spec<D: Dim>(
     };
     BodySpec {
         blueprint,
-        spacing: Some(f64::from(body.spacing())),
+        spacing: Some(shortest(body.spacing())),
         origin: Some(origin),
-        stiffness: Some(f64::from(body.stiffness())),
-        damping: Some(f64::from(body.damping())),
+        stiffness: Some(shortest(body.stiffness())),
+        damping: Some(shortest(body.damping())),
         deformation: deformation.map(String::from),
-        beta: beta.map(f64::from),
+        beta: beta.map(shortest),
         rotation: Some(body.rotation_estimator().name().into()),
         texture,
         plasticity: body.plasticity().map(|p| softbody_scene::PlasticitySpec {
-            yield_strain: Some(f64::from(p.yield_strain)),
-            creep: Some(f64::from(p.creep)),
-            max: Some(f64::from(p.max)),
+            yield_strain: Some(shortest(p.yield_strain)),
+            creep: Some(shortest(p.creep)),
+            max: Some(shortest(p.max)),
         }),
         regions: body
             .region_width()

@@ -177,6 +177,22 @@ impl<'a> Frame<'a> {
     }
 }
 
+/// Why the bodies are not at rest yet: the particle farthest from its goal and the fastest one,
+/// against the rest tolerances.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Unrest {
+    /// The largest distance of a particle to its goal, world units (release mode; 0 otherwise).
+    pub goal_distance: f32,
+    /// The position tolerance of that body's rest test, world units.
+    pub position_tolerance: f32,
+    /// The largest particle speed, world units/s.
+    pub speed: f32,
+    /// The velocity tolerance of that body's rest test, world units/s.
+    pub velocity_tolerance: f32,
+    /// The smallest damping of the bodies not at rest.
+    pub damping: f32,
+}
+
 /// What the pointer did in a space's view this frame, before the hands see it.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum Pointer {
@@ -276,6 +292,8 @@ pub trait Space {
     fn is_live(&self) -> bool;
     /// Whether there are obstacles, and whether any moves by a script.
     fn obstacles(&self) -> (bool, bool);
+    /// Why the bodies are not at rest, or `None` when they are.
+    fn unrest(&self) -> Option<Unrest>;
     /// Runs `n` steps.
     ///
     /// # Errors
@@ -299,6 +317,8 @@ pub trait Space {
     fn release(&mut self);
     /// Undoes the last drag. Returns whether there was one.
     fn undo(&mut self) -> bool;
+    /// Whether a drag can be undone.
+    fn can_undo(&self) -> bool;
     /// Lets go of the held particle.
     fn let_go(&mut self);
     /// The held particle, as (body, particle).
@@ -462,6 +482,47 @@ impl<D: Dim, V: SpaceView<D>> Space for SpaceOf<D, V> {
         (!o.is_empty(), o.iter().any(|o| o.is_scripted()))
     }
 
+    fn unrest(&self) -> Option<Unrest> {
+        let mut out: Option<Unrest> = None;
+        for body in self.world.bodies().iter().filter(|b| !b.is_at_rest()) {
+            let tolerance = body.rest_tolerance();
+            let release = body.mode() == Mode::Release;
+            let far = if release {
+                body.positions()
+                    .iter()
+                    .zip(body.goals())
+                    .map(|(&p, &g)| D::length_squared(p - g))
+                    .fold(0.0f32, f32::max)
+                    .sqrt()
+            } else {
+                0.0
+            };
+            let fast = body
+                .velocities()
+                .iter()
+                .map(|&v| D::length_squared(v))
+                .fold(0.0f32, f32::max)
+                .sqrt();
+            let u = out.get_or_insert(Unrest {
+                goal_distance: 0.0,
+                position_tolerance: tolerance.position,
+                speed: 0.0,
+                velocity_tolerance: tolerance.velocity,
+                damping: body.damping(),
+            });
+            if far / tolerance.position.max(1e-12)
+                > u.goal_distance / u.position_tolerance.max(1e-12)
+            {
+                (u.goal_distance, u.position_tolerance) = (far, tolerance.position);
+            }
+            if fast / tolerance.velocity.max(1e-12) > u.speed / u.velocity_tolerance.max(1e-12) {
+                (u.speed, u.velocity_tolerance) = (fast, tolerance.velocity);
+            }
+            u.damping = u.damping.min(body.damping());
+        }
+        out
+    }
+
     fn step(&mut self, n: u64) -> Result<(), String> {
         self.world.step_many(n).map_err(|e| e.to_string())
     }
@@ -516,6 +577,10 @@ impl<D: Dim, V: SpaceView<D>> Space for SpaceOf<D, V> {
 
     fn undo(&mut self) -> bool {
         self.hands.undo(&mut self.world)
+    }
+
+    fn can_undo(&self) -> bool {
+        self.hands.can_undo()
     }
 
     fn let_go(&mut self) {

@@ -243,10 +243,15 @@ impl SpaceView<Dim3> for Orbit {
         (secondary || (alt && primary)).then_some(egui::CursorIcon::AllScroll)
     }
 
-    fn key(&mut self, _world: &mut World<Dim3>, key: egui::Key, cx: &mut Frame) -> bool {
+    fn key(&mut self, world: &mut World<Dim3>, key: egui::Key, cx: &mut Frame) -> bool {
         match key {
             egui::Key::F | egui::Key::Home => {
                 self.reset_view();
+                if world.settings().bounds.is_some() {
+                    // With the walls up, the view frames the room as well as the bodies.
+                    let (lo, hi) = world_bounds3d(world);
+                    self.camera = Camera::looking_at(lo, hi);
+                }
                 cx.say("view reset (f)");
                 true
             }

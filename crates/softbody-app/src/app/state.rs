@@ -71,6 +71,8 @@ pub struct SoftbodyApp {
     pub(super) last_frame: Option<web_time::Instant>,
     pub(super) file_field: String,
     pub(super) rect_size: (usize, usize),
+    /// A rectangle too large to build at once, waiting for "build it anyway".
+    pub(super) large_request: Option<(usize, usize)>,
     /// `--measure-frames`: stop after this many seconds and print the frame statistics.
     pub(super) measure: Option<(f64, f64)>,
     pub(super) quit: bool,
@@ -195,6 +197,7 @@ impl SoftbodyApp {
             last_frame: None,
             file_field,
             rect_size,
+            large_request: None,
             measure: None,
             quit: false,
             scenes_3d: Vec::new(),
@@ -448,7 +451,8 @@ impl SoftbodyApp {
         match self.choice.build(&self.settings, CENTRE, &self.files) {
             Ok(built) => {
                 let space = flat_space(built.world, &self.choice, built.textures);
-                self.show_flat(space);
+                let scene = matches!(self.choice, BodyChoice::Scene(_));
+                self.show_flat(space, scene);
                 self.settings = built.settings;
                 self.after_new_world();
             }
@@ -459,8 +463,16 @@ impl SoftbodyApp {
     /// Puts `space` on screen. From a 2D space before it, it keeps what belongs to the window
     /// rather than the bodies: the window's walls, the last frame's view and an outline being
     /// drawn.
-    fn show_flat(&mut self, mut space: Space2) {
+    ///
+    /// A body that is not a scene (a built-in, a file, a drawing) also keeps the obstacles placed
+    /// around the one before: a new body is dropped into the same world.
+    fn show_flat(&mut self, mut space: Space2, scene: bool) {
         if let Shown::Flat(old) = &mut self.space {
+            if !scene && space.world.obstacles().is_empty() {
+                for o in old.world.obstacles() {
+                    space.world.add_obstacle(o.clone());
+                }
+            }
             space.view.window_bounds = old.view.window_bounds;
             space.view.visible = old.view.visible;
             space.view.view = old.view.view;
@@ -490,7 +502,7 @@ impl SoftbodyApp {
         match super::guard::guarded(&what, || choice.build(settings, CENTRE, files)) {
             Ok(built) => {
                 let space = flat_space(built.world, &choice, built.textures);
-                self.show_flat(space);
+                self.show_flat(space, matches!(choice, BodyChoice::Scene(_)));
                 self.settings = built.settings;
                 if let BodyChoice::Builtin(Builtin::Rectangle { width, height }) = choice {
                     self.rect_size = (width, height);
@@ -587,7 +599,13 @@ impl SoftbodyApp {
     pub fn undo(&mut self) {
         if self.space.get_mut().undo() {
             self.settling_since = None;
-            self.say("undid the last drag");
+            if !self.space().can_undo() && !self.settings.live {
+                // Every drag undone: the body is back in its first shape, nothing to release.
+                self.space.get_mut().release();
+                self.say("undid every drag");
+            } else {
+                self.say("undid the last drag");
+            }
         } else {
             self.say("nothing to undo");
         }
@@ -693,6 +711,41 @@ impl SoftbodyApp {
     /// Whether every body on screen is at rest.
     pub fn is_at_rest(&self) -> bool {
         self.space().is_at_rest()
+    }
+
+    /// After a release has run two simulated seconds without the bodies coming to rest: what
+    /// keeps them from it, and what would settle them.
+    pub fn why_not_at_rest(&self) -> Option<String> {
+        let since = self.settling_since?;
+        let space = self.space();
+        if (space.steps().saturating_sub(since)) as f64 * space.dt() < 2.0 {
+            return None;
+        }
+        let u = space.unrest()?;
+        let mut why = String::from("not at rest yet: ");
+        if u.goal_distance > u.position_tolerance {
+            why += &format!(
+                "a particle {:.3} from its goal (rest: below {:.3})",
+                u.goal_distance, u.position_tolerance
+            );
+        }
+        if u.speed > u.velocity_tolerance {
+            if u.goal_distance > u.position_tolerance {
+                why += ", ";
+            }
+            why += &format!(
+                "one moving at {:.3}/s (rest: below {:.3})",
+                u.speed, u.velocity_tolerance
+            );
+        }
+        why += if u.damping <= 0.0 {
+            " · with damping 0 it swings for ever: raise damping"
+        } else if u.damping < 0.05 {
+            " · more damping settles it sooner"
+        } else {
+            ""
+        };
+        Some(why)
     }
 
     /// Whether the bodies step through the physical world (the live mode with something physical).
