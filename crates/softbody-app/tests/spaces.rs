@@ -191,8 +191,10 @@ fn whole_number_settings_stay_whole_numbers_through_the_state_file() {
 
 #[test]
 fn a_settle_that_does_not_end_says_why() {
-    let mut settings = Settings::default();
-    settings.damping = 0.0;
+    let settings = Settings {
+        damping: 0.0,
+        ..Settings::default()
+    };
     let mut app = SoftbodyApp::new(BodyChoice::default(), settings).unwrap();
     drag_first(&mut app, 30.0);
     app.release();
