@@ -193,8 +193,35 @@ fn parse_spec(text: &str, file: Option<&Path>) -> Result<SceneSpec, SceneError> 
             Some(i) => (message[..i].to_string(), message[i + 4..].to_string()),
             None => (message.clone(), String::new()),
         };
-        SceneError::at(place, what).in_file(shown.as_deref())
+        SceneError::at(place, plain_words(&what)).in_file(shown.as_deref())
     })
+}
+
+/// serde's names of the scene's parts ("expected struct BlueprintSpec") in the words of the scene
+/// format.
+fn plain_words(message: &str) -> String {
+    const NAMES: [(&str, &str); 12] = [
+        ("struct SceneSpec", "a scene object"),
+        ("struct BoundsSpec", "a bounds object {\"min\": [...], \"max\": [...]}"),
+        ("struct ObstacleSpec", "an obstacle object"),
+        ("struct ShapeSpec", "a shape object (for example {\"type\": \"ball\", \"radius\": 10})"),
+        ("struct MotionSpec", "a motion object"),
+        ("struct KeySpec", "a key object {\"time\": ..., \"position\": [...]}"),
+        ("struct PlasticitySpec", "a plasticity object"),
+        ("struct RegionsSpec", "a regions object {\"width\": ...}"),
+        ("struct BodySpec", "a body object"),
+        (
+            "struct BlueprintSpec",
+            "a blueprint object (for example {\"builtin\": \"human\"} or {\"file\": \"body.txt\"})",
+        ),
+        ("struct DragSpec", "a drag object {\"at\": [...], \"by\": [...]}"),
+        ("enum FalloffSpec", "a falloff"),
+    ];
+    let mut out = message.to_string();
+    for (internal, words) in NAMES {
+        out = out.replace(internal, words);
+    }
+    out
 }
 
 impl<D: SceneDim> SceneOf<D> {

@@ -498,3 +498,17 @@ fn a_malformed_blueprint_file_names_its_line() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_wrong_json_type_is_said_in_the_scene_format_s_words() {
+    for (text, words) in [
+        (r#"{"bodies": [{"blueprint": "human"}]}"#, "a blueprint object"),
+        (r#"{"bounds": 3, "bodies": []}"#, "a bounds object"),
+        (r#"{"bodies": [7]}"#, "a body object"),
+    ] {
+        let e = Scene::from_json(text, None).err().unwrap().to_string();
+        assert!(e.contains(words), "{text}: {e}");
+        assert!(!e.contains("Spec"), "no internal names: {e}");
+        assert!(e.contains("line 1 column"), "{e}");
+    }
+}
