@@ -92,8 +92,13 @@ echo "e2e: obstacle pixels $obstacle"
 
 # 3D: a 3D scene opens in the 3D view and settles; a right-drag orbits the camera (the picture
 # changes); a drag on the glass's stem, then s, settles again.
-kill "$app" 2>/dev/null || true
+# SIGTERM closes the window as its close button does: the session is kept, with the window's size.
+kill -TERM "$app" 2>/dev/null || true
+for _ in $(seq 1 40); do kill -0 "$app" 2>/dev/null || break; sleep 0.25; done
+kill -0 "$app" 2>/dev/null && { echo "e2e: SIGTERM did not close the window"; kill -9 "$app"; exit 1; }
 wait "$app" 2>/dev/null || true
+grep -q '"window": \[' "$out/state.json" || { echo "e2e: SIGTERM did not keep the session"; cat "$out/state.json" 2>/dev/null; exit 1; }
+echo "e2e: SIGTERM kept the session"
 "$bin" --window 512x512 --scene scenes/3d-glass.json >"$out/app3d.log" 2>&1 &
 app=$!
 wid=$(timeout 60 xdotool search --sync --name '^softbody$' | head -n 1)

@@ -938,3 +938,25 @@ fn a_huge_rectangle_is_asked_twice_and_what_does_not_fit_is_zoomed_to_fit() {
         "a speck is enlarged: {body:?} in {area:?}"
     );
 }
+
+#[test]
+fn the_window_size_is_kept_for_the_next_start() {
+    let dir = common::temp_dir("window-size");
+    let path = dir.join("state.json");
+    let mut h = egui_kittest::Harness::builder()
+        .with_size(egui::vec2(640.0, 480.0))
+        .build_ui_state(|ui, app: &mut SoftbodyApp| app.ui(ui), default_app());
+    h.run_steps(2);
+    assert_eq!(h.state().window_size(), Some((640.0, 480.0)));
+    h.state().save_state(&path).unwrap();
+    let back = SoftbodyApp::restore(&path).unwrap();
+    assert_eq!(back.window_size(), Some((640.0, 480.0)));
+    // A size no screen shows is not restored.
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("640.0", "1e9")
+        .replace("[\n    640,", "[\n    1e9,");
+    std::fs::write(&path, text).unwrap();
+    assert_eq!(SoftbodyApp::restore(&path).unwrap().window_size(), None);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -202,11 +202,20 @@ fn parse_spec(text: &str, file: Option<&Path>) -> Result<SceneSpec, SceneError> 
 fn plain_words(message: &str) -> String {
     const NAMES: [(&str, &str); 12] = [
         ("struct SceneSpec", "a scene object"),
-        ("struct BoundsSpec", "a bounds object {\"min\": [...], \"max\": [...]}"),
+        (
+            "struct BoundsSpec",
+            "a bounds object {\"min\": [...], \"max\": [...]}",
+        ),
         ("struct ObstacleSpec", "an obstacle object"),
-        ("struct ShapeSpec", "a shape object (for example {\"type\": \"ball\", \"radius\": 10})"),
+        (
+            "struct ShapeSpec",
+            "a shape object (for example {\"type\": \"ball\", \"radius\": 10})",
+        ),
         ("struct MotionSpec", "a motion object"),
-        ("struct KeySpec", "a key object {\"time\": ..., \"position\": [...]}"),
+        (
+            "struct KeySpec",
+            "a key object {\"time\": ..., \"position\": [...]}",
+        ),
         ("struct PlasticitySpec", "a plasticity object"),
         ("struct RegionsSpec", "a regions object {\"width\": ...}"),
         ("struct BodySpec", "a body object"),
@@ -214,7 +223,10 @@ fn plain_words(message: &str) -> String {
             "struct BlueprintSpec",
             "a blueprint object (for example {\"builtin\": \"human\"} or {\"file\": \"body.txt\"})",
         ),
-        ("struct DragSpec", "a drag object {\"at\": [...], \"by\": [...]}"),
+        (
+            "struct DragSpec",
+            "a drag object {\"at\": [...], \"by\": [...]}",
+        ),
         ("enum FalloffSpec", "a falloff"),
     ];
     let mut out = message.to_string();

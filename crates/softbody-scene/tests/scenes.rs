@@ -502,7 +502,10 @@ fn a_malformed_blueprint_file_names_its_line() {
 #[test]
 fn a_wrong_json_type_is_said_in_the_scene_format_s_words() {
     for (text, words) in [
-        (r#"{"bodies": [{"blueprint": "human"}]}"#, "a blueprint object"),
+        (
+            r#"{"bodies": [{"blueprint": "human"}]}"#,
+            "a blueprint object",
+        ),
         (r#"{"bounds": 3, "bodies": []}"#, "a bounds object"),
         (r#"{"bodies": [7]}"#, "a body object"),
     ] {

@@ -364,11 +364,14 @@ fn settings_from(v: &Value) -> Result<Settings, String> {
 impl SoftbodyApp {
     /// The session as the state file keeps it.
     pub fn state_json(&self) -> String {
-        let v = json!({
+        let mut v = json!({
             "version": VERSION,
             "body": choice_json(&self.choice),
             "settings": settings_json(&self.settings),
         });
+        if let Some((w, h)) = self.window_size {
+            v["window"] = json!([w.round(), h.round()]);
+        }
         serde_json::to_string_pretty(&v).expect("a state always serialises") + "\n"
     }
 
@@ -441,6 +444,15 @@ impl SoftbodyApp {
         let mut app = super::guard::guarded(&what, || Self::new_in(choice, settings, files))
             .map_err(|e| format!("{shown}: {e}"))?;
         app.apply_settings();
+        // The window's size, in points, when it is one a screen can show.
+        if let Some([w, h]) = v
+            .get("window")
+            .and_then(|w| serde_json::from_value::<[f32; 2]>(w.clone()).ok())
+            && (100.0..=16384.0).contains(&w)
+            && (100.0..=16384.0).contains(&h)
+        {
+            app.window_size = Some((w, h));
+        }
         if let Some(e) = lost {
             app.complain(format!("the last body could not be restored: {e}"));
         }

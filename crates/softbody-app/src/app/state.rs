@@ -71,6 +71,10 @@ pub struct SoftbodyApp {
     pub(super) last_frame: Option<web_time::Instant>,
     pub(super) file_field: String,
     pub(super) rect_size: (usize, usize),
+    /// The window's size in points, as the last frame had it (kept for the next start).
+    pub(super) window_size: Option<(f32, f32)>,
+    /// Set by SIGTERM: the window closes as by its close button (the session is kept).
+    pub(super) terminate: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
     /// A rectangle too large to build at once, waiting for "build it anyway".
     pub(super) large_request: Option<(usize, usize)>,
     /// `--measure-frames`: stop after this many seconds and print the frame statistics.
@@ -198,6 +202,8 @@ impl SoftbodyApp {
             file_field,
             rect_size,
             large_request: None,
+            window_size: None,
+            terminate: None,
             measure: None,
             quit: false,
             scenes_3d: Vec::new(),
@@ -242,6 +248,11 @@ impl SoftbodyApp {
     /// The message on screen, if any.
     pub fn status(&self) -> Option<&str> {
         self.status.as_ref().map(|s| s.text.as_str())
+    }
+
+    /// The window's size in points, as the last frame had it or the last session left it.
+    pub fn window_size(&self) -> Option<(f32, f32)> {
+        self.window_size
     }
 
     /// The space on screen, whatever its dimension.

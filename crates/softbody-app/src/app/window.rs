@@ -127,6 +127,17 @@ impl SoftbodyApp {
             self.frames.push((now - last).as_secs_f64());
         }
         self.last_frame = Some(now);
+        let size = ctx.content_rect().size();
+        self.window_size = Some((size.x, size.y));
+        if self
+            .terminate
+            .as_ref()
+            .is_some_and(|t| t.load(std::sync::atomic::Ordering::Relaxed))
+            && !self.quit
+        {
+            self.quit = true;
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
         self.keys(&ctx);
         // A dropped file, on the desktop. In the browser a dropped file is read asynchronously:
         // the page reads it and calls `open_bytes`.
@@ -304,8 +315,22 @@ pub fn run_window(options: &WindowOptions) -> Result<(), String> {
     {
         return Err(NO_DISPLAY.into());
     }
-    let app = SoftbodyApp::from_options(options)?;
-    let (w, h) = options.size.unwrap_or((512.0, 512.0));
+    #[allow(unused_mut)] // Only unix platforms listen for SIGTERM.
+    let mut app = SoftbodyApp::from_options(options)?;
+    #[cfg(unix)]
+    {
+        // The first SIGTERM asks the window to close (keeping the session); a second one, while
+        // the first is pending, ends the process at once.
+        use signal_hook::{consts::SIGTERM, flag};
+        let asked = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        if flag::register_conditional_default(SIGTERM, asked.clone()).is_ok()
+            && flag::register(SIGTERM, asked.clone()).is_ok()
+        {
+            app.terminate = Some(asked);
+        }
+    }
+    // The size asked for, or the last session's, or 512 × 512.
+    let (w, h) = options.size.or(app.window_size).unwrap_or((512.0, 512.0));
     let native = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("softbody")
