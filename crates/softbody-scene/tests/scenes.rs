@@ -156,6 +156,21 @@ fn every_physical_scene_keeps_particles_out_of_walls_obstacles_and_each_other() 
 #[test]
 fn the_squeeze_scene_leaves_the_plastic_body_squeezed_and_the_elastic_one_not() {
     let mut scene = Scene::load(&scenes_dir().join("squeeze.json")).unwrap();
+    // While the walls hold closed (1.5 s to 2.5 s), every particle of both bodies is between
+    // them: none slips under a wall.
+    let mut closed = scene.clone();
+    for _ in 0..120 {
+        closed.world.step().unwrap();
+    }
+    for (b, (lo, hi)) in [(94.0, 170.0), (342.0, 418.0)].into_iter().enumerate() {
+        let r = closed.world.bodies()[b].collision_radius();
+        for p in closed.world.bodies()[b].positions() {
+            assert!(
+                p.x > lo + r - 0.5 && p.x < hi - r + 0.5,
+                "body {b}: a particle at {p} outside the walls' faces {lo}..{hi}"
+            );
+        }
+    }
     let result = scene.run(&RunOptions::default());
     let width = |i: usize| {
         let xs = result.bodies[i].positions.iter().map(|p| p[0]);
