@@ -96,7 +96,7 @@ pub const BINDINGS: &[Binding] = &[
     },
     Binding {
         keys: "w",
-        does: "physical world on/off: gravity and walls at the window's edges (live mode)",
+        does: "physical world on/off: gravity and walls where the window's edges are (live mode)",
         brief: None,
         hud: false,
     },
