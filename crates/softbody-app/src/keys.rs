@@ -78,7 +78,7 @@ pub const BINDINGS: &[Binding] = &[
     },
     Binding {
         keys: "ctrl+o",
-        does: "open a blueprint, scene or image (the file picker in the browser)",
+        does: "open a blueprint, scene or image (the desktop's file dialog, or a typed path; the file picker in the browser)",
         brief: None,
         hud: false,
     },

@@ -960,3 +960,53 @@ fn the_window_size_is_kept_for_the_next_start() {
     assert_eq!(SoftbodyApp::restore(&path).unwrap().window_size(), None);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn ctrl_o_opens_the_desktop_s_file_dialog_where_there_is_one() {
+    let dir = common::temp_dir("file-dialog");
+    let ring = dir.join("ring.txt");
+    std::fs::write(&ring, "###\n#.#\n###\n").unwrap();
+    // A stand-in for zenity: prints the chosen path.
+    let mut app = default_app();
+    app.set_file_dialog(vec![
+        "sh".into(),
+        "-c".into(),
+        format!("sleep 0.2; echo '{}'", ring.display()),
+    ]);
+    let mut h = harness(app);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::O);
+    h.step();
+    assert!(h.state().status().unwrap().contains("file dialog"));
+    assert_eq!(
+        h.state().particle_count(),
+        600,
+        "the window draws on while it is open"
+    );
+    let mut frames = 0;
+    while h.state().particle_count() != 8 && frames < 400 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        h.step();
+        frames += 1;
+    }
+    assert_eq!(h.state().particle_count(), 8, "the chosen file opened");
+    // Cancelled: nothing changes. No dialog at all: the panel's typed path, as before.
+    h.state_mut()
+        .set_file_dialog(vec!["sh".into(), "-c".into(), "exit 1".into()]);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::O);
+    let mut frames = 0;
+    while !h.state().status().unwrap().contains("no file chosen") && frames < 400 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        h.step();
+        frames += 1;
+    }
+    assert_eq!(h.state().status(), Some("no file chosen"));
+    assert_eq!(h.state().particle_count(), 8);
+    h.state_mut()
+        .set_file_dialog(vec!["/no/such/dialog-program".into()]);
+    h.state_mut().file_field_clear();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::O);
+    h.step();
+    assert!(h.state().show_panel, "the panel opens for a typed path");
+    assert!(h.state().status().unwrap().contains("type a path"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -583,8 +583,13 @@ fn body_picker(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
             .clicked()
             || entered
         {
-            let path = std::path::PathBuf::from(app.file_field.trim());
-            app.open_path(&path);
+            if app.file_field.trim().is_empty() {
+                // Nothing typed: the desktop's file dialog, where it has one.
+                app.ask_for_file();
+            } else {
+                let path = std::path::PathBuf::from(app.file_field.trim());
+                app.open_path(&path);
+            }
         }
     });
 }

@@ -20,6 +20,7 @@ mod body_choice;
 mod commands;
 mod controls;
 mod draw_tool;
+mod file_dialog;
 mod flat;
 mod frame_stats;
 mod guard;
@@ -41,7 +42,9 @@ mod viewport;
 mod window;
 
 pub use body_choice::{BodyChoice, Built, Solid};
+pub use commands::LARGE_BODY;
 pub use draw_tool::Drawing;
+pub use file_dialog::FileDialog;
 pub use flat::Flat;
 pub use frame_stats::FrameStats;
 pub use look::Looks;

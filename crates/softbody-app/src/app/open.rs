@@ -12,8 +12,8 @@ impl SoftbodyApp {
     }
 
     /// ctrl+O, or the panel's Open button: with a file picker (the web page), asks for it; with a
-    /// path typed in the open panel, opens it; else opens the panel, where a path is typed beside
-    /// Open….
+    /// path typed in the open panel, opens it; else the desktop's file dialog where it has one
+    /// ([`super::FileDialog`]), or the panel, where a path is typed beside Open….
     pub fn ask_for_file(&mut self) {
         if self.file_picker {
             self.file_request = true;
@@ -21,9 +21,34 @@ impl SoftbodyApp {
             // A path is typed: open it.
             let path = std::path::PathBuf::from(self.file_field.trim());
             self.open_path(&path);
+        } else if self.dialog.open() {
+            self.say("choose a blueprint, scene or image in the file dialog");
         } else {
             self.show_panel = true;
             self.say("type a path beside Open… and press Enter (or drop a file on the window)");
+        }
+    }
+
+    /// Empties the panel's path field.
+    pub fn file_field_clear(&mut self) {
+        self.file_field.clear();
+    }
+
+    /// Files are chosen with `command` (a program and its arguments that prints the chosen path)
+    /// instead of the desktop's file dialog.
+    pub fn set_file_dialog(&mut self, command: Vec<String>) {
+        self.dialog = super::file_dialog::FileDialog::with_command(command);
+    }
+
+    /// Opens what the file dialog chose, once it has; called every frame.
+    pub(super) fn poll_file_dialog(&mut self) {
+        match self.dialog.poll() {
+            Some(Some(path)) => {
+                self.file_field = path.display().to_string();
+                self.open_path(&path);
+            }
+            Some(None) => self.say("no file chosen"),
+            None => {}
         }
     }
 

@@ -100,6 +100,8 @@ pub struct SoftbodyApp {
     pub(super) file_picker: bool,
     /// The panel's Open button was pressed while `file_picker` is on.
     pub(super) file_request: bool,
+    /// The desktop's file dialog (ctrl+o, Open… with no path typed), where it has one.
+    pub(super) dialog: super::file_dialog::FileDialog,
 }
 
 /// The app's parts that a frame of the space uses, borrowed apart.
@@ -217,6 +219,7 @@ impl SoftbodyApp {
             downloads: None,
             file_picker: false,
             file_request: false,
+            dialog: super::file_dialog::FileDialog::default(),
         })
         .map(|mut app: Self| {
             app.scenes_3d = app

@@ -138,6 +138,7 @@ impl SoftbodyApp {
             self.quit = true;
             ctx.send_viewport_cmd(egui::ViewportCommand::Close);
         }
+        self.poll_file_dialog();
         self.keys(&ctx);
         // A dropped file, on the desktop. In the browser a dropped file is read asynchronously:
         // the page reads it and calls `open_bytes`.
@@ -176,7 +177,12 @@ impl SoftbodyApp {
         // Animate while anything moves; otherwise a slow tick keeps the HUD fresh.
         let (_, scripted) = self.space().obstacles();
         let holding = self.space().is_holding();
-        if self.paused || (self.is_at_rest() && !holding && !scripted && self.measure.is_none()) {
+        if self.dialog.is_open() {
+            // Look for the dialog's answer a few times a second.
+            ctx.request_repaint_after(std::time::Duration::from_millis(100));
+        } else if self.paused
+            || (self.is_at_rest() && !holding && !scripted && self.measure.is_none())
+        {
             ctx.request_repaint_after(std::time::Duration::from_millis(250));
         } else {
             ctx.request_repaint();
