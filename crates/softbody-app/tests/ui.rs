@@ -1010,3 +1010,39 @@ fn ctrl_o_opens_the_desktop_s_file_dialog_where_there_is_one() {
     assert!(h.state().status().unwrap().contains("type a path"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_large_body_is_built_off_the_ui_thread_while_the_window_draws_on() {
+    let mut h = harness(default_app());
+    let (w, hh) = (600, 400);
+    assert!(w * hh > softbody_app::app::BACKGROUND_BUILD);
+    assert!(
+        h.state_mut().request_rectangle(w, hh),
+        "not too large to be asked once"
+    );
+    assert!(h.state().building().is_some(), "building in the background");
+    assert_eq!(
+        h.state().particle_count(),
+        600,
+        "the old body is still on screen"
+    );
+    let mut frames = 0;
+    while h.state().building().is_some() && frames < 3000 {
+        h.step();
+        frames += 1;
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    assert!(
+        h.state().building().is_none(),
+        "built within {frames} frames"
+    );
+    assert_eq!(h.state().particle_count(), w * hh);
+    assert!(
+        h.state()
+            .status()
+            .unwrap()
+            .starts_with("built 240000 particles in"),
+        "{:?}",
+        h.state().status()
+    );
+}

@@ -15,7 +15,8 @@ pub const LARGE_BODY: usize = 500_000;
 impl SoftbodyApp {
     /// The rectangle at `width × height`: built at once up to [`LARGE_BODY`] particles; a larger
     /// one waits for [`SoftbodyApp::build_requested`] (the panel warns and asks). Returns whether
-    /// it was built.
+    /// it was built (or, past [`super::BACKGROUND_BUILD`] particles, is being built off the UI
+    /// thread).
     pub fn request_rectangle(&mut self, width: usize, height: usize) -> bool {
         self.rect_size = (width, height);
         if width.saturating_mul(height) > LARGE_BODY {

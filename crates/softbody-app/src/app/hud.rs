@@ -74,6 +74,13 @@ pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
     let at = rect.min + egui::vec2(8.0, 6.0);
     let mut y = at.y;
     let mut lines = vec![(line1, dim), (line2, text)];
+    if let Some((particles, seconds)) = app.building() {
+        let dots = ".".repeat(1 + (seconds * 3.0) as usize % 3);
+        lines.push((
+            format!("building {particles} particles{dots} {seconds:.1} s"),
+            egui::Color32::from_rgb(240, 200, 120),
+        ));
+    }
     if let Some(why) = app.why_not_at_rest() {
         lines.push((why, egui::Color32::from_rgb(240, 200, 120)));
     }

@@ -56,5 +56,5 @@ pub use settings::{FalloffKind, Settings};
 pub use shown::{Shown, Space2, Space3};
 pub use space::{Area, Event, Frame, Pointer, Space, SpaceOf, SpaceView, Tool, Unrest};
 pub use space3d::Orbit;
-pub use state::{Phase, SoftbodyApp};
+pub use state::{BACKGROUND_BUILD, Phase, SoftbodyApp};
 pub use window::{WindowOptions, run_window};

@@ -100,6 +100,8 @@ pub struct SoftbodyApp {
     pub(super) file_picker: bool,
     /// The panel's Open button was pressed while `file_picker` is on.
     pub(super) file_request: bool,
+    /// A body being built off the UI thread.
+    pub(super) building: Option<Building>,
     /// The desktop's file dialog (ctrl+o, Open… with no path typed), where it has one.
     pub(super) dialog: super::file_dialog::FileDialog,
 }
@@ -111,6 +113,17 @@ pub(super) struct Parts<'a> {
     pub clock: &'a mut FixedClock,
     pub paused: bool,
     pub cx: Frame<'a>,
+}
+
+/// Rectangles of more particles than this are built off the UI thread.
+pub const BACKGROUND_BUILD: usize = 200_000;
+
+/// A body being built on a thread of its own.
+pub(super) struct Building {
+    answer: std::sync::mpsc::Receiver<Result<super::body_choice::Built, String>>,
+    choice: BodyChoice,
+    particles: usize,
+    since: web_time::Instant,
 }
 
 /// The default world point bodies are built around: the middle of a 512 × 512 window at zoom 1.
@@ -220,6 +233,7 @@ impl SoftbodyApp {
             file_picker: false,
             file_request: false,
             dialog: super::file_dialog::FileDialog::default(),
+            building: None,
         })
         .map(|mut app: Self| {
             app.scenes_3d = app
@@ -513,17 +527,78 @@ impl SoftbodyApp {
             }
             return;
         }
+        if let BodyChoice::Builtin(Builtin::Rectangle { width, height }) = choice
+            && width * height > BACKGROUND_BUILD
+            && !cfg!(target_arch = "wasm32")
+        {
+            self.build_in_background(choice, width * height);
+            return;
+        }
         match super::guard::guarded(&what, || choice.build(settings, CENTRE, files)) {
+            Ok(built) => self.show_built(choice, built),
+            Err(e) => self.complain(e),
+        }
+    }
+
+    /// Puts a built 2D world on screen.
+    fn show_built(&mut self, choice: BodyChoice, built: super::body_choice::Built) {
+        let what = choice.label();
+        let space = flat_space(built.world, &choice, built.textures);
+        self.show_flat(space, matches!(choice, BodyChoice::Scene(_)));
+        self.settings = built.settings;
+        if let BodyChoice::Builtin(Builtin::Rectangle { width, height }) = choice {
+            self.rect_size = (width, height);
+        }
+        self.choice = choice;
+        self.after_new_world();
+        self.say(format!("showing {what}"));
+    }
+
+    /// Builds `choice` (of `particles` particles) on a thread of its own: the body on screen goes
+    /// on moving and the window drawing until it is done ([`SoftbodyApp::building`]).
+    fn build_in_background(&mut self, choice: BodyChoice, particles: usize) {
+        let (settings, files) = (self.settings.clone(), self.files.clone());
+        let (tx, rx) = std::sync::mpsc::channel();
+        let what = choice.label();
+        let job = choice.clone();
+        std::thread::spawn(move || {
+            let built = super::guard::guarded(&what, || job.build(&settings, CENTRE, &files));
+            let _ = tx.send(built);
+        });
+        self.building = Some(Building {
+            answer: rx,
+            choice,
+            particles,
+            since: web_time::Instant::now(),
+        });
+        self.say(format!("building {particles} particles…"));
+    }
+
+    /// The body being built off the UI thread, as (particles, seconds so far), if any.
+    pub fn building(&self) -> Option<(usize, f64)> {
+        self.building
+            .as_ref()
+            .map(|b| (b.particles, b.since.elapsed().as_secs_f64()))
+    }
+
+    /// Puts the body built off the UI thread on screen once it is done; called every frame.
+    pub(super) fn poll_building(&mut self) {
+        let Some(b) = &self.building else { return };
+        let answer = match b.answer.try_recv() {
+            Ok(answer) => answer,
+            Err(std::sync::mpsc::TryRecvError::Empty) => return,
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                Err("the build stopped without a body".to_string())
+            }
+        };
+        let Some(b) = self.building.take() else {
+            return;
+        };
+        let seconds = b.since.elapsed().as_secs_f64();
+        match answer {
             Ok(built) => {
-                let space = flat_space(built.world, &choice, built.textures);
-                self.show_flat(space, matches!(choice, BodyChoice::Scene(_)));
-                self.settings = built.settings;
-                if let BodyChoice::Builtin(Builtin::Rectangle { width, height }) = choice {
-                    self.rect_size = (width, height);
-                }
-                self.choice = choice;
-                self.after_new_world();
-                self.say(format!("showing {what}"));
+                self.show_built(b.choice, built);
+                self.say(format!("built {} particles in {seconds:.1} s", b.particles));
             }
             Err(e) => self.complain(e),
         }

@@ -139,6 +139,7 @@ impl SoftbodyApp {
             ctx.send_viewport_cmd(egui::ViewportCommand::Close);
         }
         self.poll_file_dialog();
+        self.poll_building();
         self.keys(&ctx);
         // A dropped file, on the desktop. In the browser a dropped file is read asynchronously:
         // the page reads it and calls `open_bytes`.
@@ -177,7 +178,9 @@ impl SoftbodyApp {
         // Animate while anything moves; otherwise a slow tick keeps the HUD fresh.
         let (_, scripted) = self.space().obstacles();
         let holding = self.space().is_holding();
-        if self.dialog.is_open() {
+        if self.building.is_some() {
+            ctx.request_repaint();
+        } else if self.dialog.is_open() {
             // Look for the dialog's answer a few times a second.
             ctx.request_repaint_after(std::time::Duration::from_millis(100));
         } else if self.paused
