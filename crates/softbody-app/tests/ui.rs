@@ -1046,3 +1046,24 @@ fn a_large_body_is_built_off_the_ui_thread_while_the_window_draws_on() {
         h.state().status()
     );
 }
+
+#[test]
+fn at_320_by_240_the_panel_leaves_the_body_in_sight() {
+    let mut h = egui_kittest::Harness::builder()
+        .with_size(egui::vec2(320.0, 240.0))
+        .build_ui_state(|ui, app: &mut SoftbodyApp| app.ui(ui), default_app());
+    h.run_steps(2);
+    h.key_press(egui::Key::P);
+    h.run_steps(3);
+    let app = h.state();
+    let area = app.area().unwrap();
+    assert!(
+        area.width() >= 0.5 * 320.0,
+        "room beside the panel: {area:?}"
+    );
+    let ppp = h.ctx.pixels_per_point();
+    for &p in app.world2().unwrap().bodies()[0].positions() {
+        let s = app.screen_of(p, ppp).unwrap();
+        assert!(area.expand(1.0).contains(s), "{s:?} outside {area:?}");
+    }
+}
