@@ -262,6 +262,17 @@ fn simulate(
             result.steps,
             result.simulated_seconds
         );
+        if let Some(c) = &result.clipped {
+            eprintln!(
+                "  warning: in {} steps the world needed more than {} substeps and capped {} \
+                 particle speeds at the travel limit, taking {:.4} of momentum \
+                 (raise substeps or lower dt)",
+                c.steps,
+                softbody::world::MAX_AUTO_SUBSTEPS,
+                c.particles,
+                c.momentum
+            );
+        }
         for (i, b) in result.bodies.iter().enumerate() {
             let when = b
                 .rest_step

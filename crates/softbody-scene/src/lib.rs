@@ -45,7 +45,7 @@ mod spec;
 pub use atomic::write_atomic;
 pub use dims::{BUILTINS_3D, MAX_SPHERE_RADIUS, SceneDim};
 pub use error::SceneError;
-pub use result::{BodyResult, BodyTrace, ObstacleResult, RunResult};
+pub use result::{BodyResult, BodyTrace, ClippedResult, ObstacleResult, RunResult};
 pub use run::RunOptions;
 pub use scene::{
     AnyScene, BUILTIN_TEXTURES, Drag, MAX_DRAG_WORK, MAX_MASS_RATIO, MAX_TRACE_ENTRIES,

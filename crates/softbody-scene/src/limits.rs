@@ -164,11 +164,11 @@ pub const PAIRS: &[(&str, &str)] = &[
     ),
     (
         "`damping` × `substeps`",
-        "damping is per step: each of n substeps keeps (1 − δ)^(1/n) of the velocity relative to the body's mean, so substeps do not change it",
+        "damping is per step: each of n substeps keeps (1 − δ)^(1/n) of the velocity relative to the body's rigid motion, so substeps do not change it; air drag is per second (e^(−k h) per substep of h)",
     ),
     (
         "`dt` × `collision_radius` × speed",
-        "a particle moves at most its collision radius per substep (the travel limit), so none passes through a wall or an obstacle; fast obstacles add substeps (up to the automatic limit) so that none moves further than the smallest collision radius per substep",
+        "no particle moves further than its collision radius per substep, so none passes through a wall or an obstacle: fast particles and fast obstacles add substeps (up to the automatic limit of 64); past it speeds are capped at that travel limit, and the result's `clipped` counts the particles capped and the momentum taken",
     ),
     (
         "motion `period` × `dt`",

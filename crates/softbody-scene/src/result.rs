@@ -16,6 +16,21 @@ pub struct RunResult {
     /// Where each obstacle ended, in scene order (absent when there are none).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub obstacles: Vec<ObstacleResult>,
+    /// What the travel limit took over the run, when it took anything (absent otherwise): the
+    /// world needed more than its most substeps and capped particle speeds.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clipped: Option<ClippedResult>,
+}
+
+/// Speeds capped by the travel limit over a run (see `World::clipped`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ClippedResult {
+    /// Steps in which some speed was capped.
+    pub steps: u64,
+    /// Particle speeds capped, counted over every substep.
+    pub particles: u64,
+    /// The momentum removed, mass × world units/s.
+    pub momentum: f64,
 }
 
 /// An obstacle at the end of a run.

@@ -1,7 +1,7 @@
 //! Running a scene headless.
 
 use crate::dims::SceneDim;
-use crate::result::{BodyResult, BodyTrace, ObstacleResult, RunResult};
+use crate::result::{BodyResult, BodyTrace, ClippedResult, ObstacleResult, RunResult};
 use crate::scene::{SceneOf, Stop};
 
 /// Options of a headless run.
@@ -33,11 +33,22 @@ impl<D: SceneDim> SceneOf<D> {
         };
         let until_rest = matches!(self.stop, Stop::UntilRest { .. });
         let mut steps = 0;
+        let mut clipped = ClippedResult {
+            steps: 0,
+            particles: 0,
+            momentum: 0.0,
+        };
         while steps < limit && !(until_rest && self.world.is_at_rest()) {
             self.world
                 .step()
                 .expect("the scene's dt was checked when it was built");
             steps += 1;
+            let c = self.world.clipped();
+            if c.particles > 0 {
+                clipped.steps += 1;
+                clipped.particles += c.particles;
+                clipped.momentum += c.momentum;
+            }
             if options.trace {
                 for (t, b) in traces.iter_mut().zip(self.world.bodies()) {
                     t.kinetic_energy.push(b.kinetic_energy());
@@ -93,6 +104,7 @@ impl<D: SceneDim> SceneOf<D> {
                     angle: o.angle(),
                 })
                 .collect(),
+            clipped: (clipped.steps > 0).then_some(clipped),
         }
     }
 }

@@ -615,6 +615,9 @@ fn build_body<D: SceneDim>(
     let damping = softbody::params::DAMPING
         .check(spec.damping.unwrap_or(softbody::params::DAMPING.default))
         .map_err(|e| core(format!("{at}.damping"), e))?;
+    let air_drag = softbody::params::AIR_DRAG
+        .check(spec.air_drag.unwrap_or(softbody::params::AIR_DRAG.default))
+        .map_err(|e| core(format!("{at}.air_drag"), e))?;
     let beta = spec.beta.unwrap_or(softbody::params::BETA.default);
     let deformation = match spec.deformation.as_deref() {
         None => {
@@ -657,6 +660,7 @@ fn build_body<D: SceneDim>(
     builder
         .stiffness(stiffness)
         .damping(damping)
+        .air_drag(air_drag)
         .deformation(deformation)
         .rotation(rotation)
         .rest_tolerance(tolerance)

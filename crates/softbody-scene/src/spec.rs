@@ -280,9 +280,13 @@ pub struct BodySpec {
     /// Stiffness α in (0, 1].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stiffness: Option<f64>,
-    /// Damping in [0, 1).
+    /// Damping in [0, 1): the wobble's velocity lost per step (of all velocity in the release
+    /// mode).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damping: Option<f64>,
+    /// Air drag in 1/s (default 0): the body's whole motion decays as `e^(−air_drag · t)`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub air_drag: Option<f64>,
     /// `rigid` (default), `linear` or `quadratic`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub deformation: Option<String>,

@@ -200,13 +200,20 @@ fn the_tower_scene_shows_small_regions_floppier_than_large_ones() {
             .map(|p| p[1])
             .fold(f32::MIN, f32::max)
     };
+    // Both stand on their bases (Coulomb friction and the contact's normal force hold them); the
+    // floppy one sags under its own weight, the stiff one stands straighter.
     assert!(
-        top(0) < 0.5 * top(1),
-        "w = 1 topples ({}), w = 4 stands ({})",
+        top(0) > 150.0 && top(1) > 150.0,
+        "both stand: {} {}",
         top(0),
         top(1)
     );
-    assert!(top(1) > 150.0);
+    assert!(
+        top(0) < top(1) - 3.0,
+        "w = 1 sags ({}), w = 4 stands straighter ({})",
+        top(0),
+        top(1)
+    );
 }
 
 #[test]

@@ -65,6 +65,18 @@ pub(crate) struct GoalStep {
     h: f32,
     tol_position2: f32,
     tol_velocity2: f32,
+    /// The rigid motion's share of the new velocity, `u = lin + Ω̃ (x − c)`, if any: `lin` per lane,
+    /// and `Ω̃`'s coefficients in the pattern of `coef`.
+    rigid: Option<([f32; W], [[f32; W]; 3])>,
+}
+
+/// The part of the damped velocity that follows the rigid motion (see `dynamics::integrate`):
+/// `lin` is added to every particle, `spin` (an `N × N` matrix, row-major) times its offset from
+/// the centre.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub(crate) struct RigidShare {
+    pub lin: [f32; 3],
+    pub spin: [[f32; 3]; 3],
 }
 
 impl GoalStep {
@@ -80,13 +92,18 @@ impl GoalStep {
         h: f32,
         tol_position2: f32,
         tol_velocity2: f32,
+        rigid: Option<RigidShare>,
     ) -> Self {
-        let mut coef = [[0.0f32; W]; 3];
-        for (s, row) in coef.iter_mut().enumerate().take(n) {
-            for (j, c) in row.iter_mut().enumerate() {
-                *c = rows[j % n][(j % n + s) % n];
+        let pattern = |rows: [[f32; 3]; 3]| {
+            let mut coef = [[0.0f32; W]; 3];
+            for (s, row) in coef.iter_mut().enumerate().take(n) {
+                for (j, c) in row.iter_mut().enumerate() {
+                    *c = rows[j % n][(j % n + s) % n];
+                }
             }
-        }
+            coef
+        };
+        let coef = pattern(rows);
         Self {
             coef,
             centre: std::array::from_fn(|j| centre[j % n]),
@@ -96,6 +113,7 @@ impl GoalStep {
             h,
             tol_position2,
             tol_velocity2,
+            rigid: rigid.map(|r| (std::array::from_fn(|j| r.lin[j % n]), pattern(r.spin))),
         }
     }
 }
@@ -143,10 +161,27 @@ fn update_block<const N: usize, const B: usize, const L: usize>(
     let mut left2 = [0.0f32; B];
     let mut speed2 = [0.0f32; B];
     let (x, v, g) = (&mut x[..L], &mut v[..L], &mut g[..L]);
+    // The rigid motion's share, u = lin + Ω̃ (x − c), from the positions before the update.
+    let mut u = [0.0f32; B];
+    if let Some((lin, spin)) = &k.rigid {
+        let p = const { partners::<N, B>() };
+        for j in 0..L {
+            let mut acc = lin[j];
+            for s in 1..N {
+                let (pj, c) = if L == B {
+                    (p[s][j], spin[s][j])
+                } else {
+                    (partner(j, s, N), spin[s][j])
+                };
+                acc += c * (x[pj] - k.centre[pj]);
+            }
+            u[j] = acc;
+        }
+    }
     for j in 0..L {
         // Relative coordinates: d = T q − (x − c), no rounding at the scale of the positions.
         let d = tq[j] - (x[j] - k.centre[j]);
-        let nv = (v[j] + d * k.pull + k.accel_h[j]) * k.keep;
+        let nv = (v[j] + d * k.pull + k.accel_h[j]) * k.keep + u[j];
         let step = nv * k.h;
         let left = d - step;
         left2[j] = left * left;
@@ -373,7 +408,18 @@ mod tests {
     fn goal_transform_matches_the_matrix_product() {
         // T q for a 3D rotation-and-shear matrix, through the block patterns.
         let rows = [[0.0, -1.0, 0.5], [1.0, 0.0, 0.0], [0.2, 0.0, 1.0]];
-        let k = GoalStep::new(3, rows, [1.0, 2.0, 3.0], [0.0; 3], 0.0, 1.0, 1.0, 1.0, 1.0);
+        let k = GoalStep::new(
+            3,
+            rows,
+            [1.0, 2.0, 3.0],
+            [0.0; 3],
+            0.0,
+            1.0,
+            1.0,
+            1.0,
+            1.0,
+            None,
+        );
         let q: Vec<f32> = (0..15).map(|i| i as f32 - 7.0).collect();
         let mut x = vec![0.0f32; 15];
         let mut v = vec![0.0f32; 15];

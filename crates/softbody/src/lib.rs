@@ -63,7 +63,7 @@ pub use body::{Blueprint, Body, BodyBuilder, BodyState, Builtin, RestShape};
 pub use clock::FixedClock;
 pub use dim::{Dim, Dim2, Dim3};
 pub use drag::Falloff;
-pub use dynamics::{Mode, RestTolerance};
+pub use dynamics::{Mode, RestTolerance, RigidMotion};
 pub use error::Error;
 pub use params::{PARAMS, ParamSpec};
 pub use shape::{Deformation, Plasticity, Pose, RotationEstimator};

@@ -218,6 +218,61 @@ where
         .fold(0, |x, y| x | y)
 }
 
+/// Runs `f(start, …)` on matching chunks of one mutable and one shared slice (of one length), with
+/// `slots[k * per..(k + 1) * per]` as chunk `k`'s own slots: `slots` holds `per ≥ 1` for every
+/// chunk, so each chunk sums into its own and the caller adds them up in chunk order.
+pub(crate) fn zip2_slots<A, C, S, F>(a: &mut [A], c: &[C], slots: &mut [S], per: usize, f: F)
+where
+    A: Send,
+    C: Sync,
+    S: Send,
+    F: Fn(usize, &mut [A], &[C], &mut [S]) + Sync + Send,
+{
+    debug_assert!(a.len() == c.len() && per >= 1 && slots.len() == a.len().div_ceil(CHUNK) * per);
+    #[cfg(feature = "parallel")]
+    if a.len() >= PARALLEL_MIN {
+        use rayon::prelude::*;
+        a.par_chunks_mut(CHUNK)
+            .zip(c.par_chunks(CHUNK))
+            .zip(slots.par_chunks_mut(per))
+            .enumerate()
+            .for_each(|(k, ((a, c), s))| f(k * CHUNK, a, c, s));
+        return;
+    }
+    for (k, ((a, c), s)) in a
+        .chunks_mut(CHUNK)
+        .zip(c.chunks(CHUNK))
+        .zip(slots.chunks_mut(per))
+        .enumerate()
+    {
+        f(k * CHUNK, a, c, s);
+    }
+}
+
+/// Runs `f` on matching chunks of two mutable slices (of one length) and returns the bitwise OR of
+/// its results.
+pub(crate) fn zip2_mut_or<A, B, F>(a: &mut [A], b: &mut [B], f: F) -> u64
+where
+    A: Send,
+    B: Send,
+    F: Fn(&mut [A], &mut [B]) -> u64 + Sync + Send,
+{
+    debug_assert!(a.len() == b.len());
+    #[cfg(feature = "parallel")]
+    if a.len() >= PARALLEL_MIN {
+        use rayon::prelude::*;
+        return a
+            .par_chunks_mut(CHUNK)
+            .zip(b.par_chunks_mut(CHUNK))
+            .map(|(a, b)| f(a, b))
+            .reduce(|| 0, |x, y| x | y);
+    }
+    a.chunks_mut(CHUNK)
+        .zip(b.chunks_mut(CHUNK))
+        .map(|(a, b)| f(a, b))
+        .fold(0, |x, y| x | y)
+}
+
 /// Runs `f(start, end, slot)` on every chunk `start..end` of `0..n`, with `out[k]` as chunk `k`'s
 /// slot: `out` keeps one slot per chunk, and the slots keep their allocations from call to call.
 pub(crate) fn fill_chunks<T, F>(n: usize, out: &mut Vec<T>, f: F)

@@ -141,7 +141,7 @@ pub const STIFFNESS: ParamSpec = ParamSpec {
     thesis: "the thesis's stiffness factor `a`",
 };
 
-/// Damping: the fraction of velocity removed per step.
+/// Damping: the fraction of the wobble's velocity removed per step.
 pub const DAMPING: ParamSpec = ParamSpec {
     key: "damping",
     label: "Damping",
@@ -153,9 +153,30 @@ pub const DAMPING: ParamSpec = ParamSpec {
     slider_max: 0.99,
     logarithmic: false,
     default: 0.1,
-    effect: "Fraction of velocity lost each step: v ← (1 − damping)·(…). 0 oscillates for ever; \
-             near 1 creeps back without overshoot.",
+    effect: "Fraction of the wobble's velocity lost each step: in the continuous mode \
+             v ← v_r + (1 − damping)·(v − v_r), v_r the body's rigid motion (its momentum and \
+             angular momentum), so the body calms down but flies and spins on; in the release mode \
+             the thesis's v ← (1 − damping)·(…). 0 oscillates for ever; near 1 creeps back without \
+             overshoot.",
     thesis: "1 − the thesis's damping factor `fp`",
+};
+
+/// Air drag: the rate at which a body's whole motion slows.
+pub const AIR_DRAG: ParamSpec = ParamSpec {
+    key: "air_drag",
+    label: "Air drag",
+    unit: "1/s",
+    min: 0.0,
+    min_bound: Bound::Inclusive,
+    max: 100.0,
+    max_bound: Bound::Inclusive,
+    slider_max: 10.0,
+    logarithmic: false,
+    default: 0.0,
+    effect: "Slows every particle's velocity, flight and spin included, by v ← v·e^(−air_drag·h) \
+             per (sub)step of h seconds: a body thrown with no other force slows to 1/e of its \
+             speed in 1/air_drag seconds. 0 (the default) lets it fly on. Continuous mode only.",
+    thesis: "",
 };
 
 /// The fixed step interval h.
@@ -341,9 +362,10 @@ pub const RESTITUTION: ParamSpec = ParamSpec {
     slider_max: 1.0,
     logarithmic: false,
     default: 0.2,
-    effect: "How much of a particle's speed into a wall or obstacle comes back out of it: 0 stops it \
-             dead, 1 bounces it back as fast as it came. Slow contacts (resting on a floor) never \
-             bounce.",
+    effect: "How fast a body leaves a wall, obstacle or other body, relative to how fast it came \
+             in: the body's rigid motion at the contact leaves at this times its incoming normal \
+             speed, so a stiff block dropped on a floor bounces to about restitution² of its height. \
+             0 stops it dead. Slow contacts (resting on a floor) never bounce.",
     thesis: "",
 };
 
@@ -359,8 +381,10 @@ pub const FRICTION: ParamSpec = ParamSpec {
     slider_max: 1.0,
     logarithmic: false,
     default: 0.3,
-    effect: "Coulomb friction of a contact: the sliding of a particle along a surface is cut by up to \
-             this times its push out of the surface per step. 0 is ice; 1 holds bodies on slopes.",
+    effect: "Coulomb friction of every contact, for the body as a whole: the sliding where a body \
+             touches a wall, obstacle or other body is stopped by an impulse of at most this times \
+             the normal impulse of that whole contact. A body sticks on a slope below \
+             tan θ = friction and slides above it, slowing by g·(sin θ − friction·cos θ). 0 is ice.",
     thesis: "",
 };
 
@@ -393,9 +417,10 @@ pub const SUBSTEPS: ParamSpec = ParamSpec {
     slider_max: 16.0,
     logarithmic: false,
     default: 1.0,
-    effect: "Each step of a physical world is split into this many substeps of dt/substeps. More \
-             substeps let bodies move faster before the per-step travel limit (the collision radius) \
-             slows them, and make stacks stiffer. Fast kinematic obstacles add substeps of their own.",
+    effect: "Each step of a physical world is split into at least this many substeps of \
+             dt/substeps. More make stacks stiffer and contacts finer. The world adds substeps of \
+             its own wherever a particle or a kinematic obstacle would otherwise travel further than \
+             a collision radius in one (up to 64; past that, speeds are capped and the cap reported).",
     thesis: "",
 };
 
@@ -490,6 +515,7 @@ pub const REGION_WIDTH: ParamSpec = ParamSpec {
 pub const PARAMS: &[&ParamSpec] = &[
     &STIFFNESS,
     &DAMPING,
+    &AIR_DRAG,
     &DT,
     &BETA,
     &SPACING,

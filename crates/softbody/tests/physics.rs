@@ -658,10 +658,13 @@ fn step_many_is_bit_identical_to_single_steps() {
 
 #[test]
 fn a_pinned_particle_pulls_the_body_along_in_the_continuous_mode() {
+    // Damping calms only the wobble: the swing about the pin that the jump of the pin starts is
+    // a rigid motion, which air drag slows.
     let mut body = rectangle(10, 6)
         .mode(Mode::Continuous)
         .stiffness(0.3)
         .damping(0.2)
+        .air_drag(2.0)
         .build()
         .unwrap();
     let c0 = body.centre_of_mass();

@@ -89,6 +89,12 @@ fn a_dropped_body_rests_on_the_floor_inside_the_walls() {
 #[test]
 fn after_settling_no_particle_is_inside_an_obstacle() {
     let mut w = world(-200.0, Some(([-200.0, 0.0], [200.0, 400.0])), false);
+    // Friction enough that the blocks stay on the slanted box and capsule (tan 0.4 ≈ 0.42), and
+    // no bounce, so that they come to rest on the obstacles they are dropped on.
+    let mut s = w.settings();
+    s.friction = 0.8;
+    s.restitution = 0.0;
+    w.set_settings(s).unwrap();
     let obstacles = [
         Obstacle::new(Shape::ball(14.0).unwrap(), Vec2::new(-120.0, 40.0)).unwrap(),
         Obstacle::new(
@@ -117,7 +123,7 @@ fn after_settling_no_particle_is_inside_an_obstacle() {
         w.add_obstacle(o);
     }
     for x in [-120.0, -40.0, 40.0, 130.0] {
-        w.add(block(6, 4, [x, 150.0]));
+        w.add(block(6, 4, [x, 100.0]));
     }
     run(&mut w, 700);
     let mut touching = 0;

@@ -2,9 +2,9 @@
 //! picker, each with its unit and a tooltip from the parameter table.
 
 use softbody::params::{
-    BETA, Bound, DAMPING, DT, FALLOFF_LENGTH, FRICTION, GAUSSIAN_RADIUS, GRAVITY, PICK_RADIUS,
-    PLASTIC_CREEP, PLASTIC_MAX, PLASTIC_YIELD, ParamSpec, REGION_WIDTH, RESTITUTION, SPACING,
-    STIFFNESS, SUBSTEPS,
+    AIR_DRAG, BETA, Bound, DAMPING, DT, FALLOFF_LENGTH, FRICTION, GAUSSIAN_RADIUS, GRAVITY,
+    PICK_RADIUS, PLASTIC_CREEP, PLASTIC_MAX, PLASTIC_YIELD, ParamSpec, REGION_WIDTH, RESTITUTION,
+    SPACING, STIFFNESS, SUBSTEPS,
 };
 use softbody::{Builtin, RotationEstimator};
 use softbody_render::Look;
@@ -148,6 +148,7 @@ fn parameters_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     let mut changed = false;
     changed |= param_slider(ui, &STIFFNESS, &mut app.settings.stiffness);
     changed |= param_slider(ui, &DAMPING, &mut app.settings.damping);
+    changed |= param_slider(ui, &AIR_DRAG, &mut app.settings.air_drag);
     changed |= param_slider(ui, &DT, &mut app.settings.dt);
     ui.horizontal_wrapped(|ui| {
         ui.label("Rotation")

@@ -40,8 +40,13 @@ pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
     if app.space3().is_some() {
         line2.push_str(" · 3D");
     }
+    let (substeps, clipped) = app.space().substeps();
     if app.is_physical() {
         line2.push_str(" · physics");
+        if substeps > app.settings.substeps {
+            // Fast particles or obstacles took more substeps than the panel asks for.
+            line2.push_str(&format!(" · {substeps} substeps"));
+        }
     }
     if app.tool == Tool::Obstacle {
         line2.push_str(" · obstacle tool (t)");
@@ -79,6 +84,16 @@ pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
         lines.push((
             format!("building {particles} particles{dots} {seconds:.1} s"),
             egui::Color32::from_rgb(240, 200, 120),
+        ));
+    }
+    if app.is_physical() && clipped.particles > 0 {
+        lines.push((
+            format!(
+                "speed capped: {} particle speeds above the travel limit even at {substeps} \
+                 substeps (momentum {:.3} taken) — raise substeps or lower the step",
+                clipped.particles, clipped.momentum
+            ),
+            egui::Color32::from_rgb(255, 150, 110),
         ));
     }
     if let Some(why) = app.why_not_at_rest() {

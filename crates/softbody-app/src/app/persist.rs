@@ -12,8 +12,9 @@ use std::path::{Path, PathBuf};
 use glam::Vec2;
 use serde_json::{Map, Value, json};
 use softbody::params::{
-    BETA, DAMPING, DT, FALLOFF_LENGTH, FRICTION, GAUSSIAN_RADIUS, PICK_RADIUS, PLASTIC_CREEP,
-    PLASTIC_MAX, PLASTIC_YIELD, ParamSpec, REGION_WIDTH, RESTITUTION, SPACING, STIFFNESS, SUBSTEPS,
+    AIR_DRAG, BETA, DAMPING, DT, FALLOFF_LENGTH, FRICTION, GAUSSIAN_RADIUS, PICK_RADIUS,
+    PLASTIC_CREEP, PLASTIC_MAX, PLASTIC_YIELD, ParamSpec, REGION_WIDTH, RESTITUTION, SPACING,
+    STIFFNESS, SUBSTEPS,
 };
 use softbody::{Blueprint, Builtin, RotationEstimator};
 use softbody_render::Look;
@@ -203,6 +204,7 @@ fn numbers(s: &mut Settings) -> Vec<(&'static str, &mut f32, Option<&'static Par
     vec![
         ("stiffness", &mut s.stiffness, Some(&STIFFNESS)),
         ("damping", &mut s.damping, Some(&DAMPING)),
+        ("air_drag", &mut s.air_drag, Some(&AIR_DRAG)),
         ("dt", &mut s.dt, Some(&DT)),
         ("beta", &mut s.beta, Some(&BETA)),
         (

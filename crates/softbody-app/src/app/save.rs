@@ -199,6 +199,7 @@ fn body_spec<D: Dim>(
         origin: Some(origin),
         stiffness: Some(shortest(body.stiffness())),
         damping: Some(shortest(body.damping())),
+        air_drag: (body.air_drag() > 0.0).then(|| shortest(body.air_drag())),
         deformation: deformation.map(String::from),
         beta: beta.map(shortest),
         rotation: Some(body.rotation_estimator().name().into()),

@@ -68,6 +68,8 @@ pub struct Settings {
     pub stiffness: f32,
     /// Damping.
     pub damping: f32,
+    /// Air drag, 1/s.
+    pub air_drag: f32,
     /// Step interval h, seconds.
     pub dt: f32,
     /// Deformation mode.
@@ -187,6 +189,11 @@ pub const IMAGE_THRESHOLD: ParamSpec = ParamSpec {
     thesis: "",
 };
 
+/// The app's air drag, 1/s: a body let go while moving in the live mode glides on and slows to
+/// 1/e of its speed in two seconds, rather than float off the window for ever (damping calms only
+/// the wobble; the library's default drag is 0).
+pub const APP_AIR_DRAG: f32 = 0.5;
+
 /// The gravity the app turns on (world units/s², about a window height fallen in 1.6 s).
 pub const APP_GRAVITY: f32 = 400.0;
 
@@ -198,6 +205,7 @@ impl Default for Settings {
         Self {
             stiffness: STIFFNESS.default_f32(),
             damping: DAMPING.default_f32(),
+            air_drag: APP_AIR_DRAG,
             dt: DT.default_f32(),
             deformation: DeformationKind::Rigid,
             beta: BETA.default_f32(),
@@ -289,6 +297,7 @@ impl Settings {
     pub fn apply_basic<D: Dim>(&self, body: &mut Body<D>) -> Result<(), Error> {
         body.set_stiffness(self.stiffness)?;
         body.set_damping(self.damping)?;
+        body.set_air_drag(self.air_drag)?;
         body.set_deformation(self.deformation_mode())?;
         body.set_rotation_estimator(self.rotation);
         body.set_mode(self.mode());
@@ -398,6 +407,7 @@ impl Settings {
         Self {
             stiffness: body.stiffness(),
             damping: body.damping(),
+            air_drag: body.air_drag(),
             deformation,
             beta,
             rotation: body.rotation_estimator(),

@@ -286,6 +286,9 @@ pub trait Space {
     fn stats(&self) -> StepStats;
     /// Particles in every body.
     fn particle_count(&self) -> usize;
+    /// The substeps of the last step, and what the travel limit took in it (see
+    /// [`World::clipped`](softbody::World::clipped)).
+    fn substeps(&self) -> (u32, softbody::world::Clipped);
     /// Whether the bodies step through the physical world (the live mode with something physical).
     fn is_physical(&self) -> bool;
     /// Whether the first body runs in the live (continuous) mode.
@@ -459,6 +462,10 @@ impl<D: Dim, V: SpaceView<D>> Space for SpaceOf<D, V> {
 
     fn particle_count(&self) -> usize {
         self.world.bodies().iter().map(|b| b.len()).sum()
+    }
+
+    fn substeps(&self) -> (u32, softbody::world::Clipped) {
+        (self.world.last_substeps(), self.world.clipped())
     }
 
     fn is_physical(&self) -> bool {

@@ -24,7 +24,7 @@
 
 use crate::body::activation::Activation;
 use crate::body::body_scratch::BodyScratch;
-use crate::body::fit_state::FitState;
+use crate::body::fit_state::{FitState, Ledger};
 use crate::body::material::{check_collision_radius, plastic_quadratic};
 use crate::body::particles::Particles;
 use crate::body::{BodyState, Lattice, Material, RestShape};
@@ -203,7 +203,7 @@ impl<D: Dim> Body<D> {
         }
         if let Some(regions) = regions {
             self.regions = regions;
-            self.fit.fused = None;
+            self.fit.forget();
         }
         self.material = material;
         Ok(())
@@ -234,6 +234,21 @@ impl<D: Dim> Body<D> {
     /// [`Error::InvalidParameter`] outside the range; the body is unchanged.
     pub fn set_damping(&mut self, damping: f32) -> Result<(), Error> {
         self.material.damping = DAMPING.check(f64::from(damping))?;
+        Ok(())
+    }
+
+    /// Air drag, 1/s ([`AIR_DRAG`](crate::params::AIR_DRAG)).
+    pub fn air_drag(&self) -> f32 {
+        self.material.air_drag
+    }
+
+    /// Sets the air drag, 1/s ([`AIR_DRAG`](crate::params::AIR_DRAG)): the body's whole motion
+    /// decays as `e^(−air_drag · t)` in the continuous mode.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] outside the range; the body is unchanged.
+    pub fn set_air_drag(&mut self, air_drag: f32) -> Result<(), Error> {
+        self.material.air_drag = crate::params::AIR_DRAG.check(f64::from(air_drag))?;
         Ok(())
     }
 
@@ -346,7 +361,7 @@ impl<D: Dim> Body<D> {
     pub fn set_velocities(&mut self, velocities: &[D::Vector]) -> Result<(), Error> {
         self.check_per_particle(velocities, "velocities", "not a finite velocity")?;
         self.particles.velocities.copy_from_slice(velocities);
-        self.fit.fused = None;
+        self.fit.forget();
         self.activation.calm_steps = 0;
         if self.activation.state != BodyState::Deforming {
             self.activation.state = BodyState::Moving;
@@ -454,7 +469,7 @@ impl<D: Dim> Body<D> {
     /// After particles were moved by hand: a release-mode body stops and deforms; a continuous one
     /// keeps moving.
     fn touched(&mut self) {
-        self.fit.fused = None;
+        self.fit.forget();
         match self.activation.mode {
             Mode::Release => {
                 self.particles.velocities.fill(D::zero());
@@ -499,7 +514,7 @@ impl<D: Dim> Body<D> {
         if let Some((i, target)) = self.pin {
             self.particles.positions[i] = target;
             self.particles.velocities[i] = D::zero();
-            self.fit.fused = None;
+            self.fit.forget();
         }
     }
 
@@ -528,7 +543,7 @@ impl<D: Dim> Body<D> {
     /// The thesis's `s`: fits the pose of the deformed body, fixes the goals, zeroes the velocities
     /// and starts settling. In the continuous mode it only zeroes the velocities and refits.
     pub fn release(&mut self) {
-        self.fit.fused = None;
+        self.fit.forget();
         self.fit.pose = self.fit();
         self.fit.goal_bias = write_goals(
             &self.fit.pose,
@@ -551,6 +566,7 @@ impl<D: Dim> Body<D> {
     /// [`Error::InvalidParameter`] when `h` is outside [`DT`]'s range; the body is unchanged.
     pub fn step(&mut self, h: f32) -> Result<(), Error> {
         let h = DT.check(f64::from(h))?;
+        let ledger = self.fit.ledger.take();
         let active = match self.activation.mode {
             Mode::Release => self.activation.state == BodyState::Moving,
             Mode::Continuous => true,
@@ -576,7 +592,7 @@ impl<D: Dim> Body<D> {
             Mode::Continuous => {
                 self.fit_stage(fused);
                 timer.end(Stage::Fit);
-                self.goals_and_integrate_stage(h, &mut timer)
+                self.goals_and_integrate_stage(h, ledger, &mut timer)
             }
         };
         timer.end(Stage::Integrate);
@@ -611,7 +627,12 @@ impl<D: Dim> Body<D> {
     /// integration pass (see `dynamics::integrate`), which also sums the next fit's moments when that
     /// fit needs nothing else; quadratic goals are written first. Returns whether some particle is
     /// not at rest.
-    fn goals_and_integrate_stage(&mut self, h: f32, timer: &mut StageTimer) -> bool {
+    fn goals_and_integrate_stage(
+        &mut self,
+        h: f32,
+        ledger: Option<Ledger<D>>,
+        timer: &mut StageTimer,
+    ) -> bool {
         if self.fit.pose.quadratic.is_some() {
             self.fit.goal_bias = write_goals(
                 &self.fit.pose,
@@ -620,14 +641,14 @@ impl<D: Dim> Body<D> {
                 &mut self.scratch.fit,
             );
             timer.end(Stage::Goals);
-            let k = self.integrator(h);
+            let k = self.continuous_integrator(h, ledger);
             let p = &mut self.particles;
             return integrate::<D>(&mut p.positions, &mut p.velocities, &p.goals, &k);
         }
         self.fit.goal_bias = goal_bias(&self.fit.pose, &self.rest);
         let sums = self.fits_from_moments();
         let k = self
-            .integrator(h)
+            .continuous_integrator(h, ledger)
             .with_goals::<D>(self.fit.pose.linear, D::narrow(self.fit.pose.centre));
         let p = &mut self.particles;
         let moving = integrate_with_goals::<D>(
@@ -718,6 +739,59 @@ impl<D: Dim> Body<D> {
         Ok(())
     }
 
+    /// The continuous mode's integrator: damping relative to the rigid motion, and air drag (see
+    /// `dynamics::integrate`).
+    ///
+    /// With `ledger` (what the last continuous step left), the velocity of the centre of mass and
+    /// the angular momentum that rounding took from the body in that step are given back, so that
+    /// a body alone keeps both to the rounding of one step, not of all of them. The ledger for the
+    /// next step is stored in `fit.ledger`.
+    fn continuous_integrator(&mut self, h: f32, ledger: Option<Ledger<D>>) -> Integrator {
+        let m = self.material;
+        let drag = libm::expf(-m.air_drag * h);
+        let k = self.integrator(h).with_keep((1.0 - m.damping) * drag);
+        let centre = D::narrow(self.fit.pose.centre);
+        let motion = rigid_motion_of(
+            &self.particles.positions,
+            &self.particles.velocities,
+            &self.rest,
+            centre,
+            &mut self.scratch.chunk_motion,
+        );
+        let kept = ledger.unwrap_or(Ledger {
+            velocity: motion.velocity,
+            angular_momentum: motion.angular_momentum,
+        });
+        let ah = D::widen(self.acceleration * h);
+        let drag64 = f64::from(drag);
+        self.fit.ledger = Some(Ledger {
+            velocity: (kept.velocity + ah) * drag64,
+            angular_momentum: kept.angular_momentum * drag64,
+        });
+        // u = δ e^(−k h) (V + h a + Ω r) + e^(−k h) (ΔV + ΔΩ r), with (ΔV, ΔΩ) what the ledger
+        // gives back.
+        let share = f64::from(m.damping * drag);
+        let back_v = kept.velocity - motion.velocity;
+        let back_w = D::spin(
+            motion.inverse_inertia,
+            kept.angular_momentum - motion.angular_momentum,
+        );
+        let lin = (motion.velocity + ah) * share + back_v * drag64;
+        let spin = motion.spin * share + back_w * drag64;
+        // … about the pose's centre: lin + Ω (x − c_m) = (lin − Ω (c_m − centre)) + Ω (x − centre).
+        let lin = lin - spin * (motion.centre - D::widen(centre));
+        let rows = std::array::from_fn(|r| {
+            std::array::from_fn(|c| {
+                if r < D::N && c < D::N {
+                    D::dmat_get(spin, r, c) as f32
+                } else {
+                    0.0
+                }
+            })
+        });
+        k.with_rigid::<D>(D::narrow(lin), rows, centre)
+    }
+
     /// The integrator's constants for a step of `h`: damping, pull, the acceleration with the goal
     /// bias correction, the rest tolerances.
     fn integrator(&self, h: f32) -> Integrator {
@@ -729,6 +803,38 @@ impl<D: Dim> Body<D> {
             self.acceleration * h + self.fit.goal_bias * (m.stiffness / h),
             self.activation.tolerance.position,
             self.activation.tolerance.velocity,
+        )
+    }
+
+    /// The largest particle speed, world units/s.
+    pub fn max_speed(&self) -> f32 {
+        self.particles
+            .velocities
+            .iter()
+            .map(|&v| D::length_squared(v))
+            .fold(0.0f32, f32::max)
+            .sqrt()
+    }
+
+    /// The body's rigid motion: the velocity field `V + Ω (x − c)` with its momentum and angular
+    /// momentum about its centre of mass (see [`RigidMotion`](crate::RigidMotion)).
+    ///
+    /// ```
+    /// use softbody::{BodyBuilder, Builtin, Dim2};
+    /// let mut body = BodyBuilder::<Dim2>::builtin(Builtin::Rectangle { width: 4, height: 2 })
+    ///     .unwrap().build().unwrap();
+    /// let v = vec![[3.0, 0.0].into(); body.len()];
+    /// body.set_velocities(&v).unwrap();
+    /// let motion = body.rigid_motion();
+    /// assert!((motion.velocity.x - 3.0).abs() < 1e-9 && motion.spin.col(0).y.abs() < 1e-9);
+    /// ```
+    pub fn rigid_motion(&self) -> crate::RigidMotion<D> {
+        rigid_motion_of(
+            &self.particles.positions,
+            &self.particles.velocities,
+            &self.rest,
+            D::narrow(self.fit.pose.centre),
+            &mut Vec::new(),
         )
     }
 
@@ -875,7 +981,7 @@ impl<D: Dim> Body<D> {
     pub fn set_regions(&mut self, width: Option<usize>) -> Result<(), Error> {
         self.regions = self.build_regions(width)?;
         self.material.regions = width;
-        self.fit.fused = None;
+        self.fit.forget();
         Ok(())
     }
 
@@ -896,7 +1002,7 @@ impl<D: Dim> Body<D> {
     /// push here acts as a contact. Outside a substep: the current positions, and where the last
     /// substep started (empty before the first).
     pub fn predicted_mut(&mut self) -> (&mut [D::Vector], &[D::Vector]) {
-        self.fit.fused = None;
+        self.fit.forget();
         (&mut self.particles.positions, &self.particles.previous)
     }
 
@@ -904,4 +1010,31 @@ impl<D: Dim> Body<D> {
     pub fn needs_physical_step(&self) -> bool {
         self.material.plasticity.is_some() || self.regions.is_some()
     }
+}
+
+/// The rigid motion of particles at `positions` moving at `velocities`, summed per chunk relative
+/// to `origin` (`chunks` is working space) and added in chunk order.
+fn rigid_motion_of<D: Dim>(
+    positions: &[D::Vector],
+    velocities: &[D::Vector],
+    rest: &RestShape<D>,
+    origin: D::Vector,
+    chunks: &mut Vec<crate::dynamics::MotionSums<D>>,
+) -> crate::RigidMotion<D> {
+    crate::parallel::map_chunks(positions.len(), chunks, |s, e| {
+        let mut sums = crate::dynamics::MotionSums::<D>::default();
+        for i in s..e {
+            sums.add(
+                f64::from(rest.mass(i)),
+                positions[i] - origin,
+                velocities[i],
+            );
+        }
+        sums
+    });
+    let mut total = crate::dynamics::MotionSums::<D>::default();
+    for c in chunks.iter() {
+        total.merge(c);
+    }
+    total.motion(D::widen(origin))
 }

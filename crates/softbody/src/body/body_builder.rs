@@ -28,6 +28,7 @@ pub struct BodyBuilder<D: Dim> {
     masses: Option<Vec<f32>>,
     stiffness: f32,
     damping: f32,
+    air_drag: f32,
     deformation: Deformation,
     rotation: RotationEstimator,
     mode: Mode,
@@ -113,6 +114,7 @@ impl<D: Dim> BodyBuilder<D> {
             masses: None,
             stiffness: STIFFNESS.default_f32(),
             damping: DAMPING.default_f32(),
+            air_drag: crate::params::AIR_DRAG.default_f32(),
             deformation: Deformation::default(),
             rotation: RotationEstimator::default(),
             mode: Mode::default(),
@@ -149,6 +151,12 @@ impl<D: Dim> BodyBuilder<D> {
     /// Damping ([`DAMPING`]).
     pub fn damping(mut self, damping: f32) -> Self {
         self.damping = damping;
+        self
+    }
+
+    /// Air drag, 1/s ([`AIR_DRAG`](crate::params::AIR_DRAG)).
+    pub fn air_drag(mut self, air_drag: f32) -> Self {
+        self.air_drag = air_drag;
         self
     }
 
@@ -251,6 +259,7 @@ impl<D: Dim> BodyBuilder<D> {
         let mut body = Body::from_rest(rest, spacing, tolerance, lattice);
         body.set_stiffness(self.stiffness)?;
         body.set_damping(self.damping)?;
+        body.set_air_drag(self.air_drag)?;
         body.set_deformation(self.deformation)?;
         body.set_rotation_estimator(self.rotation);
         body.set_mode(self.mode);

@@ -1,7 +1,7 @@
 //! What a body is made of: the constants of its response, as one value.
 
 use crate::error::Error;
-use crate::params::{BETA, COLLISION_RADIUS, DAMPING, STIFFNESS};
+use crate::params::{AIR_DRAG, BETA, COLLISION_RADIUS, DAMPING, STIFFNESS};
 use crate::shape::{Deformation, Plasticity, RotationEstimator};
 
 /// A body's material: how it springs back, loses energy, deforms, yields and collides.
@@ -28,9 +28,13 @@ pub struct Material {
     /// Stiffness α, in (0, 1] ([`STIFFNESS`]): the fraction of the way to the goals closed per
     /// step (per substep in a physical world).
     pub stiffness: f32,
-    /// Damping δ, in [0, 1) ([`DAMPING`]): the fraction of velocity (of the wobble, in a physical
-    /// world) lost per step.
+    /// Damping δ, in [0, 1) ([`DAMPING`]): the fraction of the wobble's velocity (relative to the
+    /// body's rigid motion) lost per step in the continuous mode; of all velocity in the release
+    /// mode (the thesis's `fp = 1 − δ`).
     pub damping: f32,
+    /// Air drag, 1/s ([`AIR_DRAG`]): velocity, flight and spin included, decays as
+    /// `e^(−air_drag · t)`. Continuous mode only.
+    pub air_drag: f32,
     /// Rigid, linear or quadratic goals, with their β ([`BETA`]).
     pub deformation: Deformation,
     /// How the rotation of the fit is found.
@@ -54,6 +58,7 @@ impl Material {
         Self {
             stiffness: STIFFNESS.default_f32(),
             damping: DAMPING.default_f32(),
+            air_drag: AIR_DRAG.default_f32(),
             deformation: Deformation::default(),
             rotation: RotationEstimator::default(),
             plasticity: None,
@@ -71,6 +76,7 @@ impl Material {
     pub fn validate(&self, spacing: f32) -> Result<(), Error> {
         STIFFNESS.check(f64::from(self.stiffness))?;
         DAMPING.check(f64::from(self.damping))?;
+        AIR_DRAG.check(f64::from(self.air_drag))?;
         BETA.check(f64::from(self.deformation.beta()))?;
         if let Some(p) = self.plasticity {
             Plasticity::new(p.yield_strain, p.creep, p.max)?;

@@ -88,6 +88,19 @@ impl Dim for Dim2 {
     fn dmat_inverse_unchecked(m: DMat2) -> DMat2 {
         m.inverse()
     }
+    fn inverse_inertia(k: DMat2) -> DMat2 {
+        let trace = k.x_axis.x + k.y_axis.y;
+        if trace > 0.0 && trace.is_finite() {
+            DMat2::from_diagonal(DVec2::splat(1.0 / trace))
+        } else {
+            DMat2::ZERO
+        }
+    }
+    fn spin(inverse_inertia: DMat2, l: DMat2) -> DMat2 {
+        // l = [[0, L], [−L, 0]] with L = Σ m (r × v); ω = L / I; Ω = [[0, −ω], [ω, 0]].
+        let w = l.y_axis.x * inverse_inertia.x_axis.x;
+        DMat2::from_cols(DVec2::new(0.0, w), DVec2::new(-w, 0.0))
+    }
     fn rotation_z(angle: f32) -> (Mat2, Mat2) {
         let r = Mat2::from_angle(angle);
         (r, r.transpose())

@@ -144,6 +144,34 @@ impl Dim for Dim3 {
     fn dmat_inverse_unchecked(m: DMat3) -> DMat3 {
         m.inverse()
     }
+    fn inverse_inertia(k: DMat3) -> DMat3 {
+        let trace = k.x_axis.x + k.y_axis.y + k.z_axis.z;
+        if !(trace > 0.0 && trace.is_finite()) {
+            return DMat3::ZERO;
+        }
+        let inertia = DMat3::from_diagonal(DVec3::splat(trace)) - k;
+        // Symmetric and positive semi-definite: its pseudo-inverse leaves out an axis of (almost)
+        // no inertia rather than inverting it, so a body on a line is never spun about that line.
+        let mut m = SmallMatrix::zeros(3, 3);
+        for r in 0..3 {
+            for c in 0..3 {
+                m.set(r, c, inertia.col(c)[r]);
+            }
+        }
+        let inv = m.pseudo_inverse_symmetric(1e-9);
+        let col = |c: usize| DVec3::new(inv.get(0, c), inv.get(1, c), inv.get(2, c));
+        DMat3::from_cols(col(0), col(1), col(2))
+    }
+    fn spin(inverse_inertia: DMat3, l: DMat3) -> DMat3 {
+        // l(0,1) = L_z, l(1,2) = L_x, l(2,0) = L_y; ω = I⁻¹ L; Ω r = ω × r.
+        let momentum = DVec3::new(l.z_axis.y, l.x_axis.z, l.y_axis.x);
+        let w = inverse_inertia * momentum;
+        DMat3::from_cols(
+            DVec3::new(0.0, w.z, -w.y),
+            DVec3::new(-w.z, 0.0, w.x),
+            DVec3::new(w.y, -w.x, 0.0),
+        )
+    }
     fn rotation_z(angle: f32) -> (Mat3, Mat3) {
         let r = Mat3::from_rotation_z(angle);
         (r, r.transpose())

@@ -150,6 +150,14 @@ pub trait Dim: Copy + Clone + Debug + Default + PartialEq + Send + Sync + 'stati
         }
         a.sqrt()
     }
+    /// The inverse inertia of a body whose second moment about its centre of mass is
+    /// `k = Σ m r rᵀ`, in the form [`Dim::spin`] takes (`1 / tr k` in 2D; `(tr k · 1 − k)⁻¹` in 3D).
+    /// Zero about an axis the body has no extent around (a body on one point, a 3D body on a line
+    /// about that line), so no impulse spins it there.
+    fn inverse_inertia(k: Self::DMatrix) -> Self::DMatrix;
+    /// The angular velocity, as the skew matrix `Ω` with `v = Ω r`, of angular momentum `l` (the
+    /// skew matrix `Σ m (r vᵀ − v rᵀ)`) under an inverse inertia from [`Dim::inverse_inertia`].
+    fn spin(inverse_inertia: Self::DMatrix, l: Self::DMatrix) -> Self::DMatrix;
     /// The rotation by `angle` radians about the z axis (the plane's only rotation in 2D; in 3D the
     /// turn of an obstacle about the axis out of the screen), as an f32 matrix and its transpose.
     fn rotation_z(angle: f32) -> (Self::Matrix, Self::Matrix);

@@ -1,6 +1,7 @@
 //! The semi-implicit Euler step.
 //!
-//! Per particle, with goal `g`, step `h`, stiffness `α`, damping `δ` and acceleration `a = f/m`:
+//! Per particle, with goal `g`, step `h`, stiffness `α`, damping `δ` and acceleration `a = f/m`,
+//! in the **release mode** (the thesis's settle, goals fixed at `s`):
 //!
 //! ```text
 //! v ← (1 − δ) · (v + α (g − x) / h + h a)
@@ -11,6 +12,23 @@
 //! `fp` is `1 − δ` and its `interval` is `h`. For `0 < α ≤ 1` and `0 < δ < 1` the update is stable for
 //! any `h`: per axis the error `e = x − g` and `u = h v` evolve by a matrix of determinant `1 − δ < 1`
 //! and trace `1 + (1 − δ)(1 − α)`, both eigenvalues inside the unit circle.
+//!
+//! In the **continuous mode** damping takes only the velocity relative to the body's rigid motion
+//! `v_r = V + Ω (x − c)` (its momentum and angular momentum before the step, [`RigidMotion`]), and
+//! air drag `k` slows everything:
+//!
+//! ```text
+//! w  = v + α (g − x) / h + h a
+//! v ← e^(−k h) · (v_r + h a + (1 − δ) (w − v_r − h a))
+//! x ← x + h v
+//! ```
+//!
+//! which is `e^(−k h) ((1 − δ) w + δ (V + h a + Ω r))`: one more term per particle in the same
+//! pass. The pull has neither net push nor net turn, so a body thrown or spun in the void keeps its
+//! momentum and angular momentum and only its wobble dies down — the rule of the physical step
+//! (`world::pipeline`), here for a body alone.
+//!
+//! [`RigidMotion`]: crate::RigidMotion
 //!
 //! # Design
 //!
@@ -37,7 +55,7 @@
 //! is the exact Euclidean test.
 
 use crate::dim::Dim;
-use crate::kernels::{GoalStep, MomentSums, W, W2, goals_step};
+use crate::kernels::{GoalStep, MomentSums, RigidShare, W, W2, goals_step};
 use crate::parallel::{CHUNK, zip3_map, zip3_or, zip4_map};
 
 /// Floats per block: a multiple of 2 and of 3, and of the SIMD widths in use.
@@ -56,6 +74,9 @@ pub(crate) struct Integrator {
     edge_velocity2: f32,
     /// Goal transform for the continuous mode: `coef[s][j]` and `centre[j]`.
     transform: Option<GoalTransform>,
+    /// The rigid motion's share of the damped velocity (continuous mode): `δ e^(−k h) (V + h a)`
+    /// and `δ e^(−k h) Ω`, about `rigid_centre`.
+    rigid: Option<(RigidShare, [f32; 3])>,
     dims: usize,
 }
 
@@ -87,6 +108,7 @@ impl Integrator {
             edge_position2: tol_position * tol_position / n,
             edge_velocity2: tol_velocity * tol_velocity / n,
             transform: None,
+            rigid: None,
             dims: D::N,
         }
     }
@@ -103,6 +125,39 @@ impl Integrator {
             rows,
             centre: std::array::from_fn(|j| D::component(centre, j % D::N)),
         });
+        self
+    }
+}
+
+impl Integrator {
+    /// Replaces the factor every new velocity is multiplied by (`1 − δ`, times the air drag's
+    /// `e^(−k h)` in the continuous mode).
+    pub(crate) fn with_keep(mut self, keep: f32) -> Self {
+        self.keep = keep;
+        self
+    }
+
+    /// Adds the rigid motion's share to the damped velocity (continuous mode): every particle's new
+    /// velocity gains `lin + spin (x − centre)` (see the module docs).
+    pub(crate) fn with_rigid<D: Dim>(
+        mut self,
+        lin: D::Vector,
+        spin_rows: [[f32; 3]; 3],
+        centre: D::Vector,
+    ) -> Self {
+        self.rigid = Some((
+            RigidShare {
+                lin: std::array::from_fn(|j| if j < D::N { D::component(lin, j) } else { 0.0 }),
+                spin: spin_rows,
+            },
+            std::array::from_fn(|j| {
+                if j < D::N {
+                    D::component(centre, j)
+                } else {
+                    0.0
+                }
+            }),
+        ));
         self
     }
 }
@@ -194,6 +249,7 @@ fn chunk_with_goals<D: Dim>(
         k.h,
         k.tol_position2,
         k.tol_velocity2,
+        k.rigid.map(|(share, _)| share),
     );
     let (x, v) = (bytemuck::cast_slice_mut(x), bytemuck::cast_slice_mut(v));
     let (q, g) = (
@@ -218,8 +274,43 @@ pub(crate) fn integrate<D: Dim>(
 ) -> bool {
     debug_assert!(k.dims == D::N && k.transform.is_none());
     zip3_or(positions, velocities, goals, |x, v, g| {
-        chunk_to_goals::<D>(x, v, g, k)
+        let moving = chunk_to_goals::<D>(x, v, g, k);
+        match &k.rigid {
+            None => moving,
+            Some((share, centre)) => add_rigid_share::<D>(x, v, g, k, share, centre),
+        }
     }) != 0
+}
+
+/// The rigid motion's share added after the update of stored goals (the quadratic continuous
+/// mode): `u = lin + spin (x₀ − c)` at the position `x₀ = x − h v` the step started from, added to
+/// the velocity and, times `h`, to the position. Returns 1 when some particle is not at rest.
+fn add_rigid_share<D: Dim>(
+    x: &mut [D::Vector],
+    v: &mut [D::Vector],
+    goals: &[D::Vector],
+    k: &Integrator,
+    share: &RigidShare,
+    centre: &[f32; 3],
+) -> u64 {
+    let mut moving = false;
+    for ((x, v), &g) in x.iter_mut().zip(v.iter_mut()).zip(goals) {
+        let start = *x - *v * k.h;
+        let mut u = [0.0f32; 3];
+        for (a, ua) in u.iter_mut().enumerate().take(D::N) {
+            let mut acc = share.lin[a];
+            for (b, &c) in centre.iter().enumerate().take(D::N) {
+                acc += share.spin[a][b] * (D::component(start, b) - c);
+            }
+            *ua = acc;
+        }
+        let u = D::from_slice(&u);
+        *v += u;
+        *x += u * k.h;
+        moving |=
+            D::length_squared(g - *x) > k.tol_position2 || D::length_squared(*v) > k.tol_velocity2;
+    }
+    u64::from(moving)
 }
 
 /// One step for every particle with the goals computed in the same pass from the rest offsets

@@ -1,5 +1,6 @@
 //! Shape matching: fitting the pose of a deformed body and the goal positions it springs back to.
 
+mod balance;
 mod deformation;
 mod fit;
 mod plasticity;
@@ -7,6 +8,7 @@ mod pose;
 mod regions;
 mod rotation_estimator;
 
+pub(crate) use balance::{BalanceScratch, balance};
 pub use deformation::Deformation;
 pub use fit::PIN_WEIGHT;
 pub(crate) use fit::{

@@ -290,8 +290,8 @@ impl<D: Dim> Regions<D> {
     }
 
     /// Writes every particle's goal, the mean of its regions' rigid fits; `plastic` is the body's
-    /// plastic state (the rest shape is `Sp q`). Sums are relative to `reference`. Returns the goal
-    /// bias: what rounding the goals to f32 took off their mass-weighted mean.
+    /// plastic state (the rest shape is `Sp q`). Sums are relative to `reference`. The goals may
+    /// push and turn the body a little as a whole; `shape::balance` takes that out.
     pub(crate) fn write_goals(
         &mut self,
         positions: &[D::Vector],
@@ -299,7 +299,7 @@ impl<D: Dim> Regions<D> {
         plastic: Option<D::DMatrix>,
         reference: D::Vector,
         goals: &mut [D::Vector],
-    ) -> D::Vector {
+    ) {
         let reference64 = D::widen(reference);
         let offsets = rest.offsets();
         let sp = plastic.unwrap_or_else(D::dmat_identity);
@@ -363,16 +363,13 @@ impl<D: Dim> Regions<D> {
                 }
                 self.goal_sums = fits;
                 box_sum(&mut self.grid, k, *dims, D::N, self.width, &mut self.line);
-                let mut lost = D::DVector::default();
                 for (i, &c) in cell_of.iter().enumerate() {
                     let cell = &self.grid[c as usize * k..(c as usize + 1) * k];
                     let r = D::dmat_from_fn(|a, b| cell[a * D::N + b]);
                     let t = D::dfrom_slice(&cell[nn..nn + D::N]);
                     let g = (r * q_of(i) + t) * self.inv_count[i] + reference64;
                     goals[i] = D::narrow(g);
-                    lost += (g - D::widen(goals[i])) * f64::from(rest.mass(i));
                 }
-                D::narrow(lost * (1.0 / rest.total_mass()))
             }
             Kind::Clusters { starts, members } => {
                 self.goal_sums.clear();
@@ -401,13 +398,9 @@ impl<D: Dim> Regions<D> {
                         self.goal_sums[i] += r * q_of(i) + t;
                     }
                 }
-                let mut lost = D::DVector::default();
                 for (i, g) in goals.iter_mut().enumerate() {
-                    let g64 = self.goal_sums[i] * self.inv_count[i] + reference64;
-                    *g = D::narrow(g64);
-                    lost += (g64 - D::widen(*g)) * f64::from(rest.mass(i));
+                    *g = D::narrow(self.goal_sums[i] * self.inv_count[i] + reference64);
                 }
-                D::narrow(lost * (1.0 / rest.total_mass()))
             }
         }
     }

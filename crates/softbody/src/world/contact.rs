@@ -3,18 +3,20 @@
 //! # Design
 //!
 //! Contacts are resolved on the predicted positions, position-based: a particle closer to a
-//! surface than its radius is pushed out along the normal. Its displacement over the substep,
-//! relative to the surface (which moves with a kinematic obstacle), then gives the rest of the
-//! response: the sliding part is cut by Coulomb friction (by up to `μ ×` the push), and a particle
-//! that came in faster than a resting contact ever does is sent back out at `e ×` its incoming
-//! normal speed (restitution). Velocities follow from positions at the end of the step, so a moving
-//! obstacle pushes bodies with its own velocity and a floor holds a resting body without jitter.
+//! surface than its radius is pushed out along the normal. Each push is recorded in the body's
+//! [`PatchSum`] for that surface (one per wall side, one per obstacle): the normal impulse it
+//! stands for, where, along which normal, and how far the surface itself moved there (a kinematic
+//! obstacle). Friction and restitution are not applied here, particle by particle, but by the
+//! contact response (`world::contact_response`), to the body as a whole: a particle's own push
+//! carries only its own weight, while the patch's carries the whole body's.
 //!
-//! After the shape-matching goals have pulled the particles, a second pass only pushes them out
-//! again (no friction, no bounce), so that nothing ends a step inside a wall or obstacle.
+//! After the shape-matching goals have pulled the particles, a second pass pushes them out again,
+//! so that nothing ends a step inside a wall or obstacle; those pushes (the weight of the rows
+//! above, passed down through the goals) are recorded too.
 
 use crate::dim::Dim;
 
+use super::contact_patch::{PatchSum, part, parts};
 use super::obstacle::{Frame, Obstacle};
 use super::settings::Bounds;
 
@@ -29,43 +31,19 @@ pub(crate) struct ObstacleFrames<D: Dim> {
     pub radius: f32,
 }
 
-/// The response constants of a substep.
+/// Which pass over the surfaces this is.
 #[derive(Copy, Clone, Debug)]
-pub(crate) struct Response {
-    pub h: f32,
-    pub restitution: f32,
-    pub friction: f32,
-    /// Incoming normal speeds up to this do not bounce (resting contact).
-    pub bounce_threshold: f32,
-}
-
-/// Resolves one particle's contact with a surface of normal `n` it penetrates by `pen`: `p` is its
-/// predicted position, `x0` where it started the substep, `u` the surface's displacement at the
-/// contact over the substep.
-#[inline]
-fn respond<D: Dim>(
-    p: &mut D::Vector,
-    x0: D::Vector,
-    n: D::Vector,
-    pen: f32,
-    u: D::Vector,
-    k: &Response,
-) {
-    let incoming = -D::dot(*p - x0 - u, n) / k.h;
-    *p += n * pen;
-    let rel = *p - x0 - u;
-    let tangent = rel - n * D::dot(rel, n);
-    let slide = D::length_squared(tangent).sqrt();
-    if slide > 0.0 {
-        *p -= tangent * (k.friction * pen / slide).min(1.0);
-    }
-    if k.restitution > 0.0 && incoming > k.bounce_threshold {
-        // Leave at e × the incoming normal speed, relative to the surface.
-        let out = k.restitution * incoming * k.h - D::dot(*p - x0 - u, n);
-        if out > 0.0 {
-            *p += n * out;
-        }
-    }
+pub(crate) enum Pass {
+    /// The first, on the predicted positions: incoming speeds above `threshold` are recorded for
+    /// restitution.
+    Predicted {
+        /// The substep, seconds.
+        h: f32,
+        /// Incoming normal speeds up to this are resting contact (world units/s).
+        threshold: f32,
+    },
+    /// The second, after the goals' pull: pushes only.
+    Settled,
 }
 
 /// The walls and obstacles of one substep.
@@ -82,42 +60,64 @@ impl<D: Dim> Surfaces<'_, D> {
     pub(crate) fn is_empty(&self) -> bool {
         self.bounds.is_none() && self.obstacles.is_empty()
     }
+
+    /// Surfaces a body can touch: the `2N` wall sides (side `2k` the low one of axis `k`, `2k + 1`
+    /// the high one), then the obstacles.
+    pub(crate) fn count(&self) -> usize {
+        2 * D::N + self.obstacles.len()
+    }
 }
 
-/// Pushes particles of radius `r` out of the walls and obstacles. With `response`, friction and
-/// restitution apply; without (the final pass), particles are only moved out.
+/// Pushes particles of radius `r` out of the walls and obstacles, recording each push in
+/// `patches[surface × parts + part]` (see [`Surfaces::count`], [`part`]), the parts taken about
+/// `centre`, the body's centre. `masses` are the particles' masses (`None`: 1).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn collide_surfaces<D: Dim>(
     positions: &mut [D::Vector],
     previous: &[D::Vector],
+    masses: Option<&[f32]>,
     r: f32,
+    centre: D::Vector,
     surfaces: &Surfaces<'_, D>,
-    response: Option<&Response>,
+    pass: Pass,
+    patches: &mut [PatchSum<D>],
 ) {
     let bounds = surfaces.bounds;
     let zero = D::zero();
-    for (p, &x0) in positions.iter_mut().zip(previous) {
+    let walls = 2 * D::N;
+    let parts = parts::<D>();
+    for (i, (p, &x0)) in positions.iter_mut().zip(previous).enumerate() {
+        let m = masses.map_or(1.0, |m| f64::from(m[i]));
+        let mut push = |p: &mut D::Vector, n: D::Vector, pen: f32, u: D::Vector, slot: usize| {
+            let (q, reach) = part::<D>(*p - centre, n);
+            let patch = &mut patches[slot * parts + q];
+            if let Pass::Predicted { h, threshold } = pass {
+                let incoming = -D::dot(*p - x0 - u, n) / h;
+                if incoming > threshold {
+                    patch.add_fast(m, f64::from(incoming));
+                }
+            }
+            *p += n * pen;
+            patch.add_push(m * f64::from(pen), *p, reach, n, u);
+        };
         if let Some(b) = bounds {
             for k in 0..D::N {
                 let c = D::component(*p, k);
                 let lo = D::component(b.min, k) + r;
                 let hi = D::component(b.max, k) - r;
-                let (pen, s) = if c < lo {
-                    (lo - c, 1.0)
+                let (pen, s, side) = if c < lo {
+                    (lo - c, 1.0, 0)
                 } else if c > hi {
-                    (c - hi, -1.0)
+                    (c - hi, -1.0, 1)
                 } else {
                     continue;
                 };
                 let mut comps = [0.0f32; 3];
                 comps[k] = s;
-                let n = D::from_slice(&comps);
-                match response {
-                    Some(resp) => respond::<D>(p, x0, n, pen, zero, resp),
-                    None => *p += n * pen,
-                }
+                push(p, D::from_slice(&comps), pen, zero, 2 * k + side);
             }
         }
-        for (obstacle, o) in surfaces.obstacles.iter().zip(surfaces.frames) {
+        for (j, (obstacle, o)) in surfaces.obstacles.iter().zip(surfaces.frames).enumerate() {
             let reach = o.radius + r;
             if D::length_squared(*p - o.centre) >= reach * reach {
                 continue;
@@ -126,15 +126,9 @@ pub(crate) fn collide_surfaces<D: Dim>(
             if d >= r {
                 continue;
             }
-            let pen = r - d;
-            match response {
-                Some(resp) => {
-                    // The obstacle's point now at p was at `from`'s image of the same local point.
-                    let u = *p - o.from.world_of(o.to.local_of(*p));
-                    respond::<D>(p, x0, n, pen, u, resp);
-                }
-                None => *p += n * pen,
-            }
+            // The obstacle's point now at p was at `from`'s image of the same local point.
+            let u = *p - o.from.world_of(o.to.local_of(*p));
+            push(p, n, r - d, u, walls + j);
         }
     }
 }
@@ -143,7 +137,7 @@ pub(crate) fn collide_surfaces<D: Dim>(
 mod tests {
     #![allow(clippy::unwrap_used)] // Test code: a failed unwrap is a failed test.
 
-    use glam::Vec2;
+    use glam::{DVec2, Vec2};
 
     use super::*;
     use crate::Dim2;
@@ -151,15 +145,6 @@ mod tests {
 
     fn floor() -> Bounds<Dim2> {
         Bounds::new(Vec2::new(-100.0, 0.0), Vec2::new(100.0, 100.0)).unwrap()
-    }
-
-    fn response(restitution: f32, friction: f32) -> Response {
-        Response {
-            h: 0.1,
-            restitution,
-            friction,
-            bounce_threshold: 1.0,
-        }
     }
 
     fn walls<'a>(bounds: &'a Bounds<Dim2>) -> Surfaces<'a, Dim2> {
@@ -170,62 +155,65 @@ mod tests {
         }
     }
 
+    fn patches(s: &Surfaces<'_, Dim2>) -> Vec<PatchSum<Dim2>> {
+        vec![PatchSum::default(); s.count() * parts::<Dim2>()]
+    }
+
+    const FIRST: Pass = Pass::Predicted {
+        h: 0.1,
+        threshold: 1.0,
+    };
+
     #[test]
-    fn a_particle_in_a_wall_is_pushed_out_to_its_radius() {
+    fn a_particle_in_a_wall_is_pushed_out_to_its_radius_and_the_push_recorded() {
         let bounds = floor();
+        let s = walls(&bounds);
+        let mut out = patches(&s);
         let mut x = [Vec2::new(3.0, -0.5)];
         let x0 = [Vec2::new(3.0, 0.5)];
-        collide_surfaces::<Dim2>(&mut x, &x0, 1.0, &walls(&bounds), None);
+        collide_surfaces::<Dim2>(
+            &mut x,
+            &x0,
+            Some(&[2.0]),
+            1.0,
+            Vec2::ZERO,
+            &s,
+            Pass::Settled,
+            &mut out,
+        );
         assert_eq!(x[0], Vec2::new(3.0, 1.0));
+        // The floor is the low side of y: surface 2. Mass 2 pushed by 1.5.
+        let floor = out[2 * 2 + 1];
+        assert!((floor.push - 3.0).abs() < 1e-12);
+        assert!((floor.normal / floor.push - DVec2::Y).length() < 1e-12);
+        assert!((floor.at / floor.push - DVec2::new(3.0, 1.0)).length() < 1e-6);
+        assert_eq!(floor.fast_mass, 0.0, "the settled pass records no speed");
+        assert!(out.iter().enumerate().all(|(k, p)| k == 5 || p.is_empty()));
     }
 
     #[test]
-    fn restitution_sends_a_fast_particle_back_at_e_times_its_speed() {
+    fn fast_contacts_record_their_incoming_speed_and_slow_ones_do_not() {
         let bounds = floor();
-        // Came down 4 units in a substep of 0.1 s: 40 units/s, far above the threshold.
-        let x0 = [Vec2::new(0.0, 3.0)];
-        for e in [0.0, 0.5, 1.0] {
-            let mut x = [Vec2::new(0.0, -1.0)];
-            collide_surfaces::<Dim2>(&mut x, &x0, 1.0, &walls(&bounds), Some(&response(e, 0.0)));
-            let out = (x[0].y - x0[0].y) / 0.1;
-            // Pushed out to the radius (the floor is at 0, the particle's centre at 1), then
-            // away at e × 40 relative to where it started the substep.
-            let expected = if e > 0.0 { e * 40.0 } else { (1.0 - 3.0) / 0.1 };
-            assert!((out - expected).abs() < 1e-3, "e {e}: {out} vs {expected}");
-            assert!(x[0].y >= 1.0 - 1e-6, "never left inside");
-        }
+        let s = walls(&bounds);
+        let mut out = patches(&s);
+        // Came down 4 units in a substep of 0.1 s: 40 units/s, far above the threshold; the other
+        // 0.05 units, 0.5 units/s, below it.
+        let x0 = [Vec2::new(0.0, 3.0), Vec2::new(5.0, 1.0)];
+        let mut x = [Vec2::new(0.0, -1.0), Vec2::new(5.0, 0.95)];
+        collide_surfaces::<Dim2>(&mut x, &x0, None, 1.0, Vec2::ZERO, &s, FIRST, &mut out);
+        let floor = out[2 * 2 + 1];
+        assert!((floor.fast_mass - 1.0).abs() < 1e-12);
+        assert!(
+            (floor.fast_speed - 40.0).abs() < 1e-4,
+            "{}",
+            floor.fast_speed
+        );
+        assert!((floor.push - 2.05).abs() < 1e-5, "{}", floor.push);
+        assert!(x.iter().all(|p| p.y >= 1.0 - 1e-6), "never left inside");
     }
 
     #[test]
-    fn friction_cuts_sliding_by_at_most_mu_times_the_push() {
-        let bounds = floor();
-        // Sliding 2 units along the floor while pressed 0.5 into it.
-        let x0 = [Vec2::new(0.0, 1.0)];
-        let mut slow = [Vec2::new(2.0, 0.5)];
-        collide_surfaces::<Dim2>(
-            &mut slow,
-            &x0,
-            1.0,
-            &walls(&bounds),
-            Some(&response(0.0, 0.4)),
-        );
-        // Coulomb: the tangential motion shrinks by μ × 0.5 = 0.2.
-        assert!((slow[0].x - 1.8).abs() < 1e-5, "{}", slow[0].x);
-        assert!((slow[0].y - 1.0).abs() < 1e-6);
-        let mut stuck = [Vec2::new(0.1, 0.5)];
-        collide_surfaces::<Dim2>(
-            &mut stuck,
-            &x0,
-            1.0,
-            &walls(&bounds),
-            Some(&response(0.0, 0.4)),
-        );
-        // Static friction: the slide (0.1) is below the cap (0.2) and is cut entirely.
-        assert!(stuck[0].x.abs() < 1e-6, "{}", stuck[0].x);
-    }
-
-    #[test]
-    fn a_moving_obstacle_carries_a_resting_particle_with_it() {
+    fn a_moving_obstacle_pushes_a_resting_particle_and_records_its_own_motion() {
         let ball = Obstacle::<Dim2>::new(Shape::ball(2.0).unwrap(), Vec2::ZERO).unwrap();
         let frames = [ObstacleFrames {
             from: Frame::new(Vec2::new(-1.0, 0.0), 0.0),
@@ -238,15 +226,44 @@ mod tests {
             obstacles: std::slice::from_ref(&ball),
             frames: &frames,
         };
+        let mut out = patches(&surfaces);
         // A particle resting against the ball's right side; the ball moved right by 1 into it.
         let x0 = [Vec2::new(2.0, 0.0)];
         let mut x = x0;
-        collide_surfaces::<Dim2>(&mut x, &x0, 1.0, &surfaces, Some(&response(0.0, 0.0)));
+        collide_surfaces::<Dim2>(
+            &mut x,
+            &x0,
+            None,
+            1.0,
+            Vec2::ZERO,
+            &surfaces,
+            FIRST,
+            &mut out,
+        );
         assert!((x[0] - Vec2::new(3.0, 0.0)).length() < 1e-5, "{}", x[0]);
+        let ball = out[4 * 2 + 1];
+        assert!(
+            (ball.carried / ball.push - DVec2::X).length() < 1e-5,
+            "{:?}",
+            ball.carried
+        );
+        // The particle came in at the ball's speed relative to it: 10 units/s.
+        assert!((ball.fast_speed - 10.0).abs() < 1e-3);
         // Far away: untouched.
         let far = [Vec2::new(10.0, 10.0)];
         let mut y = far;
-        collide_surfaces::<Dim2>(&mut y, &far, 1.0, &surfaces, Some(&response(0.0, 0.0)));
+        let mut none = patches(&surfaces);
+        collide_surfaces::<Dim2>(
+            &mut y,
+            &far,
+            None,
+            1.0,
+            Vec2::ZERO,
+            &surfaces,
+            FIRST,
+            &mut none,
+        );
         assert_eq!(y, far);
+        assert!(none.iter().all(PatchSum::is_empty));
     }
 }

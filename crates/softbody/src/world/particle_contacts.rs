@@ -14,17 +14,24 @@
 //! cells around it (5 of 9 in 2D, 14 of 27 in 3D), so that every pair is found once; the list of
 //! pairs is built in chunks, possibly in parallel, and joined in chunk order, so it is the same list
 //! on any number of threads. Contacts are then projected Gauss–Seidel style, pair by pair in list
-//! order: the two particles are pushed apart along their axis in inverse proportion to their masses,
-//! and their relative sliding is cut by Coulomb friction. Each pair's two pushes are equal and
-//! opposite, so momentum is conserved. Particle contacts do not bounce.
+//! order: the two particles are pushed apart along their axis in inverse proportion to their masses.
+//! Each pair's two pushes are equal and opposite, so momentum is conserved. Every push between two
+//! bodies is recorded in that pair of bodies' [`PatchSum`], from which the contact response
+//! (`world::contact_response`) applies friction and restitution to the two bodies as wholes; the
+//! first pass also records how fast the pair came together. Pairs within one body (self-collision)
+//! have no whole to act on: their sliding is cut where they touch, by Coulomb friction of the push.
 //!
 //! Within one body, pairs that are close in the rest shape are never contacts (they are the body's
 //! own lattice, held by shape matching); self-collision is for parts of a body folding onto others.
+
+use std::collections::HashMap;
 
 use crate::body::Body;
 use crate::dim::Dim;
 use crate::dynamics::Mode;
 use crate::parallel::fill_chunks;
+
+use super::contact_patch::{PatchSum, part, parts};
 
 /// Extra reach of the pair search beyond touching, as a fraction of the largest radius: pairs that
 /// come into contact during the projection passes are still found.
@@ -57,11 +64,37 @@ pub(crate) struct ParticleContacts<D: Dim> {
     pairs: Vec<(u32, u32)>,
     /// Indices of the bodies that take part (those in the continuous mode), in body order.
     members: Vec<u32>,
+    /// The patches between pairs of bodies touched this substep, in the order first touched:
+    /// `(lower body, higher body, sums)`, the normal pointing into the lower body; each pair of
+    /// bodies has up to [`parts`] of them.
+    patches: Vec<(u32, u32, PatchSum<D>)>,
+    /// Where each pair of member indices, and part, has its patch.
+    patch_of: HashMap<(u32, u32, u32), u32>,
+    /// Each member's centre (its last pose's), the parts of its patches are taken about.
+    centres: Vec<D::Vector>,
+}
+
+/// What a projection pass needs besides the pairs.
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct PairPass {
+    /// The substep, seconds.
+    pub h: f32,
+    /// Coulomb friction of pairs within one body.
+    pub friction: f32,
+    /// With `Some(threshold)`, pairs coming together faster than it (world units/s) record their
+    /// approach speed for restitution: the first pass of a substep.
+    pub approach: Option<f32>,
 }
 
 type Aabb = ([f32; 3], [f32; 3]);
 
 impl<D: Dim> ParticleContacts<D> {
+    /// The patches between bodies of the last substep: `(body, body, sums)` with body indices of
+    /// the world, the first the lower, the normal pointing into it.
+    pub(crate) fn patches(&self) -> &[(u32, u32, PatchSum<D>)] {
+        &self.patches
+    }
+
     /// Number of contact pairs found in the last substep.
     pub(crate) fn pair_count(&self) -> usize {
         self.pairs.len()
@@ -87,6 +120,9 @@ impl<D: Dim> ParticleContacts<D> {
             + (self.boxes.capacity() + self.overlaps.capacity()) * std::mem::size_of::<Aabb>()
             + self.pairs.capacity() * 8
             + self.members.capacity() * 4
+            + self.patches.capacity() * std::mem::size_of::<(u32, u32, PatchSum<D>)>()
+            + self.patch_of.capacity() * 16
+            + self.centres.capacity() * std::mem::size_of::<D::Vector>()
             + self
                 .chunk_pairs
                 .iter()
@@ -97,7 +133,7 @@ impl<D: Dim> ParticleContacts<D> {
     /// The collision stage's particle contacts: the continuous-mode bodies' particles that may
     /// touch are gathered, their pairs found and projected `iterations` times, and the positions
     /// written back.
-    pub(crate) fn collide(&mut self, bodies: &mut [Body<D>], iterations: u32, friction: f32) {
+    pub(crate) fn collide(&mut self, bodies: &mut [Body<D>], iterations: u32, pass: PairPass) {
         self.members.clear();
         self.members.extend(
             bodies
@@ -106,24 +142,39 @@ impl<D: Dim> ParticleContacts<D> {
                 .filter(|(_, b)| b.mode() == Mode::Continuous)
                 .map(|(i, _)| i as u32),
         );
+        self.patches.clear();
+        self.patch_of.clear();
+        // Room for every pair of bodies at once, up to a few thousand, so that bodies coming
+        // into contact one by one do not grow the arrays step after step.
+        let pairs = (self.members.len() * self.members.len().saturating_sub(1) / 2 * parts::<D>())
+            .min(MAX_RESERVED);
+        self.patches.reserve(pairs);
+        self.patch_of.reserve(pairs);
         if !self.gather(bodies) {
             return;
         }
         self.find_pairs();
-        for _ in 0..iterations.max(1) {
-            self.project(friction);
+        for k in 0..iterations.max(1) {
+            let pass = PairPass {
+                approach: pass.approach.filter(|_| k == 0),
+                ..pass
+            };
+            self.project(pass);
         }
         self.scatter(bodies);
     }
 
     /// Projects the pairs found this substep again, from the bodies' current positions.
-    pub(crate) fn reproject(&mut self, bodies: &mut [Body<D>], friction: f32) {
+    pub(crate) fn reproject(&mut self, bodies: &mut [Body<D>], pass: PairPass) {
         for (p, &(b, i)) in self.pos.iter_mut().zip(&self.origin) {
             *p = bodies[self.members[b as usize] as usize]
                 .particles
                 .positions[i as usize];
         }
-        self.project(friction);
+        self.project(PairPass {
+            approach: None,
+            ..pass
+        });
         self.scatter(bodies);
     }
 
@@ -147,6 +198,9 @@ impl<D: Dim> ParticleContacts<D> {
 
     fn gather_from(&mut self, all: &[Body<D>], members: &[u32]) -> bool {
         let bodies = || members.iter().map(|&k| &all[k as usize]);
+        self.centres.clear();
+        self.centres
+            .extend(bodies().map(|b| D::narrow(b.pose().centre)));
         self.pairs.clear();
         self.pos.clear();
         self.prev.clear();
@@ -328,7 +382,10 @@ impl<D: Dim> ParticleContacts<D> {
     }
 
     /// One projection pass over the pairs, in list order.
-    fn project(&mut self, friction: f32) {
+    fn project(&mut self, pass: PairPass) {
+        let inv_h = 1.0 / pass.h;
+        // Consecutive pairs mostly join the same two bodies: the last patch found is tried first.
+        let mut last: Option<((u32, u32, u32), usize)> = None;
         for &(a, b) in &self.pairs {
             let (a, b) = (a as usize, b as usize);
             let d = self.pos[a] - self.pos[b];
@@ -342,15 +399,62 @@ impl<D: Dim> ParticleContacts<D> {
             let pen = reach - l;
             let (wa, wb) = (self.weight[a], self.weight[b]);
             let (sa, sb) = (wa / (wa + wb), wb / (wa + wb));
+            let (ba, bb) = (self.body[a], self.body[b]);
+            let approach = pass.approach.map(|threshold| {
+                let rel = (self.pos[a] - self.prev[a]) - (self.pos[b] - self.prev[b]);
+                (-D::dot(rel, n) * inv_h, threshold)
+            });
             self.pos[a] += n * (pen * sa);
             self.pos[b] -= n * (pen * sb);
-            let rel = (self.pos[a] - self.prev[a]) - (self.pos[b] - self.prev[b]);
-            let tangent = rel - n * D::dot(rel, n);
-            let slide = D::length_squared(tangent).sqrt();
-            if slide > 0.0 {
-                let cut = tangent * (friction * pen / slide).min(1.0);
-                self.pos[a] -= cut * sa;
-                self.pos[b] += cut * sb;
+            if ba == bb {
+                // Within one body: friction where the two touch.
+                let rel = (self.pos[a] - self.prev[a]) - (self.pos[b] - self.prev[b]);
+                let tangent = rel - n * D::dot(rel, n);
+                let slide = D::length_squared(tangent).sqrt();
+                if slide > 0.0 {
+                    let cut = tangent * (pass.friction * pen / slide).min(1.0);
+                    self.pos[a] -= cut * sa;
+                    self.pos[b] += cut * sb;
+                }
+                continue;
+            }
+            // Between two bodies: the push, `pen / (wa + wb)` of mass × length, on the patch of the
+            // two (the part about the mean of their centres), its normal into the lower body.
+            let (ma, mb) = (ba >> 1, bb >> 1);
+            let (lo, hi) = (ma.min(mb), ma.max(mb));
+            let into_lower = if ma == lo { n } else { -n };
+            let mid = (self.pos[a] + self.pos[b]) * 0.5;
+            let reference = (self.centres[lo as usize] + self.centres[hi as usize]) * 0.5;
+            let (q, reach) = part::<D>(mid - reference, into_lower);
+            let key = (lo, hi, q as u32);
+            let slot = match last {
+                Some((k, slot)) if k == key => slot,
+                _ => {
+                    let next = self.patches.len() as u32;
+                    let slot = *self.patch_of.entry(key).or_insert(next) as usize;
+                    if slot == self.patches.len() {
+                        self.patches.push((
+                            self.members[key.0 as usize],
+                            self.members[key.1 as usize],
+                            PatchSum::default(),
+                        ));
+                    }
+                    last = Some((key, slot));
+                    slot
+                }
+            };
+            let patch = &mut self.patches[slot].2;
+            patch.add_push(
+                f64::from(pen / (wa + wb)),
+                mid,
+                reach,
+                into_lower,
+                D::zero(),
+            );
+            if let Some((speed, threshold)) = approach
+                && speed > threshold
+            {
+                patch.add_fast(f64::from(1.0 / (wa + wb)), f64::from(speed));
             }
         }
     }
@@ -376,6 +480,9 @@ const NEIGHBOURS_3D: [[i32; 3]; 14] = {
     }
     out
 };
+
+/// The most body pairs the patch arrays make room for before they are needed.
+const MAX_RESERVED: usize = 4096;
 
 /// The most candidates looked at per particle and substep.
 const MAX_CANDIDATES: usize = 512;
@@ -446,7 +553,11 @@ mod tests {
         assert!(c.pos.len() >= 20_000, "{} gathered", c.pos.len());
         let start = worst(&c);
         for _ in 0..4 {
-            c.project(0.3);
+            c.project(PairPass {
+                h: 0.01,
+                friction: 0.3,
+                approach: None,
+            });
         }
         let end = worst(&c);
         assert!(start > 0.5 && end < 0.25 * start, "overlap {start} → {end}");

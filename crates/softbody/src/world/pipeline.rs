@@ -7,20 +7,30 @@
 //! the continuous mode through the stages of [`Stage`], position-based, once per substep:
 //!
 //! ```text
-//! forces      v ← v + h (g + a), capped at the travel limit            forces_and_predict
+//! forces      v ← v + h (g + a)                                        forces_and_predict
 //! predict     x₀ ← x,  x ← x + h v
-//! collide     x pushed out of walls and obstacles (restitution,         collide
-//!             friction), then out of other particles; then any
-//!             external stage (ExternalStage::collide)
+//! collide     x pushed out of walls and obstacles, then out of other    collide
+//!             particles, every push recorded in a contact patch; then
+//!             any external stage (ExternalStage::collide)
 //! fit, goals  the pose (or the regions' fits) of the predicted x,       shape_match
 //!             goals g
 //! plasticity  the plastic state creeps (past the yield)
-//! integrate   x ← x + α (g − x); contacts projected once more;          shape_match, finish
-//!             x pushed out of walls and obstacles again;
+//! integrate   x ← x + α (g − x); contacts projected once more;          shape_match, settle
+//!             x pushed out of walls and obstacles again (recorded);
 //!             v ← (x − x₀)/h (taken as v + (x − x̂)/h from the
-//!             prediction x̂), then damped: v ← v̄ + (1 − δ)(v − v̄)
-//!             with v̄ the body's mean velocity; the rest test
+//!             prediction x̂); the body's rigid motion (V, Ω)
+//! respond     Coulomb friction and restitution on each body's rigid     ContactResponse
+//!             motion, from its contact patches (contact_response)
+//! damp        the response given to the particles; then              finish
+//!             v ← v_r + (1 − δ)^(1/n) (v − v_r), v_r = V + Ω (x − c),
+//!             and v ← e^(−k h) v (air drag k); the rest test
 //! ```
+//!
+//! There is no speed cap: the world takes enough substeps that no particle travels further than
+//! its collision radius in one ([`World`](crate::World)), so nothing tunnels. Only past
+//! [`MAX_AUTO_SUBSTEPS`](crate::world::MAX_AUTO_SUBSTEPS) substeps is a particle's velocity capped
+//! at that travel limit, and then the particles capped and the momentum taken are counted
+//! ([`World::clipped`](crate::World::clipped)) and reported by the CLI and the app.
 //!
 //! Bodies in the release mode take none of these stages: they settle by the thesis's rule
 //! ([`Body::step`], run once per step before the substeps), untouched by gravity, walls, obstacles
@@ -46,13 +56,17 @@
 
 use crate::body::Body;
 use crate::dim::Dim;
-use crate::dynamics::Mode;
-use crate::parallel::{CHUNK, PARALLEL_MIN, chunks_or, zip2_or, zip3_map};
-use crate::shape::write_goals;
+use crate::dynamics::{Mode, MotionSums};
+use crate::parallel::{
+    CHUNK, PARALLEL_MIN, chunks_or, zip_chunks, zip2_mut_or, zip2_or, zip2_slots, zip3_map,
+};
+use crate::shape::{balance, write_goals};
 use crate::stats::{Stage, StageTimer, now};
 
-use super::contact::{Response, Surfaces, collide_surfaces};
-use super::particle_contacts::ParticleContacts;
+use super::contact::{Pass, Surfaces, collide_surfaces};
+use super::contact_patch::{PatchSum, parts};
+use super::contact_response::{BodyResponse, ContactResponse, ResponseLaw};
+use super::particle_contacts::{PairPass, ParticleContacts};
 
 /// One substep of the physical step, as every stage sees it.
 #[derive(Copy, Clone, Debug)]
@@ -67,10 +81,10 @@ pub struct Substep<D: Dim> {
     pub time: f64,
     /// Gravity, world units/s².
     pub gravity: D::Vector,
-    /// Whether particle displacements are capped at their collision radius (the travel limit):
-    /// on whenever anything collides.
-    pub travel_limit: bool,
-    /// Restitution of wall and obstacle contacts.
+    /// Whether particle speeds are capped at the travel limit (collision radius per substep): only
+    /// when something collides and the world could not take enough substeps to stay below it.
+    pub speed_cap: bool,
+    /// Restitution of every contact.
     pub restitution: f32,
     /// Coulomb friction of every contact.
     pub friction: f32,
@@ -140,12 +154,21 @@ pub(crate) struct NoExternal;
 
 impl<D: Dim> ExternalStage<D> for NoExternal {}
 
-/// Runs every stage of one substep on `bodies`; returns the seconds spent colliding.
+/// The pipeline's working arrays that outlive a substep: the particle contacts and the contact
+/// response.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct PipelineScratch<D: Dim> {
+    pub contacts: ParticleContacts<D>,
+    pub response: ContactResponse<D>,
+}
+
+/// Runs every stage of one substep on `bodies`; returns the seconds spent colliding (the response
+/// included).
 pub(crate) fn substep<D: Dim>(
     bodies: &mut [Body<D>],
     step: &Substep<D>,
     surfaces: &Surfaces<'_, D>,
-    contacts: &mut ParticleContacts<D>,
+    scratch: &mut PipelineScratch<D>,
     external: &mut dyn ExternalStage<D>,
 ) -> f64 {
     let parallel = bodies.iter().map(Body::len).sum::<usize>() >= PARALLEL_MIN;
@@ -157,7 +180,7 @@ pub(crate) fn substep<D: Dim>(
         }
     });
     let start = now();
-    collide(bodies, step, surfaces, contacts, parallel);
+    collide(bodies, step, surfaces, &mut scratch.contacts, parallel);
     external.collide(step, bodies);
     let mut collide_seconds = (now() - start).max(0.0);
     for_bodies(bodies, parallel, |b| {
@@ -165,20 +188,58 @@ pub(crate) fn substep<D: Dim>(
             shape_match(b, step.h);
         }
     });
+    let contacts = &mut scratch.contacts;
     if step.particle_collisions && contacts.pair_count() > 0 {
         // The goals' pull may push contacts back together: one more projection pass on the same
         // pairs, so that bodies pressed together do not end a step overlapping.
         let start = now();
-        contacts.reproject(bodies, step.friction);
+        contacts.reproject(bodies, pair_pass(step, None));
         collide_seconds += (now() - start).max(0.0);
     }
     for_bodies(bodies, parallel, |b| {
         if b.mode() == Mode::Continuous {
-            finish(b, step, surfaces);
+            settle(b, step, surfaces);
+        }
+    });
+    let start = now();
+    let pairs: &[_] = if step.particle_collisions {
+        contacts.patches()
+    } else {
+        &[]
+    };
+    scratch.response.respond(
+        bodies,
+        pairs,
+        ResponseLaw {
+            h: step.h,
+            restitution: step.restitution,
+            friction: step.friction,
+        },
+    );
+    collide_seconds += (now() - start).max(0.0);
+    for_bodies(bodies, parallel, |b| {
+        if b.mode() == Mode::Continuous {
+            finish(b, step);
         }
     });
     external.end_substep(step, bodies);
     collide_seconds
+}
+
+/// The particle contacts' pass constants; `approach` the resting threshold of the first pass.
+fn pair_pass<D: Dim>(step: &Substep<D>, approach: Option<f32>) -> PairPass {
+    PairPass {
+        h: step.h,
+        friction: step.friction,
+        approach,
+    }
+}
+
+/// Incoming normal speeds up to this are resting contact, not a bounce: what gravity adds in two
+/// substeps, plus a hundredth of the radius per substep.
+fn resting_speed<D: Dim>(step: &Substep<D>, radius: f32) -> f32 {
+    let g = D::length_squared(step.gravity).sqrt();
+    2.0 * g * step.h + 0.01 * radius / step.h
 }
 
 /// The physical step of a body alone in the void: [`substep`] with an empty world.
@@ -189,7 +250,7 @@ pub(crate) fn step_alone<D: Dim>(body: &mut Body<D>, h: f32) {
         count: 1,
         time: 0.0,
         gravity: D::zero(),
-        travel_limit: false,
+        speed_cap: false,
         restitution: 0.0,
         friction: 0.0,
         particle_collisions: false,
@@ -200,38 +261,50 @@ pub(crate) fn step_alone<D: Dim>(body: &mut Body<D>, h: f32) {
         obstacles: &[],
         frames: &[],
     };
-    let mut contacts = ParticleContacts::default();
     substep(
         std::slice::from_mut(body),
         &step,
         &surfaces,
-        &mut contacts,
+        &mut PipelineScratch::default(),
         &mut NoExternal,
     );
 }
 
-/// Stages *forces* and *predict*: gravity and the body's acceleration, the travel limit, the
-/// predicted positions.
+/// Stages *forces* and *predict*: gravity and the body's acceleration, the predicted positions.
+/// Speeds are capped at the travel limit only with [`Substep::speed_cap`], and what the cap takes
+/// is counted.
 fn forces_and_predict<D: Dim>(b: &mut Body<D>, step: &Substep<D>) {
     let mut timer = StageTimer::start();
     let h = step.h;
-    b.fit.fused = None;
+    b.fit.forget();
+    if step.index == 0 {
+        b.scratch.clipped = (0, 0.0);
+    }
     let dv = (step.gravity + b.acceleration) * h;
-    let travel = step.travel_limit.then(|| b.collision_radius());
-    let cap2 = travel.map(|t| (t / h) * (t / h));
+    let limit = b.collision_radius() / h;
     let p = &mut b.particles;
     chunks_or(&mut p.velocities, |_, vs| {
         for v in vs {
             *v += dv;
-            if let Some(c2) = cap2 {
-                let l2 = D::length_squared(*v);
-                if l2 > c2 {
-                    *v = *v * (c2 / l2).sqrt();
-                }
-            }
         }
         0
     });
+    if step.speed_cap {
+        let t = limit;
+        let c2 = t * t;
+        let (mut count, mut lost) = (0u64, 0.0f64);
+        for (i, v) in p.velocities.iter_mut().enumerate() {
+            let l2 = D::length_squared(*v);
+            if l2 > c2 {
+                let l = l2.sqrt();
+                *v = *v * (t / l);
+                count += 1;
+                lost += f64::from(b.rest.mass(i)) * f64::from(l - t);
+            }
+        }
+        b.scratch.clipped.0 += count;
+        b.scratch.clipped.1 += lost;
+    }
     timer.end(Stage::Forces);
     p.previous.clear();
     p.previous.extend_from_slice(&p.positions);
@@ -245,8 +318,8 @@ fn forces_and_predict<D: Dim>(b: &mut Body<D>, step: &Substep<D>) {
     timer.add_to(&mut b.scratch.stage_seconds);
 }
 
-/// Stage *collide*: every body's predicted particles out of the walls and obstacles, with
-/// restitution and friction; then the particle contacts.
+/// Stage *collide*: every body's predicted particles out of the walls and obstacles, then the
+/// particle contacts; every push recorded in its contact patch.
 fn collide<D: Dim>(
     bodies: &mut [Body<D>],
     step: &Substep<D>,
@@ -254,30 +327,52 @@ fn collide<D: Dim>(
     contacts: &mut ParticleContacts<D>,
     parallel: bool,
 ) {
-    if !surfaces.is_empty() {
-        let g = D::length_squared(step.gravity).sqrt();
-        let h = step.h;
-        for_bodies(bodies, parallel, |b| {
-            if b.mode() != Mode::Continuous {
-                return;
-            }
-            let r = b.collision_radius();
-            let response = Response {
-                h,
-                restitution: step.restitution,
-                friction: step.friction,
-                bounce_threshold: 2.0 * g * h + 0.01 * r / h,
-            };
-            let p = &mut b.particles;
-            zip2_or(&mut p.positions, &p.previous, |_, x, x0| {
-                collide_surfaces(x, x0, r, surfaces, Some(&response));
-                0
-            });
-        });
-    }
+    let count = surfaces.count();
+    for_bodies(bodies, parallel, |b| {
+        if b.mode() != Mode::Continuous {
+            return;
+        }
+        let chunks = b.len().div_ceil(CHUNK);
+        let slots = &mut b.scratch.surface_slots;
+        slots.clear();
+        if surfaces.is_empty() || chunks == 0 {
+            return;
+        }
+        slots.resize(chunks * count * parts::<D>(), PatchSum::default());
+        let pass = Pass::Predicted {
+            h: step.h,
+            threshold: resting_speed(step, b.collision_radius()),
+        };
+        surface_pass(b, surfaces, pass);
+    });
     if step.particle_collisions {
-        contacts.collide(bodies, step.collision_iterations, step.friction);
+        let r = bodies
+            .iter()
+            .filter(|b| b.mode() == Mode::Continuous)
+            .map(Body::collision_radius)
+            .fold(0.0f32, f32::max);
+        let pass = pair_pass(step, Some(resting_speed(step, r)));
+        contacts.collide(bodies, step.collision_iterations, pass);
     }
+}
+
+/// One pass of a body's particles over the surfaces, its pushes added to its per-chunk slots.
+fn surface_pass<D: Dim>(b: &mut Body<D>, surfaces: &Surfaces<'_, D>, pass: Pass) {
+    let count = surfaces.count() * parts::<D>();
+    let r = b.collision_radius();
+    let centre = D::narrow(b.fit.pose.centre);
+    let masses = b.rest.masses();
+    let p = &mut b.particles;
+    zip2_slots(
+        &mut p.positions,
+        &p.previous,
+        &mut b.scratch.surface_slots,
+        count,
+        |start, x, x0, slots| {
+            let m = masses.map(|m| &m[start..start + x.len()]);
+            collide_surfaces(x, x0, m, r, centre, surfaces, pass, slots);
+        },
+    );
 }
 
 /// Stages *fit*, *goals*, *plasticity*, and the first half of *integrate*: the predicted positions
@@ -286,7 +381,7 @@ fn shape_match<D: Dim>(b: &mut Body<D>, h: f32) {
     let mut timer = StageTimer::start();
     b.fit.pose = b.fit_from(None);
     timer.end(Stage::Fit);
-    let bias = match b.regions.as_mut() {
+    match b.regions.as_mut() {
         Some(regions) => regions.write_goals(
             &b.particles.positions,
             &b.rest,
@@ -294,13 +389,24 @@ fn shape_match<D: Dim>(b: &mut Body<D>, h: f32) {
             D::narrow(b.fit.pose.centre),
             &mut b.particles.goals,
         ),
-        None => write_goals(
-            &b.fit.pose,
-            &b.rest,
-            &mut b.particles.goals,
-            &mut b.scratch.fit,
-        ),
-    };
+        None => {
+            write_goals(
+                &b.fit.pose,
+                &b.rest,
+                &mut b.particles.goals,
+                &mut b.scratch.fit,
+            );
+        }
+    }
+    let p = &mut b.particles;
+    let bias = balance(
+        &p.previous,
+        &p.positions,
+        &b.rest,
+        D::narrow(b.fit.pose.centre),
+        &mut p.goals,
+        &mut b.scratch.balance,
+    );
     b.fit.goal_bias = bias;
     timer.end(Stage::Goals);
     if let (Some(p), Some(elastic)) = (b.material.plasticity, b.scratch.fit.elastic) {
@@ -315,70 +421,122 @@ fn shape_match<D: Dim>(b: &mut Body<D>, h: f32) {
     // Stiffness acts on each substep (the documented rule, `docs/parameters.md`): n substeps close
     // 1 − (1 − α)^n of the way per step, so more substeps make a body stiffer. Damping, below, is
     // shared out over the substeps instead.
+    // The pull has no net push in exact arithmetic; what rounding the positions to f32 gives it
+    // is summed here and taken back out of the velocities (`settle`), so that momentum is kept to
+    // the rounding of the velocities, not of the positions.
     let alpha = b.material.stiffness;
+    let rest = &b.rest;
     let p = &mut b.particles;
-    zip2_or(&mut p.positions, &p.goals, |_, xs, gs| {
-        for (x, &g) in xs.iter_mut().zip(gs) {
-            *x += (g + bias - *x) * alpha;
-        }
-        0
-    });
+    zip_chunks(
+        &mut p.positions,
+        &p.goals,
+        &mut b.scratch.chunk_pull,
+        |s, xs, gs| {
+            let mut pushed = D::DVector::default();
+            for (i, (x, &g)) in xs.iter_mut().zip(gs).enumerate() {
+                let before = *x;
+                *x += (g + bias - *x) * alpha;
+                pushed += D::widen(*x - before) * f64::from(rest.mass(s + i));
+            }
+            pushed
+        },
+    );
+    let mut pushed = D::DVector::default();
+    for &c in &b.scratch.chunk_pull {
+        pushed += c;
+    }
+    b.scratch.pull_rounding = pushed;
     timer.end(Stage::Integrate);
     timer.add_to(&mut b.scratch.stage_seconds);
 }
 
 /// The second half of *integrate*: the positions are pushed out of walls and obstacles again,
-/// then velocities follow from the positions, are damped, and (in the last substep) the rest test
-/// runs and the step is counted.
-fn finish<D: Dim>(b: &mut Body<D>, step: &Substep<D>, surfaces: &Surfaces<'_, D>) {
+/// velocities follow from the positions, and the body's contact patches and rigid motion are added
+/// up for the response.
+fn settle<D: Dim>(b: &mut Body<D>, step: &Substep<D>, surfaces: &Surfaces<'_, D>) {
     let mut timer = StageTimer::start();
     let h = step.h;
-    let r = b.collision_radius();
-    let p = &mut b.particles;
-    if !surfaces.is_empty() {
-        zip2_or(&mut p.positions, &p.previous, |_, x, x0| {
-            collide_surfaces(x, x0, r, surfaces, None);
-            0
-        });
+    let count = surfaces.count() * parts::<D>();
+    if !b.scratch.surface_slots.is_empty() {
+        surface_pass(b, surfaces, Pass::Settled);
+        let s = &mut b.scratch;
+        s.surface_patches.clear();
+        s.surface_patches.resize(count, PatchSum::default());
+        for chunk in s.surface_slots.chunks(count) {
+            for (total, part) in s.surface_patches.iter_mut().zip(chunk) {
+                total.merge(part);
+            }
+        }
+    } else {
+        b.scratch.surface_patches.clear();
     }
     // v ← v + (x − x̂)/h, x̂ = x₀ + h v the prediction: the same as (x − x₀)/h, but from the small
     // correction rather than the difference of two large coordinates, so a velocity far below an
     // f32 step of the positions still decays.
     let inv_h = 1.0 / h;
     let rest = &b.rest;
+    let origin = D::narrow(b.fit.pose.centre);
+    let rounding = D::narrow(b.scratch.pull_rounding * (1.0 / (rest.total_mass() * f64::from(h))));
+    let p = &mut b.particles;
     zip3_map(
         &mut p.velocities,
         &mut p.positions,
         &p.previous,
-        &mut b.scratch.chunk_momenta,
+        &mut b.scratch.chunk_motion,
         |k, vs, xs, x0s| {
             let start = k * CHUNK;
-            let mut momentum = D::DVector::default();
+            let mut sums = MotionSums::<D>::default();
             for (i, ((v, &mut x), &x0)) in vs.iter_mut().zip(xs).zip(x0s).enumerate() {
                 let predicted = x0 + *v * h;
-                *v += (x - predicted) * inv_h;
-                momentum += D::widen(*v) * f64::from(rest.mass(start + i));
+                *v += (x - predicted) * inv_h - rounding;
+                sums.add(f64::from(rest.mass(start + i)), x - origin, *v);
             }
-            momentum
+            sums
         },
     );
-    let momentum = b
-        .scratch
-        .chunk_momenta
-        .iter()
-        .copied()
-        .reduce(|a, c| a + c)
-        .unwrap_or_default();
-    // Damping takes δ per step (shared out over the substeps) from each particle's velocity
-    // relative to the body's mean velocity: it calms the wobble, not the flight, and leaves the
-    // momentum alone.
-    let mean = D::narrow(momentum * (1.0 / rest.total_mass()));
+    let mut sums = MotionSums::<D>::default();
+    for chunk in &b.scratch.chunk_motion {
+        sums.merge(chunk);
+    }
+    b.scratch.response = BodyResponse::from(sums.motion(D::widen(origin)));
+    timer.end(Stage::Integrate);
+    timer.add_to(&mut b.scratch.stage_seconds);
+}
+
+/// The end of the substep: the contact response given to the particles, damping relative to the
+/// rigid motion, air drag, and (in the last substep) the rest test and the step count.
+fn finish<D: Dim>(b: &mut Body<D>, step: &Substep<D>) {
+    let mut timer = StageTimer::start();
+    let h = step.h;
+    let response = b.scratch.response;
+    let before = response.before;
+    let after = response.after;
+    // Per particle at r = x − c: v += ΔV + ΔΩ r (the response), x += h (ΔV_f + ΔΩ_f r) (its
+    // friction part), then v ← v_r + keep (v − v_r), v_r = V + Ω r after the response, then the
+    // air drag.
+    let centre = D::narrow(before.centre);
+    let changed = response.changed();
+    let dv = D::narrow(after.velocity - before.velocity);
+    let dw = D::narrow_matrix(after.spin - before.spin);
+    let sv = D::narrow(response.slid.0) * h;
+    let sw = D::narrow_matrix(response.slid.1 * f64::from(h));
+    let vr = D::narrow(after.velocity);
+    let wr = D::narrow_matrix(after.spin);
+    // Damping takes δ per step, shared out over the substeps; air drag k per second.
     let keep = libm::powf(1.0 - b.material.damping, 1.0 / step.count.max(1) as f32);
+    let drag = libm::expf(-b.material.air_drag * h);
     let tol2 = b.activation.tolerance.velocity * b.activation.tolerance.velocity;
-    let moving = chunks_or(&mut p.velocities, |_, vs| {
+    let p = &mut b.particles;
+    let moving = zip2_mut_or(&mut p.velocities, &mut p.positions, |vs, xs| {
         let mut moving = false;
-        for v in vs {
-            *v = mean + (*v - mean) * keep;
+        for (v, x) in vs.iter_mut().zip(xs) {
+            let r = *x - centre;
+            if changed {
+                *v += dv + dw * r;
+                *x += sv + sw * r;
+            }
+            let rigid = vr + wr * r;
+            *v = (rigid + (*v - rigid) * keep) * drag;
             moving |= D::length_squared(*v) > tol2;
         }
         u64::from(moving)

@@ -14,12 +14,14 @@
 //! Release-mode bodies take their own step (the thesis's settle) and none of the pipeline's
 //! stages: gravity, walls, obstacles and other bodies act on continuous-mode bodies only.
 //!
-//! **No tunnelling.** A particle's displacement per substep is capped at its collision radius (the
-//! *travel limit*), so it can neither skip over a wall or an obstacle (it is always detected before
-//! its centre crosses the surface) nor jump through another particle. The cap limits speed to
-//! `radius / (dt / substeps)`; more [`WorldSettings::substeps`] raise it. A kinematic obstacle could
-//! still sweep past particles in one substep, so the world adds substeps until no obstacle moves
-//! more than the smallest collision radius per substep (at most [`MAX_AUTO_SUBSTEPS`]).
+//! **No tunnelling.** No particle may travel further than its collision radius in one substep: it
+//! can then neither skip over a wall or an obstacle (it is always detected before its centre
+//! crosses the surface) nor jump through another particle. So the world takes more substeps than
+//! [`WorldSettings::substeps`] when it must: enough that the fastest particle of every
+//! continuous-mode body (its speed plus what gravity adds in the step) and every kinematic obstacle
+//! move at most the smallest collision radius per substep. Past [`MAX_AUTO_SUBSTEPS`] it takes that
+//! many and caps the speed of faster particles at the travel limit instead; the capped particles
+//! and the momentum the cap took are counted ([`World::clipped`]), never lost unreported.
 //!
 //! Per-body stages run on the bodies in parallel, and inside large bodies on fixed chunks (see
 //! `pipeline`); the pair list of the collision stage is built in a fixed order, so results are
@@ -35,12 +37,21 @@ use crate::stats::{Stage, StepStats};
 
 use super::contact::{ObstacleFrames, Surfaces};
 use super::obstacle::{Frame, Obstacle};
-use super::particle_contacts::ParticleContacts;
-use super::pipeline::{ExternalStage, NoExternal, Substep};
+use super::pipeline::{ExternalStage, NoExternal, PipelineScratch, Substep};
 use super::settings::WorldSettings;
 
-/// The most substeps a world adds on its own for fast obstacles.
+/// The most substeps a world takes on its own for fast particles and obstacles.
 pub const MAX_AUTO_SUBSTEPS: u32 = 64;
+
+/// What the travel limit took in a step: particles whose speed was capped, and the momentum the cap
+/// removed. Zero unless the world needed more than [`MAX_AUTO_SUBSTEPS`] substeps.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct Clipped {
+    /// Particle speeds capped, counted over the step's substeps.
+    pub particles: u64,
+    /// The momentum removed, `Σ m (|v| − limit)`, mass × world units/s.
+    pub momentum: f64,
+}
 
 /// Bodies and obstacles that share a step interval, a fixed-step clock and physical settings.
 ///
@@ -80,12 +91,15 @@ pub struct World<D: Dim> {
     steps: u64,
     /// Simulated seconds (for scripted obstacle paths).
     time: f64,
-    contacts: ParticleContacts<D>,
+    scratch: PipelineScratch<D>,
     /// Each obstacle's frames over the current substep, in obstacle order.
     frames: Vec<ObstacleFrames<D>>,
     /// The world's own stage time (collisions), last step and total.
     collide_time: (f64, f64),
     substeps_last: u32,
+    /// Whether the last step needed more substeps than it could take (the speed cap was on).
+    capped_last: bool,
+    clipped_last: Clipped,
 }
 
 impl<D: Dim> World<D> {
@@ -101,10 +115,12 @@ impl<D: Dim> World<D> {
             clock: FixedClock::new(dt, MAX_STEPS_PER_FRAME.default as u32)?,
             steps: 0,
             time: 0.0,
-            contacts: ParticleContacts::default(),
+            scratch: PipelineScratch::default(),
             frames: Vec::new(),
             collide_time: (0.0, 0.0),
             substeps_last: 1,
+            capped_last: false,
+            clipped_last: Clipped::default(),
         })
     }
 
@@ -190,14 +206,21 @@ impl<D: Dim> World<D> {
         self.time
     }
 
-    /// Substeps the last physical step took (the setting, or more for fast obstacles).
+    /// Substeps the last physical step took (the setting, or more for fast particles and
+    /// obstacles).
     pub fn last_substeps(&self) -> u32 {
         self.substeps_last
     }
 
+    /// What the travel limit took in the last step: zero unless it needed more than
+    /// [`MAX_AUTO_SUBSTEPS`] substeps, when particle speeds were capped (see the module docs).
+    pub fn clipped(&self) -> Clipped {
+        self.clipped_last
+    }
+
     /// Particle contact pairs found in the last substep.
     pub fn contact_pairs(&self) -> usize {
-        self.contacts.pair_count()
+        self.scratch.contacts.pair_count()
     }
 
     /// True when every body is at rest.
@@ -238,8 +261,9 @@ impl<D: Dim> World<D> {
             self.steps += 1;
             return Ok(());
         }
-        let substeps = self.substeps_for(h);
+        let (substeps, capped) = self.substeps_for(h);
         self.substeps_last = substeps;
+        self.capped_last = capped;
         self.collide_time.0 = 0.0;
         let hs = h / substeps as f32;
         for body in &mut self.bodies {
@@ -250,26 +274,50 @@ impl<D: Dim> World<D> {
         for s in 0..substeps {
             self.substep(hs, s, substeps, external);
         }
+        self.clipped_last = Clipped::default();
+        for b in &self.bodies {
+            if b.mode() == Mode::Continuous {
+                self.clipped_last.particles += b.scratch.clipped.0;
+                self.clipped_last.momentum += b.scratch.clipped.1;
+            }
+        }
         self.steps += 1;
         Ok(())
     }
 
-    /// The substeps of a step of `h`: the setting, or enough that no obstacle moves further than
-    /// the smallest collision radius in one.
-    fn substeps_for(&self, h: f32) -> u32 {
+    /// True when anything collides: walls, obstacles or particle collisions.
+    fn collides(&self) -> bool {
+        self.settings.bounds.is_some()
+            || self.settings.particle_collisions
+            || !self.obstacles.is_empty()
+    }
+
+    /// The substeps of a step of `h`, and whether they are too few: the setting, or enough that no
+    /// particle of a continuous-mode body and no obstacle moves further than the smallest
+    /// collision radius in one, up to [`MAX_AUTO_SUBSTEPS`].
+    fn substeps_for(&self, h: f32) -> (u32, bool) {
         let base = self.settings.substeps.max(1);
-        let radius = self
-            .bodies
-            .iter()
-            .filter(|b| b.mode() == Mode::Continuous)
+        if !self.collides() {
+            return (base, false);
+        }
+        let continuous = || self.bodies.iter().filter(|b| b.mode() == Mode::Continuous);
+        let radius = continuous()
             .map(Body::collision_radius)
             .fold(f32::INFINITY, f32::min);
-        if !radius.is_finite() || self.obstacles.is_empty() {
-            return base;
+        if !radius.is_finite() {
+            return (base, false);
         }
+        // The fastest particle at the end of the step: its speed now plus what the forces add.
+        let g = D::length_squared(self.settings.gravity).sqrt();
+        let fastest = continuous()
+            .map(|b| {
+                let a = D::length_squared(b.acceleration()).sqrt();
+                b.max_speed() + (g + a) * h
+            })
+            .fold(0.0f32, f32::max);
         let t0 = self.time;
         let t1 = t0 + f64::from(h);
-        let travel = self
+        let sweep = self
             .obstacles
             .iter()
             .map(|o| {
@@ -277,11 +325,16 @@ impl<D: Dim> World<D> {
                 o.travel(o.simulated, to)
             })
             .fold(0.0f32, f32::max);
+        let travel = (fastest * h).max(sweep);
         let needed = (travel / radius).ceil();
-        if needed.is_finite() && needed > base as f32 {
-            (needed as u32).min(MAX_AUTO_SUBSTEPS).max(base)
+        if !needed.is_finite() {
+            return (MAX_AUTO_SUBSTEPS.max(base), true);
+        }
+        if needed > base as f32 {
+            let capped = needed > MAX_AUTO_SUBSTEPS as f32;
+            ((needed as u32).min(MAX_AUTO_SUBSTEPS).max(base), capped)
         } else {
-            base
+            (base, false)
         }
     }
 
@@ -309,9 +362,7 @@ impl<D: Dim> World<D> {
             count,
             time: t1,
             gravity: settings.gravity,
-            travel_limit: settings.bounds.is_some()
-                || settings.particle_collisions
-                || !self.obstacles.is_empty(),
+            speed_cap: self.capped_last,
             restitution: settings.restitution,
             friction: settings.friction,
             particle_collisions: settings.particle_collisions,
@@ -326,7 +377,7 @@ impl<D: Dim> World<D> {
             &mut self.bodies,
             &step,
             &surfaces,
-            &mut self.contacts,
+            &mut self.scratch,
             external,
         );
         self.collide_time.0 += took;
@@ -381,12 +432,13 @@ impl<D: Dim> World<D> {
     /// Heap bytes held by the bodies and the pipeline's working arrays.
     pub fn heap_bytes(&self) -> usize {
         self.bodies.iter().map(Body::heap_bytes).sum::<usize>()
-            + self.contacts.heap_bytes()
+            + self.scratch.contacts.heap_bytes()
+            + self.scratch.response.heap_bytes()
             + self.frames.capacity() * std::mem::size_of::<ObstacleFrames<D>>()
     }
 
     /// Particles looked at by the particle collision stage in the last substep.
     pub fn contact_candidates(&self) -> usize {
-        self.contacts.candidate_count()
+        self.scratch.contacts.candidate_count()
     }
 }
