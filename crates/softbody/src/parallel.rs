@@ -273,19 +273,45 @@ where
         .fold(0, |x, y| x | y)
 }
 
-/// Runs `f(start, end, slot)` on every chunk `start..end` of `0..n`, with `out[k]` as chunk `k`'s
-/// slot: `out` keeps one slot per chunk, and the slots keep their allocations from call to call.
-pub(crate) fn fill_chunks<T, F>(n: usize, out: &mut Vec<T>, f: F)
+/// Runs `f(k, &mut slots[k])` for every `k` in `0..n` — on the thread pool when `parallel` — with
+/// `slots` grown to `n` (each slot keeps its allocations from call to call). Each `f` writes its own
+/// slot only, so the result is the same on any number of threads.
+pub(crate) fn each_slot<T, F>(n: usize, slots: &mut Vec<T>, parallel: bool, f: F)
+where
+    T: Send + Default,
+    F: Fn(usize, &mut T) + Sync + Send,
+{
+    if slots.len() < n {
+        slots.resize_with(n, T::default);
+    }
+    let slots = &mut slots[..n];
+    #[cfg(feature = "parallel")]
+    if parallel && n > 1 {
+        use rayon::prelude::*;
+        slots.par_iter_mut().enumerate().for_each(|(k, s)| f(k, s));
+        return;
+    }
+    let _ = parallel;
+    for (k, s) in slots.iter_mut().enumerate() {
+        f(k, s);
+    }
+}
+
+/// Runs `f(start, end, slot)` on every chunk `start..end` of `chunk` items of `0..n` — on the
+/// thread pool when `n ≥ parallel_min` — with `out[k]` as chunk `k`'s slot: `out` keeps one slot
+/// per chunk, and the slots keep their allocations from call to call.
+pub(crate) fn fill_chunks<T, F>(n: usize, chunk: usize, parallel_min: usize, out: &mut Vec<T>, f: F)
 where
     T: Send + Default,
     F: Fn(usize, usize, &mut T) + Sync + Send,
 {
-    let chunks = n.div_ceil(CHUNK);
+    let chunk = chunk.max(1);
+    let chunks = n.div_ceil(chunk);
     out.truncate(chunks);
     out.resize_with(chunks, T::default);
-    let bounds = move |k: usize| (k * CHUNK, ((k + 1) * CHUNK).min(n));
+    let bounds = move |k: usize| (k * chunk, ((k + 1) * chunk).min(n));
     #[cfg(feature = "parallel")]
-    if n >= PARALLEL_MIN {
+    if n >= parallel_min {
         use rayon::prelude::*;
         out.par_iter_mut().enumerate().for_each(|(k, slot)| {
             let (s, e) = bounds(k);
@@ -293,6 +319,7 @@ where
         });
         return;
     }
+    let _ = parallel_min;
     for (k, slot) in out.iter_mut().enumerate() {
         let (s, e) = bounds(k);
         f(s, e, slot);

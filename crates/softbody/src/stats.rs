@@ -10,13 +10,15 @@ use std::sync::OnceLock;
 /// lattice regions) runs all seven.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Stage {
-    /// External forces: gravity and the body's own acceleration are added to the velocities, which
-    /// are then capped at the per-step travel limit (see [`World`](crate::World)).
+    /// External forces: gravity and the body's own acceleration are added to the velocities (capped
+    /// at the travel limit only when the world could not take enough substeps, and then counted:
+    /// see [`World::clipped`](crate::World::clipped)).
     Forces,
     /// Prediction: every particle moves by `h v` to a predicted position.
     Predict,
-    /// Collisions: predicted positions are pushed out of walls, obstacles and other particles, with
-    /// restitution and friction.
+    /// Collisions: predicted positions are pushed out of walls, obstacles and other particles, every
+    /// push recorded in a contact patch; and the contact response, Coulomb friction and restitution
+    /// for whole bodies from those patches (timed with it).
     Collide,
     /// Shape matching, part one: centre of mass, moment matrices, rotation and deformation fit.
     /// Runs every step in the continuous mode, once per release in the release mode.
@@ -28,8 +30,10 @@ pub enum Stage {
     Goals,
     /// Plasticity: the rest shape creeps towards the current deformation past the yield limit.
     Plasticity,
-    /// Semi-implicit Euler: velocities pulled towards the goals, damped and accelerated, then
-    /// positions advanced; the rest test is counted in the same pass.
+    /// Semi-implicit Euler: velocities pulled towards the goals, damped (relative to the rigid
+    /// motion in the continuous mode) and accelerated, then positions advanced; on the physical path
+    /// also the second push-out, the velocities from the positions, the contact response given to
+    /// the particles and the damping. The rest test is counted here.
     Integrate,
 }
 

@@ -504,3 +504,169 @@ fn a_region_body_keeps_its_centre_of_mass_and_does_not_spin_up() {
         }
     }
 }
+
+/// A block resting on the flat top (10 above the centre line) of a long obstacle slanted by `angle`
+/// degrees (downhill +x), in plain gravity: how far it moves along the slope in 2 s once settled,
+/// and its acceleration along it meanwhile.
+fn slid_on(shape: softbody::world::Shape<Dim2>, angle: f32, mu: f32) -> (f64, f64) {
+    use softbody::world::Obstacle;
+    let a = angle.to_radians();
+    let mut w = World::<Dim2>::new(DT).unwrap();
+    w.set_settings(WorldSettings {
+        gravity: Vec2::new(0.0, -G),
+        friction: mu,
+        restitution: 0.0,
+        substeps: 2,
+        ..WorldSettings::default()
+    })
+    .unwrap();
+    let centre = Vec2::new(0.0, 100.0);
+    w.add_obstacle(
+        Obstacle::new(shape, centre)
+            .unwrap()
+            .with_angle(-a)
+            .unwrap(),
+    );
+    // The block turned with the slope, its lowest row (6 below its centre) just above the face.
+    let mut b = block(8, 3, 0.0, 0.0);
+    let c = b.centre_of_mass().as_vec2();
+    let turn = Vec2::from_angle(-a);
+    let up = turn.rotate(Vec2::Y);
+    let at = centre + up * (10.0 + SPACING * 0.5 + 0.02 + 6.0);
+    let placed: Vec<Vec2> = b
+        .positions()
+        .iter()
+        .map(|&p| at + turn.rotate(p - c))
+        .collect();
+    b.set_positions(&placed).unwrap();
+    w.add(b);
+    let downhill = turn.rotate(Vec2::X);
+    let along = |b: &Body<Dim2>| f64::from(b.centre_of_mass().as_vec2().dot(downhill));
+    let speed = |b: &Body<Dim2>| b.rigid_motion().velocity.dot(downhill.as_dvec2());
+    run(&mut w, 30);
+    let (s0, v0) = (along(&w.bodies()[0]), speed(&w.bodies()[0]));
+    run(&mut w, 120);
+    let b = &w.bodies()[0];
+    (along(b) - s0, (speed(b) - v0) / (120.0 * DT))
+}
+
+#[test]
+fn friction_holds_and_lets_go_on_every_slanted_obstacle_as_on_walls() {
+    use softbody::world::Shape;
+    let shapes = || {
+        [
+            ("box", Shape::cuboid(Vec2::new(200.0, 10.0)).unwrap()),
+            ("capsule", Shape::capsule(200.0, 10.0).unwrap()),
+            (
+                "polygon",
+                Shape::convex_polygon(vec![
+                    Vec2::new(-200.0, -10.0),
+                    Vec2::new(200.0, -10.0),
+                    Vec2::new(200.0, 10.0),
+                    Vec2::new(-200.0, 10.0),
+                ])
+                .unwrap(),
+            ),
+        ]
+    };
+    for (name, shape) in shapes() {
+        let (held, _) = slid_on(shape, 15.0, 0.4);
+        assert!(held.abs() < 0.5, "{name} at 15°, μ 0.4: slid {held}");
+    }
+    for (name, shape) in shapes() {
+        let (_, a) = slid_on(shape, 30.0, 0.4);
+        let want = coulomb(30.0, 0.4);
+        assert!(
+            (a - want).abs() < 0.1 * want,
+            "{name} at 30°: slides at {a:.2} units/s², Coulomb {want:.2}"
+        );
+    }
+}
+
+#[test]
+fn a_moving_platform_carries_a_block_by_friction() {
+    use softbody::world::{Motion, Obstacle, Shape};
+    let mut w = World::<Dim2>::new(DT).unwrap();
+    w.set_settings(WorldSettings {
+        gravity: Vec2::new(0.0, -G),
+        friction: 0.6,
+        restitution: 0.0,
+        substeps: 2,
+        ..WorldSettings::default()
+    })
+    .unwrap();
+    let platform = Obstacle::new(Shape::cuboid(Vec2::new(80.0, 10.0)).unwrap(), Vec2::ZERO)
+        .unwrap()
+        .with_motion(Motion::Line {
+            to: Vec2::new(60.0, 0.0),
+            period: 4.0,
+        })
+        .unwrap();
+    w.add_obstacle(platform);
+    w.add(block(8, 3, 0.0, 10.0));
+    run(&mut w, 30);
+    let block0 = w.bodies()[0].centre_of_mass().x;
+    let platform0 = w.obstacles()[0].position().x;
+    // Half a period: the platform goes 60 to the right, easing in and out (at most 47 units/s²,
+    // well within what friction 0.6 can give).
+    run(&mut w, 90);
+    let moved = w.bodies()[0].centre_of_mass().x - block0;
+    let carried = f64::from(w.obstacles()[0].position().x - platform0);
+    assert!(carried > 30.0, "the platform moved {carried}");
+    assert!(
+        (moved - carried).abs() < 0.05 * carried,
+        "the block moved {moved}, the platform {carried}"
+    );
+}
+
+#[test]
+fn a_3d_block_sticks_and_slides_by_coulomb_too() {
+    use glam::Vec3;
+    use softbody::Dim3;
+    use softbody::body::VoxelBlueprint;
+    let run3 = |angle: f32| {
+        let a = angle.to_radians();
+        let mut w = World::<Dim3>::new(DT).unwrap();
+        w.set_settings(WorldSettings {
+            gravity: Vec3::new(G * a.sin(), -G * a.cos(), 0.0),
+            bounds: Some(Bounds::new(Vec3::new(-1e5, 0.0, -1e5), Vec3::splat(1e5)).unwrap()),
+            friction: 0.4,
+            restitution: 0.0,
+            substeps: 2,
+            ..WorldSettings::default()
+        })
+        .unwrap();
+        let mut b = BodyBuilder::voxels(&VoxelBlueprint::cuboid(6, 4, 5).unwrap())
+            .spacing(SPACING)
+            .stiffness(0.8)
+            .damping(0.05)
+            .mode(Mode::Continuous)
+            .build()
+            .unwrap();
+        let low = b.positions().iter().map(|p| p.y).fold(f32::MAX, f32::min);
+        let lift = Vec3::new(0.0, SPACING * 0.5 + 0.01 - low, 0.0);
+        let moved: Vec<Vec3> = b.positions().iter().map(|&p| p + lift).collect();
+        b.set_positions(&moved).unwrap();
+        w.add(b);
+        for _ in 0..30 {
+            w.step().unwrap();
+        }
+        let (x0, v0) = {
+            let m = w.bodies()[0].rigid_motion();
+            (m.centre.x, m.velocity.x)
+        };
+        for _ in 0..120 {
+            w.step().unwrap();
+        }
+        let m = w.bodies()[0].rigid_motion();
+        (m.centre.x - x0, (m.velocity.x - v0) / (120.0 * DT))
+    };
+    let (held, _) = run3(15.0);
+    assert!(held.abs() < 0.5, "15°: slid {held}");
+    let (_, a) = run3(30.0);
+    let want = coulomb(30.0, 0.4);
+    assert!(
+        (a - want).abs() < 0.1 * want,
+        "30°: {a:.2} vs Coulomb {want:.2}"
+    );
+}

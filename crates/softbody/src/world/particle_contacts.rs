@@ -29,7 +29,7 @@ use std::collections::HashMap;
 use crate::body::Body;
 use crate::dim::Dim;
 use crate::dynamics::Mode;
-use crate::parallel::fill_chunks;
+use crate::parallel::{PARALLEL_MIN, each_slot, fill_chunks};
 
 use super::contact_patch::{PatchSum, part, parts};
 
@@ -59,7 +59,8 @@ pub(crate) struct ParticleContacts<D: Dim> {
     sorted: Vec<u32>,
     /// Each gathered body's box, grown by the contact reach.
     boxes: Vec<Aabb>,
-    overlaps: Vec<Aabb>,
+    /// Per member: the overlaps of its box with the others', and the particles it gives.
+    choices: Vec<Choice>,
     chunk_pairs: Vec<Vec<(u32, u32)>>,
     pairs: Vec<(u32, u32)>,
     /// Indices of the bodies that take part (those in the continuous mode), in body order.
@@ -87,6 +88,26 @@ pub(crate) struct PairPass {
 }
 
 type Aabb = ([f32; 3], [f32; 3]);
+
+/// One member's part of the gathering, worked out on its own (in parallel with the others).
+#[derive(Clone, Debug)]
+struct Choice {
+    /// The member's box.
+    bounds: Aabb,
+    overlaps: Vec<Aabb>,
+    /// Indices of the particles that may touch.
+    taken: Vec<u32>,
+}
+
+impl Default for Choice {
+    fn default() -> Self {
+        Self {
+            bounds: ([0.0; 3], [0.0; 3]),
+            overlaps: Vec::new(),
+            taken: Vec::new(),
+        }
+    }
+}
 
 impl<D: Dim> ParticleContacts<D> {
     /// The patches between bodies of the last substep: `(body, body, sums)` with body indices of
@@ -117,7 +138,14 @@ impl<D: Dim> ParticleContacts<D> {
                 + self.fill.capacity()
                 + self.sorted.capacity())
                 * 4
-            + (self.boxes.capacity() + self.overlaps.capacity()) * std::mem::size_of::<Aabb>()
+            + self.boxes.capacity() * std::mem::size_of::<Aabb>()
+            + self
+                .choices
+                .iter()
+                .map(|c| {
+                    c.overlaps.capacity() * std::mem::size_of::<Aabb>() + c.taken.capacity() * 4
+                })
+                .sum::<usize>()
             + self.pairs.capacity() * 8
             + self.members.capacity() * 4
             + self.patches.capacity() * std::mem::size_of::<(u32, u32, PatchSum<D>)>()
@@ -214,9 +242,12 @@ impl<D: Dim> ParticleContacts<D> {
         // overlap exactly when it is that close to the other box.
         let r_max = bodies().map(Body::collision_radius).fold(0.0f32, f32::max);
         let reach = r_max * (2.0 + SEARCH_MARGIN);
-        let mut boxes = std::mem::take(&mut self.boxes);
-        boxes.clear();
-        boxes.extend(bodies().map(|b| {
+        let parallel = bodies().map(Body::len).sum::<usize>() >= PARALLEL_MIN;
+        let count = members.len();
+        let mut choices = std::mem::take(&mut self.choices);
+        // Each member's box, on its own.
+        each_slot(count, &mut choices, parallel, |bi, c| {
+            let b = &all[members[bi] as usize];
             let mut lo = [f32::INFINITY; 3];
             let mut hi = [f32::NEG_INFINITY; 3];
             for &p in b.positions() {
@@ -230,15 +261,17 @@ impl<D: Dim> ParticleContacts<D> {
                 lo[k] -= reach;
                 hi[k] += reach;
             }
-            (lo, hi)
-        }));
-        let mut overlaps = std::mem::take(&mut self.overlaps);
-        for (bi, b) in bodies().enumerate() {
-            let self_collision = b.self_collision();
-            let (radius, masses) = (b.collision_radius(), b.rest.masses());
-            let (offsets, previous) = (b.rest.offsets(), &b.particles.previous);
-            overlaps.clear();
-            for (ci, c) in boxes.iter().enumerate() {
+            c.bounds = (lo, hi);
+        });
+        let mut boxes = std::mem::take(&mut self.boxes);
+        boxes.clear();
+        boxes.extend(choices[..count].iter().map(|c| c.bounds));
+        // Each member's particles that lie in an overlap of its box with another's, on its own.
+        each_slot(count, &mut choices, parallel, |bi, c| {
+            let b = &all[members[bi] as usize];
+            c.overlaps.clear();
+            c.taken.clear();
+            for (ci, other) in boxes.iter().enumerate() {
                 if ci == bi {
                     continue;
                 }
@@ -247,38 +280,50 @@ impl<D: Dim> ParticleContacts<D> {
                 let mut hi = [0.0f32; 3];
                 let mut empty = false;
                 for k in 0..D::N {
-                    lo[k] = a.0[k].max(c.0[k]);
-                    hi[k] = a.1[k].min(c.1[k]);
+                    lo[k] = a.0[k].max(other.0[k]);
+                    hi[k] = a.1[k].min(other.1[k]);
                     empty |= lo[k] > hi[k];
                 }
                 if !empty {
-                    overlaps.push((lo, hi));
+                    c.overlaps.push((lo, hi));
                 }
             }
-            if overlaps.is_empty() && !self_collision {
-                continue;
+            let self_collision = b.self_collision();
+            if c.overlaps.is_empty() && !self_collision {
+                return;
             }
             for (i, &p) in b.positions().iter().enumerate() {
                 let take = self_collision
-                    || overlaps.iter().any(|(lo, hi)| {
+                    || c.overlaps.iter().any(|(lo, hi)| {
                         (0..D::N).all(|k| {
-                            let c = D::component(p, k);
-                            c >= lo[k] && c <= hi[k]
+                            let x = D::component(p, k);
+                            x >= lo[k] && x <= hi[k]
                         })
                     });
                 if take {
-                    self.pos.push(p);
-                    self.prev.push(previous[i]);
-                    self.rest.push(offsets[i]);
-                    self.weight.push(1.0 / masses.map_or(1.0, |m| m[i]));
-                    self.radius.push(radius);
-                    self.body.push(bi as u32 * 2 + u32::from(self_collision));
-                    self.origin.push((bi as u32, i as u32));
+                    c.taken.push(i as u32);
                 }
+            }
+        });
+        // Joined in member order.
+        for (bi, (b, c)) in bodies().zip(&choices[..count]).enumerate() {
+            let self_collision = b.self_collision();
+            let (radius, masses) = (b.collision_radius(), b.rest.masses());
+            let (offsets, previous, positions) =
+                (b.rest.offsets(), &b.particles.previous, b.positions());
+            for &i in &c.taken {
+                let i = i as usize;
+                self.pos.push(positions[i]);
+                self.prev.push(previous[i]);
+                self.rest.push(offsets[i]);
+                self.weight.push(1.0 / masses.map_or(1.0, |m| m[i]));
+                self.radius.push(radius);
+                self.body.push(bi as u32 * 2 + u32::from(self_collision));
+                self.origin.push((bi as u32, i as u32));
             }
         }
         self.boxes = boxes;
-        self.overlaps = overlaps;
+        self.choices = choices;
         self.pos.len() >= 2
     }
 
@@ -319,61 +364,67 @@ impl<D: Dim> ParticleContacts<D> {
 
         let mut chunk_pairs = std::mem::take(&mut self.chunk_pairs);
         let this = &*self;
-        fill_chunks(n, &mut chunk_pairs, |s, e, out| {
-            out.clear();
-            let offsets: &[[i32; 3]] = if D::N == 2 {
-                &NEIGHBOURS_2D
-            } else {
-                &NEIGHBOURS_3D
-            };
-            for i in s..e {
-                let ci = this.cells[i];
-                let (pi, ri, bi) = (this.pos[i], this.radius[i], this.body[i]);
-                // Particles piled on one spot (a body collapsed to a point, say) would make every
-                // pair of them a candidate: the candidates looked at per particle are capped, so
-                // the work stays in proportion to the particles. Spread-out particles see a few
-                // dozen.
-                let mut visits = 0usize;
-                'cells: for o in offsets {
-                    let c = [
-                        ci[0].wrapping_add(o[0]),
-                        ci[1].wrapping_add(o[1]),
-                        ci[2].wrapping_add(o[2]),
-                    ];
-                    let key = hash(c) & mask;
-                    let (a, b) = (this.starts[key as usize], this.starts[key as usize + 1]);
-                    let own = o == &[0, 0, 0];
-                    for &j in &this.sorted[a as usize..b as usize] {
-                        visits += 1;
-                        if visits > MAX_CANDIDATES {
-                            break 'cells;
-                        }
-                        let ju = j as usize;
-                        // In its own cell a pair is taken once, from its lower index; a pair across
-                        // two cells once, from the first of them.
-                        if (own && ju <= i) || this.cells[ju] != c {
-                            continue;
-                        }
-                        let bj = this.body[ju];
-                        let reach = ri + this.radius[ju];
-                        if bi == bj {
-                            // The same body: only with self-collision, and never lattice neighbours.
-                            if bi & 1 == 0 {
+        fill_chunks(
+            n,
+            PAIR_CHUNK,
+            PAIR_PARALLEL_MIN,
+            &mut chunk_pairs,
+            |s, e, out| {
+                out.clear();
+                let offsets: &[[i32; 3]] = if D::N == 2 {
+                    &NEIGHBOURS_2D
+                } else {
+                    &NEIGHBOURS_3D
+                };
+                for i in s..e {
+                    let ci = this.cells[i];
+                    let (pi, ri, bi) = (this.pos[i], this.radius[i], this.body[i]);
+                    // Particles piled on one spot (a body collapsed to a point, say) would make every
+                    // pair of them a candidate: the candidates looked at per particle are capped, so
+                    // the work stays in proportion to the particles. Spread-out particles see a few
+                    // dozen.
+                    let mut visits = 0usize;
+                    'cells: for o in offsets {
+                        let c = [
+                            ci[0].wrapping_add(o[0]),
+                            ci[1].wrapping_add(o[1]),
+                            ci[2].wrapping_add(o[2]),
+                        ];
+                        let key = hash(c) & mask;
+                        let (a, b) = (this.starts[key as usize], this.starts[key as usize + 1]);
+                        let own = o == &[0, 0, 0];
+                        for &j in &this.sorted[a as usize..b as usize] {
+                            visits += 1;
+                            if visits > MAX_CANDIDATES {
+                                break 'cells;
+                            }
+                            let ju = j as usize;
+                            // In its own cell a pair is taken once, from its lower index; a pair across
+                            // two cells once, from the first of them.
+                            if (own && ju <= i) || this.cells[ju] != c {
                                 continue;
                             }
-                            let lim = reach * SELF_EXCLUSION;
-                            if D::length_squared(this.rest[i] - this.rest[ju]) < lim * lim {
-                                continue;
+                            let bj = this.body[ju];
+                            let reach = ri + this.radius[ju];
+                            if bi == bj {
+                                // The same body: only with self-collision, and never lattice neighbours.
+                                if bi & 1 == 0 {
+                                    continue;
+                                }
+                                let lim = reach * SELF_EXCLUSION;
+                                if D::length_squared(this.rest[i] - this.rest[ju]) < lim * lim {
+                                    continue;
+                                }
                             }
-                        }
-                        let lim = reach + r_max * SEARCH_MARGIN;
-                        if D::length_squared(pi - this.pos[ju]) < lim * lim {
-                            out.push((i as u32, j));
+                            let lim = reach + r_max * SEARCH_MARGIN;
+                            if D::length_squared(pi - this.pos[ju]) < lim * lim {
+                                out.push((i as u32, j));
+                            }
                         }
                     }
                 }
-            }
-        });
+            },
+        );
         self.pairs.clear();
         for c in &chunk_pairs {
             self.pairs.extend_from_slice(c);
@@ -480,6 +531,14 @@ const NEIGHBOURS_3D: [[i32; 3]; 14] = {
     }
     out
 };
+
+/// Candidates per chunk of the pair search. Each looks at dozens of others, so even a few thousand
+/// candidates are worth sharing out; the chunks' pairs are joined in order, so the list is the
+/// same however they are spread.
+const PAIR_CHUNK: usize = 512;
+
+/// Candidates from which the pair search runs on the thread pool.
+const PAIR_PARALLEL_MIN: usize = 2048;
 
 /// The most body pairs the patch arrays make room for before they are needed.
 const MAX_RESERVED: usize = 4096;
