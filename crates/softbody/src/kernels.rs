@@ -151,7 +151,7 @@ fn transform<const N: usize, const B: usize>(q: &[f32], k: &GoalStep, tq: &mut [
 
 /// The update of one block, given `T q`; returns whether some particle is outside a tolerance.
 #[inline(always)]
-fn update_block<const N: usize, const B: usize, const L: usize>(
+fn update_block<const N: usize, const B: usize, const L: usize, const RIGID: bool>(
     x: &mut [f32],
     v: &mut [f32],
     g: &mut [f32],
@@ -163,25 +163,34 @@ fn update_block<const N: usize, const B: usize, const L: usize>(
     let (x, v, g) = (&mut x[..L], &mut v[..L], &mut g[..L]);
     // The rigid motion's share, u = lin + Ω̃ (x − c), from the positions before the update.
     let mut u = [0.0f32; B];
-    if let Some((lin, spin)) = &k.rigid {
-        let p = const { partners::<N, B>() };
+    if let (true, Some((lin, spin))) = (RIGID, &k.rigid) {
+        let mut rel = [0.0f32; B];
         for j in 0..L {
-            let mut acc = lin[j];
+            rel[j] = x[j] - k.centre[j];
+        }
+        u[..L].copy_from_slice(&lin[..L]);
+        if L == B {
+            let p = const { partners::<N, B>() };
             for s in 1..N {
-                let (pj, c) = if L == B {
-                    (p[s][j], spin[s][j])
-                } else {
-                    (partner(j, s, N), spin[s][j])
-                };
-                acc += c * (x[pj] - k.centre[pj]);
+                for j in 0..B {
+                    u[j] += spin[s][j] * rel[p[s][j]];
+                }
             }
-            u[j] = acc;
+        } else {
+            for s in 1..N {
+                for j in 0..L {
+                    u[j] += spin[s][j] * rel[partner(j, s, N)];
+                }
+            }
         }
     }
     for j in 0..L {
         // Relative coordinates: d = T q − (x − c), no rounding at the scale of the positions.
         let d = tq[j] - (x[j] - k.centre[j]);
-        let nv = (v[j] + d * k.pull + k.accel_h[j]) * k.keep + u[j];
+        let mut nv = (v[j] + d * k.pull + k.accel_h[j]) * k.keep;
+        if RIGID {
+            nv += u[j];
+        }
         let step = nv * k.h;
         let left = d - step;
         left2[j] = left * left;
@@ -290,6 +299,21 @@ pub(crate) fn goals_step<const N: usize, const B: usize, const SUMS: bool>(
     g: &mut [f32],
     k: &GoalStep,
 ) -> (u64, MomentSums) {
+    if k.rigid.is_some() {
+        goals_step_with::<N, B, SUMS, true>(x, v, q, g, k)
+    } else {
+        goals_step_with::<N, B, SUMS, false>(x, v, q, g, k)
+    }
+}
+
+/// [`goals_step`], with or without the rigid motion's share of the velocity.
+fn goals_step_with<const N: usize, const B: usize, const SUMS: bool, const RIGID: bool>(
+    x: &mut [f32],
+    v: &mut [f32],
+    q: &[f32],
+    g: &mut [f32],
+    k: &GoalStep,
+) -> (u64, MomentSums) {
     debug_assert!(B.is_multiple_of(N) && B <= W);
     let mut moving = false;
     let full = x.len() / B * B;
@@ -302,7 +326,7 @@ pub(crate) fn goals_step<const N: usize, const B: usize, const SUMS: bool>(
         let (gb, _) = g[..full].as_chunks_mut::<B>();
         for (((x, v), q), g) in xb.iter_mut().zip(vb.iter_mut()).zip(qb).zip(gb.iter_mut()) {
             transform::<N, B>(q, k, &mut tq);
-            moving |= update_block::<N, B, B>(x, v, g, &tq, k);
+            moving |= update_block::<N, B, B, RIGID>(x, v, g, &tq, k);
             if SUMS {
                 let mut d = [0.0f32; B];
                 for j in 0..B {
@@ -316,7 +340,7 @@ pub(crate) fn goals_step<const N: usize, const B: usize, const SUMS: bool>(
     for start in (full..x.len()).step_by(N) {
         let end = start + N;
         transform::<N, B>(&q[start..end], k, &mut tq);
-        moving |= update_block::<N, B, N>(
+        moving |= update_block::<N, B, N, RIGID>(
             &mut x[start..end],
             &mut v[start..end],
             &mut g[start..end],

@@ -344,10 +344,14 @@ fn damping_calms_the_wobble_but_not_the_flight_or_spin_with_or_without_a_world()
             m.velocity,
             start.velocity
         );
-        // The angular momentum is kept (the spin follows it as the body's shape settles).
+        // The angular momentum is kept (the spin follows it as the body's shape settles). Alone,
+        // the body's step takes the inertia from the fitted pose rather than the particles (a
+        // pass fewer per step), so a body stretched a little by its own spin keeps it to that
+        // stretch.
         let (l, l0) = (m.angular_momentum.col(1).x, start.angular_momentum.col(1).x);
+        let slack = if path == "alone" { 5e-3 } else { 1e-3 };
         assert!(
-            (l - l0).abs() < 1e-3 * l0.abs(),
+            (l - l0).abs() < slack * l0.abs(),
             "{path}: angular momentum {l}, started at {l0}"
         );
         assert!(m.spin.col(0).y > 0.8, "{path}: still spinning");

@@ -742,44 +742,52 @@ impl<D: Dim> Body<D> {
     /// The continuous mode's integrator: damping relative to the rigid motion, and air drag (see
     /// `dynamics::integrate`).
     ///
-    /// With `ledger` (what the last continuous step left), the velocity of the centre of mass and
-    /// the angular momentum that rounding took from the body in that step are given back, so that
-    /// a body alone keeps both to the rounding of one step, not of all of them. The ledger for the
-    /// next step is stored in `fit.ledger`.
+    /// The rigid motion is the one the body must have: with `ledger` (what the last continuous
+    /// step left, nothing having touched the body since), the centre-of-mass velocity and angular
+    /// momentum carried on from it, with the inertia of the fitted pose (`T Aqq Tᵀ`); else that of
+    /// the particles, from a pass of its own. Damping towards it calms the wobble and also pulls
+    /// back, by `δ` per step, what rounding took from the momentum and angular momentum. The ledger
+    /// for the next step is stored in `fit.ledger`.
     fn continuous_integrator(&mut self, h: f32, ledger: Option<Ledger<D>>) -> Integrator {
         let m = self.material;
         let drag = libm::expf(-m.air_drag * h);
-        let k = self.integrator(h).with_keep((1.0 - m.damping) * drag);
         let centre = D::narrow(self.fit.pose.centre);
-        let motion = rigid_motion_of(
-            &self.particles.positions,
-            &self.particles.velocities,
-            &self.rest,
-            centre,
-            &mut self.scratch.chunk_motion,
-        );
-        let kept = ledger.unwrap_or(Ledger {
-            velocity: motion.velocity,
-            angular_momentum: motion.angular_momentum,
-        });
+        let kept = match ledger {
+            Some(l) => l,
+            None => {
+                let motion = rigid_motion_of(
+                    &self.particles.positions,
+                    &self.particles.velocities,
+                    &self.rest,
+                    centre,
+                    &mut self.scratch.chunk_motion,
+                );
+                Ledger {
+                    velocity: motion.velocity,
+                    angular_momentum: motion.angular_momentum,
+                }
+            }
+        };
         let ah = D::widen(self.acceleration * h);
         let drag64 = f64::from(drag);
         self.fit.ledger = Some(Ledger {
             velocity: (kept.velocity + ah) * drag64,
             angular_momentum: kept.angular_momentum * drag64,
         });
-        // u = δ e^(−k h) (V + h a + Ω r) + e^(−k h) (ΔV + ΔΩ r), with (ΔV, ΔΩ) what the ledger
-        // gives back.
+        let t = self.fit.pose.linear;
+        let inertia = D::inverse_inertia(t * self.rest.aqq() * D::dmat_transpose(t));
+        let spin = D::spin(inertia, kept.angular_momentum);
+        // u = δ e^(−k h) (V + h a + Ω (x − c)): the uniform part goes with the acceleration (which
+        // the integrator multiplies by (1 − δ) e^(−k h)), the turn into the pass when there is one.
         let share = f64::from(m.damping * drag);
-        let back_v = kept.velocity - motion.velocity;
-        let back_w = D::spin(
-            motion.inverse_inertia,
-            kept.angular_momentum - motion.angular_momentum,
-        );
-        let lin = (motion.velocity + ah) * share + back_v * drag64;
-        let spin = motion.spin * share + back_w * drag64;
-        // … about the pose's centre: lin + Ω (x − c_m) = (lin − Ω (c_m − centre)) + Ω (x − centre).
-        let lin = lin - spin * (motion.centre - D::widen(centre));
+        let keep = (1.0 - m.damping) * drag;
+        let lin = D::narrow((kept.velocity + ah) * share);
+        let mut k = self.integrator(h).with_keep(keep);
+        let turning = D::dmat_max_abs(spin) > 1e-9;
+        if keep > 0.0 && !turning {
+            return k.with_extra_accel::<D>(lin * (1.0 / keep));
+        }
+        let spin = spin * share;
         let rows = std::array::from_fn(|r| {
             std::array::from_fn(|c| {
                 if r < D::N && c < D::N {
@@ -789,7 +797,8 @@ impl<D: Dim> Body<D> {
                 }
             })
         });
-        k.with_rigid::<D>(D::narrow(lin), rows, centre)
+        k = k.with_rigid::<D>(lin, rows, centre);
+        k
     }
 
     /// The integrator's constants for a step of `h`: damping, pull, the acceleration with the goal

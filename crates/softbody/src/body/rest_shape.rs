@@ -19,6 +19,7 @@ pub struct RestShape<D: Dim> {
     total_mass: f64,
     centre: D::DVector,
     sum_mq: D::DVector,
+    aqq: D::DMatrix,
     aqq_inv: D::DMatrix,
     quad_mean: [f32; MAX_QUAD_TERMS],
     quad_inv: SmallMatrix,
@@ -112,6 +113,7 @@ impl<D: Dim> RestShape<D> {
             total_mass,
             centre,
             sum_mq,
+            aqq,
             aqq_inv,
             quad_mean,
             quad_inv,
@@ -161,6 +163,11 @@ impl<D: Dim> RestShape<D> {
     /// `Σ m q`: zero up to rounding; kept so that moment sums can subtract it exactly.
     pub(crate) fn sum_mq(&self) -> D::DVector {
         self.sum_mq
+    }
+
+    /// `Σ m q qᵀ`, the rest moment matrix (the rest shape's second moment).
+    pub(crate) fn aqq(&self) -> D::DMatrix {
+        self.aqq
     }
 
     /// `(Σ m q qᵀ)⁺`, the pseudo-inverse of the rest moment matrix.

@@ -14,8 +14,8 @@
 //! and trace `1 + (1 − δ)(1 − α)`, both eigenvalues inside the unit circle.
 //!
 //! In the **continuous mode** damping takes only the velocity relative to the body's rigid motion
-//! `v_r = V + Ω (x − c)` (its momentum and angular momentum before the step, [`RigidMotion`]), and
-//! air drag `k` slows everything:
+//! `v_r = V + Ω (x − c)` (the momentum and angular momentum it must have, [`RigidMotion`]; see
+//! `Body`'s continuous integrator), and air drag `k` slows everything:
 //!
 //! ```text
 //! w  = v + α (g − x) / h + h a
@@ -23,9 +23,10 @@
 //! x ← x + h v
 //! ```
 //!
-//! which is `e^(−k h) ((1 − δ) w + δ (V + h a + Ω r))`: one more term per particle in the same
-//! pass. The pull has neither net push nor net turn, so a body thrown or spun in the void keeps its
-//! momentum and angular momentum and only its wobble dies down — the rule of the physical step
+//! which is `e^(−k h) ((1 − δ) w + δ (V + h a + Ω r))`: the uniform part joins the acceleration,
+//! and the turn is one more term per particle in the same pass while the body turns. The pull has
+//! neither net push nor net turn, so a body thrown or spun in the void keeps its momentum and
+//! angular momentum and only its wobble dies down — the rule of the physical step
 //! (`world::pipeline`), here for a body alone.
 //!
 //! [`RigidMotion`]: crate::RigidMotion
@@ -130,6 +131,14 @@ impl Integrator {
 }
 
 impl Integrator {
+    /// Adds `a` to the velocity change of every particle before the damping factor (`accel_h`).
+    pub(crate) fn with_extra_accel<D: Dim>(mut self, a: D::Vector) -> Self {
+        for (j, v) in self.accel_h.iter_mut().enumerate() {
+            *v += D::component(a, j % D::N);
+        }
+        self
+    }
+
     /// Replaces the factor every new velocity is multiplied by (`1 − δ`, times the air drag's
     /// `e^(−k h)` in the continuous mode).
     pub(crate) fn with_keep(mut self, keep: f32) -> Self {
