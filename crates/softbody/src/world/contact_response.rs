@@ -63,7 +63,8 @@ struct Contact<D: Dim> {
     bounce: f64,
     /// Whether the contact came in fast (faster than a resting contact does).
     fast: bool,
-    /// The accumulated normal impulse of restitution, `j ≥ 0`.
+    /// The accumulated normal impulse of the response, `j` (at least `−pushed` for a fast contact,
+    /// at least 0 for a resting one).
     normal_impulse: f64,
     /// The accumulated friction impulse (on `a`).
     friction_impulse: D::DVector,
@@ -107,8 +108,13 @@ impl<D: Dim> BodyResponse<D> {
     }
 
     fn apply(&mut self, j: D::DVector, at: D::DVector, friction: bool) {
+        // Mass, centre and inertia are the same before and after: the change is computed once.
         let (dv, dw) = self.before.impulse_change(j, at);
-        self.after.apply(j, at);
+        self.after.velocity += dv;
+        self.after.spin += dw;
+        if self.before.mass > 0.0 {
+            self.after.angular_momentum += self.before.torque(j, at);
+        }
         if friction {
             self.slid.0 += dv;
             self.slid.1 += dw;
