@@ -51,6 +51,7 @@ pub mod dim;
 pub mod drag;
 pub mod dynamics;
 mod error;
+pub mod fracture;
 mod kernels;
 pub mod math;
 pub mod parallel;

@@ -511,6 +511,78 @@ pub const REGION_WIDTH: ParamSpec = ParamSpec {
     thesis: "",
 };
 
+/// Fracture: the stretch at which a link breaks.
+pub const FRACTURE_STRAIN: ParamSpec = ParamSpec {
+    key: "fracture.strain",
+    label: "Breaking strain",
+    unit: "1",
+    min: 0.0,
+    min_bound: Bound::Exclusive,
+    max: 10.0,
+    max_bound: Bound::Inclusive,
+    slider_max: 2.0,
+    logarithmic: true,
+    default: 0.5,
+    effect: "A link between neighbouring particles breaks when it is stretched past this fraction \
+             of its rest length (0.5: at 1.5 times it). Small: brittle, it tears at a tug; large: \
+             tough. A body that no unbroken link holds together falls apart into pieces.",
+    thesis: "",
+};
+
+/// Fracture: the bend at which a link breaks.
+pub const FRACTURE_ROTATION: ParamSpec = ParamSpec {
+    key: "fracture.rotation",
+    label: "Breaking bend",
+    unit: "rad",
+    min: 0.0,
+    min_bound: Bound::Inclusive,
+    max: std::f64::consts::PI,
+    max_bound: Bound::Inclusive,
+    slider_max: std::f64::consts::PI,
+    logarithmic: false,
+    default: 0.0,
+    effect: "With lattice regions, a link also breaks when the rotations of the regions at its \
+             two ends differ by more than this angle (FastLSM's test): a body snaps where it is \
+             bent sharply. 0: off. Without regions a body has one rotation and this never acts.",
+    thesis: "",
+};
+
+/// Fracture: how many links may break in one step.
+pub const FRACTURE_MAX_BREAKS: ParamSpec = ParamSpec {
+    key: "fracture.max_breaks_per_step",
+    label: "Breaks per step",
+    unit: "links",
+    min: 1.0,
+    min_bound: Bound::Inclusive,
+    max: 1e6,
+    max_bound: Bound::Inclusive,
+    slider_max: 1000.0,
+    logarithmic: true,
+    default: 32.0,
+    effect: "At most this many links break in one step, the most strained first (ties by link \
+             order): a crack runs through a body over several steps instead of shattering it at \
+             once. Cuts are not limited.",
+    thesis: "",
+};
+
+/// Fracture: the smallest piece that keeps a shape.
+pub const FRACTURE_MIN_PIECE: ParamSpec = ParamSpec {
+    key: "fracture.min_piece",
+    label: "Smallest piece",
+    unit: "particles",
+    min: 1.0,
+    min_bound: Bound::Inclusive,
+    max: 1e6,
+    max_bound: Bound::Inclusive,
+    slider_max: 100.0,
+    logarithmic: true,
+    default: 3.0,
+    effect: "A piece broken off with fewer particles than this keeps no shape: each of its \
+             particles becomes debris, a body of one particle that falls and collides. No particle \
+             is ever dropped.",
+    thesis: "",
+};
+
 /// Every parameter, in the order a UI lists them.
 pub const PARAMS: &[&ParamSpec] = &[
     &STIFFNESS,
@@ -535,6 +607,10 @@ pub const PARAMS: &[&ParamSpec] = &[
     &PLASTIC_CREEP,
     &PLASTIC_MAX,
     &REGION_WIDTH,
+    &FRACTURE_STRAIN,
+    &FRACTURE_ROTATION,
+    &FRACTURE_MAX_BREAKS,
+    &FRACTURE_MIN_PIECE,
 ];
 
 /// Looks a parameter up by its key.

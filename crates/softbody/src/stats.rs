@@ -7,7 +7,8 @@ use std::sync::OnceLock;
 /// A body alone in the void in the release mode or the plain continuous mode runs only *fit*,
 /// *goals* and *integrate* ([`Body::step`](crate::Body::step)); a body in a physical world
 /// ([`World`](crate::World) with gravity, walls, obstacles or collisions, or a body with plasticity or
-/// lattice regions) runs all seven.
+/// lattice regions) runs the first seven; *fracture* runs after the step of a world, for the bodies
+/// that can break.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Stage {
     /// External forces: gravity and the body's own acceleration are added to the velocities (capped
@@ -35,11 +36,15 @@ pub enum Stage {
     /// also the second push-out, the velocities from the positions, the contact response given to
     /// the particles and the damping. The rest test is counted here.
     Integrate,
+    /// Fracture, after the step: links stretched or bent past the body's limits break, blades
+    /// cut, and bodies that no unbroken link holds together fall apart into pieces. Bodies with no
+    /// fracture limits and nothing to cut skip it.
+    Fracture,
 }
 
 impl Stage {
     /// Every stage, in order.
-    pub const ALL: [Stage; 7] = [
+    pub const ALL: [Stage; 8] = [
         Stage::Forces,
         Stage::Predict,
         Stage::Collide,
@@ -47,6 +52,7 @@ impl Stage {
         Stage::Goals,
         Stage::Plasticity,
         Stage::Integrate,
+        Stage::Fracture,
     ];
     /// Number of stages.
     pub const COUNT: usize = Self::ALL.len();
@@ -61,6 +67,7 @@ impl Stage {
             Stage::Goals => "goals",
             Stage::Plasticity => "plasticity",
             Stage::Integrate => "integrate",
+            Stage::Fracture => "fracture",
         }
     }
 }

@@ -34,6 +34,7 @@ use crate::dynamics::{
     Integrator, Mode, RestTolerance, integrate, integrate_many, integrate_with_goals,
 };
 use crate::error::Error;
+use crate::fracture::{Links, Origin};
 use crate::params::{BETA, DAMPING, DT, STIFFNESS};
 use crate::shape::{
     Deformation, FitInput, Moments, Plasticity, Pose, Regions, RotationEstimator, fit_pose,
@@ -84,6 +85,13 @@ pub struct Body<D: Dim> {
     pub(crate) pin: Option<(usize, D::Vector)>,
     pub(crate) stats: StepStats,
     pub(crate) scratch: BodyScratch<D>,
+    /// The links fracture tests and cuts break (built with [`Material::fracture`] or at the first
+    /// cut).
+    pub(crate) links: Option<Box<Links>>,
+    /// Where the particles of a piece broken off another body came from.
+    pub(crate) origin: Option<Box<Origin<D>>>,
+    /// The world's key of the body this one is, or broke off from (0 outside a world).
+    pub(crate) key: u64,
 }
 
 impl<D: Dim> Body<D> {
@@ -108,6 +116,9 @@ impl<D: Dim> Body<D> {
             pin: None,
             stats: StepStats::default(),
             scratch: BodyScratch::default(),
+            links: None,
+            origin: None,
+            key: 0,
         }
     }
 
@@ -204,6 +215,9 @@ impl<D: Dim> Body<D> {
         if let Some(regions) = regions {
             self.regions = regions;
             self.fit.forget();
+        }
+        if material.fracture.is_some() {
+            self.ensure_links();
         }
         self.material = material;
         Ok(())
@@ -883,6 +897,11 @@ impl<D: Dim> Body<D> {
             + self.rest.heap_bytes()
             + self.lattice.as_ref().map_or(0, Lattice::heap_bytes)
             + self.regions.as_ref().map_or(0, |r| r.heap_bytes())
+            + self.links.as_ref().map_or(0, |l| l.heap_bytes())
+            + self
+                .origin
+                .as_ref()
+                .map_or(0, |o| o.particles.capacity() * 4)
     }
 }
 
@@ -994,14 +1013,25 @@ impl<D: Dim> Body<D> {
         Ok(())
     }
 
-    /// The regions of half-width `width` for this body.
-    fn build_regions(&self, width: Option<usize>) -> Result<Option<Box<Regions<D>>>, Error> {
+    /// The regions of half-width `width` for this body (with broken links, regions keep only what
+    /// their particle still reaches).
+    pub(crate) fn build_regions(
+        &self,
+        width: Option<usize>,
+    ) -> Result<Option<Box<Regions<D>>>, Error> {
         Ok(match width {
             None => None,
-            Some(w) => Some(Box::new(match &self.lattice {
-                Some(l) => Regions::on_lattice(&self.rest, l, w)?,
-                None => Regions::clusters(&self.rest, self.spacing, w)?,
-            })),
+            Some(w) => {
+                let torn = self.links.as_deref().filter(|l| !l.broken().is_empty());
+                Some(Box::new(match (&self.lattice, torn) {
+                    (Some(l), None) => Regions::on_lattice(&self.rest, l, w)?,
+                    (Some(l), Some(links)) => Regions::on_torn_lattice(&self.rest, l, w, links)?,
+                    (None, None) => Regions::clusters(&self.rest, self.spacing, w)?,
+                    (None, Some(links)) => {
+                        Regions::clusters(&self.rest, self.spacing, w)?.torn(&self.rest, links)
+                    }
+                }))
+            }
         })
     }
 

@@ -2,6 +2,7 @@
 
 use crate::dim::Dim;
 use crate::dynamics::MotionSums;
+use crate::fracture::BreakScratch;
 use crate::kernels::MomentSums;
 use crate::shape::{BalanceScratch, FitScratch};
 use crate::stats::Stage;
@@ -40,6 +41,8 @@ pub(crate) struct BodyScratch<D: Dim> {
     pub clipped: (u64, f64),
     /// Stage times of the physical step so far (its substeps), recorded at its end.
     pub stage_seconds: [f64; Stage::COUNT],
+    /// The fracture test's candidates.
+    pub breaks: BreakScratch,
 }
 
 impl<D: Dim> Default for BodyScratch<D> {
@@ -59,6 +62,7 @@ impl<D: Dim> Default for BodyScratch<D> {
             response: BodyResponse::default(),
             clipped: (0, 0.0),
             stage_seconds: [0.0; Stage::COUNT],
+            breaks: BreakScratch::default(),
         }
     }
 }
@@ -74,5 +78,6 @@ impl<D: Dim> BodyScratch<D> {
             + self.chunk_motion.capacity() * std::mem::size_of::<MotionSums<D>>()
             + (self.surface_slots.capacity() + self.surface_patches.capacity())
                 * std::mem::size_of::<PatchSum<D>>()
+            + self.breaks.heap_bytes()
     }
 }

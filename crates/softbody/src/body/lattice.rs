@@ -40,6 +40,29 @@ impl Lattice {
         ]
     }
 
+    /// The lattice of the particles `members` (indices into this lattice's particles), cut to
+    /// their bounding box: a piece broken off a body sums its regions over its own box only.
+    pub(crate) fn crop(&self, members: &[u32]) -> Lattice {
+        let mut lo = [usize::MAX; 3];
+        let mut hi = [0usize; 3];
+        for &i in members {
+            let p = self.coords(self.cells[i as usize]);
+            for a in 0..3 {
+                lo[a] = lo[a].min(p[a]);
+                hi[a] = hi[a].max(p[a]);
+            }
+        }
+        let dims = [0, 1, 2].map(|a| hi[a] + 1 - lo[a]);
+        let cells = members
+            .iter()
+            .map(|&i| {
+                let p = self.coords(self.cells[i as usize]);
+                ((p[0] - lo[0]) + dims[0] * ((p[1] - lo[1]) + dims[1] * (p[2] - lo[2]))) as u32
+            })
+            .collect();
+        Lattice { dims, cells }
+    }
+
     /// Heap bytes held.
     pub fn heap_bytes(&self) -> usize {
         self.cells.capacity() * 4

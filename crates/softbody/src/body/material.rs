@@ -1,6 +1,7 @@
 //! What a body is made of: the constants of its response, as one value.
 
 use crate::error::Error;
+use crate::fracture::Fracture;
 use crate::params::{AIR_DRAG, BETA, COLLISION_RADIUS, DAMPING, STIFFNESS};
 use crate::shape::{Deformation, Plasticity, RotationEstimator};
 
@@ -49,6 +50,9 @@ pub struct Material {
     pub collision_radius: f32,
     /// Whether parts of the body collide with other parts of it (lattice neighbours never do).
     pub self_collision: bool,
+    /// When the body's links break, or `None` for a body that never breaks by itself (cuts still
+    /// cut it). See [`Body::set_fracture`](crate::Body::set_fracture).
+    pub fracture: Option<Fracture>,
 }
 
 impl Material {
@@ -65,6 +69,7 @@ impl Material {
             regions: None,
             collision_radius: spacing * COLLISION_RADIUS.default_f32(),
             self_collision: false,
+            fracture: None,
         }
     }
 
@@ -83,6 +88,9 @@ impl Material {
             if matches!(self.deformation, Deformation::Quadratic { .. }) {
                 return Err(plastic_quadratic());
             }
+        }
+        if let Some(f) = &self.fracture {
+            f.validate()?;
         }
         check_collision_radius(self.collision_radius, spacing)
     }

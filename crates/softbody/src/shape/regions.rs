@@ -31,6 +31,7 @@
 use crate::body::{Lattice, RestShape};
 use crate::dim::Dim;
 use crate::error::Error;
+use crate::fracture::Links;
 use crate::params::REGION_WIDTH;
 
 /// Channels per cell: the larger of the moment pass (`N + N²`) and the transform pass (`N² + N`).
@@ -58,6 +59,9 @@ pub(crate) struct Regions<D: Dim> {
     region_sum_q: Vec<D::DVector>,
     /// Per region: the rotation of the last fit.
     rotations: Vec<D::Rotation>,
+    /// Per particle, the region whose rotation is its own (fracture's bend test): its own region
+    /// on a lattice, the first cluster that holds it in a point set. Empty: region `i`.
+    home: Vec<u32>,
     grid: Vec<f64>,
     line: Vec<f64>,
     goal_sums: Vec<D::DVector>,
@@ -119,6 +123,7 @@ impl<D: Dim> Regions<D> {
             region_mass,
             region_sum_q,
             rotations: vec![D::Rotation::default(); n],
+            home: Vec::new(),
             grid: Vec::new(),
             line,
             goal_sums: Vec::new(),
@@ -210,11 +215,128 @@ impl<D: Dim> Regions<D> {
             }
             keep
         });
-        Ok(Self::from_lists(rest, width, &lists))
+        Ok(Self::from_lists(rest, width, &lists, None))
     }
 
-    /// Explicit clusters from member lists (every particle in at least one).
-    pub(crate) fn from_lists(rest: &RestShape<D>, width: usize, lists: &[Vec<u32>]) -> Self {
+    /// Lattice regions of a body with broken links: FastLSM's rule, each particle's region is the
+    /// particles of its box that it reaches through unbroken links without leaving the box. Summed
+    /// cluster by cluster, `(2w + 1)ᴺ` per particle (a box sum cannot skip what a crack cut off).
+    ///
+    /// # Errors
+    /// As [`Regions::on_lattice`].
+    pub(crate) fn on_torn_lattice(
+        rest: &RestShape<D>,
+        lattice: &Lattice,
+        width: usize,
+        links: &Links,
+    ) -> Result<Self, Error> {
+        REGION_WIDTH.check(width as f64)?;
+        let dims = lattice.dims();
+        let widest = dims[..D::N].iter().copied().max().unwrap_or(1);
+        if width >= widest {
+            return Err(beyond(width, widest));
+        }
+        let n = rest.len();
+        let (starts, next) = links.adjacency(n);
+        let coords: Vec<[usize; 3]> = lattice.cells().iter().map(|&c| lattice.coords(c)).collect();
+        let mut seen = vec![u32::MAX; n];
+        let mut lists = Vec::with_capacity(n);
+        let mut stack = Vec::new();
+        for r in 0..n {
+            let centre = coords[r];
+            let within = |j: usize| (0..3).all(|a| coords[j][a].abs_diff(centre[a]) <= width);
+            let mut list = vec![r as u32];
+            seen[r] = r as u32;
+            stack.push(r as u32);
+            while let Some(i) = stack.pop() {
+                for &j in &next[starts[i as usize] as usize..starts[i as usize + 1] as usize] {
+                    if seen[j as usize] != r as u32 && within(j as usize) {
+                        seen[j as usize] = r as u32;
+                        list.push(j);
+                        stack.push(j);
+                    }
+                }
+            }
+            list.sort_unstable();
+            lists.push(list);
+        }
+        Ok(Self::from_lists(
+            rest,
+            width,
+            &lists,
+            Some((0..n as u32).collect()),
+        ))
+    }
+
+    /// These clusters with broken links: every cluster falls into the parts that its particles
+    /// hold together through unbroken links among themselves, each part a cluster of its own.
+    pub(crate) fn torn(&self, rest: &RestShape<D>, links: &Links) -> Self {
+        let Kind::Clusters { starts, members } = &self.kind else {
+            return self.clone();
+        };
+        let n = rest.len();
+        let (ls, next) = links.adjacency(n);
+        let mut cluster_of = vec![u32::MAX; n];
+        let mut seen = vec![u32::MAX; n];
+        let mut lists = Vec::new();
+        let mut stack = Vec::new();
+        for c in 0..starts.len() - 1 {
+            let list = &members[starts[c] as usize..starts[c + 1] as usize];
+            for &i in list {
+                cluster_of[i as usize] = c as u32;
+            }
+            for &s in list {
+                if seen[s as usize] == c as u32 {
+                    continue;
+                }
+                let mut part = vec![s];
+                seen[s as usize] = c as u32;
+                stack.push(s);
+                while let Some(i) = stack.pop() {
+                    for &j in &next[ls[i as usize] as usize..ls[i as usize + 1] as usize] {
+                        if cluster_of[j as usize] == c as u32 && seen[j as usize] != c as u32 {
+                            seen[j as usize] = c as u32;
+                            part.push(j);
+                            stack.push(j);
+                        }
+                    }
+                }
+                part.sort_unstable();
+                lists.push(part);
+            }
+        }
+        Self::from_lists(rest, self.width, &lists, None)
+    }
+
+    /// The members of cluster `c` (for tests).
+    #[cfg(test)]
+    pub(crate) fn members(&self, c: usize) -> &[u32] {
+        match &self.kind {
+            Kind::Clusters { starts, members } => {
+                &members[starts[c] as usize..starts[c + 1] as usize]
+            }
+            Kind::Lattice { .. } => &[],
+        }
+    }
+
+    /// The rotation of particle `i`'s own region (see `home`).
+    pub(crate) fn rotation_at(&self, i: usize) -> D::Rotation {
+        let r = if self.home.is_empty() {
+            i
+        } else {
+            self.home[i] as usize
+        };
+        self.rotations[r]
+    }
+
+    /// Explicit clusters from member lists (every particle in at least one); `home` gives each
+    /// particle's own region (default: the first cluster that holds it).
+    pub(crate) fn from_lists(
+        rest: &RestShape<D>,
+        width: usize,
+        lists: &[Vec<u32>],
+        home: Option<Vec<u32>>,
+    ) -> Self {
         let n = rest.len();
         let mut starts = Vec::with_capacity(lists.len() + 1);
         let mut members = Vec::new();
@@ -227,6 +349,15 @@ impl<D: Dim> Regions<D> {
             }
             starts.push(members.len() as u32);
         }
+        let home = home.unwrap_or_else(|| {
+            let mut home = vec![0u32; n];
+            for (c, l) in lists.iter().enumerate().rev() {
+                for &i in l {
+                    home[i as usize] = c as u32;
+                }
+            }
+            home
+        });
         let inv_count: Vec<f64> = count.iter().map(|&c| 1.0 / f64::from(c.max(1))).collect();
         let weight: Vec<f64> = (0..n)
             .map(|i| f64::from(rest.mass(i)) * inv_count[i])
@@ -251,6 +382,7 @@ impl<D: Dim> Regions<D> {
             region_mass,
             region_sum_q,
             rotations: vec![D::Rotation::default(); lists.len()],
+            home,
             grid: Vec::new(),
             line: Vec::new(),
             goal_sums: Vec::new(),
@@ -287,6 +419,7 @@ impl<D: Dim> Regions<D> {
             * 8
             + (self.region_sum_q.capacity() + self.goal_sums.capacity()) * v
             + self.rotations.capacity() * std::mem::size_of::<D::Rotation>()
+            + self.home.capacity() * 4
     }
 
     /// Writes every particle's goal, the mean of its regions' rigid fits; `plastic` is the body's
@@ -439,7 +572,7 @@ impl<D: Dim> Regions<D> {
             }
             lists.push(l);
         }
-        Self::from_lists(rest, width, &lists)
+        Self::from_lists(rest, width, &lists, None)
     }
 }
 

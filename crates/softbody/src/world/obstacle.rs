@@ -323,6 +323,8 @@ pub struct Obstacle<D: Dim> {
     position: D::Vector,
     angle: f32,
     motion: Motion<D>,
+    /// Whether it is a blade: the links of bodies it passes through break.
+    cuts: bool,
     /// Where the world's last substep left it (it travels from here to `position`).
     pub(crate) simulated: (D::Vector, f32),
 }
@@ -340,8 +342,68 @@ impl<D: Dim> Obstacle<D> {
             position,
             angle: 0.0,
             motion: Motion::Static,
+            cuts: false,
             simulated: (position, 0.0),
         })
+    }
+
+    /// A blade (`true`): every link of a body that it passes through breaks (see
+    /// [`Body::set_fracture`](crate::Body::set_fracture)); it pushes particles like any obstacle.
+    pub fn with_cuts(mut self, cuts: bool) -> Self {
+        self.cuts = cuts;
+        self
+    }
+
+    /// Whether it is a blade.
+    pub fn cuts(&self) -> bool {
+        self.cuts
+    }
+
+    /// Makes it a blade or not.
+    pub fn set_cuts(&mut self, cuts: bool) {
+        self.cuts = cuts;
+    }
+
+    /// Whether the segment from `a` to `b` passes through it: the segment's deepest point is
+    /// inside and is not one of its ends (a particle pressed a little into a surface does not cut
+    /// its own links). Shapes are convex, so their signed distance along a segment has one
+    /// minimum, found by golden-section search.
+    pub fn separates(&self, a: D::Vector, b: D::Vector) -> bool {
+        let d = b - a;
+        let c = self.position;
+        let len2 = D::length_squared(d);
+        let t = if len2 > 0.0 {
+            (D::dot(c - a, d) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let r = self.shape.bounding_radius();
+        if D::length_squared(a + d * t - c) > r * r {
+            return false;
+        }
+        let sd = |t: f32| self.distance(a + d * t).0;
+        const PHI: f32 = 0.618_034;
+        let (mut lo, mut hi) = (0.0f32, 1.0f32);
+        let mut x1 = hi - PHI * (hi - lo);
+        let mut x2 = lo + PHI * (hi - lo);
+        let (mut f1, mut f2) = (sd(x1), sd(x2));
+        for _ in 0..24 {
+            if f1 < f2 {
+                hi = x2;
+                x2 = x1;
+                f2 = f1;
+                x1 = hi - PHI * (hi - lo);
+                f1 = sd(x1);
+            } else {
+                lo = x1;
+                x1 = x2;
+                f1 = f2;
+                x2 = lo + PHI * (hi - lo);
+                f2 = sd(x2);
+            }
+        }
+        let (t, f) = if f1 < f2 { (x1, f1) } else { (x2, f2) };
+        f < 0.0 && f < sd(0.0) && f < sd(1.0) && t > 1e-3 && t < 1.0 - 1e-3
     }
 
     /// Turned by `angle` radians counter-clockwise.

@@ -32,6 +32,7 @@ use crate::clock::FixedClock;
 use crate::dim::Dim;
 use crate::dynamics::Mode;
 use crate::error::Error;
+use crate::fracture::Cut;
 use crate::params::{DT, MAX_STEPS_PER_FRAME};
 use crate::stats::{Stage, StepStats};
 
@@ -100,6 +101,12 @@ pub struct World<D: Dim> {
     /// Whether the last step needed more substeps than it could take (the speed cap was on).
     capped_last: bool,
     clipped_last: Clipped,
+    /// The key the next body added gets.
+    next_key: u64,
+    /// Links broken in the last step (fracture, blades) or cut since.
+    broken_last: usize,
+    /// The fracture stage's time, last step and total.
+    fracture_time: (f64, f64),
 }
 
 impl<D: Dim> World<D> {
@@ -121,13 +128,110 @@ impl<D: Dim> World<D> {
             substeps_last: 1,
             capped_last: false,
             clipped_last: Clipped::default(),
+            next_key: 1,
+            broken_last: 0,
+            fracture_time: (0.0, 0.0),
         })
     }
 
-    /// Adds a body; returns its index.
-    pub fn add(&mut self, body: Body<D>) -> usize {
+    /// Adds a body; returns its index. The body gets a new [key](Body::key), which every piece
+    /// that breaks off it keeps.
+    pub fn add(&mut self, mut body: Body<D>) -> usize {
+        body.key = self.next_key;
+        self.next_key += 1;
         self.bodies.push(body);
         self.bodies.len() - 1
+    }
+
+    /// The indices of the bodies with key `key`: a body as added, or the pieces it broke into
+    /// (the one that kept its place first).
+    pub fn pieces_of(&self, key: u64) -> impl Iterator<Item = usize> + '_ {
+        self.bodies
+            .iter()
+            .enumerate()
+            .filter(move |(_, b)| b.key == key)
+            .map(|(i, _)| i)
+    }
+
+    /// Breaks every link that crosses `cut`, in every body, and lets the bodies fall apart: pieces
+    /// are added at the end of the bodies (see [`Body::split`]). Returns how many links broke.
+    pub fn cut(&mut self, cut: &Cut<D>) -> usize {
+        let mut broke = 0;
+        for b in &mut self.bodies {
+            broke += b.cut(cut);
+        }
+        self.broken_last += broke;
+        self.split_all();
+        broke
+    }
+
+    /// As [`World::cut`], for body `index` alone; `None` past the end.
+    pub fn cut_body(&mut self, index: usize, cut: &Cut<D>) -> Option<usize> {
+        let broke = self.bodies.get_mut(index)?.cut(cut);
+        self.broken_last += broke;
+        self.split_all();
+        Some(broke)
+    }
+
+    /// Links broken in the last step — by fracture limits, blades and cuts since the step before.
+    pub fn last_broken(&self) -> usize {
+        self.broken_last
+    }
+
+    /// Every body that fell apart keeps its first piece; the others join the world at the end.
+    fn split_all(&mut self) {
+        for k in 0..self.bodies.len() {
+            let pieces = self.bodies[k].split();
+            self.bodies.extend(pieces);
+        }
+    }
+
+    /// The fracture stage, after a step: links past their limits break, and bodies fall apart.
+    /// Costs nothing when no body can break.
+    fn fracture_stage(&mut self) {
+        let due = self
+            .bodies
+            .iter()
+            .any(|b| b.material.fracture.is_some() || b.links.as_ref().is_some_and(|l| l.fresh));
+        if !due {
+            self.fracture_time.0 = 0.0;
+            self.broken_last = 0;
+            return;
+        }
+        let timer = crate::stats::now();
+        let mut broke = std::mem::take(&mut self.broken_last);
+        for b in &mut self.bodies {
+            broke += b.break_links();
+        }
+        self.split_all();
+        self.broken_last = broke;
+        let took = crate::stats::now() - timer;
+        self.fracture_time.0 = took;
+        self.fracture_time.1 += took;
+    }
+
+    /// Blades: every link a blade passes through breaks (run after each substep).
+    fn blades(&mut self) {
+        if !self.obstacles.iter().any(Obstacle::cuts) {
+            return;
+        }
+        for b in &mut self.bodies {
+            for o in self.obstacles.iter().filter(|o| o.cuts()) {
+                if b.links.is_none() {
+                    // A body meets its first blade: it gets links when the blade is near.
+                    let reach = o.shape().bounding_radius() + 2.0 * b.spacing();
+                    let near = b
+                        .positions()
+                        .iter()
+                        .any(|&p| D::length_squared(p - o.position()) < reach * reach);
+                    if !near {
+                        continue;
+                    }
+                    b.ensure_links();
+                }
+                self.broken_last += b.cut_by(o);
+            }
+        }
     }
 
     /// Removes and returns body `index`, or `None` past the end.
@@ -259,6 +363,7 @@ impl<D: Dim> World<D> {
             self.time += f64::from(h);
             self.collide_time.0 = 0.0;
             self.steps += 1;
+            self.fracture_stage();
             return Ok(());
         }
         let (substeps, capped) = self.substeps_for(h);
@@ -282,6 +387,7 @@ impl<D: Dim> World<D> {
             }
         }
         self.steps += 1;
+        self.fracture_stage();
         Ok(())
     }
 
@@ -383,6 +489,7 @@ impl<D: Dim> World<D> {
         self.collide_time.0 += took;
         self.collide_time.1 += took;
         self.time = t1;
+        self.blades();
     }
 
     /// `n` steps of every body, with [`Body::step_many`] in a world that is not physical
@@ -392,7 +499,7 @@ impl<D: Dim> World<D> {
     /// # Errors
     /// As [`World::step`].
     pub fn step_many(&mut self, n: u64) -> Result<(), Error> {
-        if self.is_physical() {
+        if self.is_physical() || self.bodies.iter().any(|b| b.material.fracture.is_some()) {
             for _ in 0..n {
                 self.step()?;
             }
@@ -426,6 +533,8 @@ impl<D: Dim> World<D> {
         }
         s.last[Stage::Collide as usize] += self.collide_time.0;
         s.total[Stage::Collide as usize] += self.collide_time.1;
+        s.last[Stage::Fracture as usize] += self.fracture_time.0;
+        s.total[Stage::Fracture as usize] += self.fracture_time.1;
         s
     }
 
