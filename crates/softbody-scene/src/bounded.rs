@@ -17,6 +17,9 @@ use softbody::world::MAX_POLYGON_VERTICES;
 /// The most drags one body may list.
 pub const MAX_DRAGS: usize = 4096;
 
+/// The most cuts one body may list.
+pub const MAX_CUTS: usize = 1024;
+
 struct Bounded<T> {
     limit: usize,
     what: &'static str,
@@ -102,6 +105,12 @@ pub(crate) fn drags<'de, D: Deserializer<'de>, T: Deserialize<'de>>(
     d: D,
 ) -> Result<Vec<T>, D::Error> {
     bounded(d, MAX_DRAGS, "drags")
+}
+
+pub(crate) fn cuts<'de, D: Deserializer<'de>, T: Deserialize<'de>>(
+    d: D,
+) -> Result<Vec<T>, D::Error> {
+    bounded(d, MAX_CUTS, "cuts")
 }
 
 pub(crate) fn keys<'de, D: Deserializer<'de>, T: Deserialize<'de>>(

@@ -20,7 +20,7 @@
 
 mod atomic;
 mod bounded;
-pub use bounded::MAX_DRAGS;
+pub use bounded::{MAX_CUTS, MAX_DRAGS};
 mod convert;
 mod dims;
 mod error;

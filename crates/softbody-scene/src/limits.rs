@@ -12,7 +12,7 @@ use softbody::body::{
 use softbody::world::{MAX_AUTO_SUBSTEPS, MAX_OBSTACLE_SIZE, MAX_POLYGON_VERTICES};
 
 use crate::{
-    MAX_BODIES, MAX_DRAG_WORK, MAX_DRAGS, MAX_KEYS, MAX_MASS_RATIO, MAX_OBSTACLES,
+    MAX_BODIES, MAX_CUTS, MAX_DRAG_WORK, MAX_DRAGS, MAX_KEYS, MAX_MASS_RATIO, MAX_OBSTACLES,
     MAX_OUTLINE_BYTES, MAX_PARTICLE_STEPS, MAX_SCENE_BYTES, MAX_SCENE_CELLS, MAX_SCENE_PARTICLES,
     MAX_STEPS, MAX_TRACE_ENTRIES, MIN_PERIOD_STEPS,
 };
@@ -53,6 +53,11 @@ pub fn limits() -> Vec<Limit> {
         ),
         l("obstacles", MAX_OBSTACLES.to_string(), "per scene"),
         l("drags", MAX_DRAGS.to_string(), "per body"),
+        l(
+            "cuts",
+            MAX_CUTS.to_string(),
+            "per body; drags and cuts together visit at most the drag work's particles",
+        ),
         l("keyframes", MAX_KEYS.to_string(), "per keyframe motion"),
         l(
             "polygon corners",

@@ -2,8 +2,10 @@
 //! plasticity and region settings.
 
 use softbody::Dim;
+use softbody::fracture::{Cut, Fracture};
 use softbody::params::{
-    COLLISION_ITERATIONS, COLLISION_RADIUS, FRICTION, GRAVITY, PLASTIC_CREEP, PLASTIC_MAX,
+    COLLISION_ITERATIONS, COLLISION_RADIUS, FRACTURE_MAX_BREAKS, FRACTURE_MIN_PIECE,
+    FRACTURE_ROTATION, FRACTURE_STRAIN, FRICTION, GRAVITY, PLASTIC_CREEP, PLASTIC_MAX,
     PLASTIC_YIELD, REGION_WIDTH, RESTITUTION, SUBSTEPS,
 };
 use softbody::world::{Bounds, Keyframe, Motion, Obstacle, Shape, WorldSettings};
@@ -11,7 +13,9 @@ use softbody::{Body, Error, Plasticity};
 
 use crate::convert::{core, shortest, to_point};
 use crate::error::SceneError;
-use crate::spec::{BodySpec, Coords, MotionSpec, ObstacleSpec, SceneSpec, ShapeSpec};
+use crate::spec::{
+    BodySpec, Coords, CutSpec, FractureSpec, MotionSpec, ObstacleSpec, SceneSpec, ShapeSpec,
+};
 
 /// True when the scene asks for anything that only the continuous mode does.
 pub(crate) fn physical_field(spec: &SceneSpec) -> Option<String> {
@@ -260,7 +264,111 @@ pub(crate) fn obstacle<D: Dim>(spec: &ObstacleSpec, at: &str) -> Result<Obstacle
         let m = motion::<D>(m, &format!("{at}.motion"))?;
         o = o.with_motion(m).map_err(|e| located(e, at))?;
     }
-    Ok(o)
+    Ok(o.with_cuts(spec.cuts.unwrap_or(false)))
+}
+
+/// A body's fracture limits from the scene.
+pub(crate) fn fracture(spec: &FractureSpec, at: &str) -> Result<Fracture, SceneError> {
+    let here = format!("{at}.fracture");
+    let strain = FRACTURE_STRAIN
+        .check(spec.strain.unwrap_or(FRACTURE_STRAIN.default))
+        .map_err(|e| core(format!("{here}.strain"), e))?;
+    let rotation = FRACTURE_ROTATION
+        .check(spec.rotation.unwrap_or(FRACTURE_ROTATION.default))
+        .map_err(|e| core(format!("{here}.rotation"), e))?;
+    let count = |v: Option<f64>, p: &softbody::ParamSpec, field: &str| {
+        let v = v.unwrap_or(p.default);
+        p.check(v).map_err(|e| core(format!("{here}.{field}"), e))?;
+        if v.fract() != 0.0 {
+            return Err(SceneError::at(
+                format!("{here}.{field}"),
+                format!("{v} is not a whole number"),
+            ));
+        }
+        Ok(v as u32)
+    };
+    let max_breaks = count(
+        spec.max_breaks_per_step,
+        &FRACTURE_MAX_BREAKS,
+        "max_breaks_per_step",
+    )?;
+    let min_piece = count(spec.min_piece, &FRACTURE_MIN_PIECE, "min_piece")?;
+    Fracture::new(strain, rotation, max_breaks, min_piece).map_err(|e| core(&here, e))
+}
+
+/// A cut from the scene: a segment in 2D, a blade in 3D.
+pub(crate) fn cut<D: Dim>(spec: &CutSpec, at: &str) -> Result<Cut<D>, SceneError> {
+    let given = [
+        ("from", spec.from.is_some()),
+        ("to", spec.to.is_some()),
+        ("point", spec.point.is_some()),
+        ("normal", spec.normal.is_some()),
+        ("half_size", spec.half_size.is_some()),
+    ];
+    fn need<'a>(
+        c: &'a Option<Coords>,
+        at: &str,
+        field: &str,
+        what: &str,
+    ) -> Result<&'a Coords, SceneError> {
+        c.as_ref().ok_or_else(|| {
+            SceneError::at(format!("{at}.{field}"), format!("{what} needs `{field}`"))
+        })
+    }
+    if D::N == 2 {
+        only_fields("a 2D cut (a segment)", at, &["from", "to"], &given)?;
+        let from = to_point::<D>(
+            need(&spec.from, at, "from", "a 2D cut")?,
+            &format!("{at}.from"),
+        )?;
+        let to = to_point::<D>(need(&spec.to, at, "to", "a 2D cut")?, &format!("{at}.to"))?;
+        Cut::segment(from, to).map_err(|e| match e {
+            Error::InvalidValue { message, .. } => SceneError::at(at, message),
+            other => core(at, other),
+        })
+    } else {
+        only_fields(
+            "a 3D cut (a blade)",
+            at,
+            &["point", "normal", "half_size"],
+            &given,
+        )?;
+        let point = to_point::<D>(
+            need(&spec.point, at, "point", "a blade")?,
+            &format!("{at}.point"),
+        )?;
+        let normal = to_point::<D>(
+            need(&spec.normal, at, "normal", "a blade")?,
+            &format!("{at}.normal"),
+        )?;
+        let half = spec.half_size.ok_or_else(|| {
+            SceneError::at(
+                format!("{at}.half_size"),
+                "a blade needs `half_size`: [u, v]",
+            )
+        })?;
+        let half32 = [half[0] as f32, half[1] as f32];
+        if !half32.iter().all(|h| h.is_finite() && *h > 0.0) || half.iter().any(|h| *h > 1e9) {
+            return Err(SceneError::at(
+                format!("{at}.half_size"),
+                format!("{half:?}: half-extents must be positive and at most 1e9"),
+            ));
+        }
+        Cut::blade(point, normal, half32).map_err(|e| match e {
+            Error::InvalidValue { what, message, .. } => {
+                let field = what.rsplit('.').next().unwrap_or("");
+                SceneError::at(
+                    if field == "cut" {
+                        at.to_string()
+                    } else {
+                        format!("{at}.{field}")
+                    },
+                    message,
+                )
+            }
+            other => core(at, other),
+        })
+    }
 }
 
 /// A body's collision, plasticity and region settings, and its initial velocity.
@@ -290,6 +398,12 @@ pub(crate) fn check_body_physics<D: Dim>(spec: &BodySpec, at: &str) -> Result<()
     }
     if let Some(v) = &spec.velocity {
         to_point::<D>(v, &format!("{at}.velocity"))?;
+    }
+    if let Some(f) = &spec.fracture {
+        fracture(f, at)?;
+    }
+    for (k, c) in spec.cuts.iter().enumerate() {
+        cut::<D>(c, &format!("{at}.cuts[{k}]"))?;
     }
     Ok(())
 }
@@ -334,6 +448,10 @@ pub(crate) fn body_physics<D: Dim>(
         let v = to_point::<D>(v, &format!("{at}.velocity"))?;
         body.set_velocities(&vec![v; body.len()])
             .map_err(|e| core(format!("{at}.velocity"), e))?;
+    }
+    if let Some(f) = &spec.fracture {
+        body.set_fracture(Some(fracture(f, at)?))
+            .map_err(|e| core(format!("{at}.fracture"), e))?;
     }
     Ok(())
 }
@@ -407,6 +525,7 @@ pub fn obstacle_spec<D: Dim>(o: &Obstacle<D>) -> ObstacleSpec {
         position: Some(p2(position)),
         angle: (angle != 0.0).then_some(shortest(angle)),
         motion,
+        cuts: o.cuts().then_some(true),
     }
 }
 

@@ -11,7 +11,8 @@ pub struct RunResult {
     pub simulated_seconds: f64,
     /// Whether every body is at rest at the end.
     pub at_rest: bool,
-    /// One entry per body, in scene order.
+    /// One entry per body, in scene order (a body that broke is one entry, its particles in
+    /// their order in the scene).
     pub bodies: Vec<BodyResult>,
     /// Where each obstacle ended, in scene order (absent when there are none).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -70,7 +71,16 @@ pub struct BodyResult {
     /// for plastic bodies.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub plastic: Option<Vec<f64>>,
-    /// Per-step trace, with `--trace`.
+    /// The particle indices of each connected piece at the end (each ascending, pieces in the
+    /// order of their first particle), for a body that can break (`fracture`, `cuts`, or a blade
+    /// in the scene); absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pieces: Option<Vec<Vec<usize>>>,
+    /// How many of its links broke, for a body that can break; absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub broken_links: Option<u64>,
+    /// Per-step trace, with `--trace` (over all its pieces: kinetic energy summed, the largest
+    /// distance to a goal).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trace: Option<BodyTrace>,
 }

@@ -61,6 +61,9 @@ pub struct SceneOf<D: SceneDim> {
     pub description: Option<String>,
     /// Each body's texture, if it has one.
     pub textures: Vec<Option<TextureSource>>,
+    /// Each body's key in the world ([`Body::key`]): a body that broke is found again as the
+    /// bodies that share its key.
+    pub keys: Vec<u64>,
 }
 
 /// A 2D scene.
@@ -385,14 +388,16 @@ impl<D: SceneDim> SceneOf<D> {
                     ),
                 ));
             }
-            // Each drag visits every particle of its body once.
-            drag_work =
-                drag_work.saturating_add((body_spec.drags.len() as u64).saturating_mul(n as u64));
+            // Each drag visits every particle of its body once; each cut every link (up to 13 per
+            // particle in 3D).
+            let visits = (body_spec.drags.len() as u64)
+                .saturating_add((body_spec.cuts.len() as u64).saturating_mul(13));
+            drag_work = drag_work.saturating_add(visits.saturating_mul(n as u64));
             if drag_work > MAX_DRAG_WORK {
                 return Err(SceneError::at(
                     format!("{body_at}.drags"),
                     format!(
-                        "the drags of bodies[0] … bodies[{index}] would visit {drag_work} particles, over the limit of {MAX_DRAG_WORK} (drags × particles)"
+                        "the drags and cuts of bodies[0] … bodies[{index}] would visit {drag_work} particles, over the limit of {MAX_DRAG_WORK} ((drags + 13 × cuts) × particles)"
                     ),
                 ));
             }
@@ -420,6 +425,7 @@ impl<D: SceneDim> SceneOf<D> {
         let stop = bound_work(stop, particles, substeps, spec.max_steps.is_some())?;
         let mut drags = Vec::new();
         let mut start = Vec::new();
+        let mut keys = Vec::new();
         for ((index, body_spec), builder) in spec.bodies.iter().enumerate().zip(builders) {
             let at = format!("bodies[{index}]");
             let mut body = build_body::<D>(builder, body_spec, mode, &at)?;
@@ -439,7 +445,17 @@ impl<D: SceneDim> SceneOf<D> {
             }
             body.release();
             crate::physics::body_physics(&mut body, body_spec, &at)?;
-            world.add(body);
+            let cuts = body_spec
+                .cuts
+                .iter()
+                .enumerate()
+                .map(|(k, c)| crate::physics::cut::<D>(c, &format!("{at}.cuts[{k}]")))
+                .collect::<Result<Vec<_>, _>>()?;
+            let added = world.add(body);
+            keys.push(world.bodies()[added].key());
+            for c in &cuts {
+                world.cut_body(added, c);
+            }
         }
         Ok(Self {
             world,
@@ -449,12 +465,19 @@ impl<D: SceneDim> SceneOf<D> {
             start,
             description: spec.description.clone(),
             textures,
+            keys,
         })
     }
 
     /// The bodies.
     pub fn bodies(&self) -> &[Body<D>] {
         self.world.bodies()
+    }
+
+    /// Which of the scene's bodies the world's body `index` is, or broke off from.
+    pub fn input_of(&self, index: usize) -> Option<usize> {
+        let key = self.world.bodies().get(index)?.key();
+        self.keys.iter().position(|&k| k == key)
     }
 
     /// Whether a traced run ([`RunOptions::trace`](crate::RunOptions)) fits: a trace keeps two

@@ -165,6 +165,9 @@ pub struct ObstacleSpec {
     /// How it moves (default: it does not).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub motion: Option<MotionSpec>,
+    /// A blade (default false): the links of bodies it passes through break.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cuts: Option<bool>,
 }
 
 /// A shape: `type` is `circle` (`radius`), `box` (`half_extents`), `capsule` (`half_length`,
@@ -250,6 +253,46 @@ pub struct PlasticitySpec {
     pub max: Option<f64>,
 }
 
+/// When a body's links break.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FractureSpec {
+    /// The stretch past which a link breaks, relative to its rest length (default 0.5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub strain: Option<f64>,
+    /// With regions, the bend (radians) past which a link breaks (default 0: off).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotation: Option<f64>,
+    /// At most this many links break per step (default 32).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_breaks_per_step: Option<f64>,
+    /// Pieces of fewer particles become single-particle debris (default 3).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_piece: Option<f64>,
+}
+
+/// A cut: in 2D `from` and `to`, the ends of a segment; in 3D a blade, `point`, `normal` and
+/// `half_size` (the rectangle's half-extents within its plane).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CutSpec {
+    /// 2D: one end.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub from: Option<Coords>,
+    /// 2D: the other end.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub to: Option<Coords>,
+    /// 3D: the blade's centre.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub point: Option<Coords>,
+    /// 3D: the blade's normal.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub normal: Option<Coords>,
+    /// 3D: half-extents `[u, v]` within the blade's plane.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub half_size: Option<[f64; 2]>,
+}
+
 /// Lattice regions.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -331,6 +374,16 @@ pub struct BodySpec {
     /// Lattice regions (FastLSM), off when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub regions: Option<RegionsSpec>,
+    /// Fracture limits, off when absent (the body never breaks by itself).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fracture: Option<FractureSpec>,
+    /// Cuts applied after `drags`, in order.
+    #[serde(
+        default,
+        skip_serializing_if = "Vec::is_empty",
+        deserialize_with = "crate::bounded::cuts"
+    )]
+    pub cuts: Vec<CutSpec>,
     /// A texture over the body: `checker`, `face`, or a PNG / JPEG file relative to the scene.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub texture: Option<String>,

@@ -113,9 +113,16 @@ fn every_physical_scene_keeps_particles_out_of_walls_obstacles_and_each_other() 
         let result = scene.run(&RunOptions::default());
         let world = &scene.world;
         let tolerance = 0.05;
+        // A body that broke is one result, its pieces several bodies of the world.
+        let mut particles = vec![0; result.bodies.len()];
+        for (i, body) in world.bodies().iter().enumerate() {
+            particles[scene.input_of(i).unwrap()] += body.len();
+        }
+        for (r, n) in result.bodies.iter().zip(particles) {
+            assert_eq!(r.velocities.len(), n, "{name}");
+        }
         for (i, body) in world.bodies().iter().enumerate() {
             let r = body.collision_radius();
-            assert_eq!(result.bodies[i].velocities.len(), body.len());
             for &p in body.positions() {
                 assert!(p.is_finite(), "{name}");
                 if let Some(b) = world.settings().bounds {
