@@ -119,6 +119,12 @@ pub const BINDINGS: &[Binding] = &[
         hud: false,
     },
     Binding {
+        keys: "k",
+        does: "knife on/off: drag a line across a body to cut it (3D: the line and the view direction make the blade)",
+        brief: Some("knife"),
+        hud: false,
+    },
+    Binding {
         keys: "v",
         does: "look: points / mesh / textured mesh",
         brief: None,

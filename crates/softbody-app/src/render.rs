@@ -151,13 +151,21 @@ struct Painter {
     view: View,
     style: Style,
     overlays: Overlays,
-    /// Rest-shape outlines, one per body, with `--rest`.
+    /// Whether rest-shape outlines are drawn (`--rest`).
+    rest: bool,
+    /// Rest-shape outlines, one per body.
     outlines: Vec<Vec<(u32, u32)>>,
     look: Look,
     /// One mesh per body, for the mesh and texture looks.
     meshes: Vec<Mesh>,
-    /// One texture per body (the checker where a body has none), for the texture look.
+    /// What the meshes and outlines were made for ([`Mesh::topology`] of each body): bodies that
+    /// tore or fell apart get new ones.
+    made_for: Vec<(usize, u64)>,
+    /// One texture per body of the scene (the checker where a body has none), for the texture
+    /// look; the pieces of a body that broke wear its texture.
     textures: Vec<Texture>,
+    /// Each scene body's key: which texture a piece wears.
+    keys: Vec<u64>,
     subdivisions: u32,
 }
 
@@ -170,11 +178,27 @@ impl Painter {
     ) -> &Canvas {
         self.canvas.clear(self.style.background);
         draw_world(&mut self.canvas, &self.view, world, &self.style);
+        let bodies: Vec<&Body<Dim2>> = bodies.into_iter().collect();
+        let topology: Vec<(usize, u64)> = bodies.iter().map(|b| Mesh::topology(b)).collect();
+        if topology != self.made_for {
+            if self.look != Look::Points {
+                self.meshes = bodies.iter().map(|b| Mesh::of(b)).collect();
+            }
+            if self.rest {
+                self.outlines = bodies.iter().map(|b| rest_outline(b)).collect();
+            }
+            self.made_for = topology;
+        }
         for (i, body) in bodies.into_iter().enumerate() {
             if let Some(edges) = self.outlines.get(i) {
                 draw_rest_outline(&mut self.canvas, &self.view, body, edges, &self.style);
             }
-            match (self.look, self.meshes.get(i), self.textures.get(i)) {
+            let texture = self
+                .keys
+                .iter()
+                .position(|&k| k == body.key())
+                .and_then(|k| self.textures.get(k));
+            match (self.look, self.meshes.get(i), texture) {
                 (Look::Texture, Some(mesh), Some(texture)) => {
                     draw_textured(
                         &mut self.canvas,
@@ -318,11 +342,6 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
     } else {
         Vec::new()
     };
-    let meshes = if look == Look::Points {
-        Vec::new()
-    } else {
-        scene.bodies().iter().map(Mesh::of).collect()
-    };
 
     let dt = scene.world.dt();
     let (fps, delay) = frame_rate(args, dt);
@@ -345,14 +364,13 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
         view: View::for_points(&points, width, height),
         style,
         overlays: args.overlays(),
-        outlines: if args.rest {
-            scene.bodies().iter().map(rest_outline).collect()
-        } else {
-            Vec::new()
-        },
+        rest: args.rest,
+        outlines: Vec::new(),
         look,
-        meshes,
+        meshes: Vec::new(),
+        made_for: Vec::new(),
         textures,
+        keys: scene.keys.clone(),
         subdivisions: args.subdivisions,
     };
     let style = painter.style;

@@ -9,6 +9,10 @@
 //! from the rest positions, over the rest shape's bounds grown by half a spacing (so an image body's
 //! texture fits the image exactly).
 //!
+//! A body with broken links tears: no triangle or quad spans a broken link (a quad keeps the half
+//! on the unbroken side of its diagonal where it can), so a texture opens along a crack. A piece
+//! broken off a body keeps the texture coordinates its particles had in that body.
+//!
 //! Quads are drawn bilinearly: a quad is cut into `n × n` smaller quads whose corners follow the four
 //! particles with bilinear weights — a render mesh finer than the lattice, embedded in it, so a coarse
 //! body bends smoothly instead of showing its triangles.
@@ -36,21 +40,17 @@ impl Mesh {
         let rest = body.rest();
         let offsets = rest.offsets();
         let s = body.spacing();
-        let (mut lo, mut hi) = ([f32::INFINITY; 2], [f32::NEG_INFINITY; 2]);
-        for q in offsets {
-            lo = [lo[0].min(q.x), lo[1].min(q.y)];
-            hi = [hi[0].max(q.x), hi[1].max(q.y)];
-        }
-        let (w, h) = ((hi[0] - lo[0] + s).max(1e-6), (hi[1] - lo[1] + s).max(1e-6));
-        let uv = offsets
-            .iter()
-            .map(|q| {
-                [
-                    (q.x - lo[0] + 0.5 * s) / w,
-                    1.0 - (q.y - lo[1] + 0.5 * s) / h,
-                ]
+        // The frame of the body as first built, so that a piece keeps its part of the picture.
+        let [lo, hi] = body.rest_bounds();
+        let (w, h) = ((hi.x - lo.x + s).max(1e-6), (hi.y - lo.y + s).max(1e-6));
+        let uv = (0..body.len())
+            .map(|i| {
+                let q = rest.position(i);
+                [(q.x - lo.x + 0.5 * s) / w, 1.0 - (q.y - lo.y + 0.5 * s) / h]
             })
             .collect();
+        let broken = |a: u32, b: u32| body.links().is_some_and(|l| l.is_broken(a, b));
+        let whole = |t: [u32; 3]| !(broken(t[0], t[1]) || broken(t[1], t[2]) || broken(t[2], t[0]));
         let mut mesh = Mesh {
             uv,
             ..Mesh::default()
@@ -74,8 +74,25 @@ impl Mesh {
                         let set: Vec<u32> =
                             corners.iter().copied().filter(|&c| c != u32::MAX).collect();
                         match set.len() {
-                            4 => mesh.quads.push(corners),
-                            3 => mesh.triangles.push([set[0], set[1], set[2]]),
+                            4 => {
+                                let [a, b, c, d] = corners;
+                                let sides = [(a, b), (b, c), (c, d), (d, a), (a, c), (b, d)];
+                                if !sides.iter().any(|&(p, q)| broken(p, q)) {
+                                    mesh.quads.push(corners);
+                                } else {
+                                    // Torn: the halves of a diagonal that stay whole.
+                                    let halves = if broken(a, c) {
+                                        [[a, b, d], [b, c, d]]
+                                    } else {
+                                        [[a, b, c], [a, c, d]]
+                                    };
+                                    mesh.triangles
+                                        .extend(halves.into_iter().filter(|&t| whole(t)));
+                                }
+                            }
+                            3 if whole([set[0], set[1], set[2]]) => {
+                                mesh.triangles.push([set[0], set[1], set[2]]);
+                            }
                             _ => {}
                         }
                     }
@@ -108,13 +125,19 @@ impl Mesh {
                         let (a, b) = (offsets[ids[k] as usize], offsets[ids[(k + 1) % 3] as usize]);
                         a.distance(b) > limit
                     });
-                    if !long {
+                    if !long && whole([ids[0], ids[1], ids[2]]) {
                         mesh.triangles.push([ids[0], ids[1], ids[2]]);
                     }
                 }
             }
         }
         mesh
+    }
+
+    /// What a body's mesh depends on that changes while it is simulated: its particle count and
+    /// its broken links. A mesh made when this was different is stale.
+    pub fn topology(body: &Body<Dim2>) -> (usize, u64) {
+        (body.len(), body.broken_links())
     }
 
     /// Number of triangles drawn at `subdivisions` (each quad is `2 n²`).

@@ -18,7 +18,7 @@ use softbody::world::MAX_POLYGON_VERTICES;
 pub const MAX_DRAGS: usize = 4096;
 
 /// The most cuts one body may list.
-pub const MAX_CUTS: usize = 1024;
+pub const MAX_CUTS: usize = 65_536;
 
 struct Bounded<T> {
     limit: usize,

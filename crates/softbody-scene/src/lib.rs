@@ -30,8 +30,10 @@ pub use limits::{Limit, PAIRS, limits, limits_markdown};
 mod outline_file;
 pub use outline_file::{MAX_OUTLINE_BYTES, parse_outline, read_outline_file};
 mod physics;
+mod pieces;
 pub use convert::shortest;
 pub use physics::{coords, obstacle_spec, put_world};
+pub use pieces::put_bodies;
 mod read;
 pub use read::{
     AnyBlueprint, parse_any_blueprint, read_any_blueprint_file, read_blueprint_file,
@@ -52,8 +54,8 @@ pub use scene::{
     MIN_PERIOD_STEPS, Scene, Scene3, SceneOf, Stop, TextureSource, load,
 };
 pub use spec::{
-    BlueprintSpec, BodySpec, BoundsSpec, Coords, DragSpec, FalloffSpec, KeySpec, MotionSpec,
-    ObstacleSpec, PlasticitySpec, RegionsSpec, SceneSpec, ShapeSpec,
+    BlueprintSpec, BodySpec, BoundsSpec, Coords, CutSpec, DragSpec, FalloffSpec, FractureSpec,
+    KeySpec, MotionSpec, ObstacleSpec, PlasticitySpec, RegionsSpec, SceneSpec, ShapeSpec,
 };
 
 /// The most steps one run may take (`steps` or `max_steps`).

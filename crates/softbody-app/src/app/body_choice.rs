@@ -326,6 +326,7 @@ impl BodyChoice {
                     world: scene.world,
                     settings,
                     textures: scene.textures,
+                    keys: scene.keys,
                 });
             }
         }
@@ -342,6 +343,7 @@ impl BodyChoice {
             world,
             settings: settings.clone(),
             textures: Vec::new(),
+            keys: Vec::new(),
         })
     }
 }
@@ -356,6 +358,8 @@ pub struct Built {
     pub settings: Settings,
     /// Each body's texture, as a scene names it.
     pub textures: Vec<Option<TextureSource>>,
+    /// A scene's bodies' keys in the world (empty otherwise): which texture a piece wears.
+    pub keys: Vec<u64>,
 }
 
 /// Reads a PNG or JPEG from `files` (a file on disk, or one held in memory).

@@ -154,6 +154,31 @@ impl SoftbodyApp {
         }
     }
 
+    /// Turns the knife on or off (`k`).
+    pub fn toggle_knife(&mut self) {
+        self.tool = if self.tool == Tool::Knife {
+            Tool::Grab
+        } else {
+            Tool::Knife
+        };
+        if let Some(flat) = self.flat_mut() {
+            flat.obstacle_release();
+        }
+        self.say(if self.tool != Tool::Knife {
+            "knife off (k): drag particles again"
+        } else if self.space3().is_some() {
+            "knife (k): drag a line across a body; the line and the view direction make the blade"
+        } else {
+            "knife (k): drag a line across a body to cut it"
+        });
+    }
+
+    /// Cuts along the knife's line from pixel `from` to pixel `to` of the drawing area (what a
+    /// drag with the knife does).
+    pub fn cut_pixels(&mut self, from: Vec2, to: Vec2) {
+        self.with_space(|s, cx| s.cut(from, to, cx));
+    }
+
     /// Turns the drawing tool on or off (`d`).
     pub fn toggle_draw_tool(&mut self) {
         self.tool = if self.tool == Tool::Draw {

@@ -2,9 +2,10 @@
 //! picker, each with its unit and a tooltip from the parameter table.
 
 use softbody::params::{
-    AIR_DRAG, BETA, Bound, DAMPING, DT, FALLOFF_LENGTH, FRICTION, GAUSSIAN_RADIUS, GRAVITY,
-    PICK_RADIUS, PLASTIC_CREEP, PLASTIC_MAX, PLASTIC_YIELD, ParamSpec, REGION_WIDTH, RESTITUTION,
-    SPACING, STIFFNESS, SUBSTEPS,
+    AIR_DRAG, BETA, Bound, DAMPING, DT, FALLOFF_LENGTH, FRACTURE_MAX_BREAKS, FRACTURE_MIN_PIECE,
+    FRACTURE_ROTATION, FRACTURE_STRAIN, FRICTION, GAUSSIAN_RADIUS, GRAVITY, PICK_RADIUS,
+    PLASTIC_CREEP, PLASTIC_MAX, PLASTIC_YIELD, ParamSpec, REGION_WIDTH, RESTITUTION, SPACING,
+    STIFFNESS, SUBSTEPS,
 };
 use softbody::{Builtin, RotationEstimator};
 use softbody_render::Look;
@@ -410,6 +411,48 @@ fn world_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         }
         app.apply_physics();
     }
+    fracture_section(app, ui);
+    world_tools(app, ui);
+}
+
+/// Fracture: the limits past which links break, and the knife.
+fn fracture_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
+    let mut changed = false;
+    ui.horizontal_wrapped(|ui| {
+        changed |= ui
+            .checkbox(&mut app.settings.fracture, "fracture")
+            .on_hover_text(FRACTURE_STRAIN.effect)
+            .changed();
+        let mut knife = app.tool == Tool::Knife;
+        if ui
+            .checkbox(&mut knife, "knife (k)")
+            .on_hover_text("Drag a line across a body to cut it: every link the line crosses breaks (3D: the line and the view direction make the blade).")
+            .changed()
+        {
+            app.toggle_knife();
+        }
+    });
+    if app.settings.fracture {
+        changed |= param_slider(ui, &FRACTURE_STRAIN, &mut app.settings.fracture_strain);
+        changed |= param_slider(ui, &FRACTURE_ROTATION, &mut app.settings.fracture_rotation);
+        changed |= param_slider(
+            ui,
+            &FRACTURE_MAX_BREAKS,
+            &mut app.settings.fracture_max_breaks,
+        );
+        changed |= param_slider(
+            ui,
+            &FRACTURE_MIN_PIECE,
+            &mut app.settings.fracture_min_piece,
+        );
+    }
+    if changed {
+        app.apply_physics();
+    }
+}
+
+/// The obstacle tool and its settings.
+fn world_tools(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     let flat = app.space3().is_none();
     ui.add_enabled_ui(flat, |ui| ui.horizontal_wrapped(|ui| {
         let mut tool = app.tool == Tool::Obstacle;

@@ -2,6 +2,7 @@
 //! tools and the looks (points, mesh, texture).
 
 use glam::Vec2;
+use softbody::fracture::Cut;
 use softbody::world::Bounds;
 use softbody::{Dim2, World};
 use softbody_render::{Canvas, Style, View, draw_world};
@@ -178,7 +179,7 @@ impl SpaceView<Dim2> for Flat {
             .then(|| response.interact_pointer_pos().map(world_at))
             .flatten();
         match cx.tool {
-            Tool::Grab => return Pointer::Free,
+            Tool::Grab | Tool::Knife => return Pointer::Free,
             Tool::Draw => {
                 if pressed && let Some((origin, p)) = press() {
                     self.drawing.start(origin);
@@ -298,7 +299,7 @@ impl SpaceView<Dim2> for Flat {
             })
         };
         match cx.tool {
-            Tool::Grab => None,
+            Tool::Grab | Tool::Knife => None,
             Tool::Draw => {
                 self.drawing.show(ui, &view, area, pointer);
                 Some(egui::CursorIcon::Crosshair)
@@ -348,6 +349,11 @@ impl SpaceView<Dim2> for Flat {
     fn new_world(&mut self) {
         self.held_obstacle = None;
         self.looks.forget();
+    }
+
+    fn knife(&self, _world: &World<Dim2>, from: Vec2, to: Vec2) -> Option<Cut<Dim2>> {
+        let view = self.last_view();
+        Cut::segment(view.to_world(from), view.to_world(to)).ok()
     }
 }
 

@@ -128,6 +128,39 @@ impl<D: Dim> Hands<D> {
         self.grab = None;
     }
 
+    /// The held particle as the body's key and the particle's index in the body as first
+    /// built: what survives the body breaking.
+    pub fn holding(&self, world: &World<D>) -> Option<(u64, usize)> {
+        let g = self.grab?;
+        let b = world.bodies().get(g.body)?;
+        (g.particle < b.len()).then(|| (b.key(), b.original_index(g.particle)))
+    }
+
+    /// Holds on to the particle `held` (see [`Hands::holding`]) in whichever piece it is now, or
+    /// lets go when it is gone.
+    pub fn follow(&mut self, world: &World<D>, held: Option<(u64, usize)>) {
+        let Some(grab) = self.grab else { return };
+        let found = held.and_then(|(key, original)| {
+            world.bodies().iter().enumerate().find_map(|(b, body)| {
+                (body.key() == key)
+                    .then(|| (0..body.len()).find(|&i| body.original_index(i) == original))
+                    .flatten()
+                    .map(|i| (b, i))
+            })
+        });
+        self.grab = found.map(|(body, particle)| Grab {
+            body,
+            particle,
+            ..grab
+        });
+    }
+
+    /// Forgets the undo history: the bodies changed (one broke), so positions per body no
+    /// longer fit them.
+    pub fn forget_undo(&mut self) {
+        self.undo.clear();
+    }
+
     /// Forgets everything: a new world.
     pub fn clear(&mut self) {
         self.grab = None;

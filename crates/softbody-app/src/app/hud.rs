@@ -51,6 +51,16 @@ pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
     if app.tool == Tool::Obstacle {
         line2.push_str(" · obstacle tool (t)");
     }
+    if app.tool == Tool::Knife {
+        line2.push_str(" · knife (k)");
+    }
+    let (pieces, broken) = app.space().breaks();
+    if broken > 0 {
+        line2.push_str(&format!(
+            " · {broken} links broken, {pieces} {}",
+            if pieces == 1 { "body" } else { "bodies" }
+        ));
+    }
     if app.tool == Tool::Draw {
         line2.push_str(if app.settings.draw_filled {
             " · drawing a filled body (d)"

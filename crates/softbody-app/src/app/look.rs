@@ -16,8 +16,14 @@ use super::settings::{Settings, TextureChoice};
 pub struct Looks {
     /// Each body's mesh, made when first drawn as a mesh or a texture.
     pub(super) meshes: Option<Vec<Mesh>>,
-    /// Each body's texture, made when first drawn textured.
+    /// Each scene body's texture (one for a body that is not a scene's), made when first drawn
+    /// textured; the pieces of a body that broke wear its texture.
     pub(super) textures: Option<Vec<Texture>>,
+    /// Each scene body's key in the world (see `softbody::Body::key`).
+    pub(super) scene_keys: Vec<u64>,
+    /// What the meshes and outlines were made for (`Mesh::topology` of each body): bodies that
+    /// tore or fell apart get new ones.
+    pub(super) made_for: Vec<(usize, u64)>,
     /// Rest-shape outlines of the bodies, made when the overlay is first shown.
     pub(super) outlines: Option<Vec<Vec<(u32, u32)>>>,
     /// A scene's textures, by body.
@@ -57,20 +63,38 @@ fn covers(mesh: &Mesh, n: usize) -> bool {
 }
 
 impl Looks {
-    /// The looks of a world whose scene gave `scene_textures`.
-    pub fn new(scene_textures: Vec<Option<softbody_scene::TextureSource>>) -> Self {
+    /// The looks of a world whose scene gave `scene_textures` to its bodies of keys `scene_keys`.
+    pub fn new(
+        scene_textures: Vec<Option<softbody_scene::TextureSource>>,
+        scene_keys: Vec<u64>,
+    ) -> Self {
         Self {
             scene_textures,
+            scene_keys,
             ..Self::default()
         }
     }
 
     /// Forgets the meshes, textures and outlines (new bodies, or a new texture choice).
     pub fn forget(&mut self) {
+        self.forget_shapes();
+        self.textures = None;
+    }
+
+    /// Forgets the meshes and outlines (the bodies tore or fell apart).
+    fn forget_shapes(&mut self) {
         self.meshes = None;
         self.meshable.clear();
-        self.textures = None;
         self.outlines = None;
+        self.made_for.clear();
+    }
+
+    /// Which scene body `body` is or broke off from (0 when the world is not a scene's).
+    fn input_of(&self, body: &softbody::Body<Dim2>) -> usize {
+        self.scene_keys
+            .iter()
+            .position(|&k| k == body.key())
+            .unwrap_or(0)
     }
 
     /// Whether a scene brought a texture for any body.
@@ -110,6 +134,11 @@ impl Looks {
         files: &MemoryFiles,
     ) -> usize {
         let look = settings.look;
+        let topology: Vec<(usize, u64)> = world.bodies().iter().map(Mesh::topology).collect();
+        if topology != self.made_for {
+            self.forget_shapes();
+            self.made_for = topology;
+        }
         if look != Look::Points && self.meshes.is_none() {
             let meshes: Vec<Mesh> = world.bodies().iter().map(Mesh::of).collect();
             self.meshable = meshes
@@ -121,7 +150,7 @@ impl Looks {
         }
         let mut uncovered = 0;
         if look == Look::Texture && self.textures.is_none() {
-            let textures = (0..world.bodies().len())
+            let textures = (0..self.scene_keys.len().max(1))
                 .map(|b| match settings.texture {
                     TextureChoice::Own => self.own_texture(b, choice, files),
                     TextureChoice::Checker => Texture::checker(8),
@@ -161,7 +190,8 @@ impl Looks {
             }
             match (look, mesh) {
                 (Look::Texture, Some(mesh)) => {
-                    if let Some(t) = self.textures.as_ref().and_then(|t| t.get(b)) {
+                    let input = self.input_of(body);
+                    if let Some(t) = self.textures.as_ref().and_then(|t| t.get(input)) {
                         draw_textured(canvas, view, body, mesh, t, settings.subdivisions);
                     }
                 }

@@ -12,9 +12,9 @@ use std::path::{Path, PathBuf};
 use glam::Vec2;
 use serde_json::{Map, Value, json};
 use softbody::params::{
-    AIR_DRAG, BETA, DAMPING, DT, FALLOFF_LENGTH, FRICTION, GAUSSIAN_RADIUS, PICK_RADIUS,
-    PLASTIC_CREEP, PLASTIC_MAX, PLASTIC_YIELD, ParamSpec, REGION_WIDTH, RESTITUTION, SPACING,
-    STIFFNESS, SUBSTEPS,
+    AIR_DRAG, BETA, DAMPING, DT, FALLOFF_LENGTH, FRACTURE_MAX_BREAKS, FRACTURE_MIN_PIECE,
+    FRACTURE_ROTATION, FRACTURE_STRAIN, FRICTION, GAUSSIAN_RADIUS, PICK_RADIUS, PLASTIC_CREEP,
+    PLASTIC_MAX, PLASTIC_YIELD, ParamSpec, REGION_WIDTH, RESTITUTION, SPACING, STIFFNESS, SUBSTEPS,
 };
 use softbody::{Blueprint, Builtin, RotationEstimator};
 use softbody_render::Look;
@@ -227,6 +227,16 @@ fn numbers(s: &mut Settings) -> Vec<(&'static str, &mut f32, Option<&'static Par
         ("plastic_creep", &mut s.plastic_creep, Some(&PLASTIC_CREEP)),
         ("plastic_max", &mut s.plastic_max, Some(&PLASTIC_MAX)),
         (
+            "fracture_strain",
+            &mut s.fracture_strain,
+            Some(&FRACTURE_STRAIN),
+        ),
+        (
+            "fracture_rotation",
+            &mut s.fracture_rotation,
+            Some(&FRACTURE_ROTATION),
+        ),
+        (
             "image_threshold",
             &mut s.image_threshold,
             Some(&IMAGE_THRESHOLD),
@@ -235,9 +245,19 @@ fn numbers(s: &mut Settings) -> Vec<(&'static str, &mut f32, Option<&'static Par
 }
 
 /// The settings that are whole numbers, with their ranges.
-fn counts(s: &Settings) -> [(&'static str, u64, &'static ParamSpec); 4] {
+fn counts(s: &Settings) -> [(&'static str, u64, &'static ParamSpec); 6] {
     [
         ("substeps", u64::from(s.substeps), &SUBSTEPS),
+        (
+            "fracture_max_breaks",
+            u64::from(s.fracture_max_breaks),
+            &FRACTURE_MAX_BREAKS,
+        ),
+        (
+            "fracture_min_piece",
+            u64::from(s.fracture_min_piece),
+            &FRACTURE_MIN_PIECE,
+        ),
         ("region_width", s.region_width as u64, &REGION_WIDTH),
         ("subdivisions", u64::from(s.subdivisions), &SUBDIVISIONS),
         ("image_columns", s.image_columns as u64, &IMAGE_COLUMNS),
@@ -249,6 +269,8 @@ fn set_count(s: &mut Settings, k: &str, n: u64) {
     match k {
         "substeps" => s.substeps = n as u32,
         "region_width" => s.region_width = n as usize,
+        "fracture_max_breaks" => s.fracture_max_breaks = n as u32,
+        "fracture_min_piece" => s.fracture_min_piece = n as u32,
         "subdivisions" => s.subdivisions = n as u32,
         _ => s.image_columns = n as usize,
     }
@@ -266,6 +288,7 @@ fn flags(s: &mut Settings) -> Vec<(&'static str, &mut bool)> {
         ("particle_collisions", &mut s.particle_collisions),
         ("plastic", &mut s.plastic),
         ("regions", &mut s.regions),
+        ("fracture", &mut s.fracture),
         ("draw_filled", &mut s.draw_filled),
     ]
 }

@@ -5,7 +5,9 @@
 use std::path::Path;
 
 use softbody::{Builtin, Deformation, Dim, Mode, World};
-use softbody_scene::{BlueprintSpec, BodySpec, Coords, SceneSpec, coords, put_world, write_atomic};
+use softbody_scene::{
+    BlueprintSpec, BodySpec, Coords, SceneSpec, put_bodies, put_world, write_atomic,
+};
 
 use super::body_choice::BodyChoice;
 use softbody_scene::shortest;
@@ -63,11 +65,9 @@ impl SoftbodyApp {
                 .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
             let mut spec = serde_json::from_str::<SceneSpec>(&text)
                 .map_err(|e| format!("{}: {e}", path.display()))?;
-            if deformed {
-                match self.shown() {
-                    Shown::Flat(s) => put_positions(&mut spec, &s.world),
-                    Shown::Solid(s) => put_positions(&mut spec, &s.world),
-                }
+            match self.shown() {
+                Shown::Flat(s) => put_bodies(&mut spec, &s.world, deformed),
+                Shown::Solid(s) => put_bodies(&mut spec, &s.world, deformed),
             }
             return Ok(spec);
         }
@@ -212,6 +212,12 @@ fn body_spec<D: Dim>(
         regions: body
             .region_width()
             .map(|w| softbody_scene::RegionsSpec { width: w as u64 }),
+        fracture: body.fracture().map(|f| softbody_scene::FractureSpec {
+            strain: Some(shortest(f.strain)),
+            rotation: (f.rotation > 0.0).then(|| shortest(f.rotation)),
+            max_breaks_per_step: Some(f64::from(f.max_breaks_per_step)),
+            min_piece: Some(f64::from(f.min_piece)),
+        }),
         ..BodySpec::default()
     }
 }
@@ -231,17 +237,6 @@ fn world_spec<D: Dim>(
     let live = mode == Mode::Continuous;
     spec.steps = (live || physical).then_some(600);
     spec.until_rest = (!live && !physical).then_some(true);
-    if deformed {
-        put_positions(&mut spec, world);
-    }
+    put_bodies(&mut spec, world, deformed);
     spec
-}
-
-/// Every body's current positions into `spec` (which then needs no drags).
-fn put_positions<D: Dim>(spec: &mut SceneSpec, world: &World<D>) {
-    for (b, body) in spec.bodies.iter_mut().zip(world.bodies()) {
-        b.positions = Some(body.positions().iter().map(|&p| coords::<D>(p)).collect());
-        // The positions already hold the drags.
-        b.drags.clear();
-    }
 }

@@ -1,9 +1,10 @@
 //! The app's settings: every parameter the panel shows, in one place.
 
+use softbody::fracture::Fracture;
 use softbody::params::{
-    BETA, Bound, DAMPING, DT, FALLOFF_LENGTH, FRICTION, GAUSSIAN_RADIUS, PICK_RADIUS,
-    PLASTIC_CREEP, PLASTIC_MAX, PLASTIC_YIELD, ParamSpec, REGION_WIDTH, RESTITUTION, SPACING,
-    STIFFNESS, SUBSTEPS,
+    BETA, Bound, DAMPING, DT, FALLOFF_LENGTH, FRACTURE_MAX_BREAKS, FRACTURE_MIN_PIECE,
+    FRACTURE_ROTATION, FRACTURE_STRAIN, FRICTION, GAUSSIAN_RADIUS, PICK_RADIUS, PLASTIC_CREEP,
+    PLASTIC_MAX, PLASTIC_YIELD, ParamSpec, REGION_WIDTH, RESTITUTION, SPACING, STIFFNESS, SUBSTEPS,
 };
 use softbody::{
     Body, Deformation, Dim, Error, Falloff, Mode, Plasticity, RotationEstimator, World,
@@ -126,6 +127,16 @@ pub struct Settings {
     pub regions: bool,
     /// Region half-width w.
     pub region_width: usize,
+    /// Fracture on: links break past the limits below.
+    pub fracture: bool,
+    /// Breaking strain.
+    pub fracture_strain: f32,
+    /// Breaking bend, radians (0: off).
+    pub fracture_rotation: f32,
+    /// Links that may break per step.
+    pub fracture_max_breaks: u32,
+    /// The smallest piece that keeps a shape, particles.
+    pub fracture_min_piece: u32,
     /// How bodies are drawn (`v`).
     pub look: softbody_render::Look,
     /// Which texture a textured body wears.
@@ -233,6 +244,11 @@ impl Default for Settings {
             plastic_creep: PLASTIC_CREEP.default_f32(),
             plastic_max: PLASTIC_MAX.default_f32(),
             regions: false,
+            fracture: false,
+            fracture_strain: FRACTURE_STRAIN.default_f32(),
+            fracture_rotation: FRACTURE_ROTATION.default_f32(),
+            fracture_max_breaks: FRACTURE_MAX_BREAKS.default as u32,
+            fracture_min_piece: FRACTURE_MIN_PIECE.default as u32,
             region_width: REGION_WIDTH.default as usize,
             look: softbody_render::Look::Points,
             texture: TextureChoice::Own,
@@ -327,7 +343,28 @@ impl Settings {
         if width != body.region_width() {
             body.set_regions(width)?;
         }
+        let fracture = self.fracture_limits()?;
+        if fracture != body.fracture() {
+            body.set_fracture(fracture)?;
+        }
         Ok(())
+    }
+
+    /// The fracture limits, if fracture is on.
+    ///
+    /// # Errors
+    /// A limit out of range (the sliders keep them in range).
+    pub fn fracture_limits(&self) -> Result<Option<Fracture>, Error> {
+        self.fracture
+            .then(|| {
+                Fracture::new(
+                    self.fracture_strain,
+                    self.fracture_rotation,
+                    self.fracture_max_breaks,
+                    self.fracture_min_piece,
+                )
+            })
+            .transpose()
     }
 
     /// Whether anything of the physical world is on (which needs the live mode).
@@ -381,6 +418,13 @@ impl Settings {
             self.regions = body.region_width().is_some();
             if let Some(w) = body.region_width() {
                 self.region_width = w;
+            }
+            self.fracture = body.fracture().is_some();
+            if let Some(f) = body.fracture() {
+                self.fracture_strain = f.strain;
+                self.fracture_rotation = f.rotation;
+                self.fracture_max_breaks = f.max_breaks_per_step;
+                self.fracture_min_piece = f.min_piece;
             }
         }
         self

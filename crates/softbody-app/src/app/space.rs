@@ -19,6 +19,7 @@
 //! show) as [`Event`]s in its [`Frame`], and never reaches into the app.
 
 use glam::Vec2;
+use softbody::fracture::Cut;
 use softbody::world::{Bounds, WorldSettings};
 use softbody::{BodyState, Dim, FixedClock, Mode, StepStats, World};
 use softbody_render::{Canvas, Style};
@@ -40,6 +41,9 @@ pub enum Tool {
     Draw,
     /// Place, move and delete obstacles (`t`, 2D).
     Obstacle,
+    /// Drag a line across bodies to cut them (`k`; 3D: the line and the view direction make the
+    /// blade).
+    Knife,
 }
 
 /// A world of dimension `D`, the hands on it, and its view `V`.
@@ -50,6 +54,8 @@ pub struct SpaceOf<D: Dim, V> {
     /// How the world is seen, and what the pointer does in it.
     pub view: V,
     pub(super) hands: Hands<D>,
+    /// The knife's line while it is dragged: from, to (pixels of the drawing area).
+    knife: Option<(Vec2, Vec2)>,
 }
 
 impl<D: Dim, V> SpaceOf<D, V> {
@@ -59,6 +65,7 @@ impl<D: Dim, V> SpaceOf<D, V> {
             world,
             view,
             hands: Hands::default(),
+            knife: None,
         }
     }
 
@@ -268,6 +275,11 @@ pub trait SpaceView<D: Dim> {
 
     /// The world changed whole (new bodies): drop what referred to the old one.
     fn new_world(&mut self);
+
+    /// The cut a knife dragged from pixel `from` to pixel `to` makes (2D: the segment under it; 3D:
+    /// the blade the line and the view direction span, through the bodies), or `None` for a line
+    /// too short to cut.
+    fn knife(&self, world: &World<D>, from: Vec2, to: Vec2) -> Option<Cut<D>>;
 }
 
 /// The app's interface to the space on screen, the same in 2D and 3D.
@@ -328,6 +340,10 @@ pub trait Space {
     fn held(&self) -> Option<(usize, usize)>;
     /// Whether anything is held (a particle, an obstacle).
     fn is_holding(&self) -> bool;
+    /// How many bodies there are and how many links broke in all.
+    fn breaks(&self) -> (usize, u64);
+    /// Cuts along the knife's line from pixel `from` to pixel `to` of the drawing area.
+    fn cut(&mut self, from: Vec2, to: Vec2, cx: &mut Frame);
     /// Forgets the meshes and textures made from the bodies.
     fn forget_looks(&mut self);
     /// The world is new: nothing held, no undo, no looks.
@@ -395,6 +411,70 @@ impl<D: Dim, V: SpaceView<D>> SpaceOf<D, V> {
         };
         let target = self.view.drag_target(pixel, grab.last, push);
         self.drag_to(target, cx);
+    }
+
+    /// The knife: a press starts a line, a drag draws it, the release cuts along it.
+    fn knife_input(
+        &mut self,
+        ui: &egui::Ui,
+        response: &egui::Response,
+        area: &Area,
+        cx: &mut Frame,
+    ) {
+        if response.drag_started_by(egui::PointerButton::Primary)
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            let press = ui.input(|i| i.pointer.press_origin()).unwrap_or(p);
+            self.knife = Some((area.to_pixel(press), area.to_pixel(p)));
+        } else if response.dragged_by(egui::PointerButton::Primary)
+            && let (Some(p), Some(line)) = (response.interact_pointer_pos(), self.knife.as_mut())
+        {
+            line.1 = area.to_pixel(p);
+        }
+        if response.drag_stopped()
+            && let Some((from, mut to)) = self.knife.take()
+        {
+            if let Some(p) = ui.input(|i| i.pointer.latest_pos()) {
+                to = area.to_pixel(p);
+            }
+            self.cut_pixels(from, to, cx);
+        }
+    }
+
+    /// Cuts the bodies along the knife's line from pixel `from` to pixel `to`.
+    pub(super) fn cut_pixels(&mut self, from: Vec2, to: Vec2, cx: &mut Frame) {
+        let Some(cut) = self.view.knife(&self.world, from, to) else {
+            return;
+        };
+        let before = self.world.bodies().len();
+        let held = self.hands.holding(&self.world);
+        let broke = self.world.cut(&cut);
+        self.after_breaks(held, before);
+        let pieces = self.world.bodies().len() - before;
+        cx.say(match (broke, pieces) {
+            (0, _) => "the knife crossed no link".to_string(),
+            (n, 0) => format!("cut {n} links: the body holds together"),
+            (n, 1) => format!("cut {n} links: 1 piece fell off"),
+            (n, p) => format!("cut {n} links: {p} pieces fell off"),
+        });
+    }
+
+    /// After links broke: the hands follow the held particle into its piece, and the undo
+    /// history (positions per body) is dropped when the bodies changed.
+    fn after_breaks(&mut self, held: Option<(u64, usize)>, bodies_before: usize) {
+        if self.world.bodies().len() != bodies_before {
+            self.hands.forget_undo();
+            self.hands.follow(&self.world, held);
+        }
+    }
+
+    /// Draws the knife's line while it is dragged.
+    fn show_knife(&self, ui: &egui::Ui, area: &Area) {
+        if let Some((a, b)) = self.knife {
+            let stroke = egui::Stroke::new(2.0, egui::Color32::from_rgb(255, 90, 70));
+            ui.painter()
+                .line_segment([area.to_pos(a), area.to_pos(b)], stroke);
+        }
     }
 
     /// The grab tool: presses take hold, drags drag, the release lets go.
@@ -531,7 +611,11 @@ impl<D: Dim, V: SpaceView<D>> Space for SpaceOf<D, V> {
     }
 
     fn step(&mut self, n: u64) -> Result<(), String> {
-        self.world.step_many(n).map_err(|e| e.to_string())
+        let before = self.world.bodies().len();
+        let held = self.hands.holding(&self.world);
+        let stepped = self.world.step_many(n).map_err(|e| e.to_string());
+        self.after_breaks(held, before);
+        stepped
     }
 
     fn apply_settings(&mut self, settings: &Settings) -> Result<(), String> {
@@ -602,6 +686,15 @@ impl<D: Dim, V: SpaceView<D>> Space for SpaceOf<D, V> {
         self.hands.grab().is_some() || self.view.is_holding()
     }
 
+    fn breaks(&self) -> (usize, u64) {
+        let bodies = self.world.bodies();
+        (bodies.len(), bodies.iter().map(|b| b.broken_links()).sum())
+    }
+
+    fn cut(&mut self, from: Vec2, to: Vec2, cx: &mut Frame) {
+        self.cut_pixels(from, to, cx);
+    }
+
     fn forget_looks(&mut self) {
         self.view.forget_looks();
     }
@@ -627,10 +720,11 @@ impl<D: Dim, V: SpaceView<D>> Space for SpaceOf<D, V> {
         let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
         let area = Area::new(rect, ui.ctx().pixels_per_point());
         let style = cx.style(area.ppp);
-        if self.view.input(&mut self.world, ui, &response, &area, cx) == Pointer::Free
-            && cx.tool == Tool::Grab
-        {
+        let free = self.view.input(&mut self.world, ui, &response, &area, cx) == Pointer::Free;
+        if free && cx.tool == Tool::Grab {
             self.grab_input(ui, &response, &area, &style, cx);
+        } else if free && cx.tool == Tool::Knife {
+            self.knife_input(ui, &response, &area, cx);
         } else if response.drag_stopped() {
             // Let go however the drag ended (alt pressed during it, say).
             self.hands.let_go(&mut self.world);
@@ -677,6 +771,12 @@ impl<D: Dim, V: SpaceView<D>> Space for SpaceOf<D, V> {
                     egui::CursorIcon::Grab
                 }
             }));
+        let cursor = if cx.tool == Tool::Knife {
+            self.show_knife(ui, &area);
+            cursor.or(Some(egui::CursorIcon::Crosshair))
+        } else {
+            cursor
+        };
         if let Some(cursor) = cursor {
             ui.ctx().set_cursor_icon(cursor);
         }

@@ -24,6 +24,7 @@
 
 use glam::{Vec2, Vec3};
 use softbody::body::VoxelBlueprint;
+use softbody::fracture::Cut;
 use softbody::world::Bounds;
 use softbody::{BodyBuilder, BodyState, Dim3, World};
 use softbody_render::{
@@ -266,6 +267,22 @@ impl SpaceView<Dim3> for Orbit {
     fn forget_looks(&mut self) {}
 
     fn new_world(&mut self) {}
+
+    fn knife(&self, world: &World<Dim3>, from: Vec2, to: Vec2) -> Option<Cut<Dim3>> {
+        // The blade holds both rays: it runs along the line on the screen and along the view,
+        // through the bodies' depth and well past it.
+        let perspective = self.perspective();
+        let (eye, a) = perspective.ray(from);
+        let (_, b) = perspective.ray(to);
+        let normal = a.cross(b);
+        let (lo, hi) = world_bounds3d(world);
+        let depth = (self.camera.target - eye).length().max(1e-3);
+        let (pa, pb) = (eye + a * depth, eye + b * depth);
+        let reach = (hi - lo).length() + (self.camera.target - eye).length();
+        let centre = (pa + pb) * 0.5;
+        let half = [0.5 * (pb - pa).length(), reach];
+        Cut::blade_along(centre, normal, pb - pa, half).ok()
+    }
 }
 
 /// The world of one voxel body at the origin, with the settings' parameters.

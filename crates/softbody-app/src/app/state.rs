@@ -134,12 +134,13 @@ fn flat_space(
     world: World<Dim2>,
     choice: &BodyChoice,
     textures: Vec<Option<softbody_scene::TextureSource>>,
+    keys: Vec<u64>,
 ) -> Space2 {
     let scene_bounds = match choice {
         BodyChoice::Scene(_) => world.settings().bounds,
         _ => None,
     };
-    let view = Flat::new(&world, scene_bounds, Looks::new(textures));
+    let view = Flat::new(&world, scene_bounds, Looks::new(textures, keys));
     SpaceOf::new(world, view)
 }
 
@@ -168,7 +169,7 @@ impl SoftbodyApp {
         } else {
             let built = choice.build(&settings, CENTRE, &files)?;
             (
-                Shown::Flat(flat_space(built.world, &choice, built.textures)),
+                Shown::Flat(flat_space(built.world, &choice, built.textures, built.keys)),
                 built.settings,
             )
         };
@@ -478,7 +479,7 @@ impl SoftbodyApp {
         }
         match self.choice.build(&self.settings, CENTRE, &self.files) {
             Ok(built) => {
-                let space = flat_space(built.world, &self.choice, built.textures);
+                let space = flat_space(built.world, &self.choice, built.textures, built.keys);
                 let scene = matches!(self.choice, BodyChoice::Scene(_));
                 self.show_flat(space, scene);
                 self.settings = built.settings;
@@ -543,7 +544,7 @@ impl SoftbodyApp {
     /// Puts a built 2D world on screen.
     fn show_built(&mut self, choice: BodyChoice, built: super::body_choice::Built) {
         let what = choice.label();
-        let space = flat_space(built.world, &choice, built.textures);
+        let space = flat_space(built.world, &choice, built.textures, built.keys);
         self.show_flat(space, matches!(choice, BodyChoice::Scene(_)));
         self.settings = built.settings;
         if let BodyChoice::Builtin(Builtin::Rectangle { width, height }) = choice {

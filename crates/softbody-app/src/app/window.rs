@@ -261,6 +261,7 @@ impl SoftbodyApp {
                     self.toggle_obstacle_tool();
                 }
                 Key::D => self.toggle_draw_tool(),
+                Key::K => self.toggle_knife(),
                 Key::V => self.cycle_look(),
                 Key::Escape => {
                     self.show_help = false;

@@ -90,12 +90,21 @@ impl<D: Dim> Body<D> {
         if self.links.is_none() {
             let links = match &self.lattice {
                 Some(l) => Links::on_lattice(l, D::N),
-                None => Links::near::<D>(
-                    self.rest.offsets(),
-                    super::links::POINT_REACH[D::N - 2] * self.spacing,
-                ),
+                None => Links::near::<D>(self.rest.offsets(), self.link_reach()),
             };
             self.links = Some(Box::new(links));
+        }
+    }
+
+    /// The rest distance within which two particles of the body are linked: a little over √N
+    /// spacings on a lattice (its neighbours, corners included), [`POINT_REACH`] spacings in a
+    /// point set. [`Links::near`] with it gives the body's links from its rest positions.
+    ///
+    /// [`POINT_REACH`]: super::links::POINT_REACH
+    pub fn link_reach(&self) -> f32 {
+        match &self.lattice {
+            Some(_) => (D::N as f32).sqrt() * 1.01 * self.spacing,
+            None => super::links::POINT_REACH[D::N - 2] * self.spacing,
         }
     }
 

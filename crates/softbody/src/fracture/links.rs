@@ -76,8 +76,9 @@ impl Links {
         }
     }
 
-    /// The links of a point set: every two particles closer than `reach` at rest.
-    pub(crate) fn near<D: Dim>(offsets: &[D::Vector], reach: f32) -> Self {
+    /// The links of a point set: every two particles closer than `reach` at rest (see
+    /// [`Body::link_reach`](crate::Body::link_reach)).
+    pub fn near<D: Dim>(offsets: &[D::Vector], reach: f32) -> Self {
         use std::collections::HashMap;
         let cell = |q: D::Vector| {
             let mut k = [0i64; 3];

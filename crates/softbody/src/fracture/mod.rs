@@ -12,7 +12,7 @@ mod pieces;
 
 pub use cut::Cut;
 pub use limits::Fracture;
-pub use links::Links;
+pub use links::{Links, POINT_REACH};
 pub use pieces::Origin;
 
 pub(crate) use breaking::BreakScratch;

@@ -135,7 +135,7 @@ impl<D: Dim> World<D> {
     }
 
     /// Adds a body; returns its index. The body gets a new [key](Body::key), which every piece
-    /// that breaks off it keeps.
+    /// that breaks off it keeps: keys count from 1 in the order bodies are added.
     pub fn add(&mut self, mut body: Body<D>) -> usize {
         body.key = self.next_key;
         self.next_key += 1;
