@@ -138,6 +138,8 @@ struct Report {
     regions: Vec<crate::bench_world::RegionMeasurement>,
     /// 100 000 particles in 20 colliding bodies.
     world: Vec<crate::bench_world::WorldMeasurement>,
+    /// Fracture limits on, nothing breaking, against off.
+    fracture: Vec<crate::bench_world::FractureMeasurement>,
     peak_memory_bytes: Option<u64>,
 }
 
@@ -548,10 +550,12 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
     }
     let mut regions = Vec::new();
     let mut world = Vec::new();
+    let mut fracture = Vec::new();
     if !args.no_world {
         for (t, pool) in &pools {
             let rows = crate::bench_world::measure_regions(pool, *t, args.repeats)?;
             let w = crate::bench_world::measure_world(pool, *t, args.repeats)?;
+            let f = crate::bench_world::measure_fracture(pool, *t, args.repeats)?;
             if !args.json {
                 for r in &rows {
                     println!(
@@ -586,8 +590,23 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
                         .join(", ")
                 );
             }
+            if !args.json {
+                for r in &f {
+                    println!(
+                        "fracture  {:>7} particles, {}, {:>2} thr  off {:>8.1} steps/s, on {:>8.1} steps/s: cost {:.3}× ({} broke)",
+                        r.particles,
+                        r.world,
+                        r.threads,
+                        r.off_steps_per_second,
+                        r.on_steps_per_second,
+                        r.cost_ratio,
+                        r.broken
+                    );
+                }
+            }
             regions.extend(rows);
             world.push(w);
+            fracture.extend(f);
         }
     }
     let report = Report {
@@ -601,6 +620,7 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
         seed_unavailable,
         regions,
         world,
+        fracture,
         peak_memory_bytes: peak_memory(),
     };
     let json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())? + "\n";

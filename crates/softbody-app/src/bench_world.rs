@@ -120,6 +120,90 @@ pub(crate) fn measure_regions(
         .collect())
 }
 
+/// Fracture's cost when nothing breaks: the same world stepped with and without fracture limits
+/// (a breaking strain no link reaches), in turns.
+#[derive(Debug, Serialize)]
+pub(crate) struct FractureMeasurement {
+    /// `pile` (the world row's 20 colliding bodies) or `lone` (one body alone in the void, the
+    /// continuous mode's fused step).
+    pub world: &'static str,
+    pub particles: usize,
+    pub threads: usize,
+    pub steps: u64,
+    /// Median steps per second without fracture limits, and with them.
+    pub off_steps_per_second: f64,
+    pub on_steps_per_second: f64,
+    /// Seconds per step with fracture on divided by those without.
+    pub cost_ratio: f64,
+    /// Links that broke in the timed steps (0: the measurement is of the test alone).
+    pub broken: u64,
+}
+
+/// The fracture rows: the landed pile, and a 512 × 512 body wobbling alone in the void.
+pub(crate) fn measure_fracture(
+    pool: &rayon::ThreadPool,
+    threads: usize,
+    repeats: usize,
+) -> Result<Vec<FractureMeasurement>, String> {
+    let tough = softbody::fracture::Fracture::new(10.0, 0.0, 32, 3).map_err(|e| e.to_string())?;
+    let pile = pool.install(pile)?;
+    let mut lone = World::<Dim2>::new(1.0 / 60.0).map_err(|e| e.to_string())?;
+    let mut body = BodyBuilder::builtin(Builtin::Rectangle {
+        width: 512,
+        height: 512,
+    })
+    .map_err(|e| e.to_string())?
+    .spacing(2.0)
+    .stiffness(0.3)
+    .mode(Mode::Continuous)
+    .build()
+    .map_err(|e| e.to_string())?;
+    deform(&mut body)?;
+    body.release();
+    lone.add(body);
+    let mut rows = Vec::new();
+    for (name, base, steps) in [("pile", pile, 30u64), ("lone", lone, 60u64)] {
+        let mut on = base.clone();
+        for b in on.bodies_mut() {
+            b.set_fracture(Some(tough)).map_err(|e| e.to_string())?;
+        }
+        let worlds = [base, on];
+        let mut rates: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+        let mut broken = 0;
+        for round in 0..=repeats {
+            for (k, w) in worlds.iter().enumerate() {
+                let mut world = w.clone();
+                pool.install(|| world.step()).map_err(|e| e.to_string())?;
+                // Step by step, as a scene runs and the app steps: a world whose bodies can break
+                // tests them after every step, so it cannot batch steps the way a lone settling
+                // body's `step_many` does.
+                let t0 = Instant::now();
+                pool.install(|| (0..steps).try_for_each(|_| world.step()))
+                    .map_err(|e| e.to_string())?;
+                let rate = steps as f64 / t0.elapsed().as_secs_f64().max(1e-9);
+                if round > 0 {
+                    rates[k].push(rate);
+                }
+                if k == 1 {
+                    broken = world.bodies().iter().map(Body::broken_links).sum();
+                }
+            }
+        }
+        let [off, on] = rates.map(|r| median_and_spread(r).0);
+        rows.push(FractureMeasurement {
+            world: name,
+            particles: worlds[0].bodies().iter().map(Body::len).sum(),
+            threads,
+            steps,
+            off_steps_per_second: off,
+            on_steps_per_second: on,
+            cost_ratio: off / on,
+            broken,
+        });
+    }
+    Ok(rows)
+}
+
 /// The 20-body world, dropped and landed, ready to time.
 fn pile() -> Result<World<Dim2>, String> {
     let mut world = World::<Dim2>::new(1.0 / 60.0).map_err(|e| e.to_string())?;

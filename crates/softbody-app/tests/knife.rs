@@ -96,10 +96,12 @@ fn the_knife_cuts_a_body_in_two_along_the_line_dragged_across_it() {
 
 #[test]
 fn a_body_torn_in_the_live_mode_keeps_the_particle_held_in_hand() {
-    let mut settings = Settings::default();
-    settings.fracture = true;
-    settings.fracture_strain = 0.1;
-    settings.fracture_max_breaks = 1000;
+    let settings = Settings {
+        fracture: true,
+        fracture_strain: 0.1,
+        fracture_max_breaks: 1000,
+        ..Settings::default()
+    };
     let mut app = SoftbodyApp::new(BodyChoice::default(), settings).unwrap();
     app.set_live(true);
     let mut h = harness(app);

@@ -145,3 +145,67 @@ impl Mesh {
         self.triangles.len() + self.quads.len() * 2 * (subdivisions.max(1) as usize).pow(2)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec2;
+    use softbody::fracture::Cut;
+    use softbody::{BodyBuilder, Builtin};
+
+    fn spans_a_broken_link(mesh: &Mesh, body: &Body<Dim2>) -> bool {
+        let Some(links) = body.links() else {
+            return false;
+        };
+        let tri = mesh
+            .triangles
+            .iter()
+            .any(|t| (0..3).any(|k| links.is_broken(t[k], t[(k + 1) % 3])));
+        let quad = mesh
+            .quads
+            .iter()
+            .any(|q| (0..4).any(|a| (a + 1..4).any(|b| links.is_broken(q[a], q[b]))));
+        tri || quad
+    }
+
+    #[test]
+    fn a_crack_opens_the_mesh_and_pieces_keep_their_texture_coordinates() {
+        let mut body = BodyBuilder::<Dim2>::builtin(Builtin::Rectangle {
+            width: 8,
+            height: 6,
+        })
+        .unwrap()
+        .build()
+        .unwrap();
+        let whole = Mesh::of(&body);
+        assert_eq!(whole.quads.len(), 7 * 5);
+        // A notch from the top, halfway down: the body holds, the mesh opens along it.
+        let notch = Cut::segment(Vec2::new(0.4, 30.0), Vec2::new(0.4, -1.0)).unwrap();
+        assert!(body.cut(&notch) > 0);
+        assert!(body.split().is_empty());
+        let torn = Mesh::of(&body);
+        assert!(!spans_a_broken_link(&torn, &body));
+        assert!(
+            torn.triangle_count(1) < whole.triangle_count(1),
+            "the crack has no triangles"
+        );
+        assert_ne!(Mesh::topology(&body), (48, 0));
+        // Cut through: each piece's mesh gives its particles the coordinates they had.
+        let through = Cut::segment(Vec2::new(0.4, -30.0), Vec2::new(0.4, 30.0)).unwrap();
+        body.cut(&through);
+        let other = body.split();
+        assert_eq!(other.len(), 1);
+        for piece in [&body, &other[0]] {
+            let mesh = Mesh::of(piece);
+            assert!(!spans_a_broken_link(&mesh, piece));
+            for i in 0..piece.len() {
+                let was = whole.uv[piece.original_index(i)];
+                let now = mesh.uv[i];
+                assert!(
+                    (was[0] - now[0]).abs() < 1e-5 && (was[1] - now[1]).abs() < 1e-5,
+                    "particle {i}: {now:?}, was {was:?}"
+                );
+            }
+        }
+    }
+}

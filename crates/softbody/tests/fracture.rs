@@ -1,5 +1,6 @@
 //! Fracture, cuts and pieces, measured from outside: bodies that break past their limits, cuts
 //! that split them where they cross, and pieces that are bodies of their own.
+#![allow(clippy::unwrap_used)] // Test code: a failed unwrap is a failed test.
 
 use glam::{Vec2, Vec3};
 use softbody::fracture::{Cut, Fracture};
@@ -410,4 +411,40 @@ fn a_sharp_bend_breaks_links_where_the_regions_turn_apart() {
     };
     assert!(bent(0.6) > 0, "a 90° fold breaks at a limit of 0.6 rad");
     assert_eq!(bent(3.0), 0, "and not at 3 rad");
+}
+
+#[test]
+fn skipping_the_strain_test_while_nothing_can_break_changes_nothing() {
+    // The same pull twice: once as it runs (the test skipped while no particle has moved far
+    // enough for a link to reach its limit), once with the test forced every step (setting the
+    // limits again forgets what the last test found). The same links break at the same steps.
+    let run = |force: bool| {
+        let mut world = pulled_bar(0.4, 120.0);
+        let limits = world.bodies()[0].fracture();
+        let mut trace = Vec::new();
+        for _ in 0..150 {
+            if force {
+                for b in world.bodies_mut() {
+                    b.set_fracture(limits).unwrap();
+                }
+            }
+            world.step().unwrap();
+            trace.push(world.last_broken());
+        }
+        let bits: Vec<u32> = world
+            .bodies()
+            .iter()
+            .flat_map(|b| {
+                b.positions()
+                    .iter()
+                    .flat_map(|p| [p.x.to_bits(), p.y.to_bits()])
+            })
+            .collect();
+        (trace, bits)
+    };
+    let (screened, a) = run(false);
+    let (every, b) = run(true);
+    assert!(screened.iter().sum::<usize>() > 0, "links broke");
+    assert_eq!(screened, every);
+    assert_eq!(a, b);
 }

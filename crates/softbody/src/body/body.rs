@@ -219,6 +219,9 @@ impl<D: Dim> Body<D> {
         if material.fracture.is_some() {
             self.ensure_links();
         }
+        if material.fracture != self.material.fracture {
+            self.scratch.breaks.forget();
+        }
         self.material = material;
         Ok(())
     }

@@ -42,7 +42,7 @@ pub(crate) struct BodyScratch<D: Dim> {
     /// Stage times of the physical step so far (its substeps), recorded at its end.
     pub stage_seconds: [f64; Stage::COUNT],
     /// The fracture test's candidates.
-    pub breaks: BreakScratch,
+    pub breaks: BreakScratch<D>,
 }
 
 impl<D: Dim> Default for BodyScratch<D> {

@@ -20,11 +20,33 @@ use crate::dim::Dim;
 /// Point sets link particles closer than this many spacings at rest (2D, 3D).
 pub const POINT_REACH: [f32; 2] = [1.5, 1.8];
 
+/// Runs of links `[i + t, i + offset + t]`, `t < len`, all of one rest length: on a lattice the
+/// links of one direction along a row. The strain test reads their two ends' positions as two
+/// contiguous slices, which the compiler vectorises.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub(crate) struct Run {
+    pub first: u32,
+    pub len: u32,
+    pub offset: u32,
+    pub inv_rest2: f32,
+}
+
+/// Runs are at most this long, so that the strain test spreads them over threads.
+const RUN_MAX: u32 = 1024;
+
 /// A body's links: unbroken and broken, each a sorted list of particle pairs `[i, j]`, `i < j`.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Links {
     pairs: Vec<[u32; 2]>,
+    /// `1 / r²` of each unbroken link (`r` its length in the rest shape as built), beside `pairs`.
+    inv_rest2: Vec<f32>,
+    /// The shortest rest length² of any link.
+    shortest2: f32,
     broken: Vec<[u32; 2]>,
+    /// The unbroken links as runs (empty: not built, or too fragmented to be worth it).
+    runs: Vec<Run>,
+    /// Whether `runs` is up to date with `pairs`.
+    runs_built: bool,
     /// Links broke since the body last looked for its pieces.
     pub(crate) fresh: bool,
     /// Links broken over the body's life.
@@ -118,9 +140,85 @@ impl Links {
         }
     }
 
+    /// These links with their rest lengths measured on `offsets` (the rest shape).
+    pub(crate) fn measured<D: Dim>(mut self, offsets: &[D::Vector]) -> Self {
+        self.inv_rest2 = self
+            .pairs
+            .iter()
+            .map(|&[i, j]| 1.0 / D::length_squared(offsets[j as usize] - offsets[i as usize]))
+            .collect();
+        self.shortest2 = self
+            .inv_rest2
+            .iter()
+            .map(|&v| 1.0 / v)
+            .fold(f32::INFINITY, f32::min);
+        self
+    }
+
     /// The unbroken links, sorted.
     pub fn pairs(&self) -> &[[u32; 2]] {
         &self.pairs
+    }
+
+    /// The unbroken links as runs of one direction and rest length (see [`Run`]), as last built;
+    /// `None` when the links are too scattered for runs to pay (fewer than 8 links a run: a
+    /// point set) or changed since.
+    pub(crate) fn runs(&self) -> Option<&[Run]> {
+        (self.runs_built && !self.runs.is_empty()).then_some(&self.runs[..])
+    }
+
+    /// Builds the runs (see [`Links::runs`]) from the rest shape `offsets`, if the links changed
+    /// since they were last built.
+    pub(crate) fn build_runs<D: Dim>(&mut self, offsets: &[D::Vector]) {
+        if !self.runs_built {
+            self.runs_built = true;
+            self.runs.clear();
+            let mut keyed: Vec<(u32, u32, f32)> = self
+                .pairs
+                .iter()
+                .map(|&[i, j]| {
+                    let r2 = D::length_squared(offsets[j as usize] - offsets[i as usize]);
+                    (j - i, i, r2)
+                })
+                .collect();
+            keyed.sort_unstable_by_key(|k| (k.0, k.1));
+            for &(offset, i, r2) in &keyed {
+                match self.runs.last_mut() {
+                    Some(run)
+                        if run.offset == offset
+                            && run.first + run.len == i
+                            && run.inv_rest2 == 1.0 / r2
+                            && run.len < RUN_MAX =>
+                    {
+                        run.len += 1;
+                    }
+                    _ => self.runs.push(Run {
+                        first: i,
+                        len: 1,
+                        offset,
+                        inv_rest2: 1.0 / r2,
+                    }),
+                }
+            }
+            if self.pairs.len() < 8 * self.runs.len() {
+                self.runs.clear();
+            }
+        }
+    }
+
+    /// The index in [`Links::pairs`] of the unbroken link `[i, j]`.
+    pub(crate) fn index_of(&self, i: u32, j: u32) -> Option<usize> {
+        self.pairs.binary_search(&[i.min(j), i.max(j)]).ok()
+    }
+
+    /// `1 / r²` of each unbroken link, in the order of [`Links::pairs`].
+    pub(crate) fn inv_rest2(&self) -> &[f32] {
+        &self.inv_rest2
+    }
+
+    /// The shortest rest length² of any link (∞ for none).
+    pub(crate) fn shortest2(&self) -> f32 {
+        self.shortest2
     }
 
     /// The broken links between particles of this body, sorted (links to particles now in other
@@ -152,17 +250,22 @@ impl Links {
             return 0;
         }
         let mut next = indices.iter().peekable();
-        let mut k = 0u32;
-        let broken = &mut self.broken;
-        self.pairs.retain(|&p| {
-            let hit = next.peek() == Some(&&k);
-            if hit {
+        let mut write = 0;
+        for k in 0..self.pairs.len() {
+            if next.peek() == Some(&&(k as u32)) {
                 next.next();
-                broken.push(p);
+                self.broken.push(self.pairs[k]);
+            } else {
+                self.pairs[write] = self.pairs[k];
+                if let Some(&v) = self.inv_rest2.get(k) {
+                    self.inv_rest2[write] = v;
+                }
+                write += 1;
             }
-            k += 1;
-            !hit
-        });
+        }
+        self.pairs.truncate(write);
+        self.inv_rest2.truncate(write);
+        self.runs_built = false;
         self.broken.sort_unstable();
         self.total += indices.len() as u64;
         self.fresh = true;
@@ -233,6 +336,7 @@ impl Links {
             broken: keep(&self.broken),
             fresh: false,
             total,
+            ..Self::default()
         }
     }
 
@@ -260,6 +364,8 @@ impl Links {
     /// Heap bytes held.
     pub fn heap_bytes(&self) -> usize {
         (self.pairs.capacity() + self.broken.capacity()) * 8
+            + self.inv_rest2.capacity() * 4
+            + self.runs.capacity() * std::mem::size_of::<Run>()
     }
 }
 

@@ -141,7 +141,10 @@ impl<D: Dim> Body<D> {
         body.pin = self
             .pin
             .and_then(|(i, target)| (map[i] != u32::MAX).then_some((map[i] as usize, target)));
-        body.links = self.links.as_ref().map(|l| Box::new(l.subset(&map, total)));
+        body.links = self
+            .links
+            .as_ref()
+            .map(|l| Box::new(l.subset(&map, total).measured::<D>(body.rest.offsets())));
         body.key = self.key;
         body.origin = Some(Box::new(Origin {
             particles: members
