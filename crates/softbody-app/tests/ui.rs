@@ -382,7 +382,11 @@ fn open_reads_the_typed_path_and_a_bad_file_keeps_the_body() {
 
 #[test]
 fn the_panel_lists_the_example_scenes_and_opens_one() {
-    let mut h = harness(default_app());
+    // Tall enough that the scene picker's list shows every example scene.
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(512.0, 1200.0))
+        .build_ui_state(|ui, app: &mut SoftbodyApp| app.ui(ui), default_app());
+    h.run_steps(2);
     h.key_press(egui::Key::P);
     h.run_steps(2);
     assert!(!h.state().scenes().is_empty(), "scenes/ found");

@@ -578,6 +578,8 @@ fn body_picker(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
         let mut picked = None;
         egui::ComboBox::from_label("example scene")
             .selected_text(current.unwrap_or_else(|| "—".into()))
+            // Every example at once, without scrolling, where the window is tall enough.
+            .height(600.0)
             .show_ui(ui, |ui| {
                 for (path, &deep) in app.scenes.iter().zip(&app.scenes_3d) {
                     let mut name = path
