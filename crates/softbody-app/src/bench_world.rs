@@ -51,17 +51,22 @@ pub(crate) struct WorldMeasurement {
     pub stage_seconds: Vec<(String, f64)>,
 }
 
-fn region_body(width: usize) -> Result<Body<Dim2>, String> {
-    let mut body = BodyBuilder::builtin(Builtin::Rectangle {
-        width: 256,
-        height: 256,
+/// A `side × side` lattice body of spacing 2 in the continuous mode, stiffness 0.3.
+fn square_body(side: usize) -> Result<Body<Dim2>, String> {
+    BodyBuilder::builtin(Builtin::Rectangle {
+        width: side,
+        height: side,
     })
     .map_err(|e| e.to_string())?
     .spacing(2.0)
     .stiffness(0.3)
     .mode(Mode::Continuous)
     .build()
-    .map_err(|e| e.to_string())?;
+    .map_err(|e| e.to_string())
+}
+
+fn region_body(width: usize) -> Result<Body<Dim2>, String> {
+    let mut body = square_body(256)?;
     body.set_regions(Some(width)).map_err(|e| e.to_string())?;
     Ok(body)
 }
@@ -148,16 +153,7 @@ pub(crate) fn measure_fracture(
     let tough = softbody::fracture::Fracture::new(10.0, 0.0, 32, 3).map_err(|e| e.to_string())?;
     let pile = pool.install(pile)?;
     let mut lone = World::<Dim2>::new(1.0 / 60.0).map_err(|e| e.to_string())?;
-    let mut body = BodyBuilder::builtin(Builtin::Rectangle {
-        width: 512,
-        height: 512,
-    })
-    .map_err(|e| e.to_string())?
-    .spacing(2.0)
-    .stiffness(0.3)
-    .mode(Mode::Continuous)
-    .build()
-    .map_err(|e| e.to_string())?;
+    let mut body = square_body(512)?;
     deform(&mut body)?;
     body.release();
     lone.add(body);

@@ -6,22 +6,7 @@ use glam::{Vec2, Vec3};
 use softbody_app::app::{BodyChoice, Settings, SoftbodyApp, Solid, Tool};
 
 mod common;
-use common::{default_app, harness, temp_dir};
-
-/// Presses at `from`, moves to `to` in a few frames, releases.
-fn drag(h: &mut Harness<'_, SoftbodyApp>, from: egui::Pos2, to: egui::Pos2) {
-    h.hover_at(from);
-    h.step();
-    h.drag_at(from);
-    h.step();
-    for k in 1..=5 {
-        let t = k as f32 / 5.0;
-        h.hover_at(from + (to - from) * t);
-        h.step();
-    }
-    h.drop_at(to);
-    h.step();
-}
+use common::{default_app, drag, harness, temp_dir};
 
 fn world_point(h: &Harness<'_, SoftbodyApp>, p: Vec2) -> egui::Pos2 {
     h.state().screen_of(p, h.ctx.pixels_per_point()).unwrap()

@@ -10,7 +10,7 @@ use glam::Vec2;
 use softbody_app::app::{BodyChoice, Phase, Settings, SoftbodyApp, Tool};
 
 mod common;
-use common::{default_app, harness};
+use common::{default_app, drag, harness};
 
 /// Where particle `i` of body 0 is on screen.
 fn screen_of(h: &Harness<'_, SoftbodyApp>, i: usize) -> egui::Pos2 {
@@ -24,21 +24,6 @@ fn screen_of(h: &Harness<'_, SoftbodyApp>, i: usize) -> egui::Pos2 {
 
 fn slider<'a>(h: &'a Harness<'_, SoftbodyApp>, label: &'a str) -> egui_kittest::Node<'a> {
     h.get_by_role_and_label(egui::accesskit::Role::Slider, label)
-}
-
-/// Presses at `from`, moves to `to` in a few frames, releases.
-fn drag(h: &mut Harness<'_, SoftbodyApp>, from: egui::Pos2, to: egui::Pos2) {
-    h.hover_at(from);
-    h.step();
-    h.drag_at(from);
-    h.step();
-    for k in 1..=5 {
-        let t = k as f32 / 5.0;
-        h.hover_at(from + (to - from) * t);
-        h.step();
-    }
-    h.drop_at(to);
-    h.step();
 }
 
 fn positions(h: &Harness<'_, SoftbodyApp>) -> Vec<Vec2> {

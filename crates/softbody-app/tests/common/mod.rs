@@ -107,3 +107,22 @@ pub fn rigid_residual3(body: &softbody::Body<softbody::Dim3>) -> f64 {
         .map(|(&x, &q)| (x.as_dvec3() - (r * q.as_dvec3() + c)).length())
         .fold(0.0, f64::max)
 }
+
+/// Presses at `from`, moves to `to` in five frames, releases.
+pub fn drag(
+    h: &mut egui_kittest::Harness<'_, softbody_app::app::SoftbodyApp>,
+    from: egui::Pos2,
+    to: egui::Pos2,
+) {
+    h.hover_at(from);
+    h.step();
+    h.drag_at(from);
+    h.step();
+    for k in 1..=5 {
+        let t = k as f32 / 5.0;
+        h.hover_at(from + (to - from) * t);
+        h.step();
+    }
+    h.drop_at(to);
+    h.step();
+}
