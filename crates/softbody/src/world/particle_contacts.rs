@@ -59,6 +59,8 @@ pub(crate) struct ParticleContacts<D: Dim> {
     sorted: Vec<u32>,
     /// Each gathered body's box, grown by the contact reach.
     boxes: Vec<Aabb>,
+    /// The grid of the boxes, for many bodies.
+    box_grid: BoxGrid,
     /// Per member: the overlaps of its box with the others', and the particles it gives.
     choices: Vec<Choice>,
     chunk_pairs: Vec<Vec<(u32, u32)>>,
@@ -89,6 +91,156 @@ pub(crate) struct PairPass {
 
 type Aabb = ([f32; 3], [f32; 3]);
 
+/// From this many bodies on, the boxes that may overlap are found through a [`BoxGrid`].
+const BOX_GRID_MIN: usize = 64;
+
+/// A uniform grid of the bodies' boxes, cells the size of a typical box: each box is in the cells
+/// it covers, except boxes over [`BoxGrid::LARGE`] cells, which every box is tested against.
+#[derive(Clone, Debug, Default)]
+struct BoxGrid {
+    dims: [usize; 3],
+    /// Cell → boxes (compressed: `starts` has one entry more than there are cells).
+    starts: Vec<u32>,
+    boxes: Vec<u32>,
+    large: Vec<u32>,
+    /// Each box's cell range, or `None` for a large one.
+    ranges: Vec<Option<([usize; 3], [usize; 3])>>,
+    /// Working space: the fill cursor per cell, the boxes' sizes.
+    fill: Vec<u32>,
+    sizes: Vec<f32>,
+}
+
+impl BoxGrid {
+    /// A box covering more cells than this is large.
+    const LARGE: usize = 64;
+
+    /// Fills the grid with `boxes` in `n` dimensions (the axes past `n` are one cell), keeping
+    /// its allocations.
+    fn fill(&mut self, boxes: &[Aabb], n: usize) {
+        let mut lo = [0.0f32; 3];
+        let mut hi = [0.0f32; 3];
+        for k in 0..n {
+            lo[k] = f32::INFINITY;
+            hi[k] = f32::NEG_INFINITY;
+        }
+        let mut sizes = std::mem::take(&mut self.sizes);
+        sizes.clear();
+        for b in boxes {
+            let mut size = 0.0f32;
+            for k in 0..n {
+                lo[k] = lo[k].min(b.0[k]);
+                hi[k] = hi[k].max(b.1[k]);
+                size = size.max(b.1[k] - b.0[k]);
+            }
+            sizes.push(size);
+        }
+        sizes.sort_unstable_by(f32::total_cmp);
+        let median = sizes[sizes.len() / 2];
+        self.sizes = sizes;
+        // Enough cells for the boxes, not for the empty room between them: at most 4 per box.
+        let extent = (0..3).map(|k| hi[k] - lo[k]).fold(0.0f32, f32::max);
+        let mut cell = median
+            .max(extent / (4.0 * boxes.len() as f32).sqrt())
+            .max(1e-3);
+        let dims = loop {
+            let d = [0, 1, 2].map(|k| (((hi[k] - lo[k]) / cell) as usize).saturating_add(1));
+            if d.iter()
+                .try_fold(1usize, |a, &n| a.checked_mul(n))
+                .is_some_and(|n| n <= 4 * boxes.len() + 64)
+            {
+                break d;
+            }
+            cell *= 2.0;
+        };
+        let cell_of = |x: f32, k: usize| {
+            if k < n {
+                (((x - lo[k]) / cell) as usize).min(dims[k] - 1)
+            } else {
+                0
+            }
+        };
+        let mut ranges = std::mem::take(&mut self.ranges);
+        let mut large = std::mem::take(&mut self.large);
+        let mut counts = std::mem::take(&mut self.starts);
+        let mut fill = std::mem::take(&mut self.fill);
+        let mut members = std::mem::take(&mut self.boxes);
+        ranges.clear();
+        large.clear();
+        counts.clear();
+        counts.resize(dims[0] * dims[1] * dims[2] + 1, 0);
+        for (i, b) in boxes.iter().enumerate() {
+            let from = [0, 1, 2].map(|k| cell_of(b.0[k], k));
+            let to = [0, 1, 2].map(|k| cell_of(b.1[k], k));
+            let covered: usize = (0..3).map(|k| to[k] - from[k] + 1).product();
+            if covered > Self::LARGE {
+                large.push(i as u32);
+                ranges.push(None);
+                continue;
+            }
+            ranges.push(Some((from, to)));
+            for z in from[2]..=to[2] {
+                for y in from[1]..=to[1] {
+                    for x in from[0]..=to[0] {
+                        counts[x + dims[0] * (y + dims[1] * z) + 1] += 1;
+                    }
+                }
+            }
+        }
+        for c in 1..counts.len() {
+            counts[c] += counts[c - 1];
+        }
+        fill.clear();
+        fill.extend_from_slice(&counts);
+        members.clear();
+        members.resize(counts[counts.len() - 1] as usize, 0);
+        for (i, r) in ranges.iter().enumerate() {
+            let Some((from, to)) = r else { continue };
+            for z in from[2]..=to[2] {
+                for y in from[1]..=to[1] {
+                    for x in from[0]..=to[0] {
+                        let c = x + dims[0] * (y + dims[1] * z);
+                        members[fill[c] as usize] = i as u32;
+                        fill[c] += 1;
+                    }
+                }
+            }
+        }
+        *self = Self {
+            dims,
+            starts: counts,
+            boxes: members,
+            large,
+            ranges,
+            fill,
+            sizes: std::mem::take(&mut self.sizes),
+        };
+    }
+
+    /// The boxes that may overlap box `i`, ascending, into `out`: those sharing a cell with it,
+    /// and the large ones (every box, for a large box).
+    fn near(&self, i: usize, boxes: &[Aabb], out: &mut Vec<u32>) {
+        out.clear();
+        match self.ranges[i] {
+            None => out.extend(0..boxes.len() as u32),
+            Some((from, to)) => {
+                for z in from[2]..=to[2] {
+                    for y in from[1]..=to[1] {
+                        for x in from[0]..=to[0] {
+                            let c = x + self.dims[0] * (y + self.dims[1] * z);
+                            out.extend_from_slice(
+                                &self.boxes[self.starts[c] as usize..self.starts[c + 1] as usize],
+                            );
+                        }
+                    }
+                }
+                out.extend_from_slice(&self.large);
+                out.sort_unstable();
+                out.dedup();
+            }
+        }
+    }
+}
+
 /// One member's part of the gathering, worked out on its own (in parallel with the others).
 #[derive(Clone, Debug)]
 struct Choice {
@@ -97,6 +249,8 @@ struct Choice {
     overlaps: Vec<Aabb>,
     /// Indices of the particles that may touch.
     taken: Vec<u32>,
+    /// The boxes that may overlap this one, from the grid (many bodies only).
+    near: Vec<u32>,
 }
 
 impl Default for Choice {
@@ -105,6 +259,7 @@ impl Default for Choice {
             bounds: ([0.0; 3], [0.0; 3]),
             overlaps: Vec::new(),
             taken: Vec::new(),
+            near: Vec::new(),
         }
     }
 }
@@ -266,12 +421,29 @@ impl<D: Dim> ParticleContacts<D> {
         let mut boxes = std::mem::take(&mut self.boxes);
         boxes.clear();
         boxes.extend(choices[..count].iter().map(|c| c.bounds));
+        // Which boxes may overlap which: all pairs for a few bodies; for many (a body that fell
+        // apart into debris), a grid of the boxes, so the search is not quadratic. Either way a
+        // member's overlaps are the same boxes, in the same order.
+        let mut grid = std::mem::take(&mut self.box_grid);
+        let near = (count > BOX_GRID_MIN).then(|| {
+            grid.fill(&boxes, D::N);
+            &grid
+        });
         // Each member's particles that lie in an overlap of its box with another's, on its own.
         each_slot(count, &mut choices, parallel, |bi, c| {
             let b = &all[members[bi] as usize];
             c.overlaps.clear();
             c.taken.clear();
-            for (ci, other) in boxes.iter().enumerate() {
+            let mut listed = std::mem::take(&mut c.near);
+            let others: &mut dyn Iterator<Item = usize> = match near {
+                Some(grid) => {
+                    grid.near(bi, &boxes, &mut listed);
+                    &mut listed.iter().map(|&k| k as usize)
+                }
+                None => &mut (0..count),
+            };
+            for ci in others {
+                let other = &boxes[ci];
                 if ci == bi {
                     continue;
                 }
@@ -304,6 +476,7 @@ impl<D: Dim> ParticleContacts<D> {
                     c.taken.push(i as u32);
                 }
             }
+            c.near = listed;
         });
         // Joined in member order.
         for (bi, (b, c)) in bodies().zip(&choices[..count]).enumerate() {
@@ -324,6 +497,7 @@ impl<D: Dim> ParticleContacts<D> {
         }
         self.boxes = boxes;
         self.choices = choices;
+        self.box_grid = grid;
         self.pos.len() >= 2
     }
 
@@ -634,5 +808,49 @@ mod tests {
             total.length() < 1e-4 * moved[0].length().max(1.0),
             "{total:?}"
         );
+    }
+
+    #[test]
+    fn the_box_grid_finds_every_overlapping_box() {
+        // Boxes of many sizes, a few very large, scattered: every pair that overlaps is among
+        // each other's candidates.
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        for n in [2usize, 3] {
+            let boxes: Vec<Aabb> = (0..300)
+                .map(|i| {
+                    let size = if i % 50 == 0 {
+                        400.0
+                    } else {
+                        2.0 + 10.0 * next()
+                    };
+                    let mut lo = [0.0f32; 3];
+                    let mut hi = [0.0f32; 3];
+                    for k in 0..n {
+                        lo[k] = 1000.0 * next();
+                        hi[k] = lo[k] + size * (0.5 + next());
+                    }
+                    (lo, hi)
+                })
+                .collect();
+            let mut grid = BoxGrid::default();
+            grid.fill(&boxes, n);
+            let mut near = Vec::new();
+            for (i, a) in boxes.iter().enumerate() {
+                grid.near(i, &boxes, &mut near);
+                assert!(near.windows(2).all(|w| w[0] < w[1]), "ascending, once each");
+                for (j, b) in boxes.iter().enumerate() {
+                    let overlap = (0..n).all(|k| a.0[k] <= b.1[k] && b.0[k] <= a.1[k]);
+                    if overlap {
+                        assert!(near.contains(&(j as u32)), "{n}D: box {j} overlaps {i}");
+                    }
+                }
+            }
+        }
     }
 }
