@@ -98,6 +98,10 @@ const BOX_GRID_MIN: usize = 64;
 /// it covers, except boxes over [`BoxGrid::LARGE`] cells, which every box is tested against.
 #[derive(Clone, Debug, Default)]
 struct BoxGrid {
+    /// The dimensions, the grid's lowest corner and its cell size.
+    n: usize,
+    origin: [f32; 3],
+    cell: f32,
     dims: [usize; 3],
     /// Cell → boxes (compressed: `starts` has one entry more than there are cells).
     starts: Vec<u32>,
@@ -206,6 +210,9 @@ impl BoxGrid {
             }
         }
         *self = Self {
+            n,
+            origin: lo,
+            cell,
             dims,
             starts: counts,
             boxes: members,
@@ -214,6 +221,23 @@ impl BoxGrid {
             fill,
             sizes: std::mem::take(&mut self.sizes),
         };
+    }
+
+    /// Whether the point `p` lies in one of `boxes` (the boxes the grid was filled with).
+    fn covers(&self, p: [f32; 3], boxes: &[Aabb]) -> bool {
+        let inside = |b: u32| {
+            let (lo, hi) = &boxes[b as usize];
+            (0..self.n).all(|k| p[k] >= lo[k] && p[k] <= hi[k])
+        };
+        let mut c = 0;
+        for k in (0..self.n).rev() {
+            let i = (((p[k] - self.origin[k]) / self.cell) as usize).min(self.dims[k] - 1);
+            c = c * self.dims[k] + i;
+        }
+        self.boxes[self.starts[c] as usize..self.starts[c + 1] as usize]
+            .iter()
+            .chain(&self.large)
+            .any(|&b| inside(b))
     }
 
     /// The boxes that may overlap box `i`, ascending, into `out`: those sharing a cell with it,
@@ -251,6 +275,8 @@ struct Choice {
     taken: Vec<u32>,
     /// The boxes that may overlap this one, from the grid (many bodies only).
     near: Vec<u32>,
+    /// A grid of `overlaps`, when there are many.
+    grid: BoxGrid,
 }
 
 impl Default for Choice {
@@ -260,6 +286,7 @@ impl Default for Choice {
             overlaps: Vec::new(),
             taken: Vec::new(),
             near: Vec::new(),
+            grid: BoxGrid::default(),
         }
     }
 }
@@ -460,8 +487,27 @@ impl<D: Dim> ParticleContacts<D> {
                     c.overlaps.push((lo, hi));
                 }
             }
+            c.near = listed;
             let self_collision = b.self_collision();
             if c.overlaps.is_empty() && !self_collision {
+                return;
+            }
+            let point = |p: D::Vector| {
+                let mut x = [0.0f32; 3];
+                for (k, v) in x.iter_mut().enumerate().take(D::N) {
+                    *v = D::component(p, k);
+                }
+                x
+            };
+            if !self_collision && c.overlaps.len() > BOX_GRID_MIN {
+                // Overlaps with many other bodies' boxes (a large piece among debris): each
+                // particle is tested only against the boxes of its cell of a grid of them.
+                c.grid.fill(&c.overlaps, D::N);
+                for (i, &p) in b.positions().iter().enumerate() {
+                    if c.grid.covers(point(p), &c.overlaps) {
+                        c.taken.push(i as u32);
+                    }
+                }
                 return;
             }
             for (i, &p) in b.positions().iter().enumerate() {
@@ -476,7 +522,6 @@ impl<D: Dim> ParticleContacts<D> {
                     c.taken.push(i as u32);
                 }
             }
-            c.near = listed;
         });
         // Joined in member order.
         for (bi, (b, c)) in bodies().zip(&choices[..count]).enumerate() {
@@ -850,6 +895,17 @@ mod tests {
                         assert!(near.contains(&(j as u32)), "{n}D: box {j} overlaps {i}");
                     }
                 }
+            }
+            // A point is covered exactly when it lies in some box, inside the grid or past it.
+            for _ in 0..2000 {
+                let mut p = [0.0f32; 3];
+                for v in p.iter_mut().take(n) {
+                    *v = 1200.0 * next() - 100.0;
+                }
+                let inside = boxes
+                    .iter()
+                    .any(|b| (0..n).all(|k| p[k] >= b.0[k] && p[k] <= b.1[k]));
+                assert_eq!(grid.covers(p, &boxes), inside, "{n}D: {p:?}");
             }
         }
     }
