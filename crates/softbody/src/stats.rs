@@ -156,9 +156,10 @@ pub fn set_time_source(now: fn() -> f64) -> bool {
     TIME_SOURCE.set(now).is_ok()
 }
 
-/// Seconds from a fixed origin: the host's clock when set, else the platform's (0 where there is
-/// none).
-pub(crate) fn now() -> f64 {
+/// Seconds from a fixed origin: the host's clock when set ([`set_time_source`]), else the
+/// platform's (0 where there is none). Stage timers beside the core (the Rapier coupling) read
+/// it too, so they work wherever the core's do.
+pub fn now() -> f64 {
     match TIME_SOURCE.get() {
         Some(source) => source(),
         None => platform_now(),

@@ -147,6 +147,15 @@ pub trait ExternalStage<D: Dim> {
     fn end_substep(&mut self, substep: &Substep<D>, bodies: &[Body<D>]) {
         let _ = (substep, bodies);
     }
+
+    /// Whether this stage has surfaces that particles collide with and, if so, the farthest any
+    /// point of them moves in a step of `h` seconds. The world then takes enough substeps that
+    /// neither its particles nor these surfaces move further than a collision radius in one, as
+    /// it does for its own obstacles. `None` (the default): the stage has no surfaces.
+    fn sweep(&self, h: f32) -> Option<f32> {
+        let _ = h;
+        None
+    }
 }
 
 /// No external stage.

@@ -366,7 +366,7 @@ impl<D: Dim> World<D> {
             self.fracture_stage();
             return Ok(());
         }
-        let (substeps, capped) = self.substeps_for(h);
+        let (substeps, capped) = self.substeps_for(h, external.sweep(h));
         self.substeps_last = substeps;
         self.capped_last = capped;
         self.collide_time.0 = 0.0;
@@ -399,11 +399,12 @@ impl<D: Dim> World<D> {
     }
 
     /// The substeps of a step of `h`, and whether they are too few: the setting, or enough that no
-    /// particle of a continuous-mode body and no obstacle moves further than the smallest
+    /// particle of a continuous-mode body, no obstacle and no surface of the external stage
+    /// (`external`: its sweep, [`ExternalStage::sweep`]) moves further than the smallest
     /// collision radius in one, up to [`MAX_AUTO_SUBSTEPS`].
-    fn substeps_for(&self, h: f32) -> (u32, bool) {
+    fn substeps_for(&self, h: f32, external: Option<f32>) -> (u32, bool) {
         let base = self.settings.substeps.max(1);
-        if !self.collides() {
+        if !self.collides() && external.is_none() {
             return (base, false);
         }
         let continuous = || self.bodies.iter().filter(|b| b.mode() == Mode::Continuous);
@@ -430,7 +431,8 @@ impl<D: Dim> World<D> {
                 let to = o.path_pose(t1).unwrap_or((o.position(), o.angle()));
                 o.travel(o.simulated, to)
             })
-            .fold(0.0f32, f32::max);
+            .fold(0.0f32, f32::max)
+            .max(external.unwrap_or(0.0));
         let travel = (fastest * h).max(sweep);
         let needed = (travel / radius).ceil();
         if !needed.is_finite() {

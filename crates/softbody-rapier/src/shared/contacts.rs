@@ -1,0 +1,564 @@
+//! The coupling stage, run by the soft world in every substep: particles against Rapier's
+//! colliders, attachments, the impulses on rigid bodies, and Rapier's own step.
+//!
+//! # Design
+//!
+//! *Finding* is per soft body and reads only: the body's box of predicted positions, widened by
+//! its collision radius and by how far a rigid body may have moved since Rapier's broad phase was
+//! last built, is looked up in that broad phase; each collider found (less sensors and the
+//! mirrors of the soft world's own surfaces) becomes a [`Target`] at its predicted pose at the end
+//! of the substep; each particle inside a target's box is tested as a ball against its shape.
+//! Bodies are searched on the thread pool when the world is large; each writes its own list.
+//!
+//! *Applying* runs in one thread, in the order of bodies, their contacts (particle order, then
+//! collider order), then attachments: a constraint's push is shared between the particle and a
+//! dynamic rigid body by inverse masses, the rigid body's inverse mass multiplied by its number of
+//! constraints in the substep, so that many contacts on one body are not each given all of it.
+//! The impulses on each rigid body are added up and given to it once, before Rapier steps.
+
+use super::rapier::math::{AngVector, Pose, Vector};
+use super::rapier::parry::bounding_volume::{Aabb, BoundingVolume};
+use super::rapier::parry::query;
+use super::rapier::parry::shape::Ball;
+use super::rapier::prelude::{
+    Collider, ColliderHandle, PhysicsWorld, QueryFilter, RigidBody, RigidBodyHandle,
+    RigidBodyVelocity,
+};
+use super::{Anchor, Attachment, D, inv_mass_along, spin_at, spin_speed, to_rapier, torque};
+use softbody::world::{ExternalStage, Substep};
+use softbody::{Body, Mode};
+
+/// The user data of a collider that mirrors one of the soft world's own surfaces (a wall, an
+/// obstacle) for the rigid bodies: particles skip it, as they meet the surface itself.
+pub const MIRROR: u128 = 0x736f_6674_626f_6479_5f6d_6972_726f_7221;
+
+/// Past this many particles in the world, bodies are searched for contacts on the thread pool.
+const PARALLEL_MIN: usize = softbody::parallel::PARALLEL_MIN;
+
+/// A collider near a soft body, where it will be at the end of the substep.
+#[derive(Copy, Clone, Debug)]
+struct Target {
+    collider: ColliderHandle,
+    pose: Pose,
+    /// The collider's box at `pose`, widened by the soft body's collision radius.
+    aabb: Aabb,
+    /// The rigid body that takes impulses: a dynamic one.
+    dynamic: Option<RigidBodyHandle>,
+    /// The centre of mass at the end of the substep, the linear and angular velocity (zero for a
+    /// collider without a moving body).
+    com: Vector,
+    linvel: Vector,
+    angvel: AngVector,
+    friction: f32,
+    restitution: f32,
+}
+
+impl Target {
+    /// The target's velocity at the point `p`.
+    fn velocity_at(&self, p: Vector) -> Vector {
+        self.linvel + spin_at(self.angvel, p - self.com)
+    }
+}
+
+/// A particle in a collider: the contact normal (out of the collider), the depth, the point on
+/// the collider's surface.
+#[derive(Copy, Clone, Debug)]
+struct Found {
+    particle: u32,
+    target: u32,
+    mass: f32,
+    normal: Vector,
+    depth: f32,
+    point: Vector,
+}
+
+/// One soft body's targets and contacts in the current substep.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct BodyContacts {
+    targets: Vec<Target>,
+    found: Vec<Found>,
+}
+
+/// The stage's working arrays, kept between substeps and steps.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Scratch {
+    per_body: Vec<BodyContacts>,
+    /// Constraints on each dynamic rigid body in this substep, by the handle's arena index.
+    shares: Vec<u32>,
+    impulses: Impulses,
+}
+
+/// What the rigid bodies receive at the end of the stage.
+#[derive(Clone, Debug, Default)]
+struct Impulses {
+    /// The impulse and torque impulse on each rigid body, by arena index, and whether it is in
+    /// `touched`.
+    sums: Vec<(Vector, AngVector, bool)>,
+    /// The rigid bodies given impulses, in the order first given.
+    touched: Vec<RigidBodyHandle>,
+    /// Their own forces and torques, kept while the impulses act.
+    user: Vec<(Vector, AngVector)>,
+}
+
+/// The coupling stage of one step.
+pub(crate) struct Stage<'a> {
+    pub rapier: &'a mut PhysicsWorld,
+    pub attachments: &'a mut [Attachment],
+    pub scratch: &'a mut Scratch,
+    /// Coulomb friction and restitution of the soft world, combined with each collider's by the
+    /// mean (Rapier's default rule).
+    pub friction: f32,
+    pub restitution: f32,
+    /// The soft world's gravity, for the rigid bodies' sweep.
+    pub gravity: f32,
+    /// Whether Rapier's broad phase may lack colliders (added since its last step, or moved by
+    /// hand): the colliders are then searched one by one until Rapier has stepped.
+    pub stale: bool,
+    pub rapier_seconds: f64,
+    pub coupling_seconds: f64,
+    pub contacts: u64,
+}
+
+impl ExternalStage<D> for Stage<'_> {
+    fn collide(&mut self, step: &Substep<D>, bodies: &mut [Body<D>]) {
+        let start = softbody::stats::now();
+        let margin = self.margin(step.h);
+        let search = Search {
+            h: step.h,
+            gravity: to_rapier(step.gravity),
+            margin,
+            stale: self.stale,
+        };
+        find(self.rapier, bodies, &mut self.scratch.per_body, search);
+        self.apply(step, bodies, search);
+        self.coupling_seconds += (softbody::stats::now() - start).max(0.0);
+    }
+
+    fn end_substep(&mut self, step: &Substep<D>, _: &[Body<D>]) {
+        let start = softbody::stats::now();
+        let rapier = &mut *self.rapier;
+        rapier.gravity = to_rapier(step.gravity);
+        rapier.integration_parameters.dt = step.h;
+        // Each rigid body's impulses from the particles act as a force over the step, beside
+        // gravity and the user's own forces, so that Rapier's inner substeps see them as they see
+        // gravity (a box resting on particles then reads at rest); the user's forces are put back
+        // as they were afterwards.
+        let impulses = &mut self.scratch.impulses;
+        let inv_h = 1.0 / step.h;
+        impulses.user.clear();
+        for &handle in &impulses.touched {
+            let k = handle.into_raw_parts().0 as usize;
+            let (j, t, _) = impulses.sums[k];
+            if let Some(rb) = rapier.bodies.get_mut(handle) {
+                impulses.user.push((rb.user_force(), rb.user_torque()));
+                rb.add_force(j * inv_h, true);
+                rb.add_torque(t * inv_h, true);
+            }
+        }
+        rapier.step();
+        let mut user = impulses.user.iter();
+        for &handle in &impulses.touched {
+            let k = handle.into_raw_parts().0 as usize;
+            impulses.sums[k] = Default::default();
+            if let Some(rb) = rapier.bodies.get_mut(handle)
+                && let Some(&(f, t)) = user.next()
+            {
+                rb.reset_forces(false);
+                rb.reset_torques(false);
+                rb.add_force(f, false);
+                rb.add_torque(t, false);
+            }
+        }
+        impulses.touched.clear();
+        self.stale = false;
+        self.rapier_seconds += (softbody::stats::now() - start).max(0.0);
+    }
+
+    fn sweep(&self, h: f32) -> Option<f32> {
+        let rapier = &*self.rapier;
+        let mut any = false;
+        let mut travel = 0.0f32;
+        for (_, co) in rapier.colliders.iter() {
+            if co.user_data == MIRROR || co.is_sensor() || !co.is_enabled() {
+                continue;
+            }
+            any = true;
+            let Some(rb) = co.parent().and_then(|p| rapier.bodies.get(p)) else {
+                continue;
+            };
+            if rb.is_fixed() {
+                continue;
+            }
+            let aabb = co.compute_aabb();
+            let com = rb.mass_properties().world_com;
+            let radius = (aabb.center() - com).length() + aabb.half_extents().length();
+            let speed = rb.linvel().length() + spin_speed(rb.angvel(), radius);
+            travel = travel.max((speed + self.gravity * h) * h);
+        }
+        any.then_some(travel)
+    }
+}
+
+impl Stage<'_> {
+    /// How far a rigid body's collider may be from its place in the broad phase at the end of a
+    /// substep of `h`: Rapier's broad phase is built at the start of its step, so two substeps of
+    /// motion, plus Rapier's prediction distance.
+    fn margin(&self, h: f32) -> f32 {
+        let rapier = &*self.rapier;
+        let mut fastest = 0.0f32;
+        for (_, rb) in rapier.bodies.iter() {
+            if rb.is_fixed() {
+                continue;
+            }
+            let radius = rb
+                .colliders()
+                .iter()
+                .filter_map(|&c| rapier.colliders.get(c))
+                .map(|co| {
+                    let aabb = co.compute_aabb();
+                    (aabb.center() - rb.mass_properties().world_com).length()
+                        + aabb.half_extents().length()
+                })
+                .fold(0.0f32, f32::max);
+            fastest = fastest.max(rb.linvel().length() + spin_speed(rb.angvel(), radius));
+        }
+        2.0 * (fastest + self.gravity * h) * h + rapier.integration_parameters.prediction_distance()
+    }
+
+    /// Pushes the particles out of the colliders and pulls the attached ones, sharing each push
+    /// with its rigid body, and gives the rigid bodies their impulses.
+    fn apply(&mut self, step: &Substep<D>, bodies: &mut [Body<D>], search: Search) {
+        let h = step.h;
+        let scratch = &mut *self.scratch;
+        let rigid = &self.rapier.bodies;
+        scratch.shares.clear();
+        for contacts in scratch.per_body.iter().take(bodies.len()) {
+            for f in &contacts.found {
+                if let Some(handle) = contacts.targets[f.target as usize].dynamic {
+                    count(&mut scratch.shares, handle, 1);
+                }
+            }
+            self.contacts += contacts.found.len() as u64;
+        }
+        for a in self.attachments.iter() {
+            if let Anchor::Rigid(handle) = a.anchor
+                && rigid.get(handle).is_some_and(RigidBody::is_dynamic)
+            {
+                let held = a.resolved.iter().filter(|r| r.0 != u32::MAX).count();
+                count(&mut scratch.shares, handle, held as u32);
+            }
+        }
+        let g = step.gravity.length();
+        for (body, contacts) in bodies.iter_mut().zip(&scratch.per_body) {
+            if contacts.found.is_empty() {
+                continue;
+            }
+            let r = body.collision_radius();
+            // Incoming normal speeds up to this are resting contact, not a bounce (as the soft
+            // world's own contacts).
+            let resting = 2.0 * g * h + 0.01 * r / h;
+            let (x, x0) = body.predicted_mut();
+            for f in &contacts.found {
+                let t = &contacts.targets[f.target as usize];
+                let i = f.particle as usize;
+                let n = f.normal;
+                let w_p = 1.0 / f.mass;
+                let w_r = t.dynamic.map_or(0.0, |handle| {
+                    let arm = f.point - t.com;
+                    inv_mass_along(&rigid[handle], arm, n) * shares(&scratch.shares, handle) as f32
+                });
+                let share = w_p / (w_p + w_r);
+                let u = t.velocity_at(f.point);
+                let xi = to_rapier(x[i]);
+                let moved = xi - to_rapier(x0[i]);
+                let approach = (moved * (1.0 / h) - u).dot(n);
+                let restitution = 0.5 * (self.restitution + t.restitution);
+                let mut push = f.depth;
+                if approach < -resting && restitution > 0.0 {
+                    push += restitution * -approach * h;
+                }
+                let push = push * share;
+                // Coulomb friction on the slide relative to the collider over the substep.
+                let slide = moved - u * h;
+                let tangent = slide - n * slide.dot(n);
+                let length = tangent.length();
+                let friction = 0.5 * (self.friction + t.friction);
+                let cap = friction * push;
+                let rub = if length * share <= cap {
+                    tangent * -share
+                } else if length > 0.0 {
+                    tangent * (-cap / length)
+                } else {
+                    Vector::ZERO
+                };
+                let dx = n * push + rub;
+                x[i] = super::from_rapier(xi + dx);
+                if let Some(handle) = t.dynamic {
+                    let j = dx * (-f.mass / h);
+                    give(&mut scratch.impulses, handle, j, torque(f.point - t.com, j));
+                }
+            }
+        }
+        for a in self.attachments.iter() {
+            pull(a, bodies, rigid, scratch, search);
+        }
+        // The impulses are given in `end_substep`, as forces over Rapier's step.
+    }
+}
+
+/// Adds `n` constraints on `handle` for the mass split.
+fn count(shares: &mut Vec<u32>, handle: RigidBodyHandle, n: u32) {
+    let k = handle.into_raw_parts().0 as usize;
+    if shares.len() <= k {
+        shares.resize(k + 1, 0);
+    }
+    shares[k] += n;
+}
+
+/// The constraints on `handle` in this substep (at least 1).
+fn shares(shares: &[u32], handle: RigidBodyHandle) -> u32 {
+    shares
+        .get(handle.into_raw_parts().0 as usize)
+        .copied()
+        .unwrap_or(0)
+        .max(1)
+}
+
+/// Adds an impulse and a torque impulse to what `handle` receives at the end of the stage.
+fn give(impulses: &mut Impulses, handle: RigidBodyHandle, j: Vector, t: AngVector) {
+    let k = handle.into_raw_parts().0 as usize;
+    if impulses.sums.len() <= k {
+        impulses.sums.resize(k + 1, Default::default());
+    }
+    let slot = &mut impulses.sums[k];
+    if !slot.2 {
+        slot.2 = true;
+        impulses.touched.push(handle);
+    }
+    slot.0 += j;
+    slot.1 += t;
+}
+
+/// Pulls an attachment's particles towards their targets by its stiffness, the pull shared with a
+/// dynamic rigid body as a contact's push is.
+fn pull(
+    a: &Attachment,
+    bodies: &mut [Body<D>],
+    rigid: &super::rapier::prelude::RigidBodySet,
+    scratch: &mut Scratch,
+    search: Search,
+) {
+    let h = search.h;
+    let body = match a.anchor {
+        Anchor::Fixed => None,
+        Anchor::Rigid(handle) => match rigid.get(handle) {
+            Some(rb) => Some((handle, rb)),
+            None => return,
+        },
+    };
+    let motion = body.map(|(_, rb)| predicted(rb, search));
+    let pose = body.zip(motion).map(|((_, rb), m)| {
+        m.integrate(
+            h,
+            rb.position(),
+            &rb.mass_properties().local_mprops.local_com,
+        )
+    });
+    let com = body
+        .zip(motion)
+        .map(|((_, rb), m)| rb.mass_properties().world_com + m.linvel * h);
+    for (&(b, i), &target) in a.resolved.iter().zip(&a.targets) {
+        let Some(soft) = bodies.get_mut(b as usize) else {
+            continue;
+        };
+        if soft.mode() != Mode::Continuous {
+            continue;
+        }
+        let i = i as usize;
+        let m = soft.rest().mass(i);
+        let goal = pose.map_or(target, |p| p.transform_point(target));
+        let (x, _) = soft.predicted_mut();
+        let xi = to_rapier(x[i]);
+        let gap = goal - xi;
+        let length = gap.length();
+        if length == 0.0 {
+            continue;
+        }
+        let w_p = 1.0 / m;
+        let (share, dynamic) = match body {
+            Some((handle, rb)) if rb.is_dynamic() => {
+                let arm = goal - com.unwrap_or(goal);
+                let w_r = inv_mass_along(rb, arm, gap * (1.0 / length))
+                    * shares(&scratch.shares, handle) as f32;
+                (w_p / (w_p + w_r), Some(handle))
+            }
+            _ => (1.0, None),
+        };
+        let dx = gap * (a.stiffness * share);
+        x[i] = super::from_rapier(xi + dx);
+        if let Some(handle) = dynamic {
+            let j = dx * (-m / h);
+            give(
+                &mut scratch.impulses,
+                handle,
+                j,
+                torque(goal - com.unwrap_or(goal), j),
+            );
+        }
+    }
+}
+
+/// How the contacts of a substep are searched for.
+#[derive(Copy, Clone, Debug)]
+struct Search {
+    /// The substep, seconds.
+    h: f32,
+    /// Gravity, world units/s².
+    gravity: Vector,
+    /// How far a collider may be from its box in the broad phase ([`Stage::margin`]).
+    margin: f32,
+    /// Whether the broad phase may lack colliders (see [`Stage::stale`]).
+    stale: bool,
+}
+
+/// Finds every body's contacts with the colliders (on the thread pool for large worlds).
+fn find(
+    rapier: &PhysicsWorld,
+    bodies: &[Body<D>],
+    per_body: &mut Vec<BodyContacts>,
+    search: Search,
+) {
+    per_body.resize_with(bodies.len(), BodyContacts::default);
+    #[cfg(feature = "parallel")]
+    if bodies.iter().map(Body::len).sum::<usize>() >= PARALLEL_MIN && bodies.len() > 1 {
+        use rayon::prelude::*;
+        bodies
+            .par_iter()
+            .zip(per_body.par_iter_mut())
+            .for_each(|(body, out)| find_body(rapier, body, out, search));
+        return;
+    }
+    for (body, out) in bodies.iter().zip(per_body.iter_mut()) {
+        find_body(rapier, body, out, search);
+    }
+}
+
+/// A rigid body's velocity at the end of the substep if nothing touched it: a dynamic body's
+/// with the substep's gravity added, as Rapier will add it. Contacts are taken against the body
+/// moved by it, so that a body resting on particles is held up in the substep it would fall in
+/// (and reads at rest after the step).
+fn predicted(rb: &RigidBody, search: Search) -> RigidBodyVelocity<f32> {
+    let mut linvel = rb.linvel();
+    if rb.is_dynamic() {
+        linvel += search.gravity * (rb.gravity_scale() * search.h);
+    }
+    RigidBodyVelocity {
+        linvel,
+        angvel: rb.angvel(),
+    }
+}
+
+/// One body's targets and contacts.
+fn find_body(rapier: &PhysicsWorld, body: &Body<D>, out: &mut BodyContacts, search: Search) {
+    let h = search.h;
+    out.targets.clear();
+    out.found.clear();
+    if body.mode() != Mode::Continuous || body.is_empty() {
+        return;
+    }
+    let positions = body.positions();
+    let mut lo = to_rapier(positions[0]);
+    let mut hi = lo;
+    for &p in positions {
+        let p = to_rapier(p);
+        lo = lo.min(p);
+        hi = hi.max(p);
+    }
+    let r = body.collision_radius();
+    let query = Aabb::new(lo, hi).loosened(r + search.margin);
+    let pipeline = rapier.broad_phase.as_query_pipeline(
+        rapier.narrow_phase.query_dispatcher(),
+        &rapier.bodies,
+        &rapier.colliders,
+        QueryFilter::default().exclude_sensors(),
+    );
+    let near: Box<dyn Iterator<Item = (ColliderHandle, &Collider)>> = if search.stale {
+        Box::new(rapier.colliders.iter())
+    } else {
+        Box::new(pipeline.intersect_aabb_conservative(query))
+    };
+    for (handle, co) in near {
+        if co.user_data == MIRROR || !co.is_enabled() || co.is_sensor() {
+            continue;
+        }
+        let rb = co
+            .parent()
+            .and_then(|p| rapier.bodies.get(p).map(|rb| (p, rb)));
+        let target = match rb {
+            Some((p, rb)) if !rb.is_fixed() => {
+                let motion = predicted(rb, search);
+                let pose = motion.integrate(
+                    h,
+                    rb.position(),
+                    &rb.mass_properties().local_mprops.local_com,
+                );
+                let local = co.position_wrt_parent().copied().unwrap_or(Pose::IDENTITY);
+                Target {
+                    collider: handle,
+                    pose: pose * local,
+                    aabb: Aabb::new(Vector::ZERO, Vector::ZERO),
+                    dynamic: rb.is_dynamic().then_some(p),
+                    com: rb.mass_properties().world_com + motion.linvel * h,
+                    linvel: motion.linvel,
+                    angvel: motion.angvel,
+                    friction: co.friction(),
+                    restitution: co.restitution(),
+                }
+            }
+            _ => Target {
+                collider: handle,
+                pose: *co.position(),
+                aabb: Aabb::new(Vector::ZERO, Vector::ZERO),
+                dynamic: None,
+                com: Vector::ZERO,
+                linvel: Vector::ZERO,
+                angvel: Default::default(),
+                friction: co.friction(),
+                restitution: co.restitution(),
+            },
+        };
+        let aabb = co.shape().compute_aabb(&target.pose).loosened(r);
+        if aabb.intersects(&query) {
+            out.targets.push(Target { aabb, ..target });
+        }
+    }
+    out.targets.sort_by_key(|t| t.collider.into_raw_parts());
+    if out.targets.is_empty() {
+        return;
+    }
+    let ball = Ball::new(r);
+    for (i, &p) in positions.iter().enumerate() {
+        let p = to_rapier(p);
+        for (k, t) in out.targets.iter().enumerate() {
+            if !t.aabb.contains_local_point(p) {
+                continue;
+            }
+            let Some(co) = rapier.colliders.get(t.collider) else {
+                continue;
+            };
+            let at = Pose::from_translation(p);
+            if let Ok(Some(c)) = query::contact(&t.pose, co.shape(), &at, &ball, 0.0)
+                && c.dist < 0.0
+            {
+                out.found.push(Found {
+                    particle: i as u32,
+                    target: k as u32,
+                    mass: body.rest().mass(i),
+                    normal: c.normal1,
+                    depth: -c.dist,
+                    point: c.point1,
+                });
+            }
+        }
+    }
+}
