@@ -140,6 +140,9 @@ struct Report {
     world: Vec<crate::bench_world::WorldMeasurement>,
     /// Fracture limits on, nothing breaking, against off.
     fracture: Vec<crate::bench_world::FractureMeasurement>,
+    /// The world row's pile with 200 of Rapier's rigid bodies on it.
+    #[cfg(not(target_arch = "wasm32"))]
+    rigid: Vec<crate::bench_rigid::RigidMeasurement>,
     peak_memory_bytes: Option<u64>,
 }
 
@@ -551,6 +554,8 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
     let mut regions = Vec::new();
     let mut world = Vec::new();
     let mut fracture = Vec::new();
+    #[cfg(not(target_arch = "wasm32"))]
+    let mut rigid = Vec::new();
     if !args.no_world {
         for (t, pool) in &pools {
             let rows = crate::bench_world::measure_regions(pool, *t, args.repeats)?;
@@ -607,6 +612,31 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
             regions.extend(rows);
             world.push(w);
             fracture.extend(f);
+            #[cfg(not(target_arch = "wasm32"))]
+            {
+                let r = crate::bench_rigid::measure_rigid(pool, *t, args.repeats)?;
+                if !args.json {
+                    println!(
+                        "rigid     {:>7} particles in {} bodies + {} rigid bodies (Rapier), {:>2} thr  {:>8.1} steps/s ({:.1}–{:.1}); {} substep(s), {} contacts",
+                        r.particles,
+                        r.soft_bodies,
+                        r.rigid_bodies,
+                        r.threads,
+                        r.steps_per_second,
+                        r.min_steps_per_second,
+                        r.max_steps_per_second,
+                        r.substeps,
+                        r.contacts
+                    );
+                    println!(
+                        "          per step: our stages {:.2} ms, Rapier {:.2} ms, coupling {:.2} ms",
+                        r.soft_seconds * 1e3,
+                        r.rapier_seconds * 1e3,
+                        r.coupling_seconds * 1e3
+                    );
+                }
+                rigid.push(r);
+            }
         }
     }
     let report = Report {
@@ -621,6 +651,8 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
         regions,
         world,
         fracture,
+        #[cfg(not(target_arch = "wasm32"))]
+        rigid,
         peak_memory_bytes: peak_memory(),
     };
     let json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())? + "\n";

@@ -7,6 +7,8 @@
 
 pub mod app;
 pub mod bench;
+#[cfg(not(target_arch = "wasm32"))]
+mod bench_rigid;
 mod bench_world;
 pub mod blueprint_cli;
 pub mod cli;

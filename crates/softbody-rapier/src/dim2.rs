@@ -5,8 +5,9 @@
 
 pub use rapier2d as rapier;
 
+use crate::CouplingError;
 use rapier::math::{AngVector, Pose, Vector};
-use rapier::prelude::{ColliderBuilder, RigidBody};
+use rapier::prelude::{Collider, ColliderBuilder, RigidBody};
 use softbody::world::Shape;
 
 /// The dimension of this module's soft bodies.
@@ -24,11 +25,18 @@ mod contacts;
 #[path = "shared/coupled.rs"]
 mod coupled;
 #[allow(clippy::duplicate_mod)]
+#[path = "shared/coupling.rs"]
+mod coupling;
+#[allow(clippy::duplicate_mod)]
 #[path = "shared/mirror.rs"]
 mod mirror;
+#[allow(clippy::duplicate_mod)]
+#[path = "shared/rigid_bodies.rs"]
+mod rigid_bodies;
 
 pub use attachment::{Anchor, Attachment};
 pub use coupled::Coupled;
+pub use coupling::Coupling;
 
 /// Our vector as Rapier's.
 pub fn to_rapier(v: glam::Vec2) -> Vector {
@@ -89,4 +97,134 @@ fn obstacle_collider(shape: &Shape<D>) -> ColliderBuilder {
 /// A box collider of half-extents `half`.
 fn cuboid(half: Vector) -> ColliderBuilder {
     ColliderBuilder::cuboid(half.x, half.y)
+}
+
+/// Numbers per point.
+const DIM: usize = 2;
+
+/// A vector from `v` (2 finite numbers); `what` names it in the error.
+fn vector_of(v: &[f32], what: &str) -> Result<Vector, CouplingError> {
+    match v {
+        [x, y] if x.is_finite() && y.is_finite() => Ok(Vector::new(*x, *y)),
+        _ => Err(CouplingError::invalid(
+            what,
+            format!("{v:?}"),
+            "2 finite numbers",
+        )),
+    }
+}
+
+/// A pose at `position` turned by `rotation` (`[angle]`).
+fn pose_from(position: Vector, rotation: &[f32]) -> Result<Pose, CouplingError> {
+    match rotation {
+        [a] if a.is_finite() => Ok(Pose::new(position, *a)),
+        _ => Err(CouplingError::invalid(
+            "the rotation",
+            format!("{rotation:?}"),
+            "one finite angle in radians",
+        )),
+    }
+}
+
+/// An angular velocity from `[ω]`.
+fn angvel_of(v: &[f32]) -> Result<AngVector, CouplingError> {
+    match v {
+        [w] if w.is_finite() => Ok(*w),
+        _ => Err(CouplingError::invalid(
+            "the angular velocity",
+            format!("{v:?}"),
+            "one finite number (radians/s)",
+        )),
+    }
+}
+
+/// A pose's rotation as numbers: `[angle]`.
+fn rotation_out(pose: &Pose) -> Vec<f32> {
+    vec![pose.rotation.angle()]
+}
+
+/// An angular velocity as numbers.
+fn angvel_out(w: AngVector) -> Vec<f32> {
+    vec![w]
+}
+
+/// A heightfield of one row of heights over the width `scale[0]`, heights times `scale[1]`.
+fn heightfield_of(heights: &[Vec<f32>], scale: Vector) -> Result<ColliderBuilder, CouplingError> {
+    match heights {
+        [row] if row.len() >= 2 => Ok(ColliderBuilder::heightfield(row.clone(), scale)),
+        _ => Err(CouplingError::invalid(
+            "a heightfield's heights",
+            format!("{} rows", heights.len()),
+            "one row of at least 2 heights in 2D",
+        )),
+    }
+}
+
+/// A collider's outline in world coordinates: closed or open polylines.
+fn outline_of(co: &Collider) -> Vec<(Vec<Vec<f32>>, bool)> {
+    let pose = co.position();
+    let shape = co.shape();
+    let world = |ps: &[Vector]| -> Vec<Vec<f32>> {
+        ps.iter()
+            .map(|&p| {
+                let w = pose.transform_point(p);
+                vec![w.x, w.y]
+            })
+            .collect()
+    };
+    let arc = |c: Vector, r: f32, from: f32, to: f32, n: usize| -> Vec<Vector> {
+        (0..=n)
+            .map(|k| {
+                let a = from + (to - from) * k as f32 / n as f32;
+                c + Vector::new(a.cos(), a.sin()) * r
+            })
+            .collect()
+    };
+    if let Some(b) = shape.as_ball() {
+        let mut ps = arc(Vector::ZERO, b.radius, 0.0, std::f32::consts::TAU, 32);
+        ps.pop();
+        return vec![(world(&ps), true)];
+    }
+    if let Some(c) = shape.as_cuboid() {
+        let h = c.half_extents;
+        let ps = [
+            Vector::new(-h.x, -h.y),
+            Vector::new(h.x, -h.y),
+            Vector::new(h.x, h.y),
+            Vector::new(-h.x, h.y),
+        ];
+        return vec![(world(&ps), true)];
+    }
+    if let Some(c) = shape.as_capsule() {
+        let (a, b) = (c.segment.a, c.segment.b);
+        let d = b - a;
+        let angle = d.y.atan2(d.x);
+        let half = std::f32::consts::FRAC_PI_2;
+        let mut ps = arc(b, c.radius, angle - half, angle + half, 12);
+        ps.extend(arc(a, c.radius, angle + half, angle + 3.0 * half, 12));
+        return vec![(world(&ps), true)];
+    }
+    if let Some(p) = shape.as_convex_polygon() {
+        return vec![(world(p.points()), true)];
+    }
+    if let Some(t) = shape.as_trimesh() {
+        return t
+            .triangles()
+            .map(|t| (world(&[t.a, t.b, t.c]), true))
+            .collect();
+    }
+    if let Some(h) = shape.as_heightfield() {
+        return h.segments().map(|s| (world(&[s.a, s.b]), false)).collect();
+    }
+    if let Some(p) = shape.as_polyline() {
+        return p.segments().map(|s| (world(&[s.a, s.b]), false)).collect();
+    }
+    let b = shape.compute_local_aabb();
+    let ps = [
+        b.mins,
+        Vector::new(b.maxs.x, b.mins.y),
+        b.maxs,
+        Vector::new(b.mins.x, b.maxs.y),
+    ];
+    vec![(world(&ps), true)]
 }

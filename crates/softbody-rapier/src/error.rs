@@ -19,12 +19,23 @@ pub enum CouplingError {
     /// A value out of its range.
     Invalid {
         /// Which value.
-        what: &'static str,
-        /// Its value.
-        value: f32,
-        /// The range it must lie in.
-        range: &'static str,
+        what: String,
+        /// What it is.
+        value: String,
+        /// What it must be.
+        range: String,
     },
+}
+
+impl CouplingError {
+    /// A value out of its range.
+    pub(crate) fn invalid(what: impl Into<String>, value: impl ToString, range: &str) -> Self {
+        Self::Invalid {
+            what: what.into(),
+            value: value.to_string(),
+            range: range.to_string(),
+        }
+    }
 }
 
 impl fmt::Display for CouplingError {

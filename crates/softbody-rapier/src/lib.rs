@@ -77,10 +77,14 @@
 //! whose rigid bodies should meet them too asks for fixed colliders in their place
 //! ([`Coupled::mirror_surfaces`](dim2::Coupled::mirror_surfaces)). Particles skip those mirrors.
 
+mod desc;
 pub mod dim2;
 pub mod dim3;
 mod error;
 mod stats;
 
+pub use desc::{
+    CouplingOf, MAX_SHAPE_POINTS, RigidBodyDesc, RigidKind, RigidOutline, RigidShape, RigidState,
+};
 pub use error::CouplingError;
 pub use stats::CouplingStats;

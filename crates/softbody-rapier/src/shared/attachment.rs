@@ -129,11 +129,11 @@ pub(crate) fn check_stiffness(stiffness: f32) -> Result<f32, CouplingError> {
     if stiffness > 0.0 && stiffness <= 1.0 {
         Ok(stiffness)
     } else {
-        Err(CouplingError::Invalid {
-            what: "an attachment's stiffness",
-            value: stiffness,
-            range: "in (0, 1]",
-        })
+        Err(CouplingError::invalid(
+            "an attachment's stiffness",
+            stiffness,
+            "in (0, 1]",
+        ))
     }
 }
 
