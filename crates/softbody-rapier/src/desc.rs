@@ -4,7 +4,7 @@
 
 use softbody::{Dim, Error, World};
 
-#[cfg(doc)]
+#[cfg(all(doc, feature = "rapier"))]
 use crate::dim2;
 use crate::{CouplingError, CouplingStats};
 

@@ -66,6 +66,16 @@ fn inv_mass_along(body: &RigidBody, r: Vector, n: Vector) -> f32 {
     n.dot(m.effective_inv_mass * n) + rn * m.effective_world_inv_inertia * rn
 }
 
+/// How a positional impulse `p` at offset `r` from the centre of mass moves a body: its centre
+/// by `p/m` (locked axes left out) and its turn by `I⁻¹ (r × p)`.
+fn displacement(body: &RigidBody, r: Vector, p: Vector) -> (Vector, AngVector) {
+    let m = body.mass_properties();
+    (
+        m.effective_inv_mass * p,
+        m.effective_world_inv_inertia * r.perp_dot(p),
+    )
+}
+
 /// The speed of the point farthest from the centre, `radius` away, of a body turning at `angvel`.
 fn spin_speed(angvel: AngVector, radius: f32) -> f32 {
     angvel.abs() * radius

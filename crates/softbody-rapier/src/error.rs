@@ -29,6 +29,7 @@ pub enum CouplingError {
 
 impl CouplingError {
     /// A value out of its range.
+    #[cfg_attr(not(feature = "rapier"), allow(dead_code))]
     pub(crate) fn invalid(what: impl Into<String>, value: impl ToString, range: &str) -> Self {
         Self::Invalid {
             what: what.into(),

@@ -13,7 +13,7 @@
 //!
 //! // A jelly block falling on a dynamic crate that rests on a fixed floor.
 //! let jelly = BodyBuilder::builtin(Builtin::Rectangle { width: 6, height: 4 }).unwrap()
-//!     .spacing(1.0).origin([-2.5, 4.0]).mode(Mode::Continuous).stiffness(0.5).build().unwrap();
+//!     .spacing(1.0).origin([0.0, 4.0]).mode(Mode::Continuous).stiffness(0.5).build().unwrap();
 //! let mut soft = World::new(1.0 / 60.0).unwrap();
 //! soft.add(jelly);
 //! let mut settings = soft.settings();
@@ -78,7 +78,9 @@
 //! ([`Coupled::mirror_surfaces`](dim2::Coupled::mirror_surfaces)). Particles skip those mirrors.
 
 mod desc;
+#[cfg(feature = "rapier")]
 pub mod dim2;
+#[cfg(feature = "rapier")]
 pub mod dim3;
 mod error;
 mod stats;

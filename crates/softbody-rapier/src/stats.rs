@@ -25,6 +25,7 @@ pub struct CouplingStats {
 
 impl CouplingStats {
     /// Adds one step's split.
+    #[cfg_attr(not(feature = "rapier"), allow(dead_code))]
     pub(crate) fn record(&mut self, soft: f64, rapier: f64, coupling: f64, contacts: u64) {
         self.soft = soft;
         self.rapier = rapier;

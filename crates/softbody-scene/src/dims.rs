@@ -22,9 +22,16 @@ pub trait SceneDim: Dim {
         base: Folder<'_>,
         at: &str,
     ) -> Result<BodyBuilder<Self>, SceneError>;
+
+    /// The coupling of this dimension's soft world with Rapier's rigid bodies.
+    #[cfg(not(target_arch = "wasm32"))]
+    type Coupling: softbody_rapier::CouplingOf<Self>;
 }
 
 impl SceneDim for Dim2 {
+    #[cfg(not(target_arch = "wasm32"))]
+    type Coupling = softbody_rapier::dim2::Coupling;
+
     fn blueprint_builder(
         spec: &BlueprintSpec,
         base: Folder<'_>,
@@ -35,6 +42,9 @@ impl SceneDim for Dim2 {
 }
 
 impl SceneDim for Dim3 {
+    #[cfg(not(target_arch = "wasm32"))]
+    type Coupling = softbody_rapier::dim3::Coupling;
+
     fn blueprint_builder(
         spec: &BlueprintSpec,
         base: Folder<'_>,

@@ -40,6 +40,7 @@ pub use read::{
     scene_dimensions,
 };
 mod result;
+mod rigid;
 mod run;
 mod scene;
 mod spec;
@@ -47,15 +48,19 @@ mod spec;
 pub use atomic::write_atomic;
 pub use dims::{BUILTINS_3D, MAX_SPHERE_RADIUS, SceneDim};
 pub use error::SceneError;
-pub use result::{BodyResult, BodyTrace, ClippedResult, ObstacleResult, RunResult};
+pub use result::{
+    BodyResult, BodyTrace, ClippedResult, ObstacleResult, RigidBodyResult, RunResult,
+};
+pub use rigid::{AttachmentDesc, MAX_RIGID_BODIES, SceneRigid};
 pub use run::RunOptions;
 pub use scene::{
     AnyScene, BUILTIN_TEXTURES, Drag, MAX_DRAG_WORK, MAX_MASS_RATIO, MAX_TRACE_ENTRIES,
     MIN_PERIOD_STEPS, Scene, Scene3, SceneOf, Stop, TextureSource, load,
 };
 pub use spec::{
-    BlueprintSpec, BodySpec, BoundsSpec, Coords, CutSpec, DragSpec, FalloffSpec, FractureSpec,
-    KeySpec, MotionSpec, ObstacleSpec, PlasticitySpec, RegionsSpec, SceneSpec, ShapeSpec,
+    AttachmentSpec, BlueprintSpec, BodySpec, BoundsSpec, Coords, CutSpec, DragSpec, FalloffSpec,
+    FractureSpec, Heights, KeySpec, MotionSpec, ObstacleSpec, PlasticitySpec, RegionsSpec,
+    RigidBodySpec, RigidShapeSpec, SceneSpec, ShapeSpec, Spin,
 };
 
 /// The most steps one run may take (`steps` or `max_steps`).

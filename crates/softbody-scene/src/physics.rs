@@ -27,6 +27,8 @@ pub(crate) fn physical_field(spec: &SceneSpec) -> Option<String> {
             "particle_collisions",
             spec.particle_collisions == Some(true),
         ),
+        ("rigid_bodies", !spec.rigid_bodies.is_empty()),
+        ("attachments", !spec.attachments.is_empty()),
     ];
     if let Some((field, _)) = scene.iter().find(|(_, on)| *on) {
         return Some((*field).to_string());
@@ -103,7 +105,7 @@ fn located(e: Error, at: &str) -> SceneError {
 }
 
 /// A required finite number (ranges are the core's to check).
-fn number(v: Option<f64>, at: &str, what: &str) -> Result<f32, SceneError> {
+pub(crate) fn number(v: Option<f64>, at: &str, what: &str) -> Result<f32, SceneError> {
     let v = v.ok_or_else(|| SceneError::at(at, format!("a {what} needs this field")))?;
     if v.is_finite() {
         Ok(v as f32)
@@ -113,7 +115,7 @@ fn number(v: Option<f64>, at: &str, what: &str) -> Result<f32, SceneError> {
 }
 
 /// An error naming the first field that is `given` but not `allowed` for `what` ("a circle").
-fn only_fields(
+pub(crate) fn only_fields(
     what: &str,
     at: &str,
     allowed: &[&str],

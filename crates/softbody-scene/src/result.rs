@@ -17,6 +17,9 @@ pub struct RunResult {
     /// Where each obstacle ended, in scene order (absent when there are none).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub obstacles: Vec<ObstacleResult>,
+    /// Where each rigid body ended and how it moves, in scene order (absent when there are none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rigid_bodies: Vec<RigidBodyResult>,
     /// What the travel limit took over the run, when it took anything (absent otherwise): the
     /// world needed more than its most substeps and capped particle speeds.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -32,6 +35,23 @@ pub struct ClippedResult {
     pub particles: u64,
     /// The momentum removed, mass × world units/s.
     pub momentum: f64,
+}
+
+/// A rigid body at the end of a run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RigidBodyResult {
+    /// Its centre (the body's origin).
+    pub position: Vec<f32>,
+    /// 2D: its turn, radians.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angle: Option<f32>,
+    /// 3D: its orientation, a unit quaternion `[x, y, z, w]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotation: Option<[f32; 4]>,
+    /// The velocity of its centre of mass.
+    pub velocity: Vec<f32>,
+    /// Radians/s: one number in 2D, three in 3D.
+    pub angular_velocity: Vec<f32>,
 }
 
 /// An obstacle at the end of a run.

@@ -39,9 +39,10 @@ impl<D: SceneDim> SceneOf<D> {
             particles: 0,
             momentum: 0.0,
         };
+        let mut rigid = Rigid::<D>::of(self);
         while steps < limit && !(until_rest && self.world.is_at_rest()) {
-            self.world
-                .step()
+            rigid
+                .step(&mut self.world)
                 .expect("the scene's dt was checked when it was built");
             steps += 1;
             let c = self.world.clipped();
@@ -113,8 +114,59 @@ impl<D: SceneDim> SceneOf<D> {
                     angle: o.angle(),
                 })
                 .collect(),
+            rigid_bodies: rigid.results(),
             clipped: (clipped.steps > 0).then_some(clipped),
         }
+    }
+}
+
+/// The scene's rigid bodies while it runs, when it has any.
+struct Rigid<D: SceneDim> {
+    #[cfg(not(target_arch = "wasm32"))]
+    coupling: Option<D::Coupling>,
+    #[cfg(target_arch = "wasm32")]
+    coupling: std::marker::PhantomData<D>,
+}
+
+impl<D: SceneDim> Rigid<D> {
+    #[cfg(not(target_arch = "wasm32"))]
+    fn of(scene: &SceneOf<D>) -> Self {
+        Self {
+            coupling: (!scene.rigid.is_empty()).then(|| {
+                scene.coupling().expect(
+                    "the rigid bodies and attachments were checked when the scene was built",
+                )
+            }),
+        }
+    }
+
+    #[cfg(target_arch = "wasm32")]
+    fn of(_: &SceneOf<D>) -> Self {
+        Self {
+            coupling: std::marker::PhantomData,
+        }
+    }
+
+    /// One step of the soft world, and of the rigid bodies with it.
+    fn step(&mut self, world: &mut softbody::World<D>) -> Result<(), softbody::Error> {
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(c) = &mut self.coupling {
+            return softbody_rapier::CouplingOf::step(c, world);
+        }
+        world.step()
+    }
+
+    /// Each rigid body's end state.
+    fn results(&self) -> Vec<crate::result::RigidBodyResult> {
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(c) = &self.coupling {
+            use softbody_rapier::CouplingOf;
+            return (0..c.rigid_count())
+                .filter_map(|i| c.rigid_state(i))
+                .map(|s| crate::rigid::rigid_result(s, D::N))
+                .collect();
+        }
+        Vec::new()
     }
 }
 

@@ -64,6 +64,9 @@ pub struct SceneOf<D: SceneDim> {
     /// Each body's key in the world ([`Body::key`]): a body that broke is found again as the
     /// bodies that share its key.
     pub keys: Vec<u64>,
+    /// The rigid bodies and attachments (Rapier's, coupled to `world` for a run:
+    /// [`SceneOf::coupling`]).
+    pub rigid: crate::rigid::SceneRigid<D>,
 }
 
 /// A 2D scene.
@@ -350,6 +353,14 @@ impl<D: SceneDim> SceneOf<D> {
                 "acts only in the continuous mode: add `\"mode\": \"continuous\"` to the scene",
             ));
         }
+        let rigid = crate::rigid::rigid_of::<D>(spec)?;
+        #[cfg(target_arch = "wasm32")]
+        if !rigid.is_empty() {
+            return Err(SceneError::at(
+                "rigid_bodies",
+                "rigid bodies and attachments run in the desktop app and the command line, not yet in the web page",
+            ));
+        }
         let mut world = World::new(dt).map_err(|e| core("dt", e))?;
         world
             .set_settings(crate::physics::world_settings::<D>(spec)?)
@@ -457,7 +468,7 @@ impl<D: SceneDim> SceneOf<D> {
                 world.cut_body(added, c);
             }
         }
-        Ok(Self {
+        let scene = Self {
             world,
             mode,
             stop,
@@ -466,7 +477,16 @@ impl<D: SceneDim> SceneOf<D> {
             description: spec.description.clone(),
             textures,
             keys,
-        })
+            rigid,
+        };
+        // Every rigid body and attachment is made once now, so that a run cannot meet one that
+        // cannot be made (a degenerate hull, a mesh index past its vertices, no particle near an
+        // attachment's point).
+        #[cfg(not(target_arch = "wasm32"))]
+        if !scene.rigid.is_empty() {
+            scene.coupling()?;
+        }
+        Ok(scene)
     }
 
     /// The bodies.

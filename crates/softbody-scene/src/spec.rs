@@ -135,6 +135,12 @@ pub struct SceneSpec {
     /// Substeps per step, 1 … 64 (default 1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub substeps: Option<u64>,
+    /// Rigid bodies (Rapier's), pushed by the soft bodies and pushing them.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rigid_bodies: Vec<RigidBodySpec>,
+    /// Particles held to a rigid body or in place.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub attachments: Vec<AttachmentSpec>,
     /// Projection passes over particle contacts per substep, 1 … 32 (default 2).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub collision_iterations: Option<u64>,
@@ -496,4 +502,111 @@ pub struct FalloffParams {
     /// `gaussian`: r, world units.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub radius: Option<f64>,
+}
+
+/// One rigid body (`docs/scene-format.md`, "Rigid bodies").
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigidBodySpec {
+    /// `dynamic` (default), `fixed` or `kinematic`.
+    #[serde(rename = "type", default, skip_serializing_if = "Option::is_none")]
+    pub kind: Option<String>,
+    /// Its shape: an obstacle's forms, or `convex`, `trimesh`, `heightfield`.
+    pub shape: RigidShapeSpec,
+    /// Its centre (default the origin).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position: Option<Coords>,
+    /// 2D: its turn, radians counter-clockwise (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angle: Option<f64>,
+    /// 3D: its orientation as a quaternion `[x, y, z, w]` (default `[0, 0, 0, 1]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotation: Option<[f64; 4]>,
+    /// Its velocity, world units/s (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<Coords>,
+    /// Radians/s: a number in 2D, `[x, y, z]` in 3D (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angular_velocity: Option<Spin>,
+    /// Mass per unit area (volume in 3D), default 1; or give `mass`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density: Option<f64>,
+    /// The whole body's mass.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f64>,
+    /// Coulomb friction, at least 0 (default 0.5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction: Option<f64>,
+    /// Restitution in [0, 1] (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub restitution: Option<f64>,
+}
+
+/// An angular velocity: a number (2D) or `[x, y, z]` (3D).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Spin {
+    /// 2D: radians/s counter-clockwise.
+    About(f64),
+    /// 3D: the axis times radians/s.
+    Axis([f64; 3]),
+}
+
+/// A rigid body's shape: `circle`, `box`, `capsule`, `polygon` (as obstacles), `convex` (the hull
+/// of `points`), `trimesh` (`vertices`, `triangles`) or `heightfield` (`heights`, `scale`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigidShapeSpec {
+    /// The kind of shape.
+    #[serde(rename = "type")]
+    pub kind: String,
+    /// Circle and capsule radius.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+    /// Box half-extents.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub half_extents: Option<Coords>,
+    /// Capsule: half the length of its core segment, along its own x axis.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub half_length: Option<f64>,
+    /// Polygon corners, mesh vertices, or the points of a convex hull, in the body's frame.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertices: Option<Vec<Coords>>,
+    /// Mesh triangles: three indices into `vertices` each.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub triangles: Option<Vec<[u32; 3]>>,
+    /// Heightfield: heights along x (2D), or rows (along z) of them (3D).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heights: Option<Heights>,
+    /// Heightfield: its width along x (and depth along z) and the factor of its heights.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<Coords>,
+}
+
+/// A heightfield's heights: one row (2D) or rows (3D).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Heights {
+    /// Heights along x.
+    Row(Vec<f64>),
+    /// Rows of heights.
+    Grid(Vec<Vec<f64>>),
+}
+
+/// Particles held to a rigid body or in place.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AttachmentSpec {
+    /// The soft body, an index into `bodies`.
+    pub body: usize,
+    /// Where: the particles within `radius` of this point are held.
+    pub at: Coords,
+    /// World units, positive.
+    pub radius: f64,
+    /// The rigid body, an index into `rigid_bodies`; absent: the particles are pinned in place.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rigid_body: Option<usize>,
+    /// The fraction of the gap closed per substep, in (0, 1] (default 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<f64>,
 }

@@ -11,10 +11,12 @@
 //! Bodies are searched on the thread pool when the world is large; each writes its own list.
 //!
 //! *Applying* runs in one thread, in the order of bodies, their contacts (particle order, then
-//! collider order), then attachments: a constraint's push is shared between the particle and a
-//! dynamic rigid body by inverse masses, the rigid body's inverse mass multiplied by its number of
-//! constraints in the substep, so that many contacts on one body are not each given all of it.
-//! The impulses on each rigid body are added up and given to it once, before Rapier steps.
+//! collider order), then attachments, in [`PASSES`] Gauss–Seidel passes: a constraint's push is
+//! shared between the particle and a dynamic rigid body by their inverse masses at the contact,
+//! and the rigid body's share moves it at once in the passes' reckoning (its centre by `P/m`,
+//! its turn by `I⁻¹ (r × P)`), so that a box pressed between two soft bodies is pushed by both
+//! consistently. The impulses on each rigid body are added up and given to it once, as a force
+//! over Rapier's step.
 
 use super::rapier::math::{AngVector, Pose, Vector};
 use super::rapier::parry::bounding_volume::{Aabb, BoundingVolume};
@@ -24,7 +26,9 @@ use super::rapier::prelude::{
     Collider, ColliderHandle, PhysicsWorld, QueryFilter, RigidBody, RigidBodyHandle,
     RigidBodyVelocity,
 };
-use super::{Anchor, Attachment, D, inv_mass_along, spin_at, spin_speed, to_rapier, torque};
+use super::{
+    Anchor, Attachment, D, displacement, inv_mass_along, spin_at, spin_speed, to_rapier, torque,
+};
 use softbody::world::{ExternalStage, Substep};
 use softbody::{Body, Mode};
 
@@ -70,6 +74,12 @@ struct Found {
     normal: Vector,
     depth: f32,
     point: Vector,
+    /// The particle's position when found.
+    at: Vector,
+    /// The extra push of a bounce (restitution), world units.
+    bounce: f32,
+    /// The passes' total push along the normal (mass × length).
+    pushed: f32,
 }
 
 /// One soft body's targets and contacts in the current substep.
@@ -83,19 +93,38 @@ pub(crate) struct BodyContacts {
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Scratch {
     per_body: Vec<BodyContacts>,
-    /// Constraints on each dynamic rigid body in this substep, by the handle's arena index.
-    shares: Vec<u32>,
     impulses: Impulses,
+}
+
+/// What one rigid body received in the substep.
+#[derive(Copy, Clone, Debug, Default)]
+struct Slot {
+    /// The velocity impulse and torque impulse, for Rapier's step.
+    impulse: Vector,
+    torque: AngVector,
+    /// How far the passes before this one have moved and turned it.
+    moved: Vector,
+    turned: AngVector,
+    /// What this pass adds to that, when it ends.
+    moving: Vector,
+    turning: AngVector,
+    /// The constraints on it in this substep (contacts and held particles).
+    count: u32,
+    /// Whether it is in `touched`.
+    touched: bool,
 }
 
 /// What the rigid bodies receive at the end of the stage.
 #[derive(Clone, Debug, Default)]
 struct Impulses {
-    /// The impulse and torque impulse on each rigid body, by arena index, and whether it is in
-    /// `touched`.
-    sums: Vec<(Vector, AngVector, bool)>,
+    /// Each rigid body's, by arena index.
+    sums: Vec<Slot>,
     /// The rigid bodies given impulses, in the order first given.
     touched: Vec<RigidBodyHandle>,
+    /// The share of `p/m · h` that a force of `p/h` over Rapier's step moves a body: Rapier
+    /// takes `k` substeps of its own (`num_solver_iterations`), adding the force's velocity in each
+    /// before it moves, which comes to `(k + 1) / 2k` of it.
+    reach: f32,
     /// Their own forces and torques, kept while the impulses act.
     user: Vec<(Vector, AngVector)>,
 }
@@ -148,7 +177,11 @@ impl ExternalStage<D> for Stage<'_> {
         impulses.user.clear();
         for &handle in &impulses.touched {
             let k = handle.into_raw_parts().0 as usize;
-            let (j, t, _) = impulses.sums[k];
+            let Slot {
+                impulse: j,
+                torque: t,
+                ..
+            } = impulses.sums[k];
             if let Some(rb) = rapier.bodies.get_mut(handle) {
                 impulses.user.push((rb.user_force(), rb.user_torque()));
                 rb.add_force(j * inv_h, true);
@@ -159,7 +192,7 @@ impl ExternalStage<D> for Stage<'_> {
         let mut user = impulses.user.iter();
         for &handle in &impulses.touched {
             let k = handle.into_raw_parts().0 as usize;
-            impulses.sums[k] = Default::default();
+            impulses.sums[k] = Slot::default();
             if let Some(rb) = rapier.bodies.get_mut(handle)
                 && let Some(&(f, t)) = user.next()
             {
@@ -225,31 +258,39 @@ impl Stage<'_> {
         2.0 * (fastest + self.gravity * h) * h + rapier.integration_parameters.prediction_distance()
     }
 
-    /// Pushes the particles out of the colliders and pulls the attached ones, sharing each push
-    /// with its rigid body, and gives the rigid bodies their impulses.
+    /// Pushes the particles out of the colliders and pulls the attached ones, in [`PASSES`]
+    /// passes (see the file's design notes). Friction follows, on each contact's total push. What the rigid bodies received is
+    /// given to them in `end_substep`, as forces over Rapier's step.
     fn apply(&mut self, step: &Substep<D>, bodies: &mut [Body<D>], search: Search) {
         let h = step.h;
-        let scratch = &mut *self.scratch;
+        let Scratch {
+            per_body, impulses, ..
+        } = &mut *self.scratch;
         let rigid = &self.rapier.bodies;
-        scratch.shares.clear();
-        for contacts in scratch.per_body.iter().take(bodies.len()) {
+        let k = self
+            .rapier
+            .integration_parameters
+            .num_solver_iterations
+            .max(1) as f32;
+        impulses.reach = (k + 1.0) / (2.0 * k);
+        let g = step.gravity.length();
+        for contacts in per_body.iter().take(bodies.len()) {
             for f in &contacts.found {
                 if let Some(handle) = contacts.targets[f.target as usize].dynamic {
-                    count(&mut scratch.shares, handle, 1);
+                    impulses.count(handle, 1);
                 }
             }
-            self.contacts += contacts.found.len() as u64;
         }
         for a in self.attachments.iter() {
             if let Anchor::Rigid(handle) = a.anchor
                 && rigid.get(handle).is_some_and(RigidBody::is_dynamic)
             {
                 let held = a.resolved.iter().filter(|r| r.0 != u32::MAX).count();
-                count(&mut scratch.shares, handle, held as u32);
+                impulses.count(handle, held as u32);
             }
         }
-        let g = step.gravity.length();
-        for (body, contacts) in bodies.iter_mut().zip(&scratch.per_body) {
+        for (body, contacts) in bodies.iter_mut().zip(per_body.iter_mut()) {
+            self.contacts += contacts.found.len() as u64;
             if contacts.found.is_empty() {
                 continue;
             }
@@ -257,95 +298,171 @@ impl Stage<'_> {
             // Incoming normal speeds up to this are resting contact, not a bounce (as the soft
             // world's own contacts).
             let resting = 2.0 * g * h + 0.01 * r / h;
+            let (_, x0) = body.predicted_mut();
+            for f in &mut contacts.found {
+                let t = &contacts.targets[f.target as usize];
+                let u = t.velocity_at(f.point);
+                let approach =
+                    ((f.at - to_rapier(x0[f.particle as usize])) * (1.0 / h) - u).dot(f.normal);
+                let e = 0.5 * (self.restitution + t.restitution);
+                f.bounce = if approach < -resting && e > 0.0 {
+                    e * -approach * h
+                } else {
+                    0.0
+                };
+                f.pushed = 0.0;
+            }
+        }
+        for _ in 0..PASSES {
+            for (body, contacts) in bodies.iter_mut().zip(per_body.iter_mut()) {
+                if contacts.found.is_empty() {
+                    continue;
+                }
+                let (x, _) = body.predicted_mut();
+                for f in &mut contacts.found {
+                    let t = &contacts.targets[f.target as usize];
+                    let i = f.particle as usize;
+                    let n = f.normal;
+                    let arm = f.point - t.com;
+                    let (moved, w_r) = match t.dynamic {
+                        Some(handle) => (
+                            impulses.moved(handle, arm),
+                            impulses.inv_mass(&rigid[handle], handle, arm, n),
+                        ),
+                        None => (Vector::ZERO, 0.0),
+                    };
+                    let xi = to_rapier(x[i]);
+                    let c = f.depth + f.bounce - ((xi - f.at) - moved).dot(n);
+                    if c <= 0.0 {
+                        continue;
+                    }
+                    let w_p = 1.0 / f.mass;
+                    let lambda = c / (w_p + w_r);
+                    f.pushed += lambda;
+                    x[i] = super::from_rapier(xi + n * (lambda * w_p));
+                    if let Some(handle) = t.dynamic {
+                        impulses.push(&rigid[handle], handle, arm, n * -lambda, h);
+                    }
+                }
+            }
+            for a in self.attachments.iter() {
+                pull(a, bodies, rigid, impulses, search);
+            }
+            impulses.commit();
+        }
+        // Coulomb friction: the slide relative to the collider over the substep, taken out up to
+        // μ times the contact's push.
+        for (body, contacts) in bodies.iter_mut().zip(per_body.iter_mut()) {
+            if contacts.found.is_empty() {
+                continue;
+            }
             let (x, x0) = body.predicted_mut();
             for f in &contacts.found {
+                if f.pushed <= 0.0 {
+                    continue;
+                }
                 let t = &contacts.targets[f.target as usize];
                 let i = f.particle as usize;
                 let n = f.normal;
-                let w_p = 1.0 / f.mass;
-                let w_r = t.dynamic.map_or(0.0, |handle| {
-                    let arm = f.point - t.com;
-                    inv_mass_along(&rigid[handle], arm, n) * shares(&scratch.shares, handle) as f32
-                });
-                let share = w_p / (w_p + w_r);
-                let u = t.velocity_at(f.point);
+                let arm = f.point - t.com;
+                let moved = t.dynamic.map_or(Vector::ZERO, |h| impulses.moved(h, arm));
                 let xi = to_rapier(x[i]);
-                let moved = xi - to_rapier(x0[i]);
-                let approach = (moved * (1.0 / h) - u).dot(n);
-                let restitution = 0.5 * (self.restitution + t.restitution);
-                let mut push = f.depth;
-                if approach < -resting && restitution > 0.0 {
-                    push += restitution * -approach * h;
-                }
-                let push = push * share;
-                // Coulomb friction on the slide relative to the collider over the substep.
-                let slide = moved - u * h;
+                let slide = (xi - to_rapier(x0[i])) - (t.velocity_at(f.point) * h + moved);
                 let tangent = slide - n * slide.dot(n);
                 let length = tangent.length();
-                let friction = 0.5 * (self.friction + t.friction);
-                let cap = friction * push;
-                let rub = if length * share <= cap {
-                    tangent * -share
-                } else if length > 0.0 {
-                    tangent * (-cap / length)
-                } else {
-                    Vector::ZERO
-                };
-                let dx = n * push + rub;
-                x[i] = super::from_rapier(xi + dx);
+                if length <= 0.0 {
+                    continue;
+                }
+                let dir = tangent * (1.0 / length);
+                let w_p = 1.0 / f.mass;
+                let w_r = t.dynamic.map_or(0.0, |handle| {
+                    impulses.inv_mass(&rigid[handle], handle, arm, dir)
+                });
+                let mu = 0.5 * (self.friction + t.friction);
+                let lambda = (length / (w_p + w_r)).min(mu * f.pushed);
+                x[i] = super::from_rapier(xi - dir * (lambda * w_p));
                 if let Some(handle) = t.dynamic {
-                    let j = dx * (-f.mass / h);
-                    give(&mut scratch.impulses, handle, j, torque(f.point - t.com, j));
+                    impulses.push(&rigid[handle], handle, arm, dir * lambda, h);
                 }
             }
         }
-        for a in self.attachments.iter() {
-            pull(a, bodies, rigid, scratch, search);
+        impulses.commit();
+    }
+}
+
+/// Projection passes over the contacts and attachments of a substep.
+pub(crate) const PASSES: usize = 4;
+
+impl Impulses {
+    /// The slot of `handle`, made if need be.
+    fn slot(&mut self, handle: RigidBodyHandle) -> &mut Slot {
+        let k = handle.into_raw_parts().0 as usize;
+        if self.sums.len() <= k {
+            self.sums.resize(k + 1, Slot::default());
         }
-        // The impulses are given in `end_substep`, as forces over Rapier's step.
+        let slot = &mut self.sums[k];
+        if !slot.touched {
+            slot.touched = true;
+            self.touched.push(handle);
+        }
+        slot
+    }
+
+    /// Adds `n` constraints on `handle` in this substep.
+    fn count(&mut self, handle: RigidBodyHandle, n: u32) {
+        self.slot(handle).count += n;
+    }
+
+    /// The inverse mass rigid body `handle` puts up against a push along `n` at offset `arm`,
+    /// times its constraints in the substep: each pass pushes it by all of them at once (mass
+    /// splitting), so that none is given the whole body, and no order of the constraints is
+    /// favoured.
+    fn inv_mass(&self, rb: &RigidBody, handle: RigidBodyHandle, arm: Vector, n: Vector) -> f32 {
+        let count = self
+            .sums
+            .get(handle.into_raw_parts().0 as usize)
+            .map_or(1, |s| s.count.max(1));
+        inv_mass_along(rb, arm, n) * count as f32
+    }
+
+    /// Ends a pass: what it moved the rigid bodies by is counted for the next.
+    fn commit(&mut self) {
+        for &handle in &self.touched {
+            let s = &mut self.sums[handle.into_raw_parts().0 as usize];
+            s.moved += std::mem::take(&mut s.moving);
+            s.turned += std::mem::take(&mut s.turning);
+        }
+    }
+
+    /// How far the passes have moved rigid body `handle`'s point at offset `arm` from its centre.
+    fn moved(&self, handle: RigidBodyHandle, arm: Vector) -> Vector {
+        self.sums
+            .get(handle.into_raw_parts().0 as usize)
+            .map_or(Vector::ZERO, |s| s.moved + spin_at(s.turned, arm))
+    }
+
+    /// Gives rigid body `handle` the positional impulse `p` (mass × length) at offset `arm`: it
+    /// moves by its inverse mass when the pass ends (in the passes' reckoning), and the velocity
+    /// impulse `p / h` is kept for Rapier's step.
+    fn push(&mut self, rb: &RigidBody, handle: RigidBodyHandle, arm: Vector, p: Vector, h: f32) {
+        let (moved, turned) = displacement(rb, arm, p * self.reach);
+        let slot = self.slot(handle);
+        slot.moving += moved;
+        slot.turning += turned;
+        let j = p * (1.0 / h);
+        slot.impulse += j;
+        slot.torque += torque(arm, j);
     }
 }
 
-/// Adds `n` constraints on `handle` for the mass split.
-fn count(shares: &mut Vec<u32>, handle: RigidBodyHandle, n: u32) {
-    let k = handle.into_raw_parts().0 as usize;
-    if shares.len() <= k {
-        shares.resize(k + 1, 0);
-    }
-    shares[k] += n;
-}
-
-/// The constraints on `handle` in this substep (at least 1).
-fn shares(shares: &[u32], handle: RigidBodyHandle) -> u32 {
-    shares
-        .get(handle.into_raw_parts().0 as usize)
-        .copied()
-        .unwrap_or(0)
-        .max(1)
-}
-
-/// Adds an impulse and a torque impulse to what `handle` receives at the end of the stage.
-fn give(impulses: &mut Impulses, handle: RigidBodyHandle, j: Vector, t: AngVector) {
-    let k = handle.into_raw_parts().0 as usize;
-    if impulses.sums.len() <= k {
-        impulses.sums.resize(k + 1, Default::default());
-    }
-    let slot = &mut impulses.sums[k];
-    if !slot.2 {
-        slot.2 = true;
-        impulses.touched.push(handle);
-    }
-    slot.0 += j;
-    slot.1 += t;
-}
-
-/// Pulls an attachment's particles towards their targets by its stiffness, the pull shared with a
+/// Pulls an attachment's particles towards their targets in one of the [`PASSES`] (each pass
+/// closing what makes the attachment's stiffness over all of them), the pull shared with a
 /// dynamic rigid body as a contact's push is.
 fn pull(
     a: &Attachment,
     bodies: &mut [Body<D>],
     rigid: &super::rapier::prelude::RigidBodySet,
-    scratch: &mut Scratch,
+    impulses: &mut Impulses,
     search: Search,
 ) {
     let h = search.h;
@@ -367,6 +484,9 @@ fn pull(
     let com = body
         .zip(motion)
         .map(|((_, rb), m)| rb.mass_properties().world_com + m.linvel * h);
+    // 1 − (1 − k)^(1/passes) per pass: k of the gap over the passes.
+    let k = 1.0 - (1.0 - a.stiffness).powf(1.0 / PASSES as f32);
+    let dynamic = body.filter(|(_, rb)| rb.is_dynamic());
     for (&(b, i), &target) in a.resolved.iter().zip(&a.targets) {
         let Some(soft) = bodies.get_mut(b as usize) else {
             continue;
@@ -376,7 +496,11 @@ fn pull(
         }
         let i = i as usize;
         let m = soft.rest().mass(i);
-        let goal = pose.map_or(target, |p| p.transform_point(target));
+        let mut goal = pose.map_or(target, |p| p.transform_point(target));
+        let arm = goal - com.unwrap_or(goal);
+        if let Some((handle, _)) = dynamic {
+            goal += impulses.moved(handle, arm);
+        }
         let (x, _) = soft.predicted_mut();
         let xi = to_rapier(x[i]);
         let gap = goal - xi;
@@ -384,26 +508,13 @@ fn pull(
         if length == 0.0 {
             continue;
         }
+        let dir = gap * (1.0 / length);
         let w_p = 1.0 / m;
-        let (share, dynamic) = match body {
-            Some((handle, rb)) if rb.is_dynamic() => {
-                let arm = goal - com.unwrap_or(goal);
-                let w_r = inv_mass_along(rb, arm, gap * (1.0 / length))
-                    * shares(&scratch.shares, handle) as f32;
-                (w_p / (w_p + w_r), Some(handle))
-            }
-            _ => (1.0, None),
-        };
-        let dx = gap * (a.stiffness * share);
-        x[i] = super::from_rapier(xi + dx);
-        if let Some(handle) = dynamic {
-            let j = dx * (-m / h);
-            give(
-                &mut scratch.impulses,
-                handle,
-                j,
-                torque(goal - com.unwrap_or(goal), j),
-            );
+        let w_r = dynamic.map_or(0.0, |(handle, rb)| impulses.inv_mass(rb, handle, arm, dir));
+        let lambda = k * length / (w_p + w_r);
+        x[i] = super::from_rapier(xi + dir * (lambda * w_p));
+        if let Some((handle, rb)) = dynamic {
+            impulses.push(rb, handle, arm, dir * -lambda, h);
         }
     }
 }
@@ -557,6 +668,9 @@ fn find_body(rapier: &PhysicsWorld, body: &Body<D>, out: &mut BodyContacts, sear
                     normal: c.normal1,
                     depth: -c.dist,
                     point: c.point1,
+                    at: p,
+                    bounce: 0.0,
+                    pushed: 0.0,
                 });
             }
         }
