@@ -7,11 +7,14 @@ use std::process::ExitCode;
 
 use glam::Vec2;
 use indicatif::{ProgressBar, ProgressStyle};
-use softbody::{Body, Dim2, World};
+use softbody::{Body, Dim2, Dim3, World};
+
+use crate::render_rigid::Rigid;
 use softbody_render::{
     BUILTIN_TEXTURES, Camera, Canvas, GifWriter, Look, MAX_SUBDIVISIONS, Mesh, Overlays,
-    Perspective, Style, Texture, View, draw_body, draw_mesh, draw_overlays, draw_rest_outline,
-    draw_textured, draw_world, draw_world3d, load_image, rest_outline, world_bounds3d,
+    Perspective, Style, Texture, View, draw_body, draw_mesh, draw_outline_2d, draw_outline_3d,
+    draw_overlays, draw_rest_outline, draw_textured, draw_world, draw_world3d, load_image,
+    rest_outline, world_bounds3d,
 };
 use softbody_scene::files::Disk;
 use softbody_scene::{AnyScene, Scene, Scene3, Stop, TextureSource, write_atomic};
@@ -374,7 +377,12 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, String> {
         subdivisions: args.subdivisions,
     };
     let style = painter.style;
-    let mut film = Flat { scene, painter };
+    let rigid = Rigid::of(&scene)?;
+    let mut film = Flat {
+        scene,
+        painter,
+        rigid,
+    };
     let intro_wanted = args.intro;
     shoot(
         &mut film,
@@ -420,16 +428,21 @@ trait Film {
 struct Flat {
     scene: Scene,
     painter: Painter,
+    rigid: Rigid<Dim2>,
 }
 
 impl Film for Flat {
     fn paint(&mut self) -> Result<&Canvas, String> {
-        Ok(self
-            .painter
-            .paint(&self.scene.world, self.scene.world.bodies()))
+        self.painter
+            .paint(&self.scene.world, self.scene.world.bodies());
+        let p = &mut self.painter;
+        for (lines, color) in self.rigid.outlines(&p.style) {
+            draw_outline_2d(&mut p.canvas, &p.view, &lines, color, 2.0);
+        }
+        Ok(&p.canvas)
     }
     fn step(&mut self, n: u64) -> Result<(), String> {
-        self.scene.world.step_many(n).map_err(|e| e.to_string())
+        self.rigid.step(&mut self.scene.world, n)
     }
     fn at_rest(&self) -> bool {
         self.scene.world.is_at_rest()
@@ -447,6 +460,7 @@ struct Deep {
     style: Style,
     /// Goals, rest shape at the fitted pose, centre of mass: drawn over the spheres.
     overlays: Overlays,
+    rigid: Rigid<Dim3>,
 }
 
 impl Film for Deep {
@@ -469,10 +483,13 @@ impl Film for Deep {
                 &self.overlays,
             );
         }
+        for (lines, color) in self.rigid.outlines(&self.style) {
+            draw_outline_3d(&mut self.canvas, &self.camera, &lines, color, 1.5);
+        }
         Ok(&self.canvas)
     }
     fn step(&mut self, n: u64) -> Result<(), String> {
-        self.scene.world.step_many(n).map_err(|e| e.to_string())
+        self.rigid.step(&mut self.scene.world, n)
     }
     fn at_rest(&self) -> bool {
         self.scene.world.is_at_rest()
@@ -507,12 +524,14 @@ fn run3d(
     let dt = scene.world.dt();
     let (fps, delay) = frame_rate(args, dt);
     let style = Style::default();
+    let rigid = Rigid::of(&scene)?;
     let mut film = Deep {
         scene,
         camera,
         canvas: Canvas::new(width, height)?,
         style,
         overlays: args.overlays(),
+        rigid,
     };
     shoot(
         &mut film,

@@ -324,3 +324,61 @@ fn a_3d_scene_renders_its_goals_and_centre_of_mass_when_asked() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn rigid_bodies_are_outlined_and_step_with_the_scene() {
+    let dir = temp_dir("rigid");
+    // A fixed box far from the body (no contact): the frames differ only by its outline; and a
+    // dynamic ball dropped on the floor, which must have fallen in the last frame.
+    let scene = |rigid: &str| {
+        format!(
+            r#"{{ "mode": "continuous", "steps": 60, "dt": 0.016666666666666666,
+                 "gravity": [0, -200], "bounds": {{ "min": [0, 0], "max": [200, 100] }},
+                 "bodies": [{{ "blueprint": {{ "builtin": "rectangle", "width": 4, "height": 4 }},
+                               "spacing": 4, "origin": [30, 20] }}],
+                 "rigid_bodies": [{rigid}] }}"#
+        )
+    };
+    let render = |name: &str, json: &str| {
+        let path = dir.join(format!("{name}.json"));
+        std::fs::write(&path, json).unwrap();
+        let png_path = dir.join(format!("{name}.png"));
+        let o = softbody(&[
+            "render",
+            path.to_str().unwrap(),
+            "--out",
+            png_path.to_str().unwrap(),
+            "--size",
+            "200x100",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        decode_png(&png_path).2
+    };
+    let ball = r#"{ "shape": { "type": "circle", "radius": 6 }, "position": [100, 80] }"#;
+    let without = render("without", &scene(ball));
+    let with = render(
+        "with",
+        &scene(&format!(
+            r#"{ball}, {{ "type": "fixed", "shape": {{ "type": "box", "half_extents": [15, 10] }}, "position": [160, 50] }}"#
+        )),
+    );
+    let differ: Vec<usize> = (0..without.len() / 4)
+        .filter(|&i| without[4 * i..4 * i + 4] != with[4 * i..4 * i + 4])
+        .collect();
+    assert!(!differ.is_empty(), "the fixed box is drawn");
+    // Every pixel that differs lies around the box (x 145…175, y 40…60 in world units; the view
+    // may scale, so the test only asks for the right half of the image).
+    assert!(
+        differ.iter().all(|&i| i % 200 > 100),
+        "only the box differs"
+    );
+    // The ball fell: its outline is drawn near the floor, not where it started.
+    let o = softbody(&[
+        "simulate",
+        dir.join("with.json").to_str().unwrap(),
+        "--quiet",
+    ]);
+    let result: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let y = result["rigid_bodies"][0]["position"][1].as_f64().unwrap();
+    assert!(y < 10.0, "the ball lies on the floor: {y}");
+}

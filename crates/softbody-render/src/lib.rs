@@ -28,6 +28,7 @@ mod image_io;
 mod mesh;
 mod outline;
 mod projection;
+mod rigid_draw;
 mod style;
 mod texture;
 mod textured;
@@ -49,6 +50,7 @@ pub use projection::{
     HIGHLIGHT_HALO, HIGHLIGHT_RING, Overlays, Perspective, Projection, SPHERE_SPACINGS,
     draw_highlight, draw_overlays, draw_pose_marks, draw_top_marks, pick,
 };
+pub use rigid_draw::{Polyline, draw_outline_2d, draw_outline_3d};
 pub use style::{Rgba, Style};
 pub use texture::{BUILTIN_TEXTURES, Texture};
 pub use textured::{Look, MAX_SUBDIVISIONS, draw_mesh, draw_textured};

@@ -14,7 +14,7 @@ use softbody::world::{MAX_AUTO_SUBSTEPS, MAX_OBSTACLE_SIZE, MAX_POLYGON_VERTICES
 use crate::{
     MAX_BODIES, MAX_CUTS, MAX_DRAG_WORK, MAX_DRAGS, MAX_KEYS, MAX_MASS_RATIO, MAX_OBSTACLES,
     MAX_OUTLINE_BYTES, MAX_PARTICLE_STEPS, MAX_SCENE_BYTES, MAX_SCENE_CELLS, MAX_SCENE_PARTICLES,
-    MAX_STEPS, MAX_TRACE_ENTRIES, MIN_PERIOD_STEPS,
+    MAX_RIGID_BODIES, MAX_STEPS, MAX_TRACE_ENTRIES, MIN_PERIOD_STEPS,
 };
 
 /// One limit: what it bounds, its value, and what happens past it.
@@ -59,6 +59,12 @@ pub fn limits() -> Vec<Limit> {
             "per body; drags and cuts together visit at most the drag work's particles",
         ),
         l("keyframes", MAX_KEYS.to_string(), "per keyframe motion"),
+        l("rigid bodies", MAX_RIGID_BODIES.to_string(), "per scene"),
+        l(
+            "rigid shape points",
+            softbody_rapier::MAX_SHAPE_POINTS.to_string(),
+            "vertices, triangles or heights per rigid body's shape",
+        ),
         l(
             "polygon corners",
             MAX_POLYGON_VERTICES.to_string(),

@@ -6,6 +6,7 @@ use softbody::Dim;
 use softbody_rapier::{RigidBodyDesc, RigidKind, RigidShape, RigidState};
 
 use crate::convert::to_point;
+#[cfg(not(target_arch = "wasm32"))]
 use crate::dims::SceneDim;
 use crate::error::SceneError;
 use crate::physics::{number, only_fields};
@@ -331,6 +332,7 @@ pub(crate) fn rigid_of<D: Dim>(spec: &SceneSpec) -> Result<SceneRigid<D>, SceneE
 }
 
 /// A rigid body's state in a result.
+#[cfg_attr(target_arch = "wasm32", allow(dead_code))]
 pub(crate) fn rigid_result(state: RigidState, dims: usize) -> crate::result::RigidBodyResult {
     let (angle, rotation) = if dims == 2 {
         (state.rotation.first().copied(), None)
