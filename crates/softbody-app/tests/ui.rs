@@ -1056,3 +1056,18 @@ fn at_320_by_240_the_panel_leaves_the_body_in_sight() {
         assert!(area.expand(1.0).contains(s), "{s:?} outside {area:?}");
     }
 }
+
+#[test]
+fn a_scene_with_rigid_bodies_says_the_app_does_not_simulate_them_yet() {
+    let mut h = harness(default_app());
+    let scenes = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+    h.state_mut().open_path(&scenes.join("rigid-crate.json"));
+    h.run_steps(1);
+    let status = h.state().status().unwrap_or_default().to_string();
+    assert!(status.contains("rigid bodies"), "{status}");
+    // A scene without them says nothing of it.
+    h.state_mut().open_path(&scenes.join("jelly-drop.json"));
+    h.run_steps(1);
+    let status = h.state().status().unwrap_or_default().to_string();
+    assert!(!status.contains("rigid bodies"), "{status}");
+}

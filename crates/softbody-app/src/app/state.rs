@@ -522,7 +522,8 @@ impl SoftbodyApp {
                     self.settings = settings;
                     self.choice = choice;
                     self.after_new_world();
-                    self.say(format!("{what} in 3D: right-drag orbits, f resets"));
+                    let note = rigid_note(&self.choice, &self.files);
+                    self.say(format!("{what} in 3D: right-drag orbits, f resets{note}"));
                 }
                 Err(e) => self.complain(e),
             }
@@ -552,7 +553,8 @@ impl SoftbodyApp {
         }
         self.choice = choice;
         self.after_new_world();
-        self.say(format!("showing {what}"));
+        let note = rigid_note(&self.choice, &self.files);
+        self.say(format!("showing {what}{note}"));
     }
 
     /// Builds `choice` (of `particles` particles) on a thread of its own: the body on screen goes
@@ -841,5 +843,19 @@ impl SoftbodyApp {
     /// Whether the bodies step through the physical world (the live mode with something physical).
     pub fn is_physical(&self) -> bool {
         self.space().is_physical()
+    }
+}
+
+/// What the status line adds for a scene with rigid bodies or attachments, which the app does
+/// not simulate yet (the command line does).
+fn rigid_note(choice: &BodyChoice, files: &MemoryFiles) -> String {
+    let BodyChoice::Scene(path) = choice else {
+        return String::new();
+    };
+    match softbody_scene::scene_rigid_parts(path, files) {
+        0 => String::new(),
+        n => format!(
+            " — its {n} rigid bodies and attachments are not simulated in the app yet (softbody simulate and softbody render run them)"
+        ),
     }
 }
