@@ -358,7 +358,7 @@ impl<D: SceneDim> SceneOf<D> {
         if !rigid.is_empty() {
             return Err(SceneError::at(
                 "rigid_bodies",
-                "rigid bodies and attachments run in the desktop app and the command line, not yet in the web page",
+                "rigid bodies and attachments run in `softbody simulate` and `softbody render`, not yet in the web page",
             ));
         }
         let mut world = World::new(dt).map_err(|e| core("dt", e))?;

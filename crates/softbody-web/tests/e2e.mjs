@@ -174,6 +174,7 @@ try {
   // library (libm) on both platforms, so the same result, bit for bit.
   const m = await open("?particles=1");
   let compared = 0;
+  let refused = 0;
   for (const pair of (process.env.NATIVE_RESULTS ?? "").split(",").filter(Boolean)) {
     const [scene, result] = pair.split("=");
     const native = JSON.parse(readFileSync(result, "utf8"));
@@ -183,6 +184,15 @@ try {
         [readFileSync(scene, "utf8"), scene],
       ),
     );
+    if (native.rigid_bodies?.length) {
+      // Rapier's rigid bodies are not in the web build yet: the page must refuse the scene and
+      // say why, at the field.
+      if (!web.error?.includes("rigid_bodies") || !web.error.includes("not yet in the web page")) {
+        fail(`${scene} in the page: expected the refusal of its rigid bodies, got ${JSON.stringify(web).slice(0, 200)}`);
+      }
+      refused += 1;
+      continue;
+    }
     if (web.error) fail(`${scene} in the page: ${web.error}`);
     if (JSON.stringify(web) !== JSON.stringify(native)) {
       let worst = 0;
@@ -198,7 +208,7 @@ try {
     compared += 1;
   }
   await m.page.close();
-  console.log(`web e2e: ${compared} example scenes simulated in the page, every result bit-identical to the native run`);
+  console.log(`web e2e: ${compared} example scenes simulated in the page, every result bit-identical to the native run; ${refused} with rigid bodies refused, as the web build has none yet`);
 
   // 5. An example scene (embedded in the page), in 3D: it opens in the 3D view and settles.
   const glass = await open("?scene=3d-glass");
