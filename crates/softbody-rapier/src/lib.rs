@@ -54,14 +54,17 @@
 //! every shape parry has works (balls, cuboids, capsules, convex polygons and hulls, triangle
 //! meshes, heightfields, compounds).
 //!
-//! **Impulses.** A penetrating particle is pushed out along the contact normal, the push shared
-//! between it and a dynamic rigid body by their inverse masses at the contact point (the rigid
-//! body's split among all its contacts of the substep: mass splitting, so that a hundred light
-//! particles under a box do not each treat it as theirs alone). Coulomb friction limits the
+//! **Impulses.** A penetrating particle is pushed out along the contact normal, in four passes,
+//! the push shared between it and a dynamic rigid body by their inverse masses at the contact
+//! point (the rigid body's split among all its contacts of the substep: mass splitting, so that a
+//! hundred light particles under a box do not each treat it as theirs alone), the rigid body moved
+//! by its share between passes. Coulomb friction limits the
 //! relative tangential slide by μ times the normal push; restitution adds a normal push
 //! proportional to the approach speed. Every positional correction `Δx` of a particle of mass `m`
 //! changes its velocity by `Δx / h` (the soft world's velocity pass), and the rigid body receives
-//! the opposite impulse, `−m Δx / h`, at the contact point: the momentum of the pair is kept.
+//! the opposite impulse, `−m Δx / h`, at the contact point: the momentum of the pair is kept. The
+//! impulses act as a force over Rapier's step, as gravity does, so a box resting on a soft body
+//! reads at rest.
 //! Fixed and kinematic bodies take no impulse, as the soft world's own obstacles.
 //!
 //! **Attachments** ([`dim2::Attachment`]) hold particles to points in a rigid body's frame or to

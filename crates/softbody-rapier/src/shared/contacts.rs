@@ -11,12 +11,16 @@
 //! Bodies are searched on the thread pool when the world is large; each writes its own list.
 //!
 //! *Applying* runs in one thread, in the order of bodies, their contacts (particle order, then
-//! collider order), then attachments, in [`PASSES`] Gauss–Seidel passes: a constraint's push is
-//! shared between the particle and a dynamic rigid body by their inverse masses at the contact,
-//! and the rigid body's share moves it at once in the passes' reckoning (its centre by `P/m`,
-//! its turn by `I⁻¹ (r × P)`), so that a box pressed between two soft bodies is pushed by both
-//! consistently. The impulses on each rigid body are added up and given to it once, as a force
-//! over Rapier's step.
+//! collider order), then attachments, in [`PASSES`] passes: a constraint's push is shared between
+//! the particle and a dynamic rigid body by their inverse masses at the contact, the rigid body's
+//! multiplied by its number of constraints in the substep (mass splitting: each pass moves it by
+//! all of them at once, so no order of the constraints is favoured and none is given the whole
+//! body). At the end of each pass the rigid body's share moves it in the passes' reckoning (its
+//! centre by `P/m`, its turn by `I⁻¹ (r × P)`, scaled by how much of that Rapier's own substeps
+//! will move it), so that the next pass sees it there: a box pressed between two soft bodies is
+//! pushed by both consistently. Coulomb friction follows, up to μ times each contact's total
+//! push. The impulses on each rigid body are added up and given to it once, as a force over
+//! Rapier's step (beside the user's own forces, which are put back after it).
 
 use super::rapier::math::{AngVector, Pose, Vector};
 use super::rapier::parry::bounding_volume::{Aabb, BoundingVolume};
