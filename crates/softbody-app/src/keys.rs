@@ -101,6 +101,12 @@ pub const BINDINGS: &[Binding] = &[
         hud: false,
     },
     Binding {
+        keys: "b",
+        does: "drop a rigid box or ball at the pointer (the panel picks which; turns the physical world on); drag rigid bodies as particles",
+        brief: None,
+        hud: false,
+    },
+    Binding {
         keys: "t",
         does: "obstacle tool on/off: click to place, drag to move, right-click or Delete to remove",
         brief: None,

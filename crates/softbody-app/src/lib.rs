@@ -16,4 +16,4 @@ pub mod keys;
 mod measure;
 pub mod paths;
 pub mod render;
-mod render_rigid;
+mod rigid;

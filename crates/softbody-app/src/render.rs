@@ -9,7 +9,7 @@ use glam::Vec2;
 use indicatif::{ProgressBar, ProgressStyle};
 use softbody::{Body, Dim2, Dim3, World};
 
-use crate::render_rigid::Rigid;
+use crate::rigid::Rigid;
 use softbody_render::{
     BUILTIN_TEXTURES, Camera, Canvas, GifWriter, Look, MAX_SUBDIVISIONS, Mesh, Overlays,
     Perspective, Style, Texture, View, draw_body, draw_mesh, draw_outline_2d, draw_outline_3d,
@@ -436,7 +436,7 @@ impl Film for Flat {
         self.painter
             .paint(&self.scene.world, self.scene.world.bodies());
         let p = &mut self.painter;
-        for (lines, color) in self.rigid.outlines(&p.style) {
+        for (lines, color) in self.rigid.outlines(&p.style, None) {
             draw_outline_2d(&mut p.canvas, &p.view, &lines, color, 2.0);
         }
         Ok(&p.canvas)
@@ -483,7 +483,7 @@ impl Film for Deep {
                 &self.overlays,
             );
         }
-        for (lines, color) in self.rigid.outlines(&self.style) {
+        for (lines, color) in self.rigid.outlines(&self.style, None) {
             draw_outline_3d(&mut self.canvas, &self.camera, &lines, color, 1.5);
         }
         Ok(&self.canvas)

@@ -1058,16 +1058,192 @@ fn at_320_by_240_the_panel_leaves_the_body_in_sight() {
 }
 
 #[test]
-fn a_scene_with_rigid_bodies_says_the_app_does_not_simulate_them_yet() {
+fn a_scene_with_rigid_bodies_runs_them_in_the_app() {
     let mut h = harness(default_app());
     let scenes = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
     h.state_mut().open_path(&scenes.join("rigid-crate.json"));
     h.run_steps(1);
     let status = h.state().status().unwrap_or_default().to_string();
-    assert!(status.contains("rigid bodies"), "{status}");
+    assert!(status.contains("with a rigid body"), "{status}");
+    let flat = h.state().flat().unwrap();
+    assert_eq!(flat.rigid_states().len(), 1);
+    let start = flat.rigid_states()[0].clone();
+    // The jelly thrown at the crate tips it over, as `softbody simulate` has it.
+    for _ in 0..300 {
+        h.step();
+    }
+    let end = h.state().flat().unwrap().rigid_states()[0].clone();
+    assert!(
+        (end.rotation[0] - start.rotation[0]).abs() > 0.5,
+        "the crate turned from {:?} to {:?}",
+        start.rotation,
+        end.rotation
+    );
     // A scene without them says nothing of it.
     h.state_mut().open_path(&scenes.join("jelly-drop.json"));
     h.run_steps(1);
     let status = h.state().status().unwrap_or_default().to_string();
-    assert!(!status.contains("rigid bodies"), "{status}");
+    assert!(!status.contains("rigid bod"), "{status}");
+    assert_eq!(h.state().space().rigid_count(), 0);
+}
+
+/// The world point of rigid body `i`'s centre, on screen.
+fn rigid_on_screen(h: &Harness<'_, SoftbodyApp>, i: usize) -> egui::Pos2 {
+    let s = &h.state().flat().unwrap().rigid_states()[i];
+    h.state()
+        .screen_of(
+            Vec2::new(s.position[0], s.position[1]),
+            h.ctx.pixels_per_point(),
+        )
+        .unwrap()
+}
+
+#[test]
+fn b_drops_a_rigid_body_at_the_pointer_and_the_mouse_drags_it() {
+    let mut h = harness(default_app());
+    assert!(!h.state().settings.gravity_on);
+    let at = egui::pos2(110.0, 90.0);
+    h.hover_at(at);
+    h.step();
+    h.key_press(egui::Key::B);
+    h.step();
+    let app = h.state();
+    assert!(
+        app.settings.gravity_on && app.settings.walls && app.is_live(),
+        "b turned the physical world on"
+    );
+    assert_eq!(app.space().rigid_count(), 1);
+    assert!(app.status().unwrap().contains("dropped a box"));
+    // Where it was dropped: where it is, lifted by the fall its speed tells (v² / 2g, the frame's
+    // steps having run since).
+    let dropped = rigid_on_screen(&h, 0);
+    let state = h.state().flat().unwrap().rigid_states()[0].clone();
+    let fall = state.velocity[1].powi(2) / (2.0 * h.state().settings.gravity);
+    assert!(state.velocity[1] <= 0.0 && fall < 40.0, "{state:?}");
+    let start = dropped - egui::vec2(0.0, fall);
+    assert!(
+        (start - at).length() < 2.0,
+        "dropped at {start:?}, the pointer at {at:?}"
+    );
+    // It falls, and lands on the floor (the window's bottom edge) or the jelly, not through.
+    for _ in 0..150 {
+        h.step();
+    }
+    let landed = rigid_on_screen(&h, 0);
+    assert!(landed.y > at.y + 100.0, "fell from {at:?} to {landed:?}");
+    let state = h.state().flat().unwrap().rigid_states()[0].clone();
+    let half = 3.0 * 6.0; // three spacings of the default body
+    assert!(state.position[1] > half - 2.0, "{:?}", state.position);
+    // Drawn: its outline's edges in the particles' colour (lighter under the pointer), its
+    // middle empty.
+    let edge = |h: &Harness<'_, SoftbodyApp>, dx: f32| {
+        let app = h.state();
+        let s = &app.flat().unwrap().rigid_states()[0];
+        let p = app
+            .view()
+            .unwrap()
+            .to_pixel(Vec2::new(s.position[0] + dx, s.position[1]));
+        app.canvas().unwrap().get(p.x as u32, p.y as u32).unwrap()
+    };
+    let style = softbody_render::Style::default();
+    h.hover_at(egui::pos2(500.0, 10.0));
+    h.step();
+    assert_eq!(edge(&h, -half), style.particle);
+    assert_eq!(edge(&h, half), style.particle);
+    assert_eq!(edge(&h, 0.0), style.background);
+    h.hover_at(rigid_on_screen(&h, 0));
+    h.step();
+    assert_ne!(edge(&h, -half), style.particle, "lighter under the pointer");
+    // The mouse takes it by its middle and carries it up and across.
+    let to = egui::pos2(380.0, 120.0);
+    h.hover_at(landed);
+    h.step();
+    h.drag_at(landed);
+    h.step();
+    for k in 1..=30 {
+        h.hover_at(landed + (to - landed) * (k as f32 / 30.0));
+        h.step();
+    }
+    assert_eq!(h.state().flat().unwrap().held_rigid().map(|h| h.0), Some(0));
+    assert_eq!(h.state().grabbed(), None, "no particle is held");
+    for _ in 0..60 {
+        h.hover_at(to);
+        h.step();
+    }
+    let carried = rigid_on_screen(&h, 0);
+    assert!(
+        (carried - to).length() < 4.0,
+        "carried to {carried:?}, the pointer at {to:?}"
+    );
+    h.drop_at(to);
+    h.step();
+    assert!(h.state().flat().unwrap().held_rigid().is_none());
+}
+
+#[test]
+fn the_panel_picks_what_b_drops_and_sets_the_rigid_bodies_density_and_friction() {
+    // Tall enough that the whole panel is on screen.
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(512.0, 1600.0))
+        .build_ui_state(|ui, app: &mut SoftbodyApp| app.ui(ui), default_app());
+    h.run_steps(2);
+    h.key_press(egui::Key::P);
+    h.run_steps(2);
+    h.key_press(egui::Key::B);
+    h.run_steps(1);
+    h.get_by_label("ball").click();
+    h.run_steps(1);
+    h.key_press(egui::Key::B);
+    h.run_steps(2);
+    let states = h.state().flat().unwrap().rigid_states();
+    assert_eq!(states.len(), 2);
+    let ratio = states[1].mass / states[0].mass;
+    assert!(
+        (ratio - std::f32::consts::FRAC_PI_4).abs() < 1e-3,
+        "a ball of the box's half-side as radius: {ratio}"
+    );
+    let before = states[0].mass;
+    slider(&h, "Rigid density × the soft bodies'").set_value_accesskit(4.0);
+    h.run_steps(3);
+    slider(&h, "Rigid friction").set_value_accesskit(1.5);
+    h.run_steps(3);
+    for s in h.state().flat().unwrap().rigid_states() {
+        assert!((s.friction - 1.5).abs() < 1e-6, "{}", s.friction);
+    }
+    let after = h.state().flat().unwrap().rigid_states()[0].mass;
+    assert!((after / before - 4.0).abs() < 1e-3, "{before} → {after}");
+    // Saved with the scene, where they are now, with their material: opened again, the same.
+    let dir = common::temp_dir("rigid-save");
+    let path = dir.join("with-rigid.json");
+    h.state_mut().save_scene(&path, true).unwrap();
+    let saved = h.state().flat().unwrap().rigid_states();
+    let again = SoftbodyApp::new(BodyChoice::Scene(path.clone()), Settings::default()).unwrap();
+    let opened = again.flat().unwrap().rigid_states();
+    assert_eq!(opened.len(), 2);
+    for (a, b) in saved.iter().zip(&opened) {
+        assert!(
+            (a.mass - b.mass).abs() < 1e-3 * a.mass,
+            "{} vs {}",
+            a.mass,
+            b.mass
+        );
+        assert_eq!(a.friction, b.friction);
+        for k in 0..2 {
+            assert!(
+                (a.position[k] - b.position[k]).abs() < 1e-3,
+                "{a:?} vs {b:?}"
+            );
+            assert!(
+                (a.velocity[k] - b.velocity[k]).abs() < 1e-3,
+                "{a:?} vs {b:?}"
+            );
+        }
+        assert!((a.rotation[0] - b.rotation[0]).abs() < 1e-5);
+    }
+    h.get_by_label("remove 2 rigid").click();
+    h.run_steps(1);
+    assert_eq!(h.state().space().rigid_count(), 0);
+    h.state_mut().save_scene(&path, true).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(!text.contains("rigid_bodies"), "{text}");
 }

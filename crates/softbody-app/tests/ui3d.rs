@@ -486,3 +486,74 @@ fn a_voxel_file_opens_in_3d_and_saves_back_as_the_same_voxels() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Rigid body `i`'s centre, in the world and on screen.
+fn rigid3(h: &Harness<'_, SoftbodyApp>, i: usize) -> (Vec3, egui::Pos2) {
+    let s = &h.state().space3().unwrap().rigid_states()[i];
+    let p = Vec3::new(s.position[0], s.position[1], s.position[2]);
+    (
+        p,
+        h.state().screen_of3(p, h.ctx.pixels_per_point()).unwrap(),
+    )
+}
+
+#[test]
+fn a_3d_scene_with_rigid_bodies_opens_in_the_3d_view_and_the_mouse_drags_them() {
+    let scene = common::repo().join("scenes/rigid-stack-3d.json");
+    let app = SoftbodyApp::new(BodyChoice::Scene(scene), Settings::default()).unwrap();
+    let mut h = harness(app);
+    assert!(h.state().space3().is_some(), "in the 3D view");
+    assert_eq!(h.state().space3().unwrap().rigid_states().len(), 2);
+    // The ball falls onto the stack.
+    let (high, _) = rigid3(&h, 1);
+    h.run_steps(120);
+    let (low, on_screen) = rigid3(&h, 1);
+    assert!(low.y < high.y - 20.0, "fell from {high} to {low}");
+    // Taken by the pointer (over the ball's middle, in front of everything) and lifted (not so
+    // far that the plane facing the camera takes it to the room's back wall).
+    let to = on_screen - egui::vec2(0.0, 30.0);
+    h.hover_at(on_screen);
+    h.step();
+    h.drag_at(on_screen);
+    h.step();
+    for k in 1..=20 {
+        h.hover_at(on_screen + (to - on_screen) * (k as f32 / 20.0));
+        h.step();
+    }
+    assert_eq!(
+        h.state().space3().unwrap().held_rigid().map(|h| h.0),
+        Some(1)
+    );
+    for _ in 0..60 {
+        h.hover_at(to);
+        h.step();
+    }
+    let (lifted, _) = rigid3(&h, 1);
+    assert!(lifted.y > low.y + 10.0, "lifted from {low} to {lifted}");
+    let (_, grip) = h.state().space3().unwrap().held_rigid().unwrap();
+    let shown = h
+        .state()
+        .screen_of3(grip, h.ctx.pixels_per_point())
+        .unwrap();
+    assert!(
+        (shown - to).length() < 2.0,
+        "held at {shown:?}, the pointer at {to:?}"
+    );
+    h.drop_at(to);
+    h.step();
+    assert!(h.state().space3().unwrap().held_rigid().is_none());
+    // Paused, b drops a box under the pointer, on the plane through the bodies facing the camera.
+    h.key_press(egui::Key::Space);
+    h.step();
+    let at = egui::pos2(200.0, 150.0);
+    h.hover_at(at);
+    h.step();
+    h.key_press(egui::Key::B);
+    h.step();
+    assert_eq!(h.state().space3().unwrap().rigid_states().len(), 3);
+    let (_, dropped) = rigid3(&h, 2);
+    assert!(
+        (dropped - at).length() < 1.0,
+        "dropped at {dropped:?}, the pointer at {at:?}"
+    );
+}

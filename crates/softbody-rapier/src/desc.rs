@@ -124,6 +124,10 @@ pub struct RigidState {
     pub velocity: Vec<f32>,
     /// `[ω]` (2D) or `[ωx, ωy, ωz]` (3D).
     pub angular_velocity: Vec<f32>,
+    /// Its mass (0 for a fixed or kinematic body).
+    pub mass: f32,
+    /// Its first collider's friction coefficient.
+    pub friction: f32,
 }
 
 /// A rigid body's outline for drawing: closed or open polylines in world coordinates (2 or 3
@@ -182,4 +186,55 @@ pub trait CouplingOf<D: Dim>: Default + Send {
 
     /// Where the time went.
     fn coupling_stats(&self) -> CouplingStats;
+
+    /// Rigid body `index`'s kind, if there is one.
+    fn rigid_kind(&self, index: usize) -> Option<RigidKind>;
+
+    /// The rigid body (an index of [`CouplingOf::add_rigid`]) under `origin`, and the point where
+    /// it is met: along the ray from `origin` in the direction `dir` (the nearest hit), or, for a
+    /// zero `dir`, the body containing `origin` or the nearest within `radius` of it.
+    fn pick_rigid(
+        &self,
+        origin: D::Vector,
+        dir: D::Vector,
+        radius: f32,
+    ) -> Option<(usize, D::Vector)>;
+
+    /// Takes hold of rigid body `index` by the world point `at` (as a pointer does): from then
+    /// on, until [`CouplingOf::let_go_rigid`], every substep pulls that point of the body towards
+    /// the target of [`CouplingOf::drag_rigid`] (at first `at` itself).
+    ///
+    /// # Errors
+    /// [`CouplingError::NoRigidBody`] for an index not added; [`CouplingError::Invalid`] for a
+    /// fixed body or a point that is not finite.
+    fn hold_rigid(&mut self, index: usize, at: D::Vector) -> Result<(), CouplingError>;
+
+    /// Moves the target the held point is pulled to (nothing if nothing is held).
+    fn drag_rigid(&mut self, target: D::Vector);
+
+    /// Lets go of the held rigid body.
+    fn let_go_rigid(&mut self);
+
+    /// The held rigid body: its index, the held point where it is now, and the target.
+    fn held_rigid(&self) -> Option<(usize, D::Vector, D::Vector)>;
+
+    /// Sets rigid body `index`'s density (mass per unit area in 2D, volume in 3D: its mass follows
+    /// its shape) and its collider's friction; `None` keeps one as it is.
+    ///
+    /// # Errors
+    /// [`CouplingError::NoRigidBody`] for an index not added; [`CouplingError::Invalid`] for a
+    /// density that is not positive and finite or a friction that is negative or not finite.
+    fn set_rigid_material(
+        &mut self,
+        index: usize,
+        density: Option<f32>,
+        friction: Option<f32>,
+    ) -> Result<(), CouplingError>;
+
+    /// Removes rigid body `index` with its colliders and the attachments to it; the later
+    /// indices move down by one. Returns whether there was one.
+    fn remove_rigid(&mut self, index: usize) -> bool;
+
+    /// Whether any dynamic or kinematic rigid body is moving (awake, with any speed).
+    fn rigid_moving(&self) -> bool;
 }

@@ -28,6 +28,9 @@ mod coupled;
 #[path = "shared/coupling.rs"]
 mod coupling;
 #[allow(clippy::duplicate_mod)]
+#[path = "shared/hold.rs"]
+mod hold;
+#[allow(clippy::duplicate_mod)]
 #[path = "shared/mirror.rs"]
 mod mirror;
 #[allow(clippy::duplicate_mod)]
@@ -37,6 +40,7 @@ mod rigid_bodies;
 pub use attachment::{Anchor, Attachment};
 pub use coupled::Coupled;
 pub use coupling::Coupling;
+pub use hold::Hold;
 
 /// Our vector as Rapier's.
 pub fn to_rapier(v: glam::Vec3) -> Vector {

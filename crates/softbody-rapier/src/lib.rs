@@ -71,6 +71,11 @@
 //! fixed points with a stiffness (the fraction of the gap closed per substep); the pull is shared
 //! and returned as an impulse like a contact, so a hanging soft body pulls its rigid body down.
 //!
+//! **Holding by a point** ([`dim2::Hold`]): an app's pointer picks a rigid body by a point or a
+//! ray ([`dim2::Coupling::pick`]) and takes hold of it there ([`dim2::Coupling::hold`]); each
+//! substep then drives the held point's velocity towards the pointer, by impulses at that point,
+//! so the body swings about it and pushes what it meets (and is pushed back) as any moving body.
+//!
 //! **Determinism.** Rapier runs single-threaded with its `enhanced-determinism` feature; the
 //! contacts are found body by body (on the thread pool for large worlds) and applied in the order
 //! of bodies, particles and colliders, so results are bit-identical run to run and for any thread

@@ -516,3 +516,154 @@ fn attachments_refuse_what_cannot_be_held() {
         body.centre_of_mass()
     );
 }
+
+/// A box of `half` at `at` in a coupling, through the generic interface, with `density`.
+fn described_box<C: softbody_rapier::CouplingOf<D>, D: softbody::Dim>(
+    c: &mut C,
+    kind: softbody_rapier::RigidKind,
+    half: &[f32],
+    at: &[f32],
+    density: f32,
+) -> usize {
+    let mut desc = softbody_rapier::RigidBodyDesc::new(
+        kind,
+        softbody_rapier::RigidShape::Cuboid {
+            half: half.to_vec(),
+        },
+        half.len(),
+    );
+    desc.position = at.to_vec();
+    desc.density = Some(density);
+    c.add_rigid(&desc).unwrap()
+}
+
+#[test]
+fn a_held_box_follows_the_pointer_and_pushes_a_jelly() {
+    use softbody_rapier::{CouplingOf, RigidKind};
+    let mut soft = soft2(9.81);
+    let jelly = soft.add(block(6, 6, 0.5, [4.0, 1.5]));
+    let floor = softbody::world::Obstacle::new(
+        softbody::world::Shape::Cuboid {
+            half: [50.0, 1.0].into(),
+        },
+        [0.0, -1.0].into(),
+    )
+    .unwrap();
+    soft.add_obstacle(floor);
+    let mut c = dim2::Coupling::default();
+    c.mirror(&soft, true);
+    let b = described_box(&mut c, RigidKind::Dynamic, &[0.5, 0.5], &[0.0, 0.5], 2.0);
+    for _ in 0..30 {
+        c.step(&mut soft).unwrap();
+    }
+    // Picked by a point inside it, and by one near it within the radius only.
+    let inside = c.rigid_state(b).unwrap().position;
+    let at = glam::Vec2::new(inside[0] + 0.4, inside[1] + 0.4);
+    let (picked, grip) = c.pick_rigid(at, glam::Vec2::ZERO, 0.0).unwrap();
+    assert_eq!((picked, grip), (b, at));
+    let beside = glam::Vec2::new(inside[0], inside[1] + 0.8);
+    assert!(c.pick_rigid(beside, glam::Vec2::ZERO, 0.1).is_none());
+    assert_eq!(
+        c.pick_rigid(beside, glam::Vec2::ZERO, 0.4).map(|p| p.0),
+        Some(b)
+    );
+    // Held by a corner and lifted: the corner comes to the pointer and stays there against
+    // gravity.
+    c.hold_rigid(b, at).unwrap();
+    let target = glam::Vec2::new(at.x, at.y + 2.0);
+    c.drag_rigid(target);
+    for _ in 0..120 {
+        c.step(&mut soft).unwrap();
+    }
+    let (held, point, to) = c.held_rigid().unwrap();
+    assert_eq!((held, to), (b, target));
+    assert!((point - target).length() < 0.02, "{point} → {target}");
+    // Swung into the jelly: the jelly is pushed right and kept out of the box.
+    let before = soft.bodies()[jelly].centre_of_mass().x;
+    c.drag_rigid(glam::Vec2::new(4.0, 1.5));
+    for _ in 0..60 {
+        c.step(&mut soft).unwrap();
+        let s = c.rigid_state(b).unwrap();
+        let (centre, turn) = (glam::Vec2::new(s.position[0], s.position[1]), s.rotation[0]);
+        for &p in soft.bodies()[jelly].positions() {
+            let local = glam::Vec2::from_angle(-turn).rotate(p - centre);
+            assert!(
+                local.abs().max_element() > 0.4,
+                "a particle at {p} is deep in the box at {centre}"
+            );
+        }
+    }
+    let after = soft.bodies()[jelly].centre_of_mass().x;
+    assert!(
+        after > before + 0.1,
+        "the jelly moved from {before} to {after}"
+    );
+    // Let go, it falls back to the floor and rests.
+    c.let_go_rigid();
+    assert!(c.held_rigid().is_none());
+    for _ in 0..240 {
+        c.step(&mut soft).unwrap();
+    }
+    let y = c.rigid_state(b).unwrap().position[1];
+    assert!((y - 0.5).abs() < 0.05, "rests at {y}");
+}
+
+#[test]
+fn a_ray_picks_the_nearest_body_and_fixed_bodies_are_not_held_3d() {
+    use softbody_rapier::{CouplingOf, RigidKind};
+    let mut c = dim3::Coupling::default();
+    let near = described_box(&mut c, RigidKind::Dynamic, &[1.0; 3], &[0.0, 0.0, 0.0], 1.0);
+    let far = described_box(&mut c, RigidKind::Fixed, &[1.0; 3], &[0.0, 0.0, -5.0], 1.0);
+    let eye = glam::Vec3::new(0.2, 0.1, 10.0);
+    let (picked, at) = c.pick_rigid(eye, glam::Vec3::NEG_Z, 0.0).unwrap();
+    assert_eq!(picked, near);
+    assert!(
+        (at - glam::Vec3::new(0.2, 0.1, 1.0)).length() < 1e-4,
+        "{at}"
+    );
+    let behind = glam::Vec3::new(0.0, 0.0, -10.0);
+    let (picked, at) = c.pick_rigid(behind, glam::Vec3::Z, 0.0).unwrap();
+    assert_eq!(picked, far);
+    assert!((at.z + 6.0).abs() < 1e-4, "{at}");
+    assert!(c.pick_rigid(eye, glam::Vec3::X, 0.0).is_none());
+    let refused = c.hold_rigid(far, at).unwrap_err().to_string();
+    assert!(refused.contains("fixed"), "{refused}");
+    assert!(c.hold_rigid(near, glam::Vec3::NAN).is_err());
+    assert!(c.hold_rigid(7, glam::Vec3::ZERO).is_err());
+    assert!(c.held_rigid().is_none());
+}
+
+#[test]
+fn density_and_friction_change_a_body_and_removal_takes_its_attachments() {
+    use softbody_rapier::{CouplingOf, RigidKind};
+    let mut soft = soft2(0.0);
+    soft.add(block(4, 4, 0.5, [0.0, 0.0]));
+    let mut c = dim2::Coupling::default();
+    let b = described_box(&mut c, RigidKind::Dynamic, &[0.5, 0.5], &[0.0, 3.0], 2.0);
+    let other = described_box(&mut c, RigidKind::Dynamic, &[0.5, 0.5], &[5.0, 3.0], 2.0);
+    c.step(&mut soft).unwrap();
+    let mass = |c: &dim2::Coupling, i: usize| c.rapier().bodies[c.described()[i]].mass();
+    assert!((mass(&c, b) - 2.0).abs() < 1e-4);
+    c.set_rigid_material(b, Some(6.0), Some(0.9)).unwrap();
+    c.step(&mut soft).unwrap();
+    assert!((mass(&c, b) - 6.0).abs() < 1e-4, "{}", mass(&c, b));
+    let co = c.rapier().bodies[c.described()[b]].colliders()[0];
+    assert_eq!(c.rapier().colliders[co].friction(), 0.9);
+    // Bad values are refused and change nothing.
+    assert!(c.set_rigid_material(b, Some(-1.0), Some(0.1)).is_err());
+    assert!(c.set_rigid_material(b, None, Some(f32::NAN)).is_err());
+    assert_eq!(c.rapier().colliders[co].friction(), 0.9);
+    assert!(c.set_rigid_material(9, Some(1.0), None).is_err());
+    c.attach_to(&soft, 0, glam::Vec2::new(0.0, 0.75), 0.3, Some(b), 0.5)
+        .unwrap();
+    c.hold_rigid(b, glam::Vec2::new(0.0, 3.0)).unwrap();
+    assert_eq!(c.attachments().len(), 1);
+    assert!(c.remove_rigid(b));
+    assert!(!c.remove_rigid(5));
+    assert_eq!(c.attachments().len(), 0);
+    assert!(c.held_rigid().is_none());
+    assert_eq!(c.rigid_count(), 1);
+    assert_eq!(c.rigid_state(0).unwrap().position, vec![5.0, 3.0]);
+    let _ = other;
+    c.step(&mut soft).unwrap();
+}

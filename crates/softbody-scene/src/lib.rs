@@ -37,7 +37,7 @@ pub use pieces::put_bodies;
 mod read;
 pub use read::{
     AnyBlueprint, parse_any_blueprint, read_any_blueprint_file, read_blueprint_file,
-    scene_dimensions, scene_rigid_parts,
+    scene_dimensions,
 };
 mod result;
 mod rigid;

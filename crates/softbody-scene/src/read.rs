@@ -9,24 +9,6 @@ use crate::MAX_SCENE_BYTES;
 use crate::error::SceneError;
 use crate::files::FileSource;
 
-/// How many rigid bodies and attachments a scene file has, read without building it (0 for a file
-/// that cannot be read or is not JSON: the scene's own reading names that error).
-pub fn scene_rigid_parts(path: &Path, files: &dyn FileSource) -> usize {
-    /// The two fields counted; the rest of the file is skipped without being kept.
-    #[derive(serde::Deserialize)]
-    struct Probe {
-        #[serde(default)]
-        rigid_bodies: Vec<serde::de::IgnoredAny>,
-        #[serde(default)]
-        attachments: Vec<serde::de::IgnoredAny>,
-    }
-    files
-        .read(path)
-        .ok()
-        .and_then(|bytes| serde_json::from_slice::<Probe>(&bytes).ok())
-        .map_or(0, |p| p.rigid_bodies.len() + p.attachments.len())
-}
-
 /// The `dimensions` a scene file asks for (2 when it does not say), read without building it.
 ///
 /// # Errors

@@ -322,11 +322,13 @@ impl BodyChoice {
             BodyChoice::Scene(path) => {
                 let scene = Scene::load_in(path, files).map_err(|e| e.to_string())?;
                 let settings = Settings::of_scene(&scene.world, settings);
+                let rigid = crate::rigid::Rigid::of(&scene)?;
                 return Ok(Built {
                     world: scene.world,
                     settings,
                     textures: scene.textures,
                     keys: scene.keys,
+                    rigid,
                 });
             }
         }
@@ -344,12 +346,13 @@ impl BodyChoice {
             settings: settings.clone(),
             textures: Vec::new(),
             keys: Vec::new(),
+            rigid: crate::rigid::Rigid::default(),
         })
     }
 }
 
-/// What [`BodyChoice::build`] makes: the 2D world, the settings to show, and each body's
-/// texture source (a scene's `texture` fields; none otherwise).
+/// What [`BodyChoice::build`] makes: the 2D world, the settings to show, each body's texture
+/// source (a scene's `texture` fields; none otherwise) and a scene's rigid bodies.
 #[derive(Debug)]
 pub struct Built {
     /// The bodies on their clock.
@@ -360,6 +363,8 @@ pub struct Built {
     pub textures: Vec<Option<TextureSource>>,
     /// A scene's bodies' keys in the world (empty otherwise): which texture a piece wears.
     pub keys: Vec<u64>,
+    /// A scene's rigid bodies, coupled to the world.
+    pub(crate) rigid: crate::rigid::Rigid<Dim2>,
 }
 
 /// Reads a PNG or JPEG from `files` (a file on disk, or one held in memory).

@@ -12,6 +12,9 @@ use softbody_render::Look;
 
 use super::body_choice::{BodyChoice, Solid};
 use super::obstacle_tool::ObstacleKind;
+use super::rigid_tool::{
+    DropShape, RIGID_DENSITY, RIGID_FRICTION, RIGID_SIZE, RigidChange, RigidTool,
+};
 use super::settings::TextureChoice;
 use super::settings::{
     DeformationKind, FalloffKind, IMAGE_COLUMNS, IMAGE_THRESHOLD, PHYSICS_DT, SUBDIVISIONS,
@@ -413,6 +416,33 @@ fn world_section(app: &mut SoftbodyApp, ui: &mut egui::Ui) {
     }
     fracture_section(app, ui);
     world_tools(app, ui);
+    ui.separator();
+    let count = app.space().rigid_count();
+    let change = rigid_tools(&mut app.rigid_tool, ui, count);
+    app.apply_rigid(change);
+}
+
+/// The rigid bodies' part of the panel: the shape `b` drops, its size, the density and friction;
+/// `count` rigid bodies are in the world. Says what changed.
+fn rigid_tools(tool: &mut RigidTool, ui: &mut egui::Ui, count: usize) -> RigidChange {
+    let mut change = RigidChange::default();
+    ui.horizontal_wrapped(|ui| {
+        ui.label("b drops a")
+            .on_hover_text("Press b with the pointer over the world: a dynamic rigid body falls there. Drag rigid bodies with the mouse as you drag particles.");
+        for shape in DropShape::ALL {
+            ui.radio_value(&mut tool.shape, shape, shape.name());
+        }
+        if count > 0 {
+            change.clear = ui
+                .button(format!("remove {count} rigid"))
+                .on_hover_text("Removes every rigid body (and what is attached to them).")
+                .clicked();
+        }
+    });
+    param_slider(ui, &RIGID_SIZE, &mut tool.size);
+    change.density = param_slider(ui, &RIGID_DENSITY, &mut tool.density);
+    change.friction = param_slider(ui, &RIGID_FRICTION, &mut tool.friction);
+    change
 }
 
 /// Fracture: the limits past which links break, and the knife.

@@ -5,7 +5,7 @@ use glam::Vec2;
 use softbody::fracture::Cut;
 use softbody::world::Bounds;
 use softbody::{Dim2, World};
-use softbody_render::{Canvas, Style, View, draw_world};
+use softbody_render::{Canvas, Polyline, Rgba, Style, View, draw_outline_2d, draw_world};
 
 use super::draw_tool::Drawing;
 use super::look::Looks;
@@ -247,16 +247,28 @@ impl SpaceView<Dim2> for Flat {
         self.last_view().to_world(pixel)
     }
 
+    fn ray(&self, pixel: Vec2) -> (Vec2, Vec2) {
+        (self.last_view().to_world(pixel), Vec2::ZERO)
+    }
+
+    fn place(&self, pixel: Vec2, _near: Vec2) -> Vec2 {
+        self.last_view().to_world(pixel)
+    }
+
     fn paint(
         &mut self,
         world: &World<Dim2>,
         canvas: &mut Canvas,
         style: &Style,
         hovered: Option<(usize, usize)>,
+        outlines: &[(Vec<Polyline>, Rgba)],
         cx: &mut Frame,
     ) {
         let view = self.last_view();
         draw_world(canvas, &view, world, style);
+        for (lines, color) in outlines {
+            draw_outline_2d(canvas, &view, lines, *color, 2.0);
+        }
         let uncovered = self.looks.draw_bodies(
             world,
             canvas,

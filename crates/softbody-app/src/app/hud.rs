@@ -78,7 +78,16 @@ pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
                 + " µs"
         };
         let all = softbody::Stage::ALL;
-        vec![stage(&all[..4]), stage(&all[4..])]
+        let mut lines = vec![stage(&all[..4]), stage(&all[4..])];
+        if let Some((rapier, coupling, contacts)) = app.space().rigid_times() {
+            lines.push(format!(
+                "{} rigid bodies · rapier {:.0} · coupling {:.0} µs · {contacts} contacts",
+                app.space().rigid_count(),
+                rapier * 1e6,
+                coupling * 1e6
+            ));
+        }
+        lines
     } else {
         Vec::new()
     };

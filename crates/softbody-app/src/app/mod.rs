@@ -5,7 +5,8 @@
 //! settles back at the fixed step interval and says so when it is at rest. Beside that deform-then-
 //! release mode is a live mode (`l`), simulated continuously, where a grabbed particle pulls the body
 //! along. `w` turns on the physical world — gravity, walls at the window's edges — and `t` the
-//! obstacle tool, which places, moves and deletes rigid obstacles. The side panel (`p`) holds every
+//! obstacle tool, which places, moves and deletes rigid obstacles; `b` drops a dynamic rigid
+//! body (Rapier's) at the pointer, which the mouse drags as it drags particles. The side panel (`p`) holds every
 //! parameter; `h` lists every key.
 //!
 //! A 3D body or scene opens in the 3D view: an orbit camera (right-drag or alt+drag, the wheel,
@@ -31,6 +32,7 @@ mod obstacle_tool;
 mod open;
 mod persist;
 mod physics;
+mod rigid_tool;
 mod save;
 mod screen;
 mod settings;
@@ -50,6 +52,9 @@ pub use frame_stats::FrameStats;
 pub use look::Looks;
 pub use obstacle_tool::ObstacleKind;
 pub use persist::state_path;
+pub use rigid_tool::{
+    DropShape, DropSpec, RIGID_DENSITY, RIGID_FRICTION, RIGID_SIZE, RigidChange, RigidTool,
+};
 pub use screen::Screen;
 pub use settings::TextureChoice;
 pub use settings::{FalloffKind, Settings};

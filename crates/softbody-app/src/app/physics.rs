@@ -1,6 +1,7 @@
 //! The physical world in the app: gravity, walls, collisions, plasticity and regions, from the
 //! settings into the space on screen.
 
+use super::rigid_tool::RigidChange;
 use super::state::SoftbodyApp;
 
 impl SoftbodyApp {
@@ -36,5 +37,44 @@ impl SoftbodyApp {
         } else {
             "physical world off (w): no gravity, no walls"
         });
+    }
+}
+
+impl SoftbodyApp {
+    /// The `b` key: drops a dynamic rigid body ([`SoftbodyApp::rigid_tool`]) at the pointer
+    /// (above the bodies if the pointer is not over the world), turning the physical world on
+    /// first if it is off, so that it falls.
+    pub fn drop_rigid(&mut self) {
+        if cfg!(target_arch = "wasm32") {
+            self.complain("rigid bodies run in the desktop app, not yet in the web page");
+            return;
+        }
+        if !self.settings.gravity_on {
+            self.toggle_physics();
+        }
+        let tool = self.rigid_tool;
+        self.with_space(|s, cx| s.drop_rigid(&tool, cx));
+    }
+
+    /// Puts the panel's density and friction into the rigid bodies, as `change` says.
+    pub fn apply_rigid(&mut self, change: RigidChange) {
+        let tool = self.rigid_tool;
+        if change.clear {
+            self.with_space(|s, cx| {
+                let n = s.clear_rigid();
+                cx.say(format!("removed {n} rigid bodies"));
+            });
+        }
+        if change.density || change.friction {
+            let result = self.with_space(|s, _| {
+                s.set_rigid_material(
+                    change.density.then_some(&tool),
+                    change.friction.then_some(tool.friction),
+                )
+            });
+            if let Err(e) = result {
+                self.complain(e);
+            }
+        }
     }
 }

@@ -6,14 +6,17 @@ use std::path::Path;
 
 use softbody::{Builtin, Deformation, Dim, Mode, World};
 use softbody_scene::{
-    BlueprintSpec, BodySpec, Coords, SceneSpec, put_bodies, put_world, write_atomic,
+    BlueprintSpec, BodySpec, Coords, RigidBodySpec, RigidShapeSpec, SceneSpec, Spin, put_bodies,
+    put_world, write_atomic,
 };
 
 use super::body_choice::BodyChoice;
 use softbody_scene::shortest;
 
+use super::rigid_tool::DropShape;
 use super::shown::Shown;
 use super::state::{CENTRE, SoftbodyApp};
+use crate::rigid::SavedRigid;
 
 impl SoftbodyApp {
     /// Saves the body's blueprint to `path` in the text format (a 3D body's voxels as layers).
@@ -69,6 +72,7 @@ impl SoftbodyApp {
                 Shown::Flat(s) => put_bodies(&mut spec, &s.world, deformed),
                 Shown::Solid(s) => put_bodies(&mut spec, &s.world, deformed),
             }
+            put_rigid(&mut spec, &self.saved_rigid(), deformed);
             return Ok(spec);
         }
         if let Some(space) = self.space3() {
@@ -85,7 +89,9 @@ impl SoftbodyApp {
                 bodies: vec![body_spec(&space.world, blueprint, [0.0; 3].into(), None)],
                 ..SceneSpec::default()
             };
-            return Ok(world_spec(spec, &space.world, mode, deformed));
+            let mut spec = world_spec(spec, &space.world, mode, deformed);
+            put_rigid(&mut spec, &self.saved_rigid(), deformed);
+            return Ok(spec);
         }
         let Some(world) = self.world2() else {
             return Err("nothing on screen to save".into());
@@ -121,7 +127,17 @@ impl SoftbodyApp {
             bodies: vec![body_spec(world, blueprint, origin, texture)],
             ..SceneSpec::default()
         };
-        Ok(world_spec(spec, world, mode, deformed))
+        let mut spec = world_spec(spec, world, mode, deformed);
+        put_rigid(&mut spec, &self.saved_rigid(), deformed);
+        Ok(spec)
+    }
+
+    /// What a save needs of the rigid bodies on screen.
+    fn saved_rigid(&self) -> SavedRigid {
+        match self.shown() {
+            Shown::Flat(s) => s.rigid.saved(),
+            Shown::Solid(s) => s.rigid.saved(),
+        }
     }
 
     /// Saves the scene on screen to `path` (see [`SoftbodyApp::scene_spec`]).
@@ -239,4 +255,75 @@ fn world_spec<D: Dim>(
     spec.until_rest = (!live && !physical).then_some(true);
     put_bodies(&mut spec, world, deformed);
     spec
+}
+
+/// Numbers as a scene's coordinates (2 or 3 of them), each the shortest decimal of its f32.
+fn coords(v: &[f32]) -> Coords {
+    match v {
+        [x, y] => [shortest(*x), shortest(*y)].into(),
+        [x, y, z, ..] => [shortest(*x), shortest(*y), shortest(*z)].into(),
+        _ => [0.0, 0.0].into(),
+    }
+}
+
+/// The rigid bodies into `spec`: the scene's own that are still there (the file's entries), then
+/// those dropped since, with the panel's density and friction if it set them; with `now`, each
+/// where it is and as it moves now, else where it started.
+fn put_rigid(spec: &mut SceneSpec, saved: &SavedRigid, now: bool) {
+    if spec.rigid_bodies.len() > saved.scene_bodies {
+        // Removed in the app: so are the attachments to them.
+        spec.rigid_bodies.truncate(saved.scene_bodies);
+        let n = saved.scene_bodies;
+        spec.attachments
+            .retain(|a| a.rigid_body.is_none_or(|j| j < n));
+    }
+    for (dropped, at) in &saved.dropped {
+        let size = shortest(dropped.size);
+        let shape = match dropped.shape {
+            DropShape::Box => RigidShapeSpec {
+                kind: "box".into(),
+                half_extents: Some(coords(&vec![dropped.size; at.len()])),
+                ..RigidShapeSpec::default()
+            },
+            DropShape::Ball => RigidShapeSpec {
+                kind: "circle".into(),
+                radius: Some(size),
+                ..RigidShapeSpec::default()
+            },
+        };
+        spec.rigid_bodies.push(RigidBodySpec {
+            shape,
+            position: Some(coords(at)),
+            density: Some(shortest(dropped.density)),
+            friction: Some(shortest(dropped.friction)),
+            ..RigidBodySpec::default()
+        });
+    }
+    for (i, body) in spec.rigid_bodies.iter_mut().enumerate() {
+        let dynamic = body.kind.as_deref().is_none_or(|k| k == "dynamic");
+        if let (true, Some(d)) = (dynamic, saved.material.0) {
+            body.density = Some(shortest(d));
+            body.mass = None;
+        }
+        if let Some(f) = saved.material.1 {
+            body.friction = Some(shortest(f));
+        }
+        let Some([position, rotation, velocity, spin]) = saved.now.get(i).filter(|_| now) else {
+            continue;
+        };
+        body.position = Some(coords(position));
+        body.velocity = Some(coords(velocity));
+        match (rotation.as_slice(), spin.as_slice()) {
+            ([angle], [w]) => {
+                body.angle = Some(shortest(*angle));
+                body.angular_velocity = Some(Spin::About(shortest(*w)));
+            }
+            ([x, y, z, w], [a, b, c]) => {
+                body.rotation = Some([shortest(*x), shortest(*y), shortest(*z), shortest(*w)]);
+                body.angular_velocity =
+                    Some(Spin::Axis([shortest(*a), shortest(*b), shortest(*c)]));
+            }
+            _ => {}
+        }
+    }
 }

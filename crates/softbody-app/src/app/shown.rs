@@ -13,7 +13,7 @@ pub type Space3 = SpaceOf<softbody::Dim3, Orbit>;
 /// The one on screen.
 // One value per app, replaced only when a new body is shown: the size of a variant costs nothing.
 #[allow(clippy::large_enum_variant)]
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub enum Shown {
     /// A 2D world.
     Flat(Space2),

@@ -22,12 +22,14 @@ use glam::Vec2;
 use softbody::fracture::Cut;
 use softbody::world::{Bounds, WorldSettings};
 use softbody::{BodyState, Dim, FixedClock, Mode, StepStats, World};
-use softbody_render::{Canvas, Style};
+use softbody_render::{Canvas, Polyline, Rgba, Style};
+use softbody_scene::SceneDim;
 use softbody_scene::files::MemoryFiles;
 
 use super::body_choice::BodyChoice;
 use super::hands::{Hands, Pressed};
 use super::obstacle_tool::ObstacleKind;
+use super::rigid_tool::RigidTool;
 use super::screen::Screen;
 use super::settings::Settings;
 
@@ -47,31 +49,53 @@ pub enum Tool {
 }
 
 /// A world of dimension `D`, the hands on it, and its view `V`.
-#[derive(Clone, Debug)]
-pub struct SpaceOf<D: Dim, V> {
+#[derive(Debug)]
+pub struct SpaceOf<D: SceneDim, V> {
     /// The bodies, obstacles and walls.
     pub world: World<D>,
     /// How the world is seen, and what the pointer does in it.
     pub view: V,
+    /// The rigid bodies among the soft ones (Rapier's world, coupled to `world`).
+    pub(crate) rigid: crate::rigid::Rigid<D>,
     pub(super) hands: Hands<D>,
     /// The knife's line while it is dragged: from, to (pixels of the drawing area).
     knife: Option<(Vec2, Vec2)>,
+    /// Where the pointer was over the drawing area in the last frame, pixels.
+    pointer: Option<Vec2>,
 }
 
-impl<D: Dim, V> SpaceOf<D, V> {
-    /// `world` seen through `view`, nothing held.
+impl<D: SceneDim, V> SpaceOf<D, V> {
+    /// `world` seen through `view`, nothing held, no rigid bodies.
     pub fn new(world: World<D>, view: V) -> Self {
+        Self::with_rigid(world, view, crate::rigid::Rigid::default())
+    }
+
+    /// `world` and its rigid bodies `rigid` seen through `view`, nothing held.
+    pub(crate) fn with_rigid(world: World<D>, view: V, rigid: crate::rigid::Rigid<D>) -> Self {
         Self {
             world,
             view,
+            rigid,
             hands: Hands::default(),
             knife: None,
+            pointer: None,
         }
     }
 
     /// The held particle, as (body, particle).
     pub fn grabbed(&self) -> Option<(usize, usize)> {
         self.hands.grab().map(|g| (g.body, g.particle))
+    }
+
+    /// The rigid body held by the pointer, if any, and the point held, where it is now.
+    pub fn held_rigid(&self) -> Option<(usize, D::Vector)> {
+        self.rigid.held().map(|h| (h.0, h.1))
+    }
+
+    /// Each rigid body's state, in the order added (the scene's, then those dropped).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn rigid_states(&self) -> Vec<softbody_rapier::RigidState> {
+        self.rigid.states()
     }
 }
 
@@ -243,13 +267,22 @@ pub trait SpaceView<D: Dim> {
     /// moves it along the view axis by that many pixels of vertical motion instead.
     fn drag_target(&self, pixel: Vec2, last: D::Vector, push: Option<f32>) -> D::Vector;
 
-    /// Draws the world into `canvas`, `hovered` highlighted.
+    /// The ray the pointer at `pixel` casts into the world: (origin, direction). In 2D the
+    /// point under the pointer and no direction.
+    fn ray(&self, pixel: Vec2) -> (D::Vector, D::Vector);
+
+    /// The world point under the pointer at `pixel` (3D: on the plane through `near` that faces
+    /// the camera).
+    fn place(&self, pixel: Vec2, near: D::Vector) -> D::Vector;
+
+    /// Draws the world into `canvas`, `hovered` highlighted, and the rigid bodies' `outlines`.
     fn paint(
         &mut self,
         world: &World<D>,
         canvas: &mut Canvas,
         style: &Style,
         hovered: Option<(usize, usize)>,
+        outlines: &[(Vec<Polyline>, Rgba)],
         cx: &mut Frame,
     );
 
@@ -346,6 +379,26 @@ pub trait Space {
     fn cut(&mut self, from: Vec2, to: Vec2, cx: &mut Frame);
     /// Forgets the meshes and textures made from the bodies.
     fn forget_looks(&mut self);
+    /// How many rigid bodies there are.
+    fn rigid_count(&self) -> usize;
+    /// Drops a dynamic rigid body made as `tool` says at the pointer (above the bodies when the
+    /// pointer is not over the world).
+    fn drop_rigid(&mut self, tool: &RigidTool, cx: &mut Frame);
+    /// Gives the dynamic rigid bodies `density`'s density and every rigid body `friction`
+    /// (`None` keeps them).
+    ///
+    /// # Errors
+    /// The value the coupling refused.
+    fn set_rigid_material(
+        &mut self,
+        density: Option<&RigidTool>,
+        friction: Option<f32>,
+    ) -> Result<(), String>;
+    /// Removes every rigid body; returns how many there were.
+    fn clear_rigid(&mut self) -> usize;
+    /// The last step's Rapier and coupling seconds and particle–collider contacts, when there
+    /// are rigid bodies.
+    fn rigid_times(&self) -> Option<(f64, f64, u64)>;
     /// The world is new: nothing held, no undo, no looks.
     fn new_world(&mut self);
     /// A key for the space's view. Returns whether it was used.
@@ -363,16 +416,67 @@ pub trait Space {
     ) -> egui::Rect;
 }
 
-impl<D: Dim, V: SpaceView<D>> SpaceOf<D, V> {
-    /// Pointer pressed at `pixel`: takes hold of the particle drawn under it. Returns whether it did.
+impl<D: SceneDim, V: SpaceView<D>> SpaceOf<D, V> {
+    /// Pointer pressed at `pixel`: takes hold of what is drawn under it, the particle or the
+    /// rigid body nearer to the pointer (in 3D, to the eye). Returns whether it did.
     pub(super) fn press_pixel(&mut self, pixel: Vec2, style: &Style, cx: &mut Frame) -> bool {
         let radius = cx.settings.pick_radius;
-        let Some(found) = self.view.pick(&self.world, pixel, radius, style) else {
+        let particle = self.view.pick(&self.world, pixel, radius, style);
+        if let Some((rigid, at)) = self.rigid_under(pixel, radius) {
+            let (origin, _) = self.view.ray(pixel);
+            let nearer = particle.is_none_or(|(b, i)| {
+                let p = self.world.bodies()[b].positions()[i];
+                D::length_squared(at - origin) <= D::length_squared(p - origin)
+            });
+            if nearer {
+                match self.rigid.hold(rigid, at) {
+                    Ok(()) => return true,
+                    Err(e) => cx.say(e),
+                }
+            }
+        }
+        let Some(found) = particle else {
             return false;
         };
         let at = self.world.bodies()[found.0].positions()[found.1];
         let at = self.view.grab_point(pixel, at);
         self.press_at(found, at, cx)
+    }
+
+    /// The rigid body under the pointer at `pixel` (2D: within `radius` pixels of it), and where
+    /// the pointer meets it.
+    fn rigid_under(&self, pixel: Vec2, radius: f32) -> Option<(usize, D::Vector)> {
+        if self.rigid.count() == 0 {
+            return None;
+        }
+        let (origin, dir) = self.view.ray(pixel);
+        let beside = self.view.place(pixel + Vec2::new(radius, 0.0), origin);
+        let reach = D::length_squared(beside - origin).sqrt();
+        self.rigid.pick(origin, dir, reach)
+    }
+
+    /// A point above the bodies (or the world's origin): where `b` drops with no pointer.
+    fn above_bodies(&self, height: f32) -> D::Vector {
+        let bodies = self.world.bodies();
+        if bodies.is_empty() {
+            return D::zero();
+        }
+        let mut top = f32::MIN;
+        let mut sum = D::widen(D::zero());
+        for b in bodies {
+            sum += b.centre_of_mass();
+            top = top.max(
+                b.positions()
+                    .iter()
+                    .map(|&p| D::component(p, 1))
+                    .fold(f32::MIN, f32::max),
+            );
+        }
+        let centre = D::narrow(sum * (1.0 / bodies.len() as f64));
+        let lift = top - D::component(centre, 1) + height;
+        let mut up = [0.0f32; 3];
+        up[1] = lift;
+        centre + D::from_slice(&up[..D::N])
     }
 
     /// Takes hold of `found` = (body, particle) with the pointer at world point `at`.
@@ -406,6 +510,11 @@ impl<D: Dim, V: SpaceView<D>> SpaceOf<D, V> {
     /// Drags the held particle to where the pointer at `pixel` asks (see
     /// [`SpaceView::drag_target`]).
     pub(super) fn drag_pixel(&mut self, pixel: Vec2, push: Option<f32>, cx: &mut Frame) {
+        if let Some((_, _, last)) = self.rigid.held() {
+            let target = self.view.drag_target(pixel, last, push);
+            self.rigid.drag(target);
+            return;
+        }
         let Some(grab) = self.hands.grab() else {
             return;
         };
@@ -504,18 +613,19 @@ impl<D: Dim, V: SpaceView<D>> SpaceOf<D, V> {
         if response.drag_stopped() {
             // The pointer may have moved in the frame it was released in (fast drags, a browser
             // that batches events): the particle goes there before it is let go.
-            if self.hands.grab().is_some()
+            if (self.hands.grab().is_some() || self.rigid.held().is_some())
                 && !shift
                 && let Some(p) = ui.input(|i| i.pointer.latest_pos())
             {
                 self.drag_pixel(area.to_pixel(p), None, cx);
             }
             self.hands.let_go(&mut self.world);
+            self.rigid.let_go();
         }
     }
 }
 
-impl<D: Dim, V: SpaceView<D>> Space for SpaceOf<D, V> {
+impl<D: SceneDim, V: SpaceView<D>> Space for SpaceOf<D, V> {
     fn dimensions(&self) -> usize {
         D::N
     }
@@ -525,7 +635,7 @@ impl<D: Dim, V: SpaceView<D>> Space for SpaceOf<D, V> {
     }
 
     fn is_at_rest(&self) -> bool {
-        self.world.is_at_rest()
+        self.world.is_at_rest() && !self.rigid.is_moving()
     }
 
     fn steps(&self) -> u64 {
@@ -613,7 +723,7 @@ impl<D: Dim, V: SpaceView<D>> Space for SpaceOf<D, V> {
     fn step(&mut self, n: u64) -> Result<(), String> {
         let before = self.world.bodies().len();
         let held = self.hands.holding(&self.world);
-        let stepped = self.world.step_many(n).map_err(|e| e.to_string());
+        let stepped = self.rigid.step(&mut self.world, n);
         self.after_breaks(held, before);
         stepped
     }
@@ -676,6 +786,7 @@ impl<D: Dim, V: SpaceView<D>> Space for SpaceOf<D, V> {
 
     fn let_go(&mut self) {
         self.hands.let_go(&mut self.world);
+        self.rigid.let_go();
     }
 
     fn held(&self) -> Option<(usize, usize)> {
@@ -683,7 +794,7 @@ impl<D: Dim, V: SpaceView<D>> Space for SpaceOf<D, V> {
     }
 
     fn is_holding(&self) -> bool {
-        self.hands.grab().is_some() || self.view.is_holding()
+        self.hands.grab().is_some() || self.rigid.held().is_some() || self.view.is_holding()
     }
 
     fn breaks(&self) -> (usize, u64) {
@@ -699,8 +810,49 @@ impl<D: Dim, V: SpaceView<D>> Space for SpaceOf<D, V> {
         self.view.forget_looks();
     }
 
+    fn rigid_count(&self) -> usize {
+        self.rigid.count()
+    }
+
+    fn drop_rigid(&mut self, tool: &RigidTool, cx: &mut Frame) {
+        let spec = tool.spec(&self.world);
+        let centre = self.above_bodies(3.0 * spec.size);
+        let at = match self.pointer {
+            Some(pixel) => self.view.place(pixel, centre),
+            None => centre,
+        };
+        match self.rigid.drop_at(&self.world, &spec, at) {
+            Ok(_) => cx.say(format!(
+                "dropped a {} ({} rigid bodies): drag it with the mouse; the panel sets its size, density and friction",
+                spec.shape.name(),
+                self.rigid.count()
+            )),
+            Err(e) => cx.complain(e),
+        }
+    }
+
+    fn set_rigid_material(
+        &mut self,
+        density: Option<&RigidTool>,
+        friction: Option<f32>,
+    ) -> Result<(), String> {
+        let density = density.map(|t| t.density_in(&self.world));
+        self.rigid.set_material(density, friction)
+    }
+
+    fn clear_rigid(&mut self) -> usize {
+        let n = self.rigid.count();
+        self.rigid.clear();
+        n
+    }
+
+    fn rigid_times(&self) -> Option<(f64, f64, u64)> {
+        self.rigid.times()
+    }
+
     fn new_world(&mut self) {
         self.hands.clear();
+        self.rigid.let_go();
         self.view.new_world();
     }
 
@@ -720,6 +872,7 @@ impl<D: Dim, V: SpaceView<D>> Space for SpaceOf<D, V> {
         let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
         let area = Area::new(rect, ui.ctx().pixels_per_point());
         let style = cx.style(area.ppp);
+        self.pointer = response.hover_pos().map(|p| area.to_pixel(p));
         let free = self.view.input(&mut self.world, ui, &response, &area, cx) == Pointer::Free;
         if free && cx.tool == Tool::Grab {
             self.grab_input(ui, &response, &area, &style, cx);
@@ -728,6 +881,7 @@ impl<D: Dim, V: SpaceView<D>> Space for SpaceOf<D, V> {
         } else if response.drag_stopped() {
             // Let go however the drag ended (alt pressed during it, say).
             self.hands.let_go(&mut self.world);
+            self.rigid.let_go();
         }
 
         // Simulation time: the frame's wall time through the fixed-step clock.
@@ -743,7 +897,7 @@ impl<D: Dim, V: SpaceView<D>> Space for SpaceOf<D, V> {
 
         // Draw on the CPU, upload as one texture.
         let pointer = response.interact_pointer_pos().or(response.hover_pos());
-        let hovered = if cx.tool != Tool::Grab {
+        let hovered = if cx.tool != Tool::Grab || self.rigid.held().is_some() {
             None
         } else if let Some(held) = self.grabbed() {
             Some(held)
@@ -757,15 +911,23 @@ impl<D: Dim, V: SpaceView<D>> Space for SpaceOf<D, V> {
                 )
             })
         };
+        // The rigid body held, or the one under the pointer when no particle is.
+        let hovered_rigid = self.held_rigid().map(|h| h.0).or_else(|| {
+            let p = pointer.filter(|_| cx.tool == Tool::Grab && hovered.is_none())?;
+            self.rigid_under(area.to_pixel(p), cx.settings.pick_radius)
+                .map(|r| r.0)
+        });
+        let outlines = self.rigid.outlines(&style, hovered_rigid);
         let canvas = screen.canvas(area.width, area.height);
         canvas.clear(style.background);
-        self.view.paint(&self.world, canvas, &style, hovered, cx);
+        self.view
+            .paint(&self.world, canvas, &style, hovered, &outlines, cx);
         screen.present(ui, rect);
         let cursor = self
             .view
             .decorate(&self.world, ui, &area, pointer, cx)
-            .or(hovered.map(|_| {
-                if self.grabbed().is_some() {
+            .or(hovered.or(hovered_rigid.map(|r| (r, 0))).map(|_| {
+                if self.grabbed().is_some() || self.rigid.held().is_some() {
                     egui::CursorIcon::Grabbing
                 } else {
                     egui::CursorIcon::Grab

@@ -28,7 +28,8 @@ use softbody::fracture::Cut;
 use softbody::world::Bounds;
 use softbody::{BodyBuilder, BodyState, Dim3, World};
 use softbody_render::{
-    Camera, Canvas, Overlays, Perspective, Style, draw_overlays, draw_world3d, world_bounds3d,
+    Camera, Canvas, Overlays, Perspective, Polyline, Rgba, Style, draw_outline_3d, draw_overlays,
+    draw_world3d, world_bounds3d,
 };
 
 use super::body_choice::BodyChoice;
@@ -62,19 +63,24 @@ impl SpaceOf<Dim3, Orbit> {
         settings: &Settings,
         files: &dyn softbody_scene::files::FileSource,
     ) -> Result<(Self, Settings), String> {
-        let (world, shown) = match choice {
+        let (world, shown, rigid) = match choice {
             BodyChoice::Scene(path) => {
-                let world = softbody_scene::Scene3::load_in(path, files)
-                    .map_err(|e| e.to_string())?
-                    .world;
-                let shown = Settings::of_scene(&world, settings);
-                (world, shown)
+                let scene =
+                    softbody_scene::Scene3::load_in(path, files).map_err(|e| e.to_string())?;
+                let rigid = crate::rigid::Rigid::of(&scene)?;
+                let shown = Settings::of_scene(&scene.world, settings);
+                (scene.world, shown, rigid)
             }
             BodyChoice::Solid(solid) => {
                 let voxels = solid.voxels().map_err(|e| e.to_string())?;
-                (voxel_world(&voxels, settings)?, settings.clone())
+                let world = voxel_world(&voxels, settings)?;
+                (world, settings.clone(), crate::rigid::Rigid::default())
             }
-            BodyChoice::Voxels { voxels, .. } => (voxel_world(voxels, settings)?, settings.clone()),
+            BodyChoice::Voxels { voxels, .. } => (
+                voxel_world(voxels, settings)?,
+                settings.clone(),
+                crate::rigid::Rigid::default(),
+            ),
             other => return Err(format!("{} is not a 3D body", other.label())),
         };
         let (lo, hi) = world_bounds3d(&world);
@@ -89,7 +95,7 @@ impl SpaceOf<Dim3, Orbit> {
             room,
             size: (1, 1),
         };
-        Ok((SpaceOf::new(world, view), shown))
+        Ok((SpaceOf::with_rigid(world, view, rigid), shown))
     }
 
     /// The particle under pixel `pixel` of the last frame within `radius` pixels, as (body,
@@ -203,15 +209,27 @@ impl SpaceView<Dim3> for Orbit {
         }
     }
 
+    fn ray(&self, pixel: Vec2) -> (Vec3, Vec3) {
+        self.perspective().ray(pixel)
+    }
+
+    fn place(&self, pixel: Vec2, near: Vec3) -> Vec3 {
+        self.on_facing_plane(pixel, near)
+    }
+
     fn paint(
         &mut self,
         world: &World<Dim3>,
         canvas: &mut Canvas,
         style: &Style,
         hovered: Option<(usize, usize)>,
+        outlines: &[(Vec<Polyline>, Rgba)],
         cx: &mut Frame,
     ) {
         draw_world3d(canvas, &self.camera, world, style, hovered);
+        for (lines, color) in outlines {
+            draw_outline_3d(canvas, &self.camera, lines, *color, 1.5);
+        }
         // Goals (`g`, once released), the rest shape at the fitted pose (`o`) and the centres of
         // mass (`c`), over the spheres.
         let perspective = Perspective::of_canvas(self.camera, canvas);

@@ -90,6 +90,8 @@ pub struct SoftbodyApp {
     pub obstacle_kind: ObstacleKind,
     /// Its size, world units.
     pub obstacle_size: f32,
+    /// What `b` drops, and the rigid bodies' density and friction.
+    pub rigid_tool: super::rigid_tool::RigidTool,
     /// Where the panel's Save buttons write.
     pub save_field: String,
     /// Save scenes with the current deformed positions.
@@ -130,18 +132,14 @@ pub(super) struct Building {
 pub const CENTRE: Vec2 = Vec2::new(256.0, 256.0);
 
 /// The 2D space of a freshly built world.
-fn flat_space(
-    world: World<Dim2>,
-    choice: &BodyChoice,
-    textures: Vec<Option<softbody_scene::TextureSource>>,
-    keys: Vec<u64>,
-) -> Space2 {
+fn flat_space(built: super::body_choice::Built, choice: &BodyChoice) -> Space2 {
+    let world = built.world;
     let scene_bounds = match choice {
         BodyChoice::Scene(_) => world.settings().bounds,
         _ => None,
     };
-    let view = Flat::new(&world, scene_bounds, Looks::new(textures, keys));
-    SpaceOf::new(world, view)
+    let view = Flat::new(&world, scene_bounds, Looks::new(built.textures, built.keys));
+    SpaceOf::with_rigid(world, view, built.rigid)
 }
 
 impl SoftbodyApp {
@@ -168,10 +166,8 @@ impl SoftbodyApp {
             (Shown::Solid(space), settings)
         } else {
             let built = choice.build(&settings, CENTRE, &files)?;
-            (
-                Shown::Flat(flat_space(built.world, &choice, built.textures, built.keys)),
-                built.settings,
-            )
+            let settings = built.settings.clone();
+            (Shown::Flat(flat_space(built, &choice)), settings)
         };
         let rect_size = match choice {
             BodyChoice::Builtin(Builtin::Rectangle { width, height }) => (width, height),
@@ -228,6 +224,7 @@ impl SoftbodyApp {
             tool: Tool::Grab,
             obstacle_kind: ObstacleKind::Circle,
             obstacle_size: 30.0,
+            rigid_tool: super::rigid_tool::RigidTool::default(),
             save_field: "saved.json".into(),
             save_deformed: true,
             downloads: None,
@@ -479,10 +476,11 @@ impl SoftbodyApp {
         }
         match self.choice.build(&self.settings, CENTRE, &self.files) {
             Ok(built) => {
-                let space = flat_space(built.world, &self.choice, built.textures, built.keys);
+                let settings = built.settings.clone();
+                let space = flat_space(built, &self.choice);
                 let scene = matches!(self.choice, BodyChoice::Scene(_));
                 self.show_flat(space, scene);
-                self.settings = built.settings;
+                self.settings = settings;
                 self.after_new_world();
             }
             Err(e) => self.complain(e),
@@ -522,7 +520,7 @@ impl SoftbodyApp {
                     self.settings = settings;
                     self.choice = choice;
                     self.after_new_world();
-                    let note = rigid_note(&self.choice, &self.files);
+                    let note = rigid_note(self.space().rigid_count());
                     self.say(format!("{what} in 3D: right-drag orbits, f resets{note}"));
                 }
                 Err(e) => self.complain(e),
@@ -545,15 +543,16 @@ impl SoftbodyApp {
     /// Puts a built 2D world on screen.
     fn show_built(&mut self, choice: BodyChoice, built: super::body_choice::Built) {
         let what = choice.label();
-        let space = flat_space(built.world, &choice, built.textures, built.keys);
+        let settings = built.settings.clone();
+        let space = flat_space(built, &choice);
         self.show_flat(space, matches!(choice, BodyChoice::Scene(_)));
-        self.settings = built.settings;
+        self.settings = settings;
         if let BodyChoice::Builtin(Builtin::Rectangle { width, height }) = choice {
             self.rect_size = (width, height);
         }
         self.choice = choice;
         self.after_new_world();
-        let note = rigid_note(&self.choice, &self.files);
+        let note = rigid_note(self.space().rigid_count());
         self.say(format!("showing {what}{note}"));
     }
 
@@ -846,16 +845,11 @@ impl SoftbodyApp {
     }
 }
 
-/// What the status line adds for a scene with rigid bodies or attachments, which the app does
-/// not simulate yet (the command line does).
-fn rigid_note(choice: &BodyChoice, files: &MemoryFiles) -> String {
-    let BodyChoice::Scene(path) = choice else {
-        return String::new();
-    };
-    match softbody_scene::scene_rigid_parts(path, files) {
+/// What the status line adds for a world with `n` rigid bodies.
+fn rigid_note(n: usize) -> String {
+    match n {
         0 => String::new(),
-        n => format!(
-            " — its {n} rigid bodies and attachments are not simulated in the app yet (softbody simulate and softbody render run them)"
-        ),
+        1 => " — with a rigid body: drag it, b drops more".to_string(),
+        n => format!(" — with {n} rigid bodies: drag them, b drops more"),
     }
 }

@@ -249,6 +249,7 @@ impl SoftbodyApp {
                 Key::C => self.settings.show_centre = !self.settings.show_centre,
                 Key::H | Key::F1 => self.show_help = !self.show_help,
                 Key::W => self.toggle_physics(),
+                Key::B => self.drop_rigid(),
                 Key::T | Key::D | Key::V if self.space3().is_some() => {
                     self.say(
                         "the obstacle tool, drawing and the mesh looks are 2D: 3D bodies are shaded spheres",

@@ -147,6 +147,8 @@ pub(crate) struct Stage<'a> {
     /// Whether Rapier's broad phase may lack colliders (added since its last step, or moved by
     /// hand): the colliders are then searched one by one until Rapier has stepped.
     pub stale: bool,
+    /// The rigid body a pointer holds, driven before Rapier steps.
+    pub hold: Option<super::Hold>,
     pub rapier_seconds: f64,
     pub coupling_seconds: f64,
     pub contacts: u64,
@@ -192,6 +194,9 @@ impl ExternalStage<D> for Stage<'_> {
                 rb.add_torque(t * inv_h, true);
             }
         }
+        if let Some(hold) = &self.hold {
+            hold.drive(rapier, step.h);
+        }
         rapier.step();
         let mut user = impulses.user.iter();
         for &handle in &impulses.touched {
@@ -229,7 +234,10 @@ impl ExternalStage<D> for Stage<'_> {
             let aabb = co.compute_aabb();
             let com = rb.mass_properties().world_com;
             let radius = (aabb.center() - com).length() + aabb.half_extents().length();
-            let speed = rb.linvel().length() + spin_speed(rb.angvel(), radius);
+            let mut speed = rb.linvel().length() + spin_speed(rb.angvel(), radius);
+            if let Some(hold) = self.hold.filter(|h| Some(h.body) == co.parent()) {
+                speed += hold.speed(rapier);
+            }
             travel = travel.max((speed + self.gravity * h) * h);
         }
         any.then_some(travel)

@@ -21,6 +21,8 @@ pub struct Coupling {
     colliders_seen: Option<usize>,
     mirror: bool,
     mirrors: Mirrors,
+    /// The rigid body held by a point (a pointer's drag), if any.
+    pub(crate) held: Option<super::Hold>,
     /// The rigid bodies added from descriptions, in order.
     pub(crate) described: Vec<super::rapier::prelude::RigidBodyHandle>,
 }
@@ -43,6 +45,7 @@ impl Coupling {
             colliders_seen: None,
             mirror: false,
             mirrors: Mirrors::default(),
+            held: None,
             described: Vec::new(),
         }
     }
@@ -157,6 +160,11 @@ impl Coupling {
         &mut self.attachments
     }
 
+    /// Keeps the attachments for which `keep` holds.
+    pub(crate) fn attachments_retain(&mut self, keep: impl FnMut(&Attachment) -> bool) {
+        self.attachments.retain(keep);
+    }
+
     /// Removes attachment `index` (the later ones move down); `None` if there is none.
     pub fn detach(&mut self, index: usize) -> Option<Attachment> {
         (index < self.attachments.len()).then(|| self.attachments.remove(index))
@@ -186,6 +194,7 @@ impl Coupling {
             restitution: settings.restitution,
             gravity: <D as Dim>::length_squared(settings.gravity).sqrt(),
             stale,
+            hold: self.held,
             rapier_seconds: 0.0,
             coupling_seconds: 0.0,
             contacts: 0,

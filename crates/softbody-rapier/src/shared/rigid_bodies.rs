@@ -3,8 +3,8 @@
 
 use super::rapier::prelude::{ColliderBuilder, RigidBodyBuilder, RigidBodyHandle};
 use super::{
-    Anchor, Coupling, D, DIM, angvel_of, angvel_out, heightfield_of, outline_of, pose_from,
-    rotation_out, vector_of,
+    Anchor, Coupling, D, DIM, angvel_of, angvel_out, from_rapier, heightfield_of, outline_of,
+    pose_from, rotation_out, spin_speed, to_rapier, vector_of,
 };
 use crate::{
     CouplingError, CouplingOf, CouplingStats, MAX_SHAPE_POINTS, RigidBodyDesc, RigidKind,
@@ -192,6 +192,67 @@ impl Coupling {
         Ok(handle)
     }
 
+    /// Sets the density (mass per unit area in 2D, volume in 3D) of rigid body `handle`'s
+    /// colliders and their friction; `None` keeps one as it is.
+    ///
+    /// # Errors
+    /// [`CouplingError::NoRigidBody`] for a handle that is gone; [`CouplingError::Invalid`] for a
+    /// density that is not positive and finite or a friction that is negative or not finite.
+    /// Nothing is changed then.
+    pub fn set_material(
+        &mut self,
+        handle: RigidBodyHandle,
+        density: Option<f32>,
+        friction: Option<f32>,
+    ) -> Result<(), CouplingError> {
+        if let Some(d) = density {
+            positive(d, "the density")?;
+        }
+        if let Some(f) = friction
+            && !(f >= 0.0 && f.is_finite())
+        {
+            return Err(CouplingError::invalid(
+                "the friction",
+                f,
+                "at least 0, finite",
+            ));
+        }
+        let rapier = self.rapier_mut();
+        let rb = rapier.bodies.get(handle).ok_or_else(|| {
+            let (i, g) = handle.into_raw_parts();
+            CouplingError::NoRigidBody(i, g)
+        })?;
+        for c in rb.colliders().to_vec() {
+            if let Some(co) = rapier.colliders.get_mut(c) {
+                if let Some(d) = density {
+                    co.set_density(d);
+                }
+                if let Some(f) = friction {
+                    co.set_friction(f);
+                }
+            }
+        }
+        if let Some(rb) = rapier.bodies.get_mut(handle) {
+            rb.wake_up(true);
+        }
+        Ok(())
+    }
+
+    /// Removes rigid body `handle` with its colliders, joints and the attachments to it (and lets
+    /// go of it if held). Returns whether it was there.
+    pub fn remove_rigid_body(&mut self, handle: RigidBodyHandle) -> bool {
+        if self.rapier_mut().remove_body(handle).is_none() {
+            return false;
+        }
+        self.described.retain(|&h| h != handle);
+        self.attachments_retain(|a| a.anchor != Anchor::Rigid(handle));
+        if self.held.is_some_and(|h| h.body == handle) {
+            self.held = None;
+        }
+        self.refresh();
+        true
+    }
+
     /// The rigid bodies added from descriptions, in that order.
     pub fn described(&self) -> &[RigidBodyHandle] {
         &self.described
@@ -205,6 +266,12 @@ impl Coupling {
             rotation: rotation_out(rb.position()),
             velocity: rb.linvel().to_array().to_vec(),
             angular_velocity: angvel_out(rb.angvel()),
+            mass: if rb.is_dynamic() { rb.mass() } else { 0.0 },
+            friction: rb
+                .colliders()
+                .first()
+                .and_then(|&c| self.rapier().colliders.get(c))
+                .map_or(0.0, |co| co.friction()),
         })
     }
 }
@@ -293,5 +360,77 @@ impl CouplingOf<D> for Coupling {
 
     fn coupling_stats(&self) -> CouplingStats {
         self.stats()
+    }
+
+    fn rigid_kind(&self, index: usize) -> Option<RigidKind> {
+        let rb = self.rapier().bodies.get(*self.described.get(index)?)?;
+        Some(if rb.is_dynamic() {
+            RigidKind::Dynamic
+        } else if rb.is_fixed() {
+            RigidKind::Fixed
+        } else {
+            RigidKind::Kinematic
+        })
+    }
+
+    fn pick_rigid(
+        &self,
+        origin: <D as Dim>::Vector,
+        dir: <D as Dim>::Vector,
+        radius: f32,
+    ) -> Option<(usize, <D as Dim>::Vector)> {
+        let (handle, at) = self.pick(to_rapier(origin), to_rapier(dir), radius)?;
+        let index = self.described.iter().position(|&h| h == handle)?;
+        Some((index, from_rapier(at)))
+    }
+
+    fn hold_rigid(&mut self, index: usize, at: <D as Dim>::Vector) -> Result<(), CouplingError> {
+        let handle = *self
+            .described
+            .get(index)
+            .ok_or(CouplingError::NoRigidBody(index as u32, 0))?;
+        self.hold(handle, to_rapier(at))
+    }
+
+    fn drag_rigid(&mut self, target: <D as Dim>::Vector) {
+        self.drag_hold(to_rapier(target));
+    }
+
+    fn let_go_rigid(&mut self) {
+        self.let_go();
+    }
+
+    fn held_rigid(&self) -> Option<(usize, <D as Dim>::Vector, <D as Dim>::Vector)> {
+        let (handle, at, target) = self.held()?;
+        let index = self.described.iter().position(|&h| h == handle)?;
+        Some((index, from_rapier(at), from_rapier(target)))
+    }
+
+    fn set_rigid_material(
+        &mut self,
+        index: usize,
+        density: Option<f32>,
+        friction: Option<f32>,
+    ) -> Result<(), CouplingError> {
+        let handle = *self
+            .described
+            .get(index)
+            .ok_or(CouplingError::NoRigidBody(index as u32, 0))?;
+        self.set_material(handle, density, friction)
+    }
+
+    fn remove_rigid(&mut self, index: usize) -> bool {
+        match self.described.get(index) {
+            Some(&handle) => self.remove_rigid_body(handle),
+            None => false,
+        }
+    }
+
+    fn rigid_moving(&self) -> bool {
+        self.rapier().bodies.iter().any(|(_, rb)| {
+            !rb.is_fixed()
+                && !rb.is_sleeping()
+                && (rb.linvel().length() > 0.0 || spin_speed(rb.angvel(), 1.0) > 0.0)
+        })
     }
 }
