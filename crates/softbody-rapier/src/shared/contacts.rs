@@ -231,9 +231,7 @@ impl ExternalStage<D> for Stage<'_> {
             if rb.is_fixed() {
                 continue;
             }
-            let aabb = co.compute_aabb();
-            let com = rb.mass_properties().world_com;
-            let radius = (aabb.center() - com).length() + aabb.half_extents().length();
+            let radius = reach(rb, co);
             let mut speed = rb.linvel().length() + spin_speed(rb.angvel(), radius);
             if let Some(hold) = self.hold.filter(|h| Some(h.body) == co.parent()) {
                 speed += hold.speed(rapier);
@@ -259,11 +257,7 @@ impl Stage<'_> {
                 .colliders()
                 .iter()
                 .filter_map(|&c| rapier.colliders.get(c))
-                .map(|co| {
-                    let aabb = co.compute_aabb();
-                    (aabb.center() - rb.mass_properties().world_com).length()
-                        + aabb.half_extents().length()
-                })
+                .map(|co| reach(rb, co))
                 .fold(0.0f32, f32::max);
             fastest = fastest.max(rb.linvel().length() + spin_speed(rb.angvel(), radius));
         }
@@ -400,6 +394,13 @@ impl Stage<'_> {
         }
         impulses.commit();
     }
+}
+
+/// How far the farthest point of collider `co` is from the centre of mass of its body `rb` (at
+/// most): what its turn sweeps.
+fn reach(rb: &RigidBody, co: &Collider) -> f32 {
+    let aabb = co.compute_aabb();
+    (aabb.center() - rb.mass_properties().world_com).length() + aabb.half_extents().length()
 }
 
 /// Projection passes over the contacts and attachments of a substep.
@@ -605,14 +606,10 @@ fn find_body(rapier: &PhysicsWorld, body: &Body<D>, out: &mut BodyContacts, sear
         &rapier.colliders,
         QueryFilter::default().exclude_sensors(),
     );
-    let near: Box<dyn Iterator<Item = (ColliderHandle, &Collider)>> = if search.stale {
-        Box::new(rapier.colliders.iter())
-    } else {
-        Box::new(pipeline.intersect_aabb_conservative(query))
-    };
-    for (handle, co) in near {
+    // Every collider while the broad phase may lack some, else those the broad phase finds.
+    let mut consider = |handle: ColliderHandle, co: &Collider| {
         if co.user_data == MIRROR || !co.is_enabled() || co.is_sensor() {
-            continue;
+            return;
         }
         let rb = co
             .parent()
@@ -653,6 +650,15 @@ fn find_body(rapier: &PhysicsWorld, body: &Body<D>, out: &mut BodyContacts, sear
         let aabb = co.shape().compute_aabb(&target.pose).loosened(r);
         if aabb.intersects(&query) {
             out.targets.push(Target { aabb, ..target });
+        }
+    };
+    if search.stale {
+        for (handle, co) in rapier.colliders.iter() {
+            consider(handle, co);
+        }
+    } else {
+        for (handle, co) in pipeline.intersect_aabb_conservative(query) {
+            consider(handle, co);
         }
     }
     out.targets.sort_by_key(|t| t.collider.into_raw_parts());
