@@ -368,12 +368,7 @@ fn open_reads_the_typed_path_and_a_bad_file_keeps_the_body() {
 #[test]
 fn the_panel_lists_the_example_scenes_and_opens_one() {
     // Tall enough that the scene picker's list shows every example scene.
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(512.0, 1200.0))
-        .build_ui_state(|ui, app: &mut SoftbodyApp| app.ui(ui), default_app());
-    h.run_steps(2);
-    h.key_press(egui::Key::P);
-    h.run_steps(2);
+    let mut h = common::panel_harness(default_app(), 1200.0);
     assert!(!h.state().scenes().is_empty(), "scenes/ found");
     h.get_by_role(egui::accesskit::Role::ComboBox).click();
     h.run_steps(2);
@@ -516,12 +511,7 @@ fn the_obstacle_tool_places_moves_and_deletes_obstacles() {
 #[test]
 fn the_world_panel_reaches_the_core() {
     // Tall enough that the whole panel is on screen.
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(512.0, 1600.0))
-        .build_ui_state(|ui, app: &mut SoftbodyApp| app.ui(ui), default_app());
-    h.run_steps(2);
-    h.key_press(egui::Key::P);
-    h.run_steps(2);
+    let mut h = common::panel_harness(default_app(), 1600.0);
     h.get_by_label("lattice regions").click();
     h.run_steps(2);
     slider(&h, "Region half-width w lattice cells").set_value_accesskit(3.0);
@@ -1183,12 +1173,7 @@ fn b_drops_a_rigid_body_at_the_pointer_and_the_mouse_drags_it() {
 #[test]
 fn the_panel_picks_what_b_drops_and_sets_the_rigid_bodies_density_and_friction() {
     // Tall enough that the whole panel is on screen.
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(512.0, 1600.0))
-        .build_ui_state(|ui, app: &mut SoftbodyApp| app.ui(ui), default_app());
-    h.run_steps(2);
-    h.key_press(egui::Key::P);
-    h.run_steps(2);
+    let mut h = common::panel_harness(default_app(), 1600.0);
     h.key_press(egui::Key::B);
     h.run_steps(1);
     h.get_by_label("ball").click();

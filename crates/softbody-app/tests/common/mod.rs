@@ -40,6 +40,24 @@ pub fn harness(
     h
 }
 
+/// The app in a harness `height` points tall (tall enough for the panel's part that a test
+/// uses to be on screen), two frames in, with the panel shown.
+pub fn panel_harness(
+    app: softbody_app::app::SoftbodyApp,
+    height: f32,
+) -> egui_kittest::Harness<'static, softbody_app::app::SoftbodyApp> {
+    let mut h = egui_kittest::Harness::builder()
+        .with_size(egui::vec2(512.0, height))
+        .build_ui_state(
+            |ui, app: &mut softbody_app::app::SoftbodyApp| app.ui(ui),
+            app,
+        );
+    h.run_steps(2);
+    h.key_press(egui::Key::P);
+    h.run_steps(2);
+    h
+}
+
 /// The app on its default body with default settings.
 pub fn default_app() -> softbody_app::app::SoftbodyApp {
     softbody_app::app::SoftbodyApp::new(
