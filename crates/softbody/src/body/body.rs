@@ -818,17 +818,32 @@ impl<D: Dim> Body<D> {
         k
     }
 
+    /// The constants of this body's next release-mode step of `h` seconds: what another backend
+    /// (the GPU's, `softbody-gpu`) needs to take that step as [`Body::step`] does. Per particle,
+    /// per axis, `v ← (v + (g − x) · pull + accel_h) · keep`, then `x ← x + h v`; the body is at
+    /// rest when no particle is farther than `tolerance.position` from its goal or faster than
+    /// `tolerance.velocity` (and then its velocities are set to zero).
+    pub fn release_constants(&self, h: f32) -> ReleaseConstants<D> {
+        let m = &self.material;
+        ReleaseConstants {
+            keep: 1.0 - m.damping,
+            pull: m.stiffness / h,
+            accel_h: self.acceleration * h + self.fit.goal_bias * (m.stiffness / h),
+            tolerance: self.activation.tolerance,
+        }
+    }
+
     /// The integrator's constants for a step of `h`: damping, pull, the acceleration with the goal
     /// bias correction, the rest tolerances.
     fn integrator(&self, h: f32) -> Integrator {
-        let m = &self.material;
+        let c = self.release_constants(h);
         Integrator::new::<D>(
-            1.0 - m.damping,
-            m.stiffness / h,
+            c.keep,
+            c.pull,
             h,
-            self.acceleration * h + self.fit.goal_bias * (m.stiffness / h),
-            self.activation.tolerance.position,
-            self.activation.tolerance.velocity,
+            c.accel_h,
+            c.tolerance.position,
+            c.tolerance.velocity,
         )
     }
 
@@ -1079,4 +1094,17 @@ fn rigid_motion_of<D: Dim>(
         total.merge(c);
     }
     total.motion(D::widen(origin))
+}
+
+/// The constants of a release-mode step (see [`Body::release_constants`]).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct ReleaseConstants<D: Dim> {
+    /// `1 − δ`: what every new velocity is multiplied by.
+    pub keep: f32,
+    /// `α / h`: the share of the distance to the goal added to the velocity, per second.
+    pub pull: f32,
+    /// `h a` plus the goal bias correction, added to every velocity before `keep`.
+    pub accel_h: D::Vector,
+    /// The rest test's tolerances.
+    pub tolerance: RestTolerance,
 }
