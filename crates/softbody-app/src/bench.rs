@@ -58,6 +58,10 @@ pub struct BenchArgs {
     /// Only the physical world's rows.
     #[arg(long, conflicts_with = "no_world")]
     world_only: bool,
+    /// Where the bodies are stepped: `cpu`, `gpu` (wgpu compute, `softbody-gpu`; the modes it
+    /// runs so far: release, release-3d) or `both`, side by side with the GPU/CPU ratio.
+    #[arg(long, default_value = "cpu", value_parser = ["cpu", "gpu", "both"])]
+    backend: String,
     /// Print JSON instead of the table.
     #[arg(long)]
     json: bool,
@@ -143,6 +147,9 @@ struct Report {
     /// The world row's pile with 200 of Rapier's rigid bodies on it.
     #[cfg(not(target_arch = "wasm32"))]
     rigid: Vec<crate::bench_rigid::RigidMeasurement>,
+    /// The bench bodies on the GPU (`--backend gpu` or `both`).
+    #[cfg(not(target_arch = "wasm32"))]
+    gpu: Vec<crate::bench_gpu::GpuMeasurement>,
     peak_memory_bytes: Option<u64>,
 }
 
@@ -224,6 +231,20 @@ impl BenchBody {
         match self {
             BenchBody::Flat(b, _) => b.heap_bytes(),
             BenchBody::Deep(b, _) => b.heap_bytes(),
+        }
+    }
+
+    /// Timed repetitions on the GPU; see [`crate::bench_gpu::repetitions`].
+    #[cfg(not(target_arch = "wasm32"))]
+    fn on_gpu(
+        &self,
+        gpu: &softbody_gpu::Gpu,
+        steps: u64,
+        repeats: usize,
+    ) -> Result<Vec<f64>, String> {
+        match self {
+            BenchBody::Flat(b, d) => crate::bench_gpu::repetitions(gpu, b, d, H, steps, repeats),
+            BenchBody::Deep(b, d) => crate::bench_gpu::repetitions(gpu, b, d, H, steps, repeats),
         }
     }
 
@@ -450,6 +471,23 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
     for m in &args.modes {
         bench_body(1, m)?;
     }
+    let cpu = args.backend != "gpu";
+    #[cfg(not(target_arch = "wasm32"))]
+    let gpu = if args.backend == "cpu" {
+        None
+    } else {
+        let gpu = softbody_gpu::Gpu::new().map_err(|e| e.to_string())?;
+        if !args.json {
+            println!("GPU: {} ({})", gpu.name(), gpu.backend());
+        }
+        Some(gpu)
+    };
+    #[cfg(target_arch = "wasm32")]
+    if args.backend != "cpu" {
+        return Err("--backend gpu: not in the web build".into());
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    let mut gpu_rows = Vec::new();
     let steps_for = |n: usize| {
         args.steps
             .unwrap_or_else(|| (50_000_000 / n as u64).clamp(50, 500))
@@ -485,7 +523,7 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
         // Every configuration at this size, measured in turns: one repetition of each (the seed loop
         // included) per round, so that a slow moment of the machine hits all of them alike.
         let mut configs = Vec::new();
-        for (t, _) in &pools {
+        for (t, _) in pools.iter().filter(|_| cpu) {
             for mode in &args.modes {
                 let body = bench_body(n, mode)?;
                 configs.push((*t, mode.clone(), body, Vec::with_capacity(args.repeats)));
@@ -543,6 +581,48 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
                 print_row(&m, seed_rate, measurements.is_empty());
             }
             measurements.push(m);
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(gpu) = &gpu {
+            for mode in &args.modes {
+                if !crate::bench_gpu::supports(mode) {
+                    continue;
+                }
+                let rates = bench_body(n, mode)?.on_gpu(gpu, steps, args.repeats)?;
+                let (median, min, max) = crate::measure::median_and_spread(rates);
+                let cpu_rate = measurements
+                    .iter()
+                    .filter(|m: &&Measurement| m.particles == n && &m.mode == mode)
+                    .max_by_key(|m| m.threads)
+                    .map(|m| m.particle_steps_per_second);
+                let row = crate::bench_gpu::GpuMeasurement {
+                    adapter: gpu.name().to_string(),
+                    backend: gpu.backend().to_string(),
+                    particles: n,
+                    mode: mode.clone(),
+                    steps,
+                    repeats: args.repeats,
+                    steps_per_second: median / n as f64,
+                    particle_steps_per_second: median,
+                    min_particle_steps_per_second: min,
+                    max_particle_steps_per_second: max,
+                    ratio_vs_cpu: cpu_rate.map(|c| median / c),
+                };
+                if !args.json {
+                    println!(
+                        "{:>9}  {:<13} gpu  {:>6}  {:>12.1}  {:>14}  {:>19}  {}",
+                        n,
+                        mode,
+                        steps,
+                        row.steps_per_second,
+                        fmt_rate(median),
+                        format!("{}–{}", fmt_rate(min), fmt_rate(max)),
+                        row.ratio_vs_cpu
+                            .map_or(String::new(), |r| format!("{r:.2}× the CPU"))
+                    );
+                }
+                gpu_rows.push(row);
+            }
         }
         if !args.no_render {
             render.push(measure_render(n, args.repeats)?);
@@ -653,6 +733,8 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
         fracture,
         #[cfg(not(target_arch = "wasm32"))]
         rigid,
+        #[cfg(not(target_arch = "wasm32"))]
+        gpu: gpu_rows,
         peak_memory_bytes: peak_memory(),
     };
     let json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())? + "\n";

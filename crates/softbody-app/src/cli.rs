@@ -64,6 +64,10 @@ enum Command {
         /// Indent the JSON (one value per line) instead of one compact line.
         #[arg(long)]
         pretty: bool,
+        /// Where the bodies are stepped: `cpu`, or `gpu` (wgpu compute; so far the release
+        /// mode of bodies alone, anything else refused with what it needs).
+        #[arg(long, default_value = "cpu", value_parser = ["cpu", "gpu"])]
+        backend: String,
     },
     /// Run a scene and draw it: the last frame as PNG, the run as a GIF, or PNG frames in a folder.
     Render(RenderArgs),
@@ -149,7 +153,15 @@ pub fn run(args: Vec<OsString>) -> Result<ExitCode, String> {
             trace,
             quiet,
             pretty,
-        }) => simulate(&scene, out.as_deref(), trace, quiet, pretty),
+            backend,
+        }) => simulate(
+            &scene,
+            out.as_deref(),
+            trace,
+            quiet,
+            pretty,
+            backend == "gpu",
+        ),
         Some(Command::Bench(args)) => bench::run(&args),
         Some(Command::Render(args)) => render::run(&args),
         Some(Command::Params { markdown }) => {
@@ -214,10 +226,14 @@ fn simulate(
     trace: bool,
     quiet: bool,
     pretty: bool,
+    gpu: bool,
 ) -> Result<ExitCode, String> {
     if let Some(out) = out {
         // Fail before the run, not after it, when the result cannot be written.
         check_writable(out)?;
+    }
+    if gpu {
+        return simulate_on_gpu(scene, out, trace, quiet, pretty);
     }
     // A 3D scene says so with "dimensions": 3.
     let traced = |e: softbody_scene::SceneError| e.in_file(Some(&scene.display().to_string()));
@@ -235,6 +251,55 @@ fn simulate(
             s.run(&RunOptions { trace })
         }
     };
+    write_result(scene, &result, out, quiet, pretty)
+}
+
+/// `simulate --backend gpu`.
+#[cfg(not(target_arch = "wasm32"))]
+fn simulate_on_gpu(
+    scene: &std::path::Path,
+    out: Option<&std::path::Path>,
+    trace: bool,
+    quiet: bool,
+    pretty: bool,
+) -> Result<ExitCode, String> {
+    if trace {
+        return Err("--trace with --backend gpu: not on the GPU yet (it reads every step back); use the CPU backend".into());
+    }
+    let loaded = softbody_scene::load(scene, &Disk).map_err(|e| e.to_string())?;
+    let gpu = softbody_gpu::Gpu::new().map_err(|e| e.to_string())?;
+    let in_file = |e: String| format!("{}: {e}", scene.display());
+    let result = match loaded {
+        AnyScene::Three(mut s) => crate::gpu_run::run_on_gpu(&gpu, &mut s).map_err(in_file)?,
+        AnyScene::Two(mut s) => crate::gpu_run::run_on_gpu(&gpu, &mut s).map_err(in_file)?,
+    };
+    if !quiet {
+        eprintln!("GPU: {} ({})", gpu.name(), gpu.backend());
+    }
+    write_result(scene, &result, out, quiet, pretty)
+}
+
+/// `simulate --backend gpu` in the web build: there is none.
+#[cfg(target_arch = "wasm32")]
+fn simulate_on_gpu(
+    _: &std::path::Path,
+    _: Option<&std::path::Path>,
+    _: bool,
+    _: bool,
+    _: bool,
+) -> Result<ExitCode, String> {
+    Err("--backend gpu: not in the web build".into())
+}
+
+/// Writes a run's result (to `out`, atomically, or standard output) and, unless `quiet`, says
+/// how it ended.
+fn write_result(
+    scene: &std::path::Path,
+    result: &softbody_scene::RunResult,
+    out: Option<&std::path::Path>,
+    quiet: bool,
+    pretty: bool,
+) -> Result<ExitCode, String> {
     let json = if pretty {
         result.to_json_pretty()
     } else {

@@ -8,10 +8,14 @@
 pub mod app;
 pub mod bench;
 #[cfg(not(target_arch = "wasm32"))]
+mod bench_gpu;
+#[cfg(not(target_arch = "wasm32"))]
 mod bench_rigid;
 mod bench_world;
 pub mod blueprint_cli;
 pub mod cli;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod gpu_run;
 pub mod keys;
 mod measure;
 pub mod paths;

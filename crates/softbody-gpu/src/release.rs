@@ -350,6 +350,22 @@ impl<D: Dim> GpuWorld<D> {
         self.steps += n;
     }
 
+    /// Waits until the GPU has run every step submitted.
+    ///
+    /// # Errors
+    /// [`GpuError::Readback`] when the device is lost.
+    pub fn finish(&self) -> Result<(), GpuError> {
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map(|_| ())
+            .map_err(|e| GpuError::Readback(e.to_string()))
+    }
+
+    /// Particles in all bodies.
+    pub fn particle_count(&self) -> usize {
+        self.particles as usize
+    }
+
     /// Waits for the steps submitted and reads every body back.
     ///
     /// # Errors

@@ -67,6 +67,31 @@ impl<D: SceneDim> SceneOf<D> {
             }
             progress(steps);
         }
+        let rigid = rigid.results();
+        self.result(steps, clipped, &traces, rigid)
+    }
+
+    /// The result of a run of `steps` steps taken elsewhere (the GPU's backend), whose state
+    /// the world took on: as [`SceneOf::run`] reports it, without traces, clipping or rigid
+    /// bodies (which such a run does not have).
+    pub fn result_after(&mut self, steps: u64) -> RunResult {
+        let clipped = ClippedResult {
+            steps: 0,
+            particles: 0,
+            momentum: 0.0,
+        };
+        self.result(steps, clipped, &[], Vec::new())
+    }
+
+    /// The result after `steps` steps, from the world as it is.
+    fn result(
+        &mut self,
+        steps: u64,
+        clipped: ClippedResult,
+        traces: &[BodyTrace],
+        rigid_bodies: Vec<crate::result::RigidBodyResult>,
+    ) -> RunResult {
+        let n = self.keys.len();
         let dt = self.world.dt();
         let breakable = self.world.obstacles().iter().any(|o| o.cuts());
         let mut bodies = Vec::with_capacity(n);
@@ -114,7 +139,7 @@ impl<D: SceneDim> SceneOf<D> {
                     angle: o.angle(),
                 })
                 .collect(),
-            rigid_bodies: rigid.results(),
+            rigid_bodies,
             clipped: (clipped.steps > 0).then_some(clipped),
         }
     }

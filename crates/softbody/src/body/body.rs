@@ -386,6 +386,30 @@ impl<D: Dim> Body<D> {
         Ok(())
     }
 
+    /// Takes on what `steps` release-mode steps run elsewhere (another backend: the GPU's) left:
+    /// the positions, the velocities and the state, and `steps` more on the step count, as if
+    /// [`Body::step`] had taken them. The goals and the fit stay (the release mode does not
+    /// change them).
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`] or [`Error::InvalidValue`] (a non-finite value, named by index);
+    /// the body is unchanged.
+    pub fn adopt_release_steps(
+        &mut self,
+        positions: &[D::Vector],
+        velocities: &[D::Vector],
+        state: BodyState,
+        steps: u64,
+    ) -> Result<(), Error> {
+        self.check_per_particle(positions, "positions", "not a finite point")?;
+        self.check_per_particle(velocities, "velocities", "not a finite velocity")?;
+        self.particles.positions.copy_from_slice(positions);
+        self.particles.velocities.copy_from_slice(velocities);
+        self.activation.state = state;
+        self.activation.steps += steps;
+        Ok(())
+    }
+
     /// [`Error::LengthMismatch`] unless `values` has one entry per particle, [`Error::InvalidValue`]
     /// naming the first non-finite one.
     fn check_per_particle(

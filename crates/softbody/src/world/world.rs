@@ -516,6 +516,14 @@ impl<D: Dim> World<D> {
         Ok(())
     }
 
+    /// Counts `n` steps taken elsewhere (another backend: the GPU's), whose results the bodies
+    /// took on ([`Body::adopt_release_steps`](crate::Body::adopt_release_steps)): the step count
+    /// and the simulated time advance as [`World::step_many`] would advance them.
+    pub fn adopt_steps(&mut self, n: u64) {
+        self.time += f64::from(self.clock.dt() as f32) * n as f64;
+        self.steps += n;
+    }
+
     /// Adds `elapsed` seconds of wall time to the clock and runs the steps that are due; returns
     /// how many ran.
     ///
