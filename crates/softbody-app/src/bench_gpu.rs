@@ -28,9 +28,13 @@ pub(crate) struct GpuMeasurement {
     pub ratio_vs_cpu: Option<f64>,
 }
 
-/// Whether `mode` runs on the GPU yet.
+/// Whether `mode` runs on the GPU yet: the release mode and the continuous mode's rigid and
+/// linear goals, not its quadratic ones.
 pub(crate) fn supports(mode: &str) -> bool {
-    mode.trim_end_matches("-3d") == "release"
+    matches!(
+        mode.trim_end_matches("-3d"),
+        "release" | "continuous" | "linear"
+    )
 }
 
 /// Particle-steps per second of `repeats` timed repetitions (after one warm-up) of `steps` steps of

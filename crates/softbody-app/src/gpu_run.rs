@@ -2,11 +2,12 @@
 //! result reported exactly as the CPU's run reports it.
 //!
 //! The steps run in batches with nothing read back between them. A scene that runs until rest
-//! reads the bodies back after each batch; since a release-mode body at rest does not move, the
-//! world is as it was at the step the last body came to rest, and that is where the run stops,
-//! as on the CPU.
+//! reads the bodies' states back after each batch, and stops at the step the last body came to
+//! rest, as on the CPU: a release-mode body at rest does not move, so the world read is the world
+//! of that step; a continuous body at rest still moves (within the tolerances), so a world with
+//! one is uploaded again and stepped exactly that far.
 
-use softbody::{BodyState, Dim};
+use softbody::{BodyState, Dim, Mode};
 use softbody_gpu::{Gpu, GpuWorld};
 use softbody_scene::{RunResult, SceneDim, SceneOf, Stop};
 
@@ -23,43 +24,42 @@ pub fn run_on_gpu<D: SceneDim>(gpu: &Gpu, scene: &mut SceneOf<D>) -> Result<RunR
         return Err("not on the GPU yet: rigid bodies; use the CPU backend".into());
     }
     let mut on_gpu = GpuWorld::upload(gpu, &scene.world).map_err(|e| e.to_string())?;
-    let base: Vec<u64> = scene.world.bodies().iter().map(|b| b.steps()).collect();
     let steps = match scene.stop {
         Stop::Steps(n) => {
             on_gpu.step_many(n);
             n
         }
-        Stop::UntilRest { max_steps } => until_rest(&mut on_gpu, &base, max_steps)?,
+        Stop::UntilRest { max_steps } => {
+            let steps = until_rest(&mut on_gpu, max_steps)?;
+            let continuous = scene
+                .world
+                .bodies()
+                .iter()
+                .any(|b| b.mode() == Mode::Continuous);
+            if continuous && steps < on_gpu.steps() {
+                on_gpu = GpuWorld::upload(gpu, &scene.world).map_err(|e| e.to_string())?;
+                on_gpu.step_many(steps);
+            }
+            steps
+        }
     };
     let read = on_gpu.read().map_err(|e| e.to_string())?;
     for (body, r) in scene.world.bodies_mut().iter_mut().zip(read) {
-        body.adopt_release_steps(&r.positions, &r.velocities, r.state, steps)
+        body.adopt_steps(&r.positions, &r.velocities, r.state, steps)
             .map_err(|e| e.to_string())?;
     }
     scene.world.adopt_steps(steps);
     Ok(scene.result_after(steps))
 }
 
-/// Steps until every body is at rest or `max_steps`; returns the steps the run took. `base` is
-/// each body's step count at the start (the steps its rest step is counted in).
-fn until_rest<D: Dim>(
-    on_gpu: &mut GpuWorld<D>,
-    base: &[u64],
-    max_steps: u64,
-) -> Result<u64, String> {
-    // The run's step at which the last body came to rest, once all are.
-    let at_rest = |on_gpu: &GpuWorld<D>| -> Result<Option<u64>, String> {
-        let read = on_gpu.read().map_err(|e| e.to_string())?;
-        Ok(read
-            .iter()
-            .zip(base)
-            .map(|(b, &base)| match b.state {
-                BodyState::AtRest { step } => Some(step.saturating_sub(base)),
-                _ => None,
-            })
-            .try_fold(0u64, |last, s| s.map(|s| last.max(s))))
-    };
-    if at_rest(on_gpu)?.is_some() {
+/// Steps until every body is at rest or `max_steps`; returns the steps the run took: the first
+/// step after which every body was at rest.
+fn until_rest<D: Dim>(on_gpu: &mut GpuWorld<D>, max_steps: u64) -> Result<u64, String> {
+    let read = on_gpu.read().map_err(|e| e.to_string())?;
+    if read
+        .iter()
+        .all(|b| matches!(b.state, BodyState::AtRest { .. }))
+    {
         return Ok(0);
     }
     let mut done = 0;
@@ -67,8 +67,8 @@ fn until_rest<D: Dim>(
         let n = BATCH.min(max_steps - done);
         on_gpu.step_many(n);
         done += n;
-        if let Some(step) = at_rest(on_gpu)? {
-            return Ok(step.min(done));
+        if let Some(step) = on_gpu.first_rest().map_err(|e| e.to_string())? {
+            return Ok(step);
         }
     }
     Ok(done)

@@ -35,9 +35,11 @@ fn result(args: &[&str]) -> Option<serde_json::Value> {
 
 #[test]
 fn simulate_on_the_gpu_gives_the_cpus_result() {
+    // The release mode (2D, 3D) and the continuous mode, which runs a fixed number of steps.
     for (scene, spacing) in [
         ("scenes/thesis-figure4.json", 1.0),
         ("scenes/3d-glass.json", 1.0),
+        ("scenes/continuous.json", 6.0),
     ] {
         let scene = repo().join(scene);
         let scene = scene.to_str().unwrap();
@@ -84,14 +86,28 @@ fn simulate_on_the_gpu_refuses_what_it_does_not_run_and_writes_nothing() {
     let dir = temp_dir("gpu-refuses");
     let out = dir.join("result.json");
     std::fs::write(&out, "kept").unwrap();
+    // The quadratic mode's goals in the continuous mode are not on the GPU yet.
+    let quadratic = dir.join("continuous-quadratic.json");
+    let mut q: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(repo().join("scenes/quadratic.json")).unwrap(),
+    )
+    .unwrap();
+    q["mode"] = "continuous".into();
+    q["until_rest"] = false.into();
+    q["steps"] = 50.into();
+    std::fs::write(&quadratic, q.to_string()).unwrap();
     for (scene, says) in [
-        ("scenes/jelly-drop.json", "the physical world"),
-        ("scenes/continuous.json", "continuous mode"),
-        ("scenes/rigid-crate.json", "rigid bodies"),
+        (repo().join("scenes/jelly-drop.json"), "the physical world"),
+        (
+            quadratic,
+            "body 0's quadratic deformation in the continuous mode",
+        ),
+        (repo().join("scenes/rigid-crate.json"), "rigid bodies"),
     ] {
+        let scene = scene.to_str().unwrap();
         let o = softbody(&[
             "simulate",
-            repo().join(scene).to_str().unwrap(),
+            scene,
             "--backend",
             "gpu",
             "--out",
@@ -131,7 +147,7 @@ fn bench_on_the_gpu_reports_rows_beside_the_cpus_with_the_adapter() {
         "--sizes",
         "1024",
         "--modes",
-        "release,release-3d,continuous",
+        "release,release-3d,linear,quadratic",
         "--threads",
         "1",
         "--repeats",
@@ -144,14 +160,50 @@ fn bench_on_the_gpu_reports_rows_beside_the_cpus_with_the_adapter() {
     ]) else {
         return;
     };
-    assert_eq!(v["measurements"].as_array().unwrap().len(), 3);
+    assert_eq!(v["measurements"].as_array().unwrap().len(), 4);
     let rows = v["gpu"].as_array().unwrap();
-    // The continuous mode is not on the GPU yet: no row.
-    assert_eq!(rows.len(), 2, "{rows:?}");
+    // The quadratic mode is not on the GPU yet: no row.
+    assert_eq!(rows.len(), 3, "{rows:?}");
+    let modes: Vec<&str> = rows.iter().map(|r| r["mode"].as_str().unwrap()).collect();
+    assert_eq!(modes, ["release", "release-3d", "linear"]);
     for r in rows {
         assert!(!r["adapter"].as_str().unwrap().is_empty());
         assert_eq!(r["particles"], 1024);
         assert!(r["particle_steps_per_second"].as_f64().unwrap() > 0.0);
         assert!(r["ratio_vs_cpu"].as_f64().unwrap() > 0.0);
     }
+}
+
+#[test]
+fn a_continuous_scene_run_until_rest_stops_where_the_cpus_does() {
+    // Continuous bodies at rest still move within the tolerances: the GPU's run must stop at the
+    // rest step itself, not at the end of the batch it found the rest in.
+    let dir = temp_dir("gpu-until-rest");
+    let scene = dir.join("continuous-until-rest.json");
+    let mut s: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(repo().join("scenes/continuous.json")).unwrap(),
+    )
+    .unwrap();
+    s.as_object_mut().unwrap().remove("steps");
+    s["until_rest"] = true.into();
+    std::fs::write(&scene, s.to_string()).unwrap();
+    let scene = scene.to_str().unwrap();
+    let cpu = result(&["simulate", scene, "-q"]).unwrap();
+    let Some(gpu) = result(&["simulate", scene, "-q", "--backend", "gpu"]) else {
+        return;
+    };
+    let steps = |v: &serde_json::Value| v["steps"].as_u64().unwrap();
+    assert_eq!(cpu["at_rest"], true);
+    assert_eq!(gpu["at_rest"], true);
+    assert!(steps(&cpu).abs_diff(steps(&gpu)) <= 1);
+    // Not a multiple of the batch: the stop is the rest step.
+    let last_rest = gpu["bodies"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b["rest_step"].as_u64().unwrap())
+        .max()
+        .unwrap();
+    assert_eq!(steps(&gpu), last_rest);
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -25,26 +25,35 @@
 //!
 //! # Design
 //!
-//! The particles of every body live in a few flat storage buffers (positions, velocities, goals:
-//! `f32`, two or three a particle, as the CPU's struct-of-arrays; the owning body of each
-//! particle; each body's step constants and state), uploaded once. A step is a handful of
-//! dispatches recorded into one command buffer; many steps go into one submission, and nothing is
-//! read back until [`GpuWorld::read`] asks: no round trip between CPU and GPU per step, no
-//! allocation or pipeline creation per step. The step constants are the CPU's own
-//! ([`softbody::Body::release_constants`]), and the shader does the CPU's arithmetic in the
-//! CPU's order, so the two agree to rounding (a GPU may fuse a multiply and an add). Flags are
-//! set by `atomicOr`, which does not depend on the order threads run in: one device gives the
-//! same bits run to run.
+//! The particles of every body live in a few flat storage buffers (positions, velocities, goals,
+//! rest offsets: `f32`, two or three a particle, as the CPU's struct-of-arrays; the owning body of
+//! each particle), each body starting at a multiple of 256 so that a workgroup is one body's; and
+//! per body its constants, state, pose and rigid motion. Everything is uploaded once. A step is a
+//! handful of dispatches recorded into one command buffer; many steps go into one submission, and
+//! nothing is read back until [`GpuWorld::read`] asks: no round trip between CPU and GPU per step,
+//! no allocation or pipeline creation per step.
 //!
-//! What runs on the GPU so far: the **release mode** (the thesis's settle: fixed goals, the rest
-//! test, stopping at rest) of any number of 2D or 3D bodies stepped alone. The continuous mode,
-//! the physical world (gravity, walls, obstacles) and regions come next; a world that needs them
-//! is refused by [`GpuWorld::upload`] with a message naming what.
+//! The step constants are the CPU's own ([`softbody::Body::release_constants`],
+//! [`softbody::Body::continuous_start`]), and the shader does the CPU's arithmetic in the CPU's
+//! order. The release mode gives the CPU's bits (the example scenes' results are identical); the
+//! continuous mode fits the pose on the GPU every step in f32 where the CPU sums in f64, and
+//! agrees to about 1e-4 of a spacing after 200 steps (or as closely as the CPU agrees with itself
+//! when its start is nudged by one unit in the last place: a body spun far from the origin is that
+//! sensitive). Flags are set by `atomicOr` and sums reduced in a fixed tree, which do not depend on
+//! the order threads run in: one device gives the same bits run to run.
+//!
+//! What runs on the GPU so far: any number of 2D or 3D bodies stepped alone, in the **release
+//! mode** (the thesis's settle: fixed goals, the rest test, stopping at rest) or the **continuous
+//! mode** with rigid or linear goals (equal particle masses, the least-squares rotation), damped
+//! towards their rigid motion, with air drag and a body's own acceleration. The physical world
+//! (gravity, walls, obstacles), quadratic goals, plasticity and regions come next; a world that
+//! needs them is refused by [`GpuWorld::upload`] with a message naming what.
 
 mod error;
 mod gpu;
-mod release;
+mod gpu_world;
+mod layout;
 
 pub use error::GpuError;
 pub use gpu::Gpu;
-pub use release::{GpuBody, GpuWorld};
+pub use gpu_world::{GpuBody, GpuWorld};

@@ -7,23 +7,11 @@
 #![allow(clippy::unwrap_used)]
 
 use softbody::body::VoxelBlueprint;
-use softbody::{BodyBuilder, BodyState, Builtin, Dim, Dim2, Dim3, Falloff, Mode, World};
+use softbody::{BodyBuilder, BodyState, Builtin, Dim, Dim2, Dim3, Falloff, World};
 use softbody_gpu::{Gpu, GpuBody, GpuError, GpuWorld};
 
-/// The GPU, or `None` (said) where there is none and none is required.
-fn gpu() -> Option<Gpu> {
-    match Gpu::new() {
-        Ok(gpu) => {
-            eprintln!("GPU: {} ({})", gpu.name(), gpu.backend());
-            Some(gpu)
-        }
-        Err(e) if std::env::var_os("SOFTBODY_REQUIRE_GPU").is_none() => {
-            eprintln!("skipped, no GPU: {e}");
-            None
-        }
-        Err(e) => panic!("SOFTBODY_REQUIRE_GPU is set and {e}"),
-    }
-}
+mod common;
+use common::{farthest, gpu};
 
 /// A 2D world of two released bodies of different stiffness and damping, deformed by drags, and
 /// a third left deforming (never released).
@@ -70,19 +58,6 @@ fn world3() -> World<Dim3> {
     body.release();
     world.add(body);
     world
-}
-
-/// The largest distance between the GPU's and the CPU's particles, over every body.
-fn farthest<D: Dim>(gpu: &[GpuBody<D>], cpu: &World<D>) -> f32 {
-    gpu.iter()
-        .zip(cpu.bodies())
-        .flat_map(|(g, c)| {
-            g.positions
-                .iter()
-                .zip(c.positions())
-                .map(|(&a, &b)| D::length_squared(a - b).sqrt())
-        })
-        .fold(0.0, f32::max)
 }
 
 fn matches_after_200_steps<D: Dim>(gpu: &Gpu, world: World<D>, spacing: f32) {
@@ -213,10 +188,10 @@ fn results_are_bit_identical_run_to_run() {
 fn what_the_gpu_does_not_run_yet_is_refused_by_name() {
     let Some(gpu) = gpu() else { return };
     let mut world = world2();
-    world.bodies_mut()[1].set_mode(Mode::Continuous);
+    world.bodies_mut()[1].pin(3, [0.0, 0.0].into()).unwrap();
     let e = GpuWorld::upload(&gpu, &world).unwrap_err();
     assert!(matches!(e, GpuError::Unsupported { .. }), "{e:?}");
-    assert!(e.to_string().contains("body 1's continuous mode"), "{e}");
+    assert!(e.to_string().contains("body 1's pinned particle"), "{e}");
     let mut world = world2();
     let mut s = world.settings();
     s.gravity = [0.0, -9.81].into();

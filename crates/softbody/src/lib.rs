@@ -60,7 +60,9 @@ pub mod shape;
 pub mod stats;
 pub mod world;
 
-pub use body::{Blueprint, Body, BodyBuilder, BodyState, Builtin, RestShape};
+pub use body::{
+    Blueprint, Body, BodyBuilder, BodyState, Builtin, ContinuousStart, ReleaseConstants, RestShape,
+};
 pub use clock::FixedClock;
 pub use dim::{Dim, Dim2, Dim3};
 pub use drag::Falloff;

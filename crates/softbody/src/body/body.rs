@@ -386,15 +386,16 @@ impl<D: Dim> Body<D> {
         Ok(())
     }
 
-    /// Takes on what `steps` release-mode steps run elsewhere (another backend: the GPU's) left:
-    /// the positions, the velocities and the state, and `steps` more on the step count, as if
-    /// [`Body::step`] had taken them. The goals and the fit stay (the release mode does not
-    /// change them).
+    /// Takes on what `steps` steps run elsewhere (another backend: the GPU's) left: the positions,
+    /// the velocities and the state, and `steps` more on the step count, as if [`Body::step`] had
+    /// taken them. In the release mode the goals and the fit stay (the mode does not change
+    /// them); in the continuous mode the next step fits the pose and takes the rigid motion from
+    /// the particles afresh.
     ///
     /// # Errors
     /// [`Error::LengthMismatch`] or [`Error::InvalidValue`] (a non-finite value, named by index);
     /// the body is unchanged.
-    pub fn adopt_release_steps(
+    pub fn adopt_steps(
         &mut self,
         positions: &[D::Vector],
         velocities: &[D::Vector],
@@ -407,6 +408,9 @@ impl<D: Dim> Body<D> {
         self.particles.velocities.copy_from_slice(velocities);
         self.activation.state = state;
         self.activation.steps += steps;
+        if self.activation.mode == Mode::Continuous {
+            self.fit.forget();
+        }
         Ok(())
     }
 
@@ -857,6 +861,49 @@ impl<D: Dim> Body<D> {
         }
     }
 
+    /// Where this body's next continuous-mode step starts: what another backend (the GPU's,
+    /// `softbody-gpu`) needs to take that step and the ones after it as [`Body::step`] does. The
+    /// pose is the fit that step makes (from the sums the last step left when it left them, else
+    /// from the positions), the rigid motion the one it damps towards (carried on from the last
+    /// step, else the particles'); the rest shape's moments do not change. Nothing is changed.
+    pub fn continuous_start(&self) -> ContinuousStart<D> {
+        let mut scratch = crate::shape::FitScratch::default();
+        let input = FitInput {
+            positions: &self.particles.positions,
+            rest: &self.rest,
+            estimator: self.material.rotation,
+            deformation: self.material.deformation,
+            previous: &self.fit.pose,
+            pinned: self.pin.map(|(i, _)| i),
+            plastic: self.material.plasticity.map(|_| self.fit.plastic),
+        };
+        let pose = match self.fit.fused.filter(|_| self.fits_from_moments()) {
+            Some(moments) => pose_from_moments(moments, &input, &mut scratch),
+            None => fit_pose(&input, &mut scratch),
+        };
+        let (velocity, angular_momentum) = match self.fit.ledger {
+            Some(l) => (l.velocity, l.angular_momentum),
+            None => {
+                let motion = rigid_motion_of(
+                    &self.particles.positions,
+                    &self.particles.velocities,
+                    &self.rest,
+                    D::narrow(pose.centre),
+                    &mut Vec::new(),
+                );
+                (motion.velocity, motion.angular_momentum)
+            }
+        };
+        ContinuousStart {
+            pose,
+            velocity,
+            angular_momentum,
+            aqq: self.rest.aqq(),
+            aqq_inv: self.rest.aqq_inv(),
+            sum_mq: self.rest.sum_mq(),
+        }
+    }
+
     /// The integrator's constants for a step of `h`: damping, pull, the acceleration with the goal
     /// bias correction, the rest tolerances.
     fn integrator(&self, h: f32) -> Integrator {
@@ -1118,6 +1165,23 @@ fn rigid_motion_of<D: Dim>(
         total.merge(c);
     }
     total.motion(D::widen(origin))
+}
+
+/// Where a body's next continuous-mode step starts (see [`Body::continuous_start`]).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct ContinuousStart<D: Dim> {
+    /// The pose the step's goals come from, `g = T q + c` (centre, rotation, `T`).
+    pub pose: Pose<D>,
+    /// The velocity of the rigid motion the step damps towards.
+    pub velocity: D::DVector,
+    /// Its angular momentum about the pose's centre, as a skew matrix `Σ m (r vᵀ − v rᵀ)`.
+    pub angular_momentum: D::DMatrix,
+    /// The rest shape's `Aqq = Σ m q qᵀ`.
+    pub aqq: D::DMatrix,
+    /// `Aqq⁻¹` (zero for a body on a line).
+    pub aqq_inv: D::DMatrix,
+    /// `Σ m q`: zero up to rounding.
+    pub sum_mq: D::DVector,
 }
 
 /// The constants of a release-mode step (see [`Body::release_constants`]).

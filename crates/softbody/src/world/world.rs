@@ -517,7 +517,7 @@ impl<D: Dim> World<D> {
     }
 
     /// Counts `n` steps taken elsewhere (another backend: the GPU's), whose results the bodies
-    /// took on ([`Body::adopt_release_steps`](crate::Body::adopt_release_steps)): the step count
+    /// took on ([`Body::adopt_steps`](crate::Body::adopt_steps)): the step count
     /// and the simulated time advance as [`World::step_many`] would advance them.
     pub fn adopt_steps(&mut self, n: u64) {
         self.time += f64::from(self.clock.dt() as f32) * n as f64;

@@ -1,0 +1,504 @@
+//! [`GpuWorld`]: a world's bodies on the GPU, stepped in the release and continuous modes
+//! (`shaders/step.wgsl`).
+
+use std::marker::PhantomData;
+
+use bytemuck::Pod;
+use softbody::{BodyState, Deformation, Dim, Mode, RotationEstimator, World};
+use wgpu::util::DeviceExt;
+
+use crate::layout::{
+    DEFORMING, GROUP, Globals, MOVING, NONE, SUMS, Status, StepConstants, constants_of, motion_of,
+    status_of,
+};
+use crate::{Gpu, GpuError};
+
+/// Threads of a body workgroup of the `seed` pass.
+const SEED_GROUP: u32 = 64;
+/// The widest dispatch, workgroups.
+const MAX_GROUPS: u32 = 65_535;
+/// Steps recorded into one submission.
+const STEPS_PER_SUBMIT: u64 = 256;
+
+/// The compute passes of a step, in order, and the seed pass.
+#[derive(Debug)]
+struct Pipelines {
+    release: wgpu::ComputePipeline,
+    continuous: wgpu::ComputePipeline,
+    bodies: wgpu::ComputePipeline,
+    zero: wgpu::ComputePipeline,
+    seed: wgpu::ComputePipeline,
+}
+
+/// One body as read back from the GPU.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GpuBody<D: Dim> {
+    /// Particle positions.
+    pub positions: Vec<D::Vector>,
+    /// Particle velocities.
+    pub velocities: Vec<D::Vector>,
+    /// Its state, with the step it came to rest at counted as the CPU counts
+    /// ([`softbody::Body::steps`]).
+    pub state: BodyState,
+}
+
+/// The bodies of a [`World`] on the GPU: uploaded once, stepped there, read back when asked.
+#[derive(Debug)]
+pub struct GpuWorld<D: Dim> {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    pipelines: Pipelines,
+    bind_group: wgpu::BindGroup,
+    x: wgpu::Buffer,
+    v: wgpu::Buffer,
+    status: wgpu::Buffer,
+    resting: wgpu::Buffer,
+    /// Each body's first particle slot and particle count.
+    ranges: Vec<(usize, usize)>,
+    /// Each body's steps and state at upload.
+    steps_at_upload: Vec<u64>,
+    states_at_upload: Vec<BodyState>,
+    particles: usize,
+    bodies: u32,
+    /// Whether some body is in the release mode, in the continuous mode.
+    any_release: bool,
+    any_continuous: bool,
+    /// The particle dispatch grid, workgroups.
+    grid: (u32, u32),
+    steps: u64,
+    dim: PhantomData<D>,
+}
+
+/// Why `world` cannot run on the GPU yet, if it cannot.
+fn refusal<D: Dim>(world: &World<D>) -> Option<GpuError> {
+    let unsupported = |what: String| GpuError::Unsupported {
+        what,
+        instead: "use the CPU backend".to_string(),
+    };
+    if world.is_physical() {
+        return Some(unsupported(
+            "the physical world (gravity, walls, obstacles, collisions between bodies)".into(),
+        ));
+    }
+    if world.bodies().len() > MAX_GROUPS as usize {
+        return Some(unsupported(format!(
+            "{} bodies in one world (at most {MAX_GROUPS})",
+            world.bodies().len()
+        )));
+    }
+    for (i, b) in world.bodies().iter().enumerate() {
+        if b.pinned().is_some() {
+            return Some(unsupported(format!("body {i}'s pinned particle")));
+        }
+        if b.fracture().is_some() {
+            return Some(unsupported(format!("body {i}'s fracture")));
+        }
+        if b.mode() != Mode::Continuous {
+            continue;
+        }
+        if b.plasticity().is_some() {
+            return Some(unsupported(format!("body {i}'s plasticity")));
+        }
+        if b.region_width().is_some() {
+            return Some(unsupported(format!("body {i}'s lattice regions")));
+        }
+        if matches!(b.deformation(), Deformation::Quadratic { .. }) {
+            return Some(unsupported(format!(
+                "body {i}'s quadratic deformation in the continuous mode"
+            )));
+        }
+        if b.rotation_estimator() != RotationEstimator::Optimal {
+            return Some(unsupported(format!(
+                "body {i}'s average-angle rotation estimator in the continuous mode"
+            )));
+        }
+        if b.rest().masses().is_some() {
+            return Some(unsupported(format!(
+                "body {i}'s particle masses (not all equal) in the continuous mode"
+            )));
+        }
+    }
+    None
+}
+
+impl<D: Dim> GpuWorld<D> {
+    /// Uploads `world`'s bodies to `gpu`, with the constants of the world's step.
+    ///
+    /// # Errors
+    /// [`GpuError::Unsupported`] for a world that needs what the GPU does not run yet (naming it),
+    /// [`GpuError::TooLarge`] for one past the device's buffers; `world` is not changed.
+    pub fn upload(gpu: &Gpu, world: &World<D>) -> Result<Self, GpuError> {
+        if let Some(e) = refusal(world) {
+            return Err(e);
+        }
+        let h = world.dt() as f32;
+        let bodies = world.bodies();
+        // Every body starts at a multiple of GROUP slots.
+        let mut ranges = Vec::with_capacity(bodies.len());
+        let mut slots = 0usize;
+        for b in bodies {
+            ranges.push((slots, b.len()));
+            slots += b.len().div_ceil(GROUP as usize) * GROUP as usize;
+        }
+        let particles: usize = bodies.iter().map(|b| b.len()).sum();
+        let bytes = (slots * D::N * 4) as u64;
+        if bytes > gpu.max_buffer() || slots > u32::MAX as usize / 4 {
+            return Err(GpuError::TooLarge {
+                bytes,
+                limit: gpu.max_buffer(),
+            });
+        }
+        let any_continuous = bodies.iter().any(|b| b.mode() == Mode::Continuous);
+        let any_release = bodies.iter().any(|b| b.mode() == Mode::Release);
+        let floats = slots * D::N;
+        let mut x = vec![0.0f32; floats];
+        let mut v = vec![0.0f32; floats];
+        let mut goals = vec![0.0f32; floats];
+        let mut q = vec![0.0f32; if any_continuous { floats } else { 0 }];
+        let mut owner = vec![NONE; slots];
+        let mut constants = Vec::with_capacity(bodies.len());
+        let mut status = Vec::with_capacity(bodies.len());
+        let mut motion = Vec::with_capacity(bodies.len());
+        let flat = |vs: &[D::Vector], out: &mut [f32]| {
+            for (p, o) in vs.iter().zip(out.chunks_exact_mut(D::N)) {
+                for (k, o) in o.iter_mut().enumerate() {
+                    *o = D::component(*p, k);
+                }
+            }
+        };
+        for (i, (b, &(first, count))) in bodies.iter().zip(&ranges).enumerate() {
+            let span = first * D::N..(first + count) * D::N;
+            flat(b.positions(), &mut x[span.clone()]);
+            flat(b.velocities(), &mut v[span.clone()]);
+            flat(b.goals(), &mut goals[span.clone()]);
+            owner[first..first + count].fill(i as u32);
+            let start = (b.mode() == Mode::Continuous).then(|| b.continuous_start());
+            if start.is_some() {
+                flat(b.rest().offsets(), &mut q[span]);
+            }
+            constants.push(constants_of(b, start.as_ref(), h, first as u32));
+            motion.push(motion_of(start.as_ref()));
+            status.push(status_of(b));
+        }
+        let groups = (slots as u32).div_ceil(GROUP).max(1);
+        let grid = (groups.min(MAX_GROUPS), groups.div_ceil(MAX_GROUPS));
+        let globals = Globals {
+            particles: slots as u32,
+            dims: D::N as u32,
+            bodies: bodies.len() as u32,
+            row: grid.0 * GROUP,
+        };
+        let device = &gpu.device;
+        let storage = wgpu::BufferUsages::STORAGE;
+        let io = storage | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST;
+        // Zero-length buffers are not bindable, and a binding must hold one element of its array:
+        // every buffer holds at least 256 bytes (the largest struct is 224).
+        let buffer = |label: &str, bytes: &[u8], usage| {
+            let contents = if bytes.is_empty() {
+                &[0u8; 256][..]
+            } else {
+                bytes
+            };
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage,
+            })
+        };
+        let partials = if any_continuous {
+            vec![0.0f32; groups as usize * SUMS]
+        } else {
+            Vec::new()
+        };
+        let step_constants = vec![<StepConstants as bytemuck::Zeroable>::zeroed(); bodies.len()];
+        let buffers = [
+            buffer(
+                "globals",
+                bytemuck::bytes_of(&globals),
+                wgpu::BufferUsages::UNIFORM,
+            ),
+            buffer("positions", bytemuck::cast_slice(&x), io),
+            buffer("velocities", bytemuck::cast_slice(&v), io),
+            buffer("goals", bytemuck::cast_slice(&goals), io),
+            buffer("owners", bytemuck::cast_slice(&owner), storage),
+            buffer("bodies", bytemuck::cast_slice(&constants), storage),
+            buffer("status", bytemuck::cast_slice(&status), io),
+            buffer(
+                "moving",
+                bytemuck::cast_slice(&vec![0u32; bodies.len()]),
+                storage,
+            ),
+            buffer("offsets", bytemuck::cast_slice(&q), storage),
+            buffer("steps", bytemuck::cast_slice(&step_constants), storage),
+            buffer("partials", bytemuck::cast_slice(&partials), storage),
+            buffer("motion", bytemuck::cast_slice(&motion), storage),
+            buffer("resting", bytemuck::cast_slice(&[0u32; 4]), io),
+        ];
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("step"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("shaders/step.wgsl").into()),
+        });
+        // One layout for every entry point, so that one bind group serves them all.
+        let entry = |binding: u32, ty: wgpu::BufferBindingType| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer {
+                ty,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let rw = wgpu::BufferBindingType::Storage { read_only: false };
+        let ro = wgpu::BufferBindingType::Storage { read_only: true };
+        let kinds = [
+            wgpu::BufferBindingType::Uniform,
+            rw,
+            rw,
+            rw,
+            ro,
+            ro,
+            rw,
+            rw,
+            ro,
+            rw,
+            rw,
+            rw,
+            rw,
+        ];
+        let entries: Vec<wgpu::BindGroupLayoutEntry> = kinds
+            .iter()
+            .enumerate()
+            .map(|(i, &k)| entry(i as u32, k))
+            .collect();
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("step"),
+            entries: &entries,
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("step"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = |entry: &str| {
+            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(entry),
+                layout: Some(&pipeline_layout),
+                module: &module,
+                entry_point: Some(entry),
+                compilation_options: Default::default(),
+                cache: None,
+            })
+        };
+        let pipelines = Pipelines {
+            release: pipeline("release_step"),
+            continuous: pipeline("continuous_step"),
+            bodies: pipeline("bodies_step"),
+            zero: pipeline("zero"),
+            seed: pipeline("seed"),
+        };
+        let entries: Vec<wgpu::BindGroupEntry> = buffers
+            .iter()
+            .enumerate()
+            .map(|(i, b)| wgpu::BindGroupEntry {
+                binding: i as u32,
+                resource: b.as_entire_binding(),
+            })
+            .collect();
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("step"),
+            layout: &layout,
+            entries: &entries,
+        });
+        let [_, x, v, _, _, _, status, _, _, _, _, _, resting] = buffers;
+        let world = Self {
+            device: device.clone(),
+            queue: gpu.queue.clone(),
+            pipelines,
+            bind_group,
+            x,
+            v,
+            status,
+            resting,
+            ranges,
+            steps_at_upload: bodies.iter().map(|b| b.steps()).collect(),
+            states_at_upload: bodies.iter().map(|b| b.state()).collect(),
+            particles,
+            bodies: bodies.len() as u32,
+            any_release,
+            any_continuous,
+            grid,
+            steps: 0,
+            dim: PhantomData,
+        };
+        if any_continuous {
+            // The first step's constants, from the pose and rigid motion uploaded.
+            world.record(|pass| {
+                pass.set_pipeline(&world.pipelines.seed);
+                pass.dispatch_workgroups(world.bodies.div_ceil(SEED_GROUP).max(1), 1, 1);
+            });
+        }
+        Ok(world)
+    }
+
+    /// Records one compute pass with the bind group set, and submits it.
+    fn record(&self, f: impl FnOnce(&mut wgpu::ComputePass<'_>)) {
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("steps"),
+            });
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("step"),
+                timestamp_writes: None,
+            });
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            f(&mut pass);
+        }
+        self.queue.submit([encoder.finish()]);
+    }
+
+    /// Steps taken on the GPU since the upload.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Runs `n` steps: recorded and submitted in batches, nothing read back.
+    pub fn step_many(&mut self, n: u64) {
+        let mut left = n;
+        while left > 0 {
+            let batch = left.min(STEPS_PER_SUBMIT);
+            self.record(|pass| {
+                for _ in 0..batch {
+                    if self.any_release {
+                        pass.set_pipeline(&self.pipelines.release);
+                        pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
+                    }
+                    if self.any_continuous {
+                        pass.set_pipeline(&self.pipelines.continuous);
+                        pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
+                    }
+                    pass.set_pipeline(&self.pipelines.bodies);
+                    pass.dispatch_workgroups(self.bodies.max(1), 1, 1);
+                    if self.any_release {
+                        pass.set_pipeline(&self.pipelines.zero);
+                        pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
+                    }
+                }
+            });
+            left -= batch;
+        }
+        self.steps += n;
+    }
+
+    /// Waits until the GPU has run every step submitted.
+    ///
+    /// # Errors
+    /// [`GpuError::Readback`] when the device is lost.
+    pub fn finish(&self) -> Result<(), GpuError> {
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map(|_| ())
+            .map_err(|e| GpuError::Readback(e.to_string()))
+    }
+
+    /// Particles in all bodies.
+    pub fn particle_count(&self) -> usize {
+        self.particles
+    }
+
+    /// Waits for the steps submitted and returns the first of them after which every body was at
+    /// rest, counted from the upload (`None`: never, or no step taken). A world of continuous
+    /// bodies may move on from there (they move within the tolerances, and may leave them), so
+    /// this is where a run until rest stops.
+    ///
+    /// # Errors
+    /// [`GpuError::Readback`] when the device is lost or the copy cannot be mapped.
+    pub fn first_rest(&self) -> Result<Option<u64>, GpuError> {
+        if self.steps == 0 || self.bodies == 0 {
+            return Ok(None);
+        }
+        let resting: Vec<u32> = self.read_buffer(&self.resting)?;
+        if resting[2] != 0 {
+            return Ok(Some(u64::from(resting[2])));
+        }
+        // The last step's count is not read on the GPU until the next step.
+        let status: Vec<Status> = self.read_buffer(&self.status)?;
+        let last = status[0].steps;
+        Ok((resting[(last % 2) as usize] == 0).then_some(u64::from(last)))
+    }
+
+    /// Waits for the steps submitted and reads every body back.
+    ///
+    /// # Errors
+    /// [`GpuError::Readback`] when the device is lost or the copy cannot be mapped.
+    pub fn read(&self) -> Result<Vec<GpuBody<D>>, GpuError> {
+        let x: Vec<f32> = self.read_buffer(&self.x)?;
+        let v: Vec<f32> = self.read_buffer(&self.v)?;
+        let status: Vec<Status> = self.read_buffer(&self.status)?;
+        let vectors = |fs: &[f32], first: usize, count: usize| -> Vec<D::Vector> {
+            fs[first * D::N..(first + count) * D::N]
+                .chunks_exact(D::N)
+                .map(D::from_slice)
+                .collect()
+        };
+        Ok(self
+            .ranges
+            .iter()
+            .enumerate()
+            .map(|(i, &(first, count))| {
+                let s = status[i];
+                let at_upload = self.steps_at_upload[i];
+                GpuBody {
+                    positions: vectors(&x, first, count),
+                    velocities: vectors(&v, first, count),
+                    state: match s.state {
+                        MOVING => BodyState::Moving,
+                        DEFORMING => BodyState::Deforming,
+                        _ if s.rest_step == 0 => self.states_at_upload[i],
+                        _ => BodyState::AtRest {
+                            step: at_upload + u64::from(s.rest_step),
+                        },
+                    },
+                }
+            })
+            .collect())
+    }
+
+    /// The contents of `buffer`, through a staging copy.
+    fn read_buffer<T: Pod>(&self, buffer: &wgpu::Buffer) -> Result<Vec<T>, GpuError> {
+        let size = buffer.size();
+        let staging = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("readback"),
+            });
+        encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, size);
+        self.queue.submit([encoder.finish()]);
+        let (tx, rx) = std::sync::mpsc::channel();
+        staging.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| GpuError::Readback(e.to_string()))?;
+        rx.recv()
+            .map_err(|e| GpuError::Readback(e.to_string()))?
+            .map_err(|e| GpuError::Readback(e.to_string()))?;
+        let data = staging
+            .slice(..)
+            .get_mapped_range()
+            .map_err(|e| GpuError::Readback(e.to_string()))?;
+        let out = bytemuck::pod_collect_to_vec::<u8, T>(&data);
+        drop(data);
+        staging.unmap();
+        Ok(out)
+    }
+}

@@ -1,0 +1,32 @@
+//! The step shader parses and validates as WGSL with naga (the compiler inside wgpu), with no GPU
+//! at hand: a broken shader fails here on any machine, not only where an adapter runs it.
+#![allow(clippy::unwrap_used)]
+
+#[test]
+fn the_step_shader_is_valid_wgsl_with_every_entry_point() {
+    let source = include_str!("../src/shaders/step.wgsl");
+    let module = naga::front::wgsl::parse_str(source).unwrap_or_else(|e| {
+        panic!("{}", e.emit_to_string(source));
+    });
+    let mut validator = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::default(),
+    );
+    validator
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{}", e.emit_to_string(source)));
+    let entries: Vec<&str> = module
+        .entry_points
+        .iter()
+        .map(|e| e.name.as_str())
+        .collect();
+    for name in [
+        "release_step",
+        "continuous_step",
+        "bodies_step",
+        "zero",
+        "seed",
+    ] {
+        assert!(entries.contains(&name), "{name} missing from {entries:?}");
+    }
+}
