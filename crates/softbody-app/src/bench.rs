@@ -59,7 +59,8 @@ pub struct BenchArgs {
     #[arg(long, conflicts_with = "no_world")]
     world_only: bool,
     /// Where the bodies are stepped: `cpu`, `gpu` (wgpu compute, `softbody-gpu`; the modes it
-    /// runs so far: release, release-3d) or `both`, side by side with the GPU/CPU ratio.
+    /// runs so far: release, continuous, linear and their -3d forms) or `both`, side by side with
+    /// the GPU/CPU ratio.
     #[arg(long, default_value = "cpu", value_parser = ["cpu", "gpu", "both"])]
     backend: String,
     /// Print JSON instead of the table.

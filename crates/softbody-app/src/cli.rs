@@ -44,6 +44,11 @@ struct Cli {
     /// N particles). 3D scenes open in 3D by themselves.
     #[arg(long = "3d", conflicts_with_all = ["scene", "blueprint"])]
     three_d: bool,
+    /// Where the window's world is stepped: `cpu`, or `gpu` (wgpu compute, the bodies read back
+    /// each frame for drawing). A world the GPU does not run yet, or a missing GPU, steps on the
+    /// CPU, and the HUD says why.
+    #[arg(long, default_value = "cpu", value_parser = ["cpu", "gpu"])]
+    backend: String,
 }
 
 #[derive(Debug, Subcommand)]
@@ -64,8 +69,9 @@ enum Command {
         /// Indent the JSON (one value per line) instead of one compact line.
         #[arg(long)]
         pretty: bool,
-        /// Where the bodies are stepped: `cpu`, or `gpu` (wgpu compute; so far the release
-        /// mode of bodies alone, anything else refused with what it needs).
+        /// Where the bodies are stepped: `cpu`, or `gpu` (wgpu compute; so far bodies alone in
+        /// the release mode and in the continuous mode with rigid or linear goals, anything
+        /// else refused with what it needs).
         #[arg(long, default_value = "cpu", value_parser = ["cpu", "gpu"])]
         backend: String,
     },
@@ -143,6 +149,7 @@ pub fn run(args: Vec<OsString>) -> Result<ExitCode, String> {
                 particles: cli.particles,
                 size,
                 three_d: cli.three_d,
+                gpu: cli.backend == "gpu",
             };
             crate::app::run_window(&options)?;
             Ok(ExitCode::SUCCESS)

@@ -16,6 +16,7 @@ pub mod blueprint_cli;
 pub mod cli;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod gpu_run;
+pub mod gpu_step;
 pub mod keys;
 mod measure;
 pub mod paths;

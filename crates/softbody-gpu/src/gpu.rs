@@ -2,8 +2,8 @@
 
 use crate::GpuError;
 
-/// A GPU to run bodies on: its device and queue, and its name.
-#[derive(Debug)]
+/// A GPU to run bodies on: its device and queue, and its name. Cloning shares them.
+#[derive(Clone, Debug)]
 pub struct Gpu {
     pub(crate) device: wgpu::Device,
     pub(crate) queue: wgpu::Queue,

@@ -115,6 +115,14 @@ pub(super) fn show(app: &SoftbodyApp, ui: &egui::Ui, rect: egui::Rect) {
             egui::Color32::from_rgb(255, 150, 110),
         ));
     }
+    if let Some(backend) = app.backend_line() {
+        let colour = if backend.starts_with("GPU") {
+            egui::Color32::from_rgb(140, 200, 240)
+        } else {
+            egui::Color32::from_rgb(240, 200, 120)
+        };
+        lines.push((backend, colour));
+    }
     if let Some(why) = app.why_not_at_rest() {
         lines.push((why, egui::Color32::from_rgb(240, 200, 120)));
     }

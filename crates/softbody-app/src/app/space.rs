@@ -57,6 +57,8 @@ pub struct SpaceOf<D: SceneDim, V> {
     pub view: V,
     /// The rigid bodies among the soft ones (Rapier's world, coupled to `world`).
     pub(crate) rigid: crate::rigid::Rigid<D>,
+    /// Stepping on the GPU, when the app runs there (`--backend gpu`).
+    pub(crate) gpu: crate::gpu_step::GpuStep<D>,
     pub(super) hands: Hands<D>,
     /// The knife's line while it is dragged: from, to (pixels of the drawing area).
     knife: Option<(Vec2, Vec2)>,
@@ -76,6 +78,7 @@ impl<D: SceneDim, V> SpaceOf<D, V> {
             world,
             view,
             rigid,
+            gpu: crate::gpu_step::GpuStep::default(),
             hands: Hands::default(),
             knife: None,
             pointer: None,
@@ -381,6 +384,12 @@ pub trait Space {
     fn forget_looks(&mut self);
     /// How many rigid bodies there are.
     fn rigid_count(&self) -> usize;
+
+    /// Steps on `gpu` from now on (`None`: on the CPU).
+    fn set_gpu(&mut self, gpu: Option<&crate::gpu_step::GpuHandle>);
+
+    /// What the last steps ran on, for the HUD, when the app runs on the GPU.
+    fn backend_line(&self) -> Option<String>;
     /// Drops a dynamic rigid body made as `tool` says at the pointer (above the bodies when the
     /// pointer is not over the world).
     fn drop_rigid(&mut self, tool: &RigidTool, cx: &mut Frame);
@@ -721,6 +730,9 @@ impl<D: SceneDim, V: SpaceView<D>> Space for SpaceOf<D, V> {
     }
 
     fn step(&mut self, n: u64) -> Result<(), String> {
+        if self.gpu.step(&mut self.world, n, self.rigid.count()) {
+            return Ok(());
+        }
         let before = self.world.bodies().len();
         let held = self.hands.holding(&self.world);
         let stepped = self.rigid.step(&mut self.world, n);
@@ -812,6 +824,14 @@ impl<D: SceneDim, V: SpaceView<D>> Space for SpaceOf<D, V> {
 
     fn rigid_count(&self) -> usize {
         self.rigid.count()
+    }
+
+    fn set_gpu(&mut self, gpu: Option<&crate::gpu_step::GpuHandle>) {
+        self.gpu.set(gpu);
+    }
+
+    fn backend_line(&self) -> Option<String> {
+        self.gpu.line()
     }
 
     fn drop_rigid(&mut self, tool: &RigidTool, cx: &mut Frame) {

@@ -106,6 +106,10 @@ pub struct SoftbodyApp {
     pub(super) building: Option<Building>,
     /// The desktop's file dialog (ctrl+o, Open… with no path typed), where it has one.
     pub(super) dialog: super::file_dialog::FileDialog,
+    /// The GPU the world steps on (`--backend gpu`), if it was asked for and found.
+    pub(super) gpu: Option<crate::gpu_step::GpuHandle>,
+    /// Why the GPU asked for could not be had: the app runs on the CPU.
+    pub(super) gpu_missing: Option<String>,
 }
 
 /// The app's parts that a frame of the space uses, borrowed apart.
@@ -232,6 +236,8 @@ impl SoftbodyApp {
             file_request: false,
             dialog: super::file_dialog::FileDialog::default(),
             building: None,
+            gpu: None,
+            gpu_missing: None,
         })
         .map(|mut app: Self| {
             app.scenes_3d = app
@@ -702,8 +708,34 @@ impl SoftbodyApp {
         }
     }
 
+    /// Steps the world on `gpu` from now on (`softbody --backend gpu`); where it could not be
+    /// had (`Err`, its message), the app stays on the CPU and the HUD says why.
+    pub fn use_gpu(&mut self, gpu: Result<crate::gpu_step::GpuHandle, String>) {
+        match gpu {
+            Ok(gpu) => {
+                self.gpu = Some(gpu);
+                self.gpu_missing = None;
+            }
+            Err(why) => {
+                self.print(format!("on the CPU: {why}"));
+                self.gpu = None;
+                self.gpu_missing = Some(why);
+            }
+        }
+    }
+
+    /// What the world steps on, for the HUD: `None` on the CPU as asked; else the GPU's line,
+    /// or why the CPU runs instead.
+    pub fn backend_line(&self) -> Option<String> {
+        if let Some(why) = &self.gpu_missing {
+            return Some(format!("CPU — {why}"));
+        }
+        self.space().backend_line()
+    }
+
     /// One step now, paused or not (`.`).
     pub fn step_once(&mut self) {
+        self.space.get_mut().set_gpu(self.gpu.as_ref());
         if let Err(e) = self.space.get_mut().step(1) {
             self.complain(e);
         }
@@ -716,6 +748,7 @@ impl SoftbodyApp {
             return;
         }
         let n = self.clock.advance(elapsed);
+        self.space.get_mut().set_gpu(self.gpu.as_ref());
         if n > 0
             && let Err(e) = self.space.get_mut().step(u64::from(n))
         {

@@ -24,6 +24,8 @@ pub struct WindowOptions {
     pub size: Option<(f32, f32)>,
     /// Open on a 3D body: the default sphere, or with `particles` a box of about that many.
     pub three_d: bool,
+    /// Step the world on the GPU (`--backend gpu`), falling back to the CPU with a note.
+    pub gpu: bool,
 }
 
 impl SoftbodyApp {
@@ -326,8 +328,10 @@ pub fn run_window(options: &WindowOptions) -> Result<(), String> {
     {
         return Err(NO_DISPLAY.into());
     }
-    #[allow(unused_mut)] // Only unix platforms listen for SIGTERM.
     let mut app = SoftbodyApp::from_options(options)?;
+    if options.gpu {
+        app.use_gpu(softbody_gpu::Gpu::new().map_err(|e| e.to_string()));
+    }
     #[cfg(unix)]
     {
         // The first SIGTERM asks the window to close (keeping the session); a second one, while
