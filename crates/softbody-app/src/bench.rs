@@ -242,7 +242,7 @@ impl BenchBody {
         gpu: &softbody_gpu::Gpu,
         steps: u64,
         repeats: usize,
-    ) -> Result<Vec<f64>, String> {
+) -> Result<(Vec<f64>, bool), String> {
         match self {
             BenchBody::Flat(b, d) => crate::bench_gpu::repetitions(gpu, b, d, H, steps, repeats),
             BenchBody::Deep(b, d) => crate::bench_gpu::repetitions(gpu, b, d, H, steps, repeats),
@@ -589,7 +589,7 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
                 if !crate::bench_gpu::supports(mode) {
                     continue;
                 }
-                let rates = bench_body(n, mode)?.on_gpu(gpu, steps, args.repeats)?;
+                let (rates, stamped) = bench_body(n, mode)?.on_gpu(gpu, steps, args.repeats)?;
                 let (median, min, max) = crate::measure::median_and_spread(rates);
                 let cpu_rate = measurements
                     .iter()
@@ -599,6 +599,11 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
                 let row = crate::bench_gpu::GpuMeasurement {
                     adapter: gpu.name().to_string(),
                     backend: gpu.backend().to_string(),
+                    timed_by: if stamped {
+                        "gpu timestamps"
+                    } else {
+                        "wall clock"
+                    },
                     particles: n,
                     mode: mode.clone(),
                     steps,
@@ -608,16 +613,21 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, String> {
                     min_particle_steps_per_second: min,
                     max_particle_steps_per_second: max,
                     ratio_vs_cpu: cpu_rate.map(|c| median / c),
+                    bytes_per_particle_step: crate::bench_gpu::bytes_per_particle_step(mode),
+                    gigabytes_per_second: median
+                        * crate::bench_gpu::bytes_per_particle_step(mode)
+                        * 1e-9,
                 };
                 if !args.json {
                     println!(
-                        "{:>9}  {:<13} gpu  {:>6}  {:>12.1}  {:>14}  {:>19}  {}",
+                        "{:>9}  {:<13} gpu  {:>6}  {:>12.1}  {:>14}  {:>19}  {:.1} GB/s  {}",
                         n,
                         mode,
                         steps,
                         row.steps_per_second,
                         fmt_rate(median),
                         format!("{}–{}", fmt_rate(min), fmt_rate(max)),
+                        row.gigabytes_per_second,
                         row.ratio_vs_cpu
                             .map_or(String::new(), |r| format!("{r:.2}× the CPU"))
                     );

@@ -10,6 +10,8 @@ pub struct Gpu {
     name: String,
     backend: String,
     limits: wgpu::Limits,
+    /// Whether the device writes timestamps (`wgpu::Features::TIMESTAMP_QUERY`).
+    timestamps: bool,
 }
 
 impl Gpu {
@@ -28,9 +30,12 @@ impl Gpu {
         let info = adapter.get_info();
         // The adapter's own limits: a large world needs buffers past the portable defaults.
         let limits = adapter.limits();
+        // Timestamps where the adapter has them: the bench times the GPU's own work with them.
+        let features = adapter.features() & wgpu::Features::TIMESTAMP_QUERY;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("softbody"),
             required_limits: limits.clone(),
+            required_features: features,
             ..Default::default()
         }))
         .map_err(|e| GpuError::Device(e.to_string()))?;
@@ -40,6 +45,7 @@ impl Gpu {
             name: info.name,
             backend: format!("{:?}", info.backend),
             limits,
+            timestamps: !features.is_empty(),
         })
     }
 
@@ -51,6 +57,14 @@ impl Gpu {
     /// The graphics API it runs on (`Vulkan`, `Metal`, `Dx12`).
     pub fn backend(&self) -> &str {
         &self.backend
+    }
+
+    /// Whether the device writes timestamps, so that [`GpuWorld::step_many_timed`] reports the
+    /// GPU's own time.
+    ///
+    /// [`GpuWorld::step_many_timed`]: crate::GpuWorld::step_many_timed
+    pub fn has_timestamps(&self) -> bool {
+        self.timestamps
     }
 
     /// The largest storage buffer the device binds, bytes.

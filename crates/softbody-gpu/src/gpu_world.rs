@@ -66,6 +66,9 @@ pub struct GpuWorld<D: Dim> {
     /// The particle dispatch grid, workgroups.
     grid: (u32, u32),
     steps: u64,
+    /// Whether the device writes timestamps, and nanoseconds per tick.
+    timestamps: bool,
+    period: f64,
     dim: PhantomData<D>,
 }
 
@@ -329,11 +332,13 @@ impl<D: Dim> GpuWorld<D> {
             any_continuous,
             grid,
             steps: 0,
+            timestamps: gpu.has_timestamps(),
+            period: f64::from(gpu.queue.get_timestamp_period()),
             dim: PhantomData,
         };
         if any_continuous {
             // The first step's constants, from the pose and rigid motion uploaded.
-            world.record(|pass| {
+            world.record(None, |pass| {
                 pass.set_pipeline(&world.pipelines.seed);
                 pass.dispatch_workgroups(world.bodies.div_ceil(SEED_GROUP).max(1), 1, 1);
             });
@@ -341,8 +346,13 @@ impl<D: Dim> GpuWorld<D> {
         Ok(world)
     }
 
-    /// Records one compute pass with the bind group set, and submits it.
-    fn record(&self, f: impl FnOnce(&mut wgpu::ComputePass<'_>)) {
+    /// Records one compute pass with the bind group set, and submits it; with `timing`, the
+    /// pass's start and end timestamps go to that query set at that index and the next.
+    fn record(
+        &self,
+        timing: Option<(&wgpu::QuerySet, u32)>,
+        f: impl FnOnce(&mut wgpu::ComputePass<'_>),
+    ) {
         let mut encoder = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -351,7 +361,11 @@ impl<D: Dim> GpuWorld<D> {
         {
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: Some("step"),
-                timestamp_writes: None,
+                timestamp_writes: timing.map(|(query_set, i)| wgpu::ComputePassTimestampWrites {
+                    query_set,
+                    beginning_of_pass_write_index: Some(i),
+                    end_of_pass_write_index: Some(i + 1),
+                }),
             });
             pass.set_bind_group(0, &self.bind_group, &[]);
             f(&mut pass);
@@ -369,27 +383,82 @@ impl<D: Dim> GpuWorld<D> {
         let mut left = n;
         while left > 0 {
             let batch = left.min(STEPS_PER_SUBMIT);
-            self.record(|pass| {
-                for _ in 0..batch {
-                    if self.any_release {
-                        pass.set_pipeline(&self.pipelines.release);
-                        pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
-                    }
-                    if self.any_continuous {
-                        pass.set_pipeline(&self.pipelines.continuous);
-                        pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
-                    }
-                    pass.set_pipeline(&self.pipelines.bodies);
-                    pass.dispatch_workgroups(self.bodies.max(1), 1, 1);
-                    if self.any_release {
-                        pass.set_pipeline(&self.pipelines.zero);
-                        pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
-                    }
-                }
-            });
+            self.submit_steps(batch, None);
             left -= batch;
         }
         self.steps += n;
+    }
+
+    /// Runs `n` steps as [`GpuWorld::step_many`] does, and returns the seconds the GPU spent on
+    /// them by its own timestamps (the start and end of each submission's pass): `None` where the
+    /// device has none ([`Gpu::has_timestamps`]).
+    ///
+    /// # Errors
+    /// [`GpuError::Readback`] when the timestamps cannot be read back.
+    pub fn step_many_timed(&mut self, n: u64) -> Result<Option<f64>, GpuError> {
+        if !self.timestamps {
+            self.step_many(n);
+            return Ok(None);
+        }
+        let mut seconds = 0.0;
+        let mut left = n;
+        while left > 0 {
+            // A query set holds at most 4096 timestamps: two per submission.
+            let batches = left.div_ceil(STEPS_PER_SUBMIT).min(2048) as u32;
+            let set = self.device.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("step times"),
+                ty: wgpu::QueryType::Timestamp,
+                count: 2 * batches,
+            });
+            for k in 0..batches {
+                let batch = left.min(STEPS_PER_SUBMIT);
+                self.submit_steps(batch, Some((&set, 2 * k)));
+                left -= batch;
+            }
+            let resolve = self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("step times"),
+                size: u64::from(2 * batches) * 8,
+                usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            });
+            let mut encoder = self
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                    label: Some("step times"),
+                });
+            encoder.resolve_query_set(&set, 0..2 * batches, &resolve, 0);
+            self.queue.submit([encoder.finish()]);
+            let ticks: Vec<u64> = self.read_buffer(&resolve)?;
+            let total: u64 = ticks
+                .chunks_exact(2)
+                .map(|t| t[1].saturating_sub(t[0]))
+                .sum();
+            seconds += total as f64 * self.period * 1e-9;
+        }
+        self.steps += n;
+        Ok(Some(seconds))
+    }
+
+    /// Records `batch` steps into one submission.
+    fn submit_steps(&self, batch: u64, timing: Option<(&wgpu::QuerySet, u32)>) {
+        self.record(timing, |pass| {
+            for _ in 0..batch {
+                if self.any_release {
+                    pass.set_pipeline(&self.pipelines.release);
+                    pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
+                }
+                if self.any_continuous {
+                    pass.set_pipeline(&self.pipelines.continuous);
+                    pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
+                }
+                pass.set_pipeline(&self.pipelines.bodies);
+                pass.dispatch_workgroups(self.bodies.max(1), 1, 1);
+                if self.any_release {
+                    pass.set_pipeline(&self.pipelines.zero);
+                    pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
+                }
+            }
+        });
     }
 
     /// Waits until the GPU has run every step submitted.

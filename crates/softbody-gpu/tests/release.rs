@@ -208,3 +208,21 @@ fn what_the_gpu_does_not_run_yet_is_refused_by_name() {
     assert!(w.read().unwrap().is_empty());
     assert_eq!(w.steps(), 5);
 }
+
+#[test]
+fn timed_steps_are_the_same_steps_and_report_the_gpus_time() {
+    let Some(gpu) = gpu() else { return };
+    let mut plain = GpuWorld::upload(&gpu, &world2()).unwrap();
+    let mut timed = GpuWorld::upload(&gpu, &world2()).unwrap();
+    plain.step_many(300);
+    let seconds = timed.step_many_timed(300).unwrap();
+    assert_eq!(timed.steps(), 300);
+    assert_eq!(plain.read().unwrap(), timed.read().unwrap());
+    match seconds {
+        Some(s) => {
+            assert!(gpu.has_timestamps());
+            assert!(s > 0.0 && s < 60.0, "{s} s");
+        }
+        None => assert!(!gpu.has_timestamps()),
+    }
+}
