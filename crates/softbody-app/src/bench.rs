@@ -242,7 +242,7 @@ impl BenchBody {
         gpu: &softbody_gpu::Gpu,
         steps: u64,
         repeats: usize,
-) -> Result<(Vec<f64>, bool), String> {
+    ) -> Result<(Vec<f64>, bool), String> {
         match self {
             BenchBody::Flat(b, d) => crate::bench_gpu::repetitions(gpu, b, d, H, steps, repeats),
             BenchBody::Deep(b, d) => crate::bench_gpu::repetitions(gpu, b, d, H, steps, repeats),

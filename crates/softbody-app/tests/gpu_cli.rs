@@ -169,7 +169,10 @@ fn bench_on_the_gpu_reports_rows_beside_the_cpus_with_the_adapter() {
     for r in rows {
         assert!(!r["adapter"].as_str().unwrap().is_empty());
         let timed_by = r["timed_by"].as_str().unwrap();
-        assert!(["gpu timestamps", "wall clock"].contains(&timed_by), "{timed_by}");
+        assert!(
+            ["gpu timestamps", "wall clock"].contains(&timed_by),
+            "{timed_by}"
+        );
         assert!(r["gigabytes_per_second"].as_f64().unwrap() > 0.0);
         assert_eq!(r["particles"], 1024);
         assert!(r["particle_steps_per_second"].as_f64().unwrap() > 0.0);
