@@ -47,6 +47,9 @@ pub fn run_on_gpu<D: SceneDim>(gpu: &Gpu, scene: &mut SceneOf<D>) -> Result<RunR
     for (body, r) in scene.world.bodies_mut().iter_mut().zip(read) {
         body.adopt_steps(&r.positions, &r.velocities, r.state, steps)
             .map_err(|e| e.to_string())?;
+        if let Some(pose) = r.pose {
+            body.adopt_pose(&r.goals, pose).map_err(|e| e.to_string())?;
+        }
     }
     scene.world.adopt_steps(steps);
     Ok(scene.result_after(steps))

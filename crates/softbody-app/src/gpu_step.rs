@@ -84,14 +84,15 @@ impl<D: Dim> GpuStep<D> {
     /// Runs `n` steps of `world` on the GPU and takes the bodies back; `false` when they must run
     /// on the CPU instead (the HUD line says why), with `world` unchanged.
     #[cfg(not(target_arch = "wasm32"))]
-    pub(crate) fn step(&mut self, world: &mut World<D>, n: u64, rigid_bodies: usize) -> bool {
+    pub(crate) fn step(&mut self, world: &mut World<D>, n: u64, coupled: bool) -> bool {
         use softbody_gpu::GpuWorld;
         let Some(gpu) = &self.gpu else {
             return false;
         };
-        if rigid_bodies > 0 {
+        if coupled {
             self.on_gpu = None;
-            self.cpu_because = Some("not on the GPU yet: rigid bodies".into());
+            self.cpu_because =
+                Some("not on the GPU yet: rigid bodies and attachments (Rapier's coupling)".into());
             return false;
         }
         let t0 = web_time::Instant::now();
@@ -115,14 +116,28 @@ impl<D: Dim> GpuStep<D> {
         on_gpu.step_many(n);
         let adopted = on_gpu.read().map_err(|e| e.to_string()).and_then(|read| {
             // Checked before anything is taken, so that a failure leaves the world whole.
-            for (body, r) in world.bodies().iter().zip(&read) {
+            let finite = |vs: &[D::Vector]| {
+                vs.iter()
+                    .all(|&v| (0..D::N).all(|k| D::component(v, k).is_finite()))
+            };
+            for (i, (body, r)) in world.bodies().iter().zip(&read).enumerate() {
                 if body.len() != r.positions.len() {
                     return Err("the GPU's bodies do not match the world's".to_string());
+                }
+                if !finite(&r.positions)
+                    || !finite(&r.velocities)
+                    || !finite(&r.goals)
+                    || r.pose.is_some_and(|p| !p.is_finite())
+                {
+                    return Err(format!("body {i} came back with non-finite particles"));
                 }
             }
             for (body, r) in world.bodies_mut().iter_mut().zip(read) {
                 body.adopt_steps(&r.positions, &r.velocities, r.state, n)
                     .map_err(|e| e.to_string())?;
+                if let Some(pose) = r.pose {
+                    body.adopt_pose(&r.goals, pose).map_err(|e| e.to_string())?;
+                }
             }
             Ok(())
         });
@@ -146,7 +161,7 @@ impl<D: Dim> GpuStep<D> {
 
     /// The web build has no GPU backend: always the CPU.
     #[cfg(target_arch = "wasm32")]
-    pub(crate) fn step(&mut self, _world: &mut World<D>, _n: u64, _rigid_bodies: usize) -> bool {
+    pub(crate) fn step(&mut self, _world: &mut World<D>, _n: u64, _coupled: bool) -> bool {
         false
     }
 }
@@ -250,7 +265,7 @@ mod tests {
         let mut step = GpuStep::<Dim2>::default();
         step.set(Some(&gpu));
         for _ in 0..10 {
-            assert!(step.step(&mut w, 3, 0), "{:?}", step.line());
+            assert!(step.step(&mut w, 3, false), "{:?}", step.line());
         }
         assert_eq!(step.uploads, 1, "ten frames, one upload");
         assert_eq!(w.steps(), 30);
@@ -259,10 +274,10 @@ mod tests {
         w.bodies_mut()[0]
             .drag(5, [1.0, 0.0].into(), Falloff::default())
             .unwrap_or_else(|e| panic!("{e}"));
-        assert!(step.step(&mut w, 3, 0));
+        assert!(step.step(&mut w, 3, false));
         assert_eq!(step.uploads, 2);
         // Rigid bodies: the CPU, said.
-        assert!(!step.step(&mut w, 3, 1));
+        assert!(!step.step(&mut w, 3, true));
         assert!(step.line().is_some_and(|l| l.contains("rigid bodies")));
     }
 

@@ -128,6 +128,12 @@ impl<D: SceneDim> Rigid<D> {
         self.coupling.as_ref().map_or(0, CouplingOf::rigid_count)
     }
 
+    /// Whether the world steps coupled to Rapier's (rigid bodies, or attachments without one, or
+    /// a coupling whose bodies were all removed): then it steps through the coupling.
+    pub(crate) fn is_coupled(&self) -> bool {
+        self.coupling.is_some()
+    }
+
     /// `n` steps of `world`, the rigid bodies with it.
     pub(crate) fn step(&mut self, world: &mut World<D>, n: u64) -> Result<(), String> {
         match &mut self.coupling {
@@ -325,6 +331,10 @@ impl<D: SceneDim> Rigid<D> {
 
     pub(crate) fn count(&self) -> usize {
         0
+    }
+
+    pub(crate) fn is_coupled(&self) -> bool {
+        false
     }
 
     pub(crate) fn saved(&self) -> SavedRigid {

@@ -4,12 +4,12 @@
 use std::marker::PhantomData;
 
 use bytemuck::Pod;
-use softbody::{BodyState, Deformation, Dim, Mode, RotationEstimator, World};
+use softbody::{BodyState, Deformation, Dim, Mode, Pose, RotationEstimator, World};
 use wgpu::util::DeviceExt;
 
 use crate::layout::{
-    DEFORMING, GROUP, Globals, MOVING, NONE, SUMS, Status, StepConstants, constants_of, motion_of,
-    status_of,
+    DEFORMING, GROUP, Globals, MOVING, MotionState, NONE, SUMS, Status, StepConstants,
+    constants_of, motion_of, pose_of, status_of,
 };
 use crate::{Gpu, GpuError};
 
@@ -37,6 +37,11 @@ pub struct GpuBody<D: Dim> {
     pub positions: Vec<D::Vector>,
     /// Particle velocities.
     pub velocities: Vec<D::Vector>,
+    /// Goal positions: the last step's in the continuous mode, the release's in the release mode.
+    pub goals: Vec<D::Vector>,
+    /// In the continuous mode, the pose fitted to `positions`: what the next step's goals come
+    /// from ([`softbody::Body::adopt_pose`] takes it). `None` in the release mode.
+    pub pose: Option<Pose<D>>,
     /// Its state, with the step it came to rest at counted as the CPU counts
     /// ([`softbody::Body::steps`]).
     pub state: BodyState,
@@ -51,8 +56,12 @@ pub struct GpuWorld<D: Dim> {
     bind_group: wgpu::BindGroup,
     x: wgpu::Buffer,
     v: wgpu::Buffer,
+    goals: wgpu::Buffer,
     status: wgpu::Buffer,
+    motion: wgpu::Buffer,
     resting: wgpu::Buffer,
+    /// Which bodies are in the continuous mode.
+    continuous: Vec<bool>,
     /// Each body's first particle slot and particle count.
     ranges: Vec<(usize, usize)>,
     /// Each body's steps and state at upload.
@@ -234,7 +243,7 @@ impl<D: Dim> GpuWorld<D> {
             buffer("offsets", bytemuck::cast_slice(&q), storage),
             buffer("steps", bytemuck::cast_slice(&step_constants), storage),
             buffer("partials", bytemuck::cast_slice(&partials), storage),
-            buffer("motion", bytemuck::cast_slice(&motion), storage),
+            buffer("motion", bytemuck::cast_slice(&motion), io),
             buffer("resting", bytemuck::cast_slice(&[0u32; 4]), io),
         ];
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -313,7 +322,7 @@ impl<D: Dim> GpuWorld<D> {
             layout: &layout,
             entries: &entries,
         });
-        let [_, x, v, _, _, _, status, _, _, _, _, _, resting] = buffers;
+        let [_, x, v, goals, _, _, status, _, _, _, _, motion, resting] = buffers;
         let world = Self {
             device: device.clone(),
             queue: gpu.queue.clone(),
@@ -321,8 +330,14 @@ impl<D: Dim> GpuWorld<D> {
             bind_group,
             x,
             v,
+            goals,
             status,
+            motion,
             resting,
+            continuous: bodies
+                .iter()
+                .map(|b| b.mode() == Mode::Continuous)
+                .collect(),
             ranges,
             steps_at_upload: bodies.iter().map(|b| b.steps()).collect(),
             states_at_upload: bodies.iter().map(|b| b.state()).collect(),
@@ -505,7 +520,13 @@ impl<D: Dim> GpuWorld<D> {
     pub fn read(&self) -> Result<Vec<GpuBody<D>>, GpuError> {
         let x: Vec<f32> = self.read_buffer(&self.x)?;
         let v: Vec<f32> = self.read_buffer(&self.v)?;
+        let g: Vec<f32> = self.read_buffer(&self.goals)?;
         let status: Vec<Status> = self.read_buffer(&self.status)?;
+        let motion: Vec<MotionState> = if self.continuous.iter().any(|&c| c) {
+            self.read_buffer(&self.motion)?
+        } else {
+            Vec::new()
+        };
         let vectors = |fs: &[f32], first: usize, count: usize| -> Vec<D::Vector> {
             fs[first * D::N..(first + count) * D::N]
                 .chunks_exact(D::N)
@@ -522,6 +543,8 @@ impl<D: Dim> GpuWorld<D> {
                 GpuBody {
                     positions: vectors(&x, first, count),
                     velocities: vectors(&v, first, count),
+                    goals: vectors(&g, first, count),
+                    pose: self.continuous[i].then(|| pose_of::<D>(&motion[i])),
                     state: match s.state {
                         MOVING => BodyState::Moving,
                         DEFORMING => BodyState::Deforming,

@@ -3,7 +3,7 @@
 //! their values for one body.
 
 use bytemuck::{Pod, Zeroable};
-use softbody::{Body, BodyState, ContinuousStart, Deformation, Dim, Mode};
+use softbody::{Body, BodyState, ContinuousStart, Deformation, Dim, Mode, Pose};
 
 /// Threads of a particle workgroup (the shader's `@workgroup_size`); every body's particles start
 /// at a multiple of it.
@@ -213,5 +213,26 @@ pub(crate) fn motion_of<D: Dim>(start: Option<&ContinuousStart<D>>) -> MotionSta
         velocity: dvec4::<D>(s.velocity),
         momentum,
         rotation,
+    }
+}
+
+/// The pose a continuous body's `motion` holds: the centre as the exact sum of its two halves,
+/// the rotation, `T`.
+pub(crate) fn pose_of<D: Dim>(motion: &MotionState) -> Pose<D> {
+    let centre: Vec<f64> = (0..D::N)
+        .map(|k| f64::from(motion.centre_hi[k]) + f64::from(motion.centre_lo[k]))
+        .collect();
+    let r = motion.rotation.map(f64::from);
+    let rotation = if D::N == 2 {
+        D::rotation_from_components(&[libm::atan2(r[1], r[0])])
+    } else {
+        // (x, y, z, w) as (w, x, y, z).
+        D::rotation_from_components(&[r[3], r[0], r[1], r[2]])
+    };
+    Pose {
+        centre: D::dfrom_slice(&centre),
+        rotation,
+        linear: D::dmat_from_fn(|row, col| f64::from(motion.t[col][row])),
+        quadratic: None,
     }
 }

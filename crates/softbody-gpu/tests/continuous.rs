@@ -186,6 +186,24 @@ fn matches_after_200_steps<D: Dim>(world: World<D>, spacing: f32) {
         );
     }
     assert!(farthest(&read, &cpu) <= 1e-2 * spacing);
+    // The pose read back is the one fitted to the positions read back: the CPU's fit of its own
+    // positions, the same rotation (in 3D, the quaternion on the same side).
+    for (g, c) in read.iter().zip(cpu.bodies()) {
+        let pose = g.pose.unwrap();
+        let fit = c.clone().fit();
+        let (a, b) = (
+            D::rotation_components(pose.rotation),
+            D::rotation_components(fit.rotation),
+        );
+        for (a, b) in a.iter().zip(&b) {
+            assert!((a - b).abs() < 1e-4, "rotation {a} against the CPU's {b}");
+        }
+        for k in 0..D::N {
+            let (p, q) = (D::dcomponent(pose.centre, k), D::dcomponent(fit.centre, k));
+            assert!((p - q).abs() < 1e-4 * f64::from(spacing), "centre {p} against {q}");
+        }
+        assert_eq!(g.goals.len(), g.positions.len());
+    }
     for ((g, c), b) in read.iter().zip(cpu.bodies()).zip(&before) {
         assert_eq!(g.state, c.state());
         // The bodies moved a good way: this is no comparison of bodies standing still.

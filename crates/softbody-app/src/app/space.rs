@@ -730,7 +730,7 @@ impl<D: SceneDim, V: SpaceView<D>> Space for SpaceOf<D, V> {
     }
 
     fn step(&mut self, n: u64) -> Result<(), String> {
-        if self.gpu.step(&mut self.world, n, self.rigid.count()) {
+        if self.gpu.step(&mut self.world, n, self.rigid.is_coupled()) {
             return Ok(());
         }
         let before = self.world.bodies().len();

@@ -365,6 +365,9 @@ fn jacobi(m: mat4x4<f32>) -> Eigen {
         vec4<f32>(0.0, 0.0, 1.0, 0.0),
         vec4<f32>(0.0, 0.0, 0.0, 1.0),
     );
+    // In f32 the off-diagonal part stops shrinking near (ulp of the diagonal)²: the sweeps end
+    // there, or when a sweep no longer shrinks it, rather than after all 32.
+    var last_off = 3.4028234e38;
     for (var sweep = 0u; sweep < 32u; sweep = sweep + 1u) {
         var off = 0.0;
         var diag = 0.0;
@@ -374,9 +377,10 @@ fn jacobi(m: mat4x4<f32>) -> Eigen {
                 off = off + a[c][r] * a[c][r];
             }
         }
-        if (off <= 1e-14 * max(diag, 1e-30)) {
+        if (off <= 1e-14 * max(diag, 1e-30) || off >= last_off) {
             break;
         }
+        last_off = off;
         for (var p = 0u; p < 4u; p = p + 1u) {
             for (var q = p + 1u; q < 4u; q = q + 1u) {
                 let apq = a[q][p];
@@ -422,8 +426,9 @@ fn max_abs(m: mat3x3<f32>) -> f32 {
 }
 
 fn finite(f: f32) -> bool {
-    // NaN fails the comparison; infinities exceed the largest finite f32.
-    return abs(f) <= 3.4028234e38;
+    // By the bits (an exponent of all ones is an infinity or a NaN): WGSL lets a compiler assume
+    // floats are finite, so a comparison could be folded away.
+    return (bitcast<u32>(f) & 0x7f800000u) != 0x7f800000u;
 }
 
 fn mat_finite(m: mat3x3<f32>) -> bool {

@@ -414,6 +414,27 @@ impl<D: Dim> Body<D> {
         Ok(())
     }
 
+    /// Takes on the goals and the fitted pose that steps run elsewhere (the GPU's, in the
+    /// continuous mode, which refits every step) left, so that what the body shows and what its
+    /// next fit starts from are theirs: call it after [`Body::adopt_steps`].
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`] or [`Error::InvalidValue`] (a non-finite goal, named by index, or
+    /// a non-finite pose); the body is unchanged.
+    pub fn adopt_pose(&mut self, goals: &[D::Vector], pose: Pose<D>) -> Result<(), Error> {
+        self.check_per_particle(goals, "goals", "not a finite point")?;
+        if !pose.is_finite() {
+            return Err(Error::InvalidValue {
+                what: "pose".into(),
+                index: 0,
+                message: "not finite".into(),
+            });
+        }
+        self.particles.goals.copy_from_slice(goals);
+        self.fit.pose = pose;
+        Ok(())
+    }
+
     /// [`Error::LengthMismatch`] unless `values` has one entry per particle, [`Error::InvalidValue`]
     /// naming the first non-finite one.
     fn check_per_particle(

@@ -155,6 +155,10 @@ impl Dim for Dim2 {
         vec![f64::from(r)]
     }
 
+    fn rotation_from_components(c: &[f64]) -> f32 {
+        c.first().copied().unwrap_or(0.0) as f32
+    }
+
     #[inline]
     fn quad_basis(q: Vec2) -> [f32; MAX_QUAD_TERMS] {
         [

@@ -242,6 +242,16 @@ impl Dim for Dim3 {
         vec![r.w, r.x, r.y, r.z]
     }
 
+    fn rotation_from_components(c: &[f64]) -> DQuat {
+        let at = |k: usize| c.get(k).copied().unwrap_or(0.0);
+        let q = DQuat::from_xyzw(at(1), at(2), at(3), at(0));
+        if q.length_squared() > 0.0 && q.is_finite() {
+            q.normalize()
+        } else {
+            DQuat::IDENTITY
+        }
+    }
+
     #[inline]
     fn quad_basis(q: Vec3) -> [f32; MAX_QUAD_TERMS] {
         [

@@ -180,6 +180,9 @@ pub trait Dim: Copy + Clone + Debug + Default + PartialEq + Send + Sync + 'stati
     fn rotation_matrix(r: Self::Rotation) -> Self::DMatrix;
     /// The rotation's components for output: the angle in radians in 2D.
     fn rotation_components(r: Self::Rotation) -> Vec<f64>;
+    /// The rotation from [`Dim::rotation_components`]' components (missing ones are zero; a
+    /// quaternion is normalised, the identity when it is zero).
+    fn rotation_from_components(c: &[f64]) -> Self::Rotation;
 
     /// The quadratic basis `q̃` of a rest offset (Müller et al. 2005, section 4.3): the `N` linear
     /// terms first, then the squares, then the cross terms. Only the first [`Dim::QUAD_TERMS`] entries
