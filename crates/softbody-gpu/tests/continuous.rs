@@ -200,7 +200,10 @@ fn matches_after_200_steps<D: Dim>(world: World<D>, spacing: f32) {
         }
         for k in 0..D::N {
             let (p, q) = (D::dcomponent(pose.centre, k), D::dcomponent(fit.centre, k));
-            assert!((p - q).abs() < 1e-4 * f64::from(spacing), "centre {p} against {q}");
+            assert!(
+                (p - q).abs() < 1e-4 * f64::from(spacing),
+                "centre {p} against {q}"
+            );
         }
         assert_eq!(g.goals.len(), g.positions.len());
     }
