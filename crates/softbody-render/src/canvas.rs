@@ -70,6 +70,12 @@ impl Canvas {
         self.pixels.fill(color.0);
     }
 
+    /// Sets pixel `k` (row-major) to `color`.
+    #[inline]
+    pub(crate) fn put(&mut self, k: usize, color: Rgba) {
+        self.pixels[k] = color.0;
+    }
+
     #[inline]
     pub(crate) fn blend(&mut self, x: i64, y: i64, color: Rgba, coverage: f32) {
         if x < 0
@@ -90,7 +96,9 @@ impl Canvas {
     }
 
     /// Blends a `side × side` tile of straight-alpha texels with its top-left pixel at `(x0, y0)`,
-    /// clipped to the image: opaque texels are copied, transparent ones skipped.
+    /// clipped to the image: opaque texels are copied, transparent ones skipped. (The 3D drawing
+    /// stamps through its depth buffer; this plain form is the sprites' reference in tests.)
+    #[cfg(test)]
     pub(crate) fn stamp(&mut self, x0: i64, y0: i64, side: usize, texels: &[[u8; 4]]) {
         let (w, h) = (i64::from(self.width), i64::from(self.height));
         for (row, line) in texels.chunks_exact(side).enumerate() {

@@ -1,5 +1,5 @@
-//! Drawing 3D bodies: shaded spheres in depth order, a ground grid, walls and obstacles as
-//! wireframes.
+//! Drawing 3D bodies: particles as squares with a depth buffer where they are small and as shaded
+//! spheres in depth order where they are large, a ground grid, walls and obstacles as wireframes.
 
 use glam::{Vec2, Vec3};
 use softbody::world::Shape;
@@ -16,8 +16,9 @@ const LIGHT: [f32; 3] = [-0.4, 0.6, 0.7];
 /// Draws `world` seen by `camera`: the ground grid (on the walls' floor, or under the bodies), the
 /// walls and obstacles as wireframes, and every body's particles as spheres of
 /// [`SPHERE_SPACINGS`](crate::SPHERE_SPACINGS) spacings,
-/// shaded by a light from the upper left, far ones first (plain squares past
-/// `style.fast_points_above` particles). `highlight` is a (body, particle) to ring.
+/// shaded by a light from the upper left, far ones first; particles under 2.5 pixels across (and
+/// all of them past `style.fast_points_above` particles) as plain squares, unsorted, behind a
+/// depth buffer. `highlight` is a (body, particle) to ring.
 pub fn draw_world3d(
     canvas: &mut Canvas,
     camera: &Camera,
@@ -65,29 +66,46 @@ pub fn draw_world3d(
             Shape::Convex { .. } => {}
         }
     }
-    // Every particle of every body, far ones first. The sort key is the depth's bits inverted
-    // (positive floats order as their bits do), then the particle's place in the world, so the
-    // order is total and the picture the same whatever the sort.
+    // Small particles are plain squares of one colour, which look the same in any order: they
+    // are drawn as they are projected, no sort, each pixel keeping the nearest depth written.
+    // Shaded spheres are sorted far to near and drawn after them, each pixel only where no nearer
+    // square covers it. The order of both is total (ties in depth broken by the particle's place
+    // in the world), so the picture is the same whatever the sort.
     let perspective = Perspective::new(*camera, w, h);
-    let mut splats: Vec<(u64, Vec2, f32, u32, u32)> = Vec::new();
+    let count: usize = world.bodies().iter().map(|b| b.len()).sum();
+    let fast = count > style.fast_points_above;
+    let mut depth = DepthBuffer::new(w, h);
+    let mut spheres: Vec<(u64, Vec2, f32)> = Vec::new();
+    let mut lit = None;
     let mut index = 0u64;
     for (bi, body) in world.bodies().iter().enumerate() {
         for (i, &p) in body.positions().iter().enumerate() {
             if let Some(pr) = perspective.project(p) {
-                let key = (u64::from(!pr.depth.to_bits()) << 32) | (index & 0xffff_ffff);
                 let size = perspective.particle_diameter(body.spacing(), &pr, style);
-                splats.push((key, pr.pixel, size, bi as u32, i as u32));
+                if fast || size < 2.5 {
+                    depth.square(
+                        canvas,
+                        pr.pixel,
+                        size.round().max(1.0) as u32,
+                        pr.depth,
+                        style.particle,
+                    );
+                } else {
+                    let key = (u64::from(!pr.depth.to_bits()) << 32) | (index & 0xffff_ffff);
+                    spheres.push((key, pr.pixel, size));
+                }
+                if highlight == Some((bi, i)) {
+                    lit = Some((pr.pixel, size));
+                }
             }
             index += 1;
         }
     }
-    splats.sort_unstable_by_key(|s| s.0);
-    let fast = splats.len() > style.fast_points_above;
+    spheres.sort_unstable_by_key(|s| s.0);
     let mut sprites: Vec<Option<Sprite>> = Vec::new();
-    for &(_, pixel, size, bi, i) in &splats {
-        if fast || size < 2.5 {
-            canvas.square(pixel, size.round().max(1.0) as u32, style.particle);
-        } else if size <= MAX_SPRITE {
+    for &(key, pixel, size) in &spheres {
+        let z = f32::from_bits(!((key >> 32) as u32));
+        if size <= MAX_SPRITE {
             // Spheres of one size look the same: each size (to a quarter pixel) is shaded once.
             let q = (size * 4.0).round() as usize;
             if sprites.len() <= q {
@@ -100,12 +118,87 @@ pub fn draw_world3d(
                 (pixel.x - half).round() as i64,
                 (pixel.y - half).round() as i64,
             );
-            canvas.stamp(x0, y0, sprite.side, &sprite.texels);
+            depth.stamp(canvas, x0, y0, sprite, z);
         } else {
-            sphere(canvas, pixel, size, style.particle);
+            // Larger ones are rare (a camera right at a body): shaded for this one alone.
+            let tile = Sprite::new(size, style.particle);
+            let half = (tile.side / 2) as f32;
+            let (x0, y0) = (
+                (pixel.x - half).round() as i64,
+                (pixel.y - half).round() as i64,
+            );
+            depth.stamp(canvas, x0, y0, &tile, z);
         }
-        if highlight == Some((bi as usize, i as usize)) {
-            draw_highlight(canvas, pixel, size, style);
+    }
+    if let Some((pixel, size)) = lit {
+        draw_highlight(canvas, pixel, size, style);
+    }
+}
+
+/// The nearest depth drawn at each pixel of the canvas, for the squares; spheres are drawn only
+/// where they are nearer.
+struct DepthBuffer {
+    width: usize,
+    height: usize,
+    depth: Vec<f32>,
+}
+
+impl DepthBuffer {
+    fn new(width: u32, height: u32) -> Self {
+        let (width, height) = (width as usize, height as usize);
+        Self {
+            width,
+            height,
+            depth: vec![f32::INFINITY; width * height],
+        }
+    }
+
+    /// A `size`-pixel square of `colour` centred on `c` at depth `z`, where nothing nearer is.
+    fn square(&mut self, canvas: &mut Canvas, c: Vec2, size: u32, z: f32, colour: Rgba) {
+        if !c.is_finite() {
+            return;
+        }
+        let half = size as f32 * 0.5;
+        let x0 = (c.x - half).round() as i64;
+        let y0 = (c.y - half).round() as i64;
+        let (w, h) = (self.width as i64, self.height as i64);
+        let xs = x0.max(0)..(x0 + i64::from(size)).min(w);
+        for y in y0.max(0)..(y0 + i64::from(size)).min(h) {
+            let row = y as usize * self.width;
+            for x in xs.clone() {
+                let k = row + x as usize;
+                if z < self.depth[k] {
+                    self.depth[k] = z;
+                    canvas.put(k, colour);
+                }
+            }
+        }
+    }
+
+    /// `sprite` with its top-left pixel at `(x0, y0)` and its centre at depth `z`, over the
+    /// pixels where no nearer square was drawn.
+    fn stamp(&self, canvas: &mut Canvas, x0: i64, y0: i64, sprite: &Sprite, z: f32) {
+        let (w, h) = (self.width as i64, self.height as i64);
+        let side = sprite.side;
+        for (row, line) in sprite.texels.chunks_exact(side).enumerate() {
+            let y = y0 + row as i64;
+            if y < 0 || y >= h {
+                continue;
+            }
+            for (col, &t) in line.iter().enumerate() {
+                let x = x0 + col as i64;
+                if x < 0 || x >= w || t[3] == 0 {
+                    continue;
+                }
+                if self.depth[y as usize * self.width + x as usize] <= z {
+                    continue;
+                }
+                if t[3] == 255 {
+                    canvas.put(y as usize * self.width + x as usize, Rgba(t));
+                } else {
+                    canvas.blend(x, y, Rgba([t[0], t[1], t[2], 255]), f32::from(t[3]) / 255.0);
+                }
+            }
         }
     }
 }
@@ -292,6 +385,60 @@ fn sphere(canvas: &mut Canvas, c: Vec2, size: f32, colour: Rgba) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A world of two one-particle bodies on the camera's axis: a big one far away (a shaded
+    /// sphere) and a tiny one nearer (a square under 2.5 pixels), in either order of bodies.
+    fn two_on_a_line(near_first: bool) -> (Canvas, Vec2) {
+        let body = |z: f32, spacing: f32| {
+            softbody::BodyBuilder::<Dim3>::points(vec![Vec3::new(0.0, 0.0, z)])
+                .spacing(spacing)
+                .build()
+                .unwrap_or_else(|e| panic!("{e}"))
+        };
+        let mut world = World::<Dim3>::new(0.01).unwrap_or_else(|e| panic!("{e}"));
+        let (far, near) = (body(-10.0, 40.0), body(0.0, 0.01));
+        if near_first {
+            world.add(near);
+            world.add(far);
+        } else {
+            world.add(far);
+            world.add(near);
+        }
+        let camera = Camera::looking_at(Vec3::new(-1.0, -1.0, -10.0), Vec3::new(1.0, 1.0, 0.0));
+        let mut canvas = Canvas::new(96, 96).unwrap_or_else(|e| panic!("{e}"));
+        let style = Style::default();
+        canvas.clear(style.background);
+        draw_world3d(&mut canvas, &camera, &world, &style, None);
+        let pixel = camera
+            .project(Vec3::ZERO, 96, 96)
+            .unwrap_or_else(|| panic!("in view"))
+            .pixel;
+        (canvas, pixel)
+    }
+
+    #[test]
+    fn a_small_near_particle_stays_in_front_of_a_large_far_sphere() {
+        let style = Style::default();
+        for near_first in [true, false] {
+            let (canvas, pixel) = two_on_a_line(near_first);
+            let at = |p: Vec2| {
+                canvas
+                    .get(p.x as u32, p.y as u32)
+                    .unwrap_or_else(|| panic!("in"))
+            };
+            // The near particle's own pixel is its plain colour, not the sphere's shading.
+            assert_eq!(at(pixel), style.particle, "near first: {near_first}");
+            // Around it, the far sphere is drawn (shaded, not the background).
+            let beside = at(pixel + Vec2::new(3.0, 3.0));
+            assert_ne!(beside, style.background);
+            assert_ne!(beside, style.particle);
+        }
+        // Either order of the bodies gives the same picture.
+        assert_eq!(
+            two_on_a_line(true).0.pixels(),
+            two_on_a_line(false).0.pixels()
+        );
+    }
 
     #[test]
     fn a_stamped_sprite_matches_the_sphere_drawn_pixel_by_pixel() {
