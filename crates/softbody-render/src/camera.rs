@@ -83,7 +83,7 @@ impl Camera {
         }
     }
 
-    fn focal(&self, height: u32) -> f32 {
+    pub(crate) fn focal(&self, height: u32) -> f32 {
         height as f32 * 0.5 / (self.fov_y * 0.5).tan()
     }
 

@@ -181,8 +181,8 @@ impl Canvas {
             return;
         }
         let half = size as f32 * 0.5;
-        let x0 = (c.x - half).round() as i64;
-        let y0 = (c.y - half).round() as i64;
+        let x0 = round_px(c.x - half);
+        let y0 = round_px(c.y - half);
         let (w, h) = (i64::from(self.width), i64::from(self.height));
         let xs = x0.max(0)..(x0 + i64::from(size)).min(w);
         for y in y0.max(0)..(y0 + i64::from(size)).min(h) {
@@ -350,5 +350,17 @@ mod tests {
         let info = reader.next_frame(&mut buf).unwrap();
         assert_eq!((info.width, info.height), (7, 3));
         assert_eq!(&buf[..info.buffer_size()], c.as_bytes());
+    }
+}
+
+/// `x` rounded to the nearest whole pixel, halves away from zero, as `f32::round` does (but
+/// inline: `round` is a library call on a baseline x86-64, and a million particles a frame pay
+/// for it). `x` must be finite.
+#[inline]
+pub(crate) fn round_px(x: f32) -> i64 {
+    if x >= 0.0 {
+        (x + 0.5) as i64
+    } else {
+        (x - 0.5) as i64
     }
 }

@@ -6,7 +6,7 @@ use softbody::world::Shape;
 use softbody::{Dim3, World};
 
 use crate::camera::Camera;
-use crate::canvas::Canvas;
+use crate::canvas::{Canvas, round_px};
 use crate::projection::{Perspective, Projection, draw_highlight};
 use crate::style::{Rgba, Style};
 
@@ -73,7 +73,28 @@ pub fn draw_world3d(
     // in the world), so the picture is the same whatever the sort.
     let perspective = Perspective::new(*camera, w, h);
     let count: usize = world.bodies().iter().map(|b| b.len()).sum();
-    let fast = count > style.fast_points_above;
+    if count > style.fast_points_above {
+        // Every particle a square of one colour: which pixels they cover is all that counts, so
+        // the particles are projected in parallel chunks into coverage bitmaps (small enough to
+        // stay in cache), merged by OR — the same bits in any order and on any thread count.
+        let covered = coverage(&perspective, world, style);
+        for (k, &word) in covered.iter().enumerate() {
+            let mut bits = word;
+            while bits != 0 {
+                let b = bits.trailing_zeros() as usize;
+                canvas.put(k * 64 + b, style.particle);
+                bits &= bits - 1;
+            }
+        }
+        if let Some((bi, i)) = highlight
+            && let Some(&p) = world.bodies().get(bi).and_then(|b| b.positions().get(i))
+            && let Some(pr) = perspective.project(p)
+        {
+            let size = perspective.particle_diameter(world.bodies()[bi].spacing(), &pr, style);
+            draw_highlight(canvas, pr.pixel, size, style);
+        }
+        return;
+    }
     let mut depth = DepthBuffer::new(w, h);
     let mut spheres: Vec<(u64, Vec2, f32)> = Vec::new();
     let mut lit = None;
@@ -82,14 +103,9 @@ pub fn draw_world3d(
         for (i, &p) in body.positions().iter().enumerate() {
             if let Some(pr) = perspective.project(p) {
                 let size = perspective.particle_diameter(body.spacing(), &pr, style);
-                if fast || size < 2.5 {
-                    depth.square(
-                        canvas,
-                        pr.pixel,
-                        size.round().max(1.0) as u32,
-                        pr.depth,
-                        style.particle,
-                    );
+                let side = round_px(size).max(1) as u32;
+                if size < 2.5 {
+                    depth.square(canvas, pr.pixel, side, pr.depth, style.particle);
                 } else {
                     let key = (u64::from(!pr.depth.to_bits()) << 32) | (index & 0xffff_ffff);
                     spheres.push((key, pr.pixel, size));
@@ -114,25 +130,85 @@ pub fn draw_world3d(
             let sprite =
                 sprites[q].get_or_insert_with(|| Sprite::new(q as f32 / 4.0, style.particle));
             let half = (sprite.side / 2) as f32;
-            let (x0, y0) = (
-                (pixel.x - half).round() as i64,
-                (pixel.y - half).round() as i64,
-            );
+            let (x0, y0) = (round_px(pixel.x - half), round_px(pixel.y - half));
             depth.stamp(canvas, x0, y0, sprite, z);
         } else {
             // Larger ones are rare (a camera right at a body): shaded for this one alone.
             let tile = Sprite::new(size, style.particle);
             let half = (tile.side / 2) as f32;
-            let (x0, y0) = (
-                (pixel.x - half).round() as i64,
-                (pixel.y - half).round() as i64,
-            );
+            let (x0, y0) = (round_px(pixel.x - half), round_px(pixel.y - half));
             depth.stamp(canvas, x0, y0, &tile, z);
         }
     }
     if let Some((pixel, size)) = lit {
         draw_highlight(canvas, pixel, size, style);
     }
+}
+
+/// Particles projected per task of [`coverage`].
+const COVERAGE_CHUNK: usize = 1 << 16;
+
+/// The pixels that `world`'s particles cover as squares (one bit a pixel, row-major).
+fn coverage(perspective: &Perspective, world: &World<Dim3>, style: &Style) -> Vec<u64> {
+    use rayon::prelude::*;
+    let (w, h) = (perspective.width as usize, perspective.height as usize);
+    let words = (w * h).div_ceil(64);
+    let tasks: Vec<(usize, usize)> = world
+        .bodies()
+        .iter()
+        .enumerate()
+        .flat_map(|(b, body)| {
+            (0..body.len().div_ceil(COVERAGE_CHUNK)).map(move |c| (b, c * COVERAGE_CHUNK))
+        })
+        .collect();
+    tasks
+        .par_iter()
+        .fold(
+            || vec![0u64; words],
+            |mut bits, &(b, start)| {
+                let body = &world.bodies()[b];
+                let end = (start + COVERAGE_CHUNK).min(body.len());
+                // Neighbouring particles land on neighbouring pixels: the word being set is kept
+                // in a register until another is touched, rather than or-ed into memory pixel
+                // after pixel (each such store would wait on the one before).
+                let (mut word, mut pending) = (0usize, 0u64);
+                for &p in &body.positions()[start..end] {
+                    let Some(pr) = perspective.project(p) else {
+                        continue;
+                    };
+                    if !pr.pixel.is_finite() {
+                        continue;
+                    }
+                    let size = perspective.particle_diameter(body.spacing(), &pr, style);
+                    let side = round_px(size).max(1);
+                    let half = side as f32 * 0.5;
+                    let (x0, y0) = (round_px(pr.pixel.x - half), round_px(pr.pixel.y - half));
+                    let xs = x0.max(0)..(x0 + side).min(w as i64);
+                    for y in y0.max(0)..(y0 + side).min(h as i64) {
+                        let row = y as usize * w;
+                        for x in xs.clone() {
+                            let k = row + x as usize;
+                            if k / 64 != word {
+                                bits[word] |= pending;
+                                (word, pending) = (k / 64, 0);
+                            }
+                            pending |= 1 << (k % 64);
+                        }
+                    }
+                }
+                bits[word] |= pending;
+                bits
+            },
+        )
+        .reduce(
+            || vec![0u64; words],
+            |mut a, b| {
+                for (a, b) in a.iter_mut().zip(&b) {
+                    *a |= b;
+                }
+                a
+            },
+        )
 }
 
 /// The nearest depth drawn at each pixel of the canvas, for the squares; spheres are drawn only
@@ -159,8 +235,8 @@ impl DepthBuffer {
             return;
         }
         let half = size as f32 * 0.5;
-        let x0 = (c.x - half).round() as i64;
-        let y0 = (c.y - half).round() as i64;
+        let x0 = round_px(c.x - half);
+        let y0 = round_px(c.y - half);
         let (w, h) = (self.width as i64, self.height as i64);
         let xs = x0.max(0)..(x0 + i64::from(size)).min(w);
         for y in y0.max(0)..(y0 + i64::from(size)).min(h) {
@@ -438,6 +514,54 @@ mod tests {
             two_on_a_line(true).0.pixels(),
             two_on_a_line(false).0.pixels()
         );
+    }
+
+    #[test]
+    fn many_particles_cover_the_pixels_their_squares_cover_on_any_thread_count() {
+        let body = softbody::BodyBuilder::<Dim3>::voxels(
+            &softbody::body::VoxelBlueprint::cuboid(30, 20, 25).unwrap_or_else(|e| panic!("{e}")),
+        )
+        .spacing(0.5)
+        .build()
+        .unwrap_or_else(|e| panic!("{e}"));
+        let mut world = World::<Dim3>::new(0.01).unwrap_or_else(|e| panic!("{e}"));
+        world.add(body);
+        let (lo, hi) = world_bounds3d(&world);
+        let camera = Camera::looking_at(lo, hi);
+        let style = Style {
+            fast_points_above: 1000,
+            ..Style::default()
+        };
+        let draw = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap_or_else(|e| panic!("{e}"));
+            let mut canvas = Canvas::new(160, 120).unwrap_or_else(|e| panic!("{e}"));
+            canvas.clear(style.background);
+            pool.install(|| draw_world3d(&mut canvas, &camera, &world, &style, None));
+            canvas
+        };
+        // What the squares drawn one by one cover, over the same grid.
+        let mut reference = Canvas::new(160, 120).unwrap_or_else(|e| panic!("{e}"));
+        reference.clear(style.background);
+        draw_grid(&mut reference, &camera, &world, &style);
+        let perspective = Perspective::new(camera, 160, 120);
+        for &p in world.bodies()[0].positions() {
+            if let Some(pr) = perspective.project(p) {
+                let size = perspective.particle_diameter(0.5, &pr, &style);
+                reference.square(pr.pixel, round_px(size).max(1) as u32, style.particle);
+            }
+        }
+        let one = draw(1);
+        assert_eq!(one.pixels(), reference.pixels());
+        assert_eq!(one.pixels(), draw(2).pixels());
+        let covered = one
+            .pixels()
+            .iter()
+            .filter(|&&p| p == style.particle.0)
+            .count();
+        assert!(covered > 1000, "{covered} pixels covered");
     }
 
     #[test]

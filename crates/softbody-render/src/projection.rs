@@ -90,15 +90,36 @@ pub struct Perspective {
     pub width: u32,
     /// Image height, pixels.
     pub height: u32,
+    /// The camera's frame, computed once: projecting a million particles must not take the
+    /// camera's sines and cosines a million times.
+    frame: CameraFrame,
+}
+
+/// Where a camera is and how it is turned, as [`Camera::project`] computes them.
+#[derive(Copy, Clone, Debug, PartialEq)]
+struct CameraFrame {
+    eye: glam::Vec3,
+    forward: glam::Vec3,
+    right: glam::Vec3,
+    up: glam::Vec3,
+    focal: f32,
 }
 
 impl Perspective {
     /// `camera` over an image of `width × height` pixels.
     pub fn new(camera: Camera, width: u32, height: u32) -> Self {
+        let (right, up) = camera.right_up();
         Self {
             camera,
             width,
             height,
+            frame: CameraFrame {
+                eye: camera.eye(),
+                forward: camera.forward(),
+                right,
+                up,
+                focal: camera.focal(height),
+            },
         }
     }
 
@@ -115,7 +136,22 @@ impl Perspective {
 
 impl Projection<Dim3> for Perspective {
     fn project(&self, p: glam::Vec3) -> Option<Projected> {
-        self.camera.project(p, self.width, self.height)
+        // Camera::project's arithmetic, with its frame taken once.
+        let f = &self.frame;
+        let d = p - f.eye;
+        let depth = d.dot(f.forward);
+        if depth.is_nan() || depth <= 1e-4 {
+            return None;
+        }
+        let scale = f.focal / depth;
+        Some(Projected {
+            pixel: Vec2::new(
+                self.width as f32 * 0.5 + d.dot(f.right) * scale,
+                self.height as f32 * 0.5 - d.dot(f.up) * scale,
+            ),
+            depth,
+            scale,
+        })
     }
 
     /// A sphere of [`SPHERE_SPACINGS`] spacings, in perspective.
@@ -250,6 +286,23 @@ pub fn draw_overlays<D: Dim, P: Projection<D>>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_perspective_projects_as_its_camera_does_bit_for_bit() {
+        let mut camera =
+            Camera::looking_at(glam::Vec3::splat(-3.0), glam::Vec3::new(5.0, 2.0, 4.0));
+        camera.orbit(0.7, -0.2);
+        let p = Perspective::new(camera, 640, 480);
+        let mut seed = 12345u32;
+        let mut next = || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1u32 << 24) as f32 * 40.0 - 20.0
+        };
+        for _ in 0..1000 {
+            let q = glam::Vec3::new(next(), next(), next());
+            assert_eq!(p.project(q), camera.project(q, 640, 480), "{q}");
+        }
+    }
     use glam::Vec3;
     use softbody::body::VoxelBlueprint;
     use softbody::{BodyBuilder, Builtin};
