@@ -268,6 +268,18 @@ impl Canvas {
     }
 }
 
+/// `x` rounded to the nearest whole pixel, halves away from zero, as `f32::round` does (but
+/// inline: `round` is a library call on a baseline x86-64, and a million particles a frame pay
+/// for it). `x` must be finite.
+#[inline]
+pub(crate) fn round_px(x: f32) -> i64 {
+    if x >= 0.0 {
+        (x + 0.5) as i64
+    } else {
+        (x - 0.5) as i64
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -350,17 +362,5 @@ mod tests {
         let info = reader.next_frame(&mut buf).unwrap();
         assert_eq!((info.width, info.height), (7, 3));
         assert_eq!(&buf[..info.buffer_size()], c.as_bytes());
-    }
-}
-
-/// `x` rounded to the nearest whole pixel, halves away from zero, as `f32::round` does (but
-/// inline: `round` is a library call on a baseline x86-64, and a million particles a frame pay
-/// for it). `x` must be finite.
-#[inline]
-pub(crate) fn round_px(x: f32) -> i64 {
-    if x >= 0.0 {
-        (x + 0.5) as i64
-    } else {
-        (x - 0.5) as i64
     }
 }
