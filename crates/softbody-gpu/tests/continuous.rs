@@ -233,28 +233,25 @@ fn continuous_3d_bodies_match_the_cpu_after_200_steps() {
     matches_after_200_steps(world3(), 2.0);
 }
 
+/// Body `i` of `world` keeps its momentum through 300 steps on the GPU, to 1e-4.
+fn keeps_momentum<D: Dim>(gpu: &softbody_gpu::Gpu, world: &World<D>, i: usize) {
+    let mut on_gpu = GpuWorld::upload(gpu, world).unwrap();
+    let before = momentum(&on_gpu.read().unwrap()[i]);
+    on_gpu.step_many(300);
+    let after = momentum(&on_gpu.read().unwrap()[i]);
+    let size = before.iter().map(|p| p.abs()).fold(0.0, f64::max);
+    assert!(size > 1.0, "thrown: {before:?}");
+    for (a, b) in before.iter().zip(&after) {
+        assert!((a - b).abs() <= 1e-4 * size, "{before:?} became {after:?}");
+    }
+}
+
 #[test]
 fn a_thrown_body_keeps_its_momentum_on_the_gpu() {
     let Some(gpu) = gpu() else { return };
     // Body 1 of the 2D world and body 0 of the 3D one: no acceleration, no air drag.
-    let world = world2();
-    let mut on_gpu = GpuWorld::upload(&gpu, &world).unwrap();
-    let before = momentum(&on_gpu.read().unwrap()[1]);
-    on_gpu.step_many(300);
-    let after = momentum(&on_gpu.read().unwrap()[1]);
-    let size = before.iter().map(|p| p.abs()).fold(0.0, f64::max);
-    for (a, b) in before.iter().zip(&after) {
-        assert!((a - b).abs() <= 1e-4 * size, "{before:?} became {after:?}");
-    }
-    let world = world3();
-    let mut on_gpu = GpuWorld::upload(&gpu, &world).unwrap();
-    let before = momentum(&on_gpu.read().unwrap()[0]);
-    on_gpu.step_many(300);
-    let after = momentum(&on_gpu.read().unwrap()[0]);
-    let size = before.iter().map(|p| p.abs()).fold(0.0, f64::max);
-    for (a, b) in before.iter().zip(&after) {
-        assert!((a - b).abs() <= 1e-4 * size, "{before:?} became {after:?}");
-    }
+    keeps_momentum(&gpu, &world2(), 1);
+    keeps_momentum(&gpu, &world3(), 0);
 }
 
 #[test]

@@ -591,18 +591,17 @@ impl<D: Dim> Body<D> {
 
     /// A fit, from moment sums already taken when given, else with a pass of its own.
     pub(crate) fn fit_from(&mut self, moments: Option<Moments<D>>) -> Pose<D> {
-        let input = FitInput {
-            positions: &self.particles.positions,
-            rest: &self.rest,
-            estimator: self.material.rotation,
-            deformation: self.material.deformation,
-            previous: &self.fit.pose,
-            pinned: self.pin.map(|(i, _)| i),
-            plastic: self.material.plasticity.map(|_| self.fit.plastic),
-        };
+        let scratch = &mut self.scratch.fit;
+        let input = fit_input(
+            &self.particles,
+            &self.rest,
+            &self.material,
+            &self.fit,
+            self.pin,
+        );
         match moments {
-            Some(moments) => pose_from_moments(moments, &input, &mut self.scratch.fit),
-            None => fit_pose(&input, &mut self.scratch.fit),
+            Some(moments) => pose_from_moments(moments, &input, scratch),
+            None => fit_pose(&input, scratch),
         }
     }
 
@@ -889,15 +888,13 @@ impl<D: Dim> Body<D> {
     /// step, else the particles'); the rest shape's moments do not change. Nothing is changed.
     pub fn continuous_start(&self) -> ContinuousStart<D> {
         let mut scratch = crate::shape::FitScratch::default();
-        let input = FitInput {
-            positions: &self.particles.positions,
-            rest: &self.rest,
-            estimator: self.material.rotation,
-            deformation: self.material.deformation,
-            previous: &self.fit.pose,
-            pinned: self.pin.map(|(i, _)| i),
-            plastic: self.material.plasticity.map(|_| self.fit.plastic),
-        };
+        let input = fit_input(
+            &self.particles,
+            &self.rest,
+            &self.material,
+            &self.fit,
+            self.pin,
+        );
         let pose = match self.fit.fused.filter(|_| self.fits_from_moments()) {
             Some(moments) => pose_from_moments(moments, &input, &mut scratch),
             None => fit_pose(&input, &mut scratch),
@@ -1158,6 +1155,26 @@ impl<D: Dim> Body<D> {
     /// Whether a continuous step must take the physical path even alone in the void.
     pub fn needs_physical_step(&self) -> bool {
         self.material.plasticity.is_some() || self.regions.is_some()
+    }
+}
+
+/// What a fit of a body looks at, from its parts (taken apart so that the fit's scratch, another
+/// part, can be borrowed beside it).
+fn fit_input<'a, D: Dim>(
+    particles: &'a Particles<D>,
+    rest: &'a RestShape<D>,
+    material: &Material,
+    fit: &'a FitState<D>,
+    pin: Option<(usize, D::Vector)>,
+) -> FitInput<'a, D> {
+    FitInput {
+        positions: &particles.positions,
+        rest,
+        estimator: material.rotation,
+        deformation: material.deformation,
+        previous: &fit.pose,
+        pinned: pin.map(|(i, _)| i),
+        plastic: material.plasticity.map(|_| fit.plastic),
     }
 }
 
