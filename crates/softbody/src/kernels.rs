@@ -13,6 +13,18 @@
 //! the permutations become shuffles and the arithmetic 4-wide SIMD on any x86-64 or aarch64
 //! baseline. The code is the same for 2 and 3 components; `N` is a const parameter.
 //!
+//! # Basis terms
+//!
+//! Goals are `T b(q) + c` for a basis `b` of `F` terms: the rest offset itself (`F = N`, rigid and
+//! linear goals) or the quadratic basis of Müller et al. 2005 (`F` = 5 in 2D, 9 in 3D: the offset,
+//! its squares, its cross products, each centred on its mean over the body). Every term is again a
+//! lane pattern of the block — *feature* `f` of lane `j` (component `a = j mod N`) is term
+//! [`column()`]`(f, a)` of its particle: `q[partner(j, s)]`, its square, or its product with the next
+//! component `q[partner(j, s)] · q[partner(j, s + 1)]`, which at lane `a` is the cross term of the
+//! pair `(a + s, a + s + 1)`. So the quadratic goals need no stored basis and no de-interleaving:
+//! `(T b)[j] = Σ_f T[a][column(f, a)] · feature_f[j]`, and the fit's sums `Σ (x − r) bᵀ` add
+//! `d[j] · feature_f[j]` lane by lane, to be put in their columns once per chunk.
+//!
 //! The moment sums are taken relative to a reference point near the centre of mass (the previous
 //! fit's), so the summands are offsets, not coordinates far from the origin. [`FLUSH`] blocks are
 //! summed in f32 lanes, then added to f64 totals: f32 arithmetic at SIMD width, with the error of a
@@ -22,11 +34,16 @@
 // compiler vectorises.
 #![allow(clippy::needless_range_loop)]
 
+use crate::dim::MAX_QUAD_TERMS;
+
 /// Floats per block: a multiple of 2, 3 and 4.
 pub(crate) const W: usize = 12;
 
 /// Floats per block in 2D: 8 keeps every block array in SSE registers.
 pub(crate) const W2: usize = 8;
+
+/// The most basis terms a kernel evaluates per particle (the 3D quadratic basis).
+pub(crate) const MAX_TERMS: usize = MAX_QUAD_TERMS;
 
 /// Blocks summed in f32 before they are added to the f64 moment totals.
 const FLUSH: usize = 16;
@@ -36,9 +53,26 @@ const fn partner(j: usize, s: usize, n: usize) -> usize {
     j - j % n + (j % n + s) % n
 }
 
+/// The basis term that feature `f` is at a lane of component `a`, for `n` components: the offset's
+/// component `a + f`; for `f` in `n..2n` the square of component `a + f − n`; past that the cross
+/// term starting at component `a + f − 2n` (in 2D the one cross term `xy`, at every lane). Terms are
+/// numbered as [`crate::dim::Dim::quad_basis`] orders them: the offset, the squares, then `xy`,
+/// `yz`, `zx`.
+pub(crate) const fn column(f: usize, a: usize, n: usize) -> usize {
+    if f < n {
+        (a + f) % n
+    } else if f < 2 * n {
+        n + (a + f - n) % n
+    } else {
+        let cross = if n == 2 { 1 } else { 3 };
+        2 * n + (a + f - 2 * n) % cross
+    }
+}
+
 /// `partner(j, s, N)` for every lane `j` of a block of `B` and shift `s`, as a table: the loops index
 /// it with constants, so no lane index needs a division by `N` at run time (which for `N = 3` the
-/// compiler would otherwise emit in the hot loop).
+/// compiler would otherwise emit in the hot loop). Lanes of a block's first particle are also the
+/// lanes of a lone particle (a tail), so the same table serves both.
 const fn partners<const N: usize, const B: usize>() -> [[usize; B]; 3] {
     let mut out = [[0usize; B]; 3];
     let mut s = 0;
@@ -53,11 +87,61 @@ const fn partners<const N: usize, const B: usize>() -> [[usize; B]; 3] {
     out
 }
 
+/// The basis terms' means (zero for the offset's own terms), in the lane pattern of each feature:
+/// `mean[f][j]` is the mean of term [`column()`]`(f, j mod N)`.
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct BasisMean {
+    mean: [[f32; W]; MAX_TERMS],
+}
+
+impl BasisMean {
+    /// The pattern of `means` (indexed by term, in the basis' order) for `n` components.
+    pub(crate) fn new(n: usize, means: &[f32; MAX_TERMS]) -> Self {
+        let mut mean = [[0.0f32; W]; MAX_TERMS];
+        for (f, row) in mean.iter_mut().enumerate() {
+            for (j, m) in row.iter_mut().enumerate() {
+                let c = column(f, j % n, n);
+                *m = if c < MAX_TERMS { means[c] } else { 0.0 };
+            }
+        }
+        Self { mean }
+    }
+
+    /// No offsets to subtract: the basis of the rest offset alone (`F = N`).
+    pub(crate) fn none() -> Self {
+        Self {
+            mean: [[0.0; W]; MAX_TERMS],
+        }
+    }
+}
+
+/// The offset's own features, `q[partner(j, s)]` for shifts `s < N`, of the first `L` lanes of
+/// `q` (a block, `L = B`, or a lone particle, `L = N`), loaded straight from memory. The quadratic
+/// features are products of these, `q_s q_s` and `q_s q_(s+1)`, and are never stored: the goals
+/// and the sums take them as they go (see [`transform`] and `LaneSums::add`).
+#[inline(always)]
+fn shifts<const N: usize, const B: usize, const L: usize>(q: &[f32]) -> [[f32; B]; N] {
+    let p = const { partners::<N, B>() };
+    let q = &q[..L];
+    let mut out = [[0.0f32; B]; N];
+    for s in 0..N {
+        for j in 0..L {
+            out[s][j] = q[p[s][j]];
+        }
+    }
+    out
+}
+
 /// What the goal-and-integrate kernel needs, spread into block patterns.
 #[derive(Copy, Clone, Debug)]
 pub(crate) struct GoalStep {
-    /// `coef[s][j] = T[j mod N][(j + s) mod N]`.
-    coef: [[f32; W]; 3],
+    /// `coef[f][j] = T[a][column(f, a)]`, `a = j mod N`.
+    coef: [[f32; W]; MAX_TERMS],
+    /// The basis terms' means (in `LaneSums::finish`'s correction of the sums).
+    mean: BasisMean,
+    /// `K[j] = Σ_f T[a][column(f, a)] · m_f`: what centring the quadratic terms on their means `m`
+    /// takes off the goals.
+    offset: [f32; W],
     centre: [f32; W],
     accel_h: [f32; W],
     pull: f32,
@@ -79,12 +163,36 @@ pub(crate) struct RigidShare {
     pub spin: [[f32; 3]; 3],
 }
 
+/// The goal transform of a step: `N` rows of `T` over the basis' terms (the first `N` for rigid and
+/// linear goals, all of [`crate::dim::Dim::QUAD_TERMS`] for quadratic ones), and the terms' means.
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct GoalRows {
+    /// `rows[r][t]`: row `r`, term `t`.
+    pub rows: [[f32; MAX_TERMS]; 3],
+    /// The mean of every term over the body, subtracted before `T` applies (zero for the offset's own
+    /// terms).
+    pub mean: [f32; MAX_TERMS],
+}
+
+/// `rows` spread into feature patterns: `out[f][j] = rows[a][column(f, a)]` for `f < terms`.
+fn pattern(n: usize, terms: usize, rows: &[[f32; MAX_TERMS]; 3]) -> [[f32; W]; MAX_TERMS] {
+    let mut coef = [[0.0f32; W]; MAX_TERMS];
+    for (f, row) in coef.iter_mut().enumerate().take(terms) {
+        for (j, c) in row.iter_mut().enumerate() {
+            *c = rows[j % n][column(f, j % n, n)];
+        }
+    }
+    coef
+}
+
 impl GoalStep {
-    /// The step constants for `n` components: row-major `rows` of `T`, centre `c`, `h a` per axis.
+    /// The step constants for `n` components and `terms` basis terms (`n` or the quadratic basis'
+    /// count): the goal transform `t`, centre `c`, `h a` per axis.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn new(
         n: usize,
-        rows: [[f32; 3]; 3],
+        terms: usize,
+        t: &GoalRows,
         centre: [f32; 3],
         accel_h: [f32; 3],
         pull: f32,
@@ -94,18 +202,17 @@ impl GoalStep {
         tol_velocity2: f32,
         rigid: Option<RigidShare>,
     ) -> Self {
-        let pattern = |rows: [[f32; 3]; 3]| {
-            let mut coef = [[0.0f32; W]; 3];
-            for (s, row) in coef.iter_mut().enumerate().take(n) {
-                for (j, c) in row.iter_mut().enumerate() {
-                    *c = rows[j % n][(j % n + s) % n];
-                }
-            }
-            coef
-        };
-        let coef = pattern(rows);
+        let coef = pattern(n, terms, &t.rows);
+        let mean = BasisMean::new(n, &t.mean);
+        let offset = std::array::from_fn(|j| {
+            (n..terms)
+                .map(|f| f64::from(coef[f][j]) * f64::from(mean.mean[f][j]))
+                .sum::<f64>() as f32
+        });
         Self {
             coef,
+            mean,
+            offset,
             centre: std::array::from_fn(|j| centre[j % n]),
             accel_h: std::array::from_fn(|j| accel_h[j % n]),
             pull,
@@ -113,39 +220,52 @@ impl GoalStep {
             h,
             tol_position2,
             tol_velocity2,
-            rigid: rigid.map(|r| (std::array::from_fn(|j| r.lin[j % n]), pattern(r.spin))),
+            rigid: rigid.map(|r| {
+                let mut spin = [[0.0f32; MAX_TERMS]; 3];
+                for (row, from) in spin.iter_mut().zip(r.spin) {
+                    row[..3].copy_from_slice(&from);
+                }
+                let spin = pattern(n, n, &spin);
+                (
+                    std::array::from_fn(|j| r.lin[j % n]),
+                    [spin[0], spin[1], spin[2]],
+                )
+            }),
         }
     }
 }
 
 /// Moment sums of a run of particles relative to a reference point `r`: `Σ (x − r)` and
-/// `Σ (x − r) qᵀ` (row-major), uniform mass.
+/// `Σ (x − r) bᵀ` (row-major, one column per basis term: the first `N` are `Σ (x − r) qᵀ`), uniform
+/// mass.
 #[derive(Copy, Clone, Debug, Default, PartialEq)]
 pub(crate) struct MomentSums {
     pub sum_x: [f64; 3],
-    pub sum_xq: [[f64; 3]; 3],
+    pub sum_xq: [[f64; MAX_TERMS]; 3],
 }
 
-/// `T q` of one block (or a shorter tail).
+/// `T b(q)` of the first `L` lanes of a block, from its shifted offsets `qs`. Per lane,
+/// `Σ_s q_s (T_lin + T_sq q_s + T_cross q_(s+1)) − K`: the quadratic terms' means are folded into the
+/// constant `K = Σ T_f m_f` (`GoalStep::offset`), so the centred basis is never formed.
 #[inline(always)]
-fn transform<const N: usize, const B: usize>(q: &[f32], k: &GoalStep, tq: &mut [f32; B]) {
-    if q.len() == B {
-        let p = const { partners::<N, B>() };
-        for j in 0..B {
-            let mut acc = 0.0;
-            for s in 0..N {
-                acc += k.coef[s][j] * q[p[s][j]];
+fn transform<const N: usize, const B: usize, const F: usize, const L: usize>(
+    qs: &[[f32; B]; N],
+    k: &GoalStep,
+    tq: &mut [f32; B],
+) {
+    for j in 0..L {
+        let mut acc = 0.0;
+        for s in 0..N {
+            let mut coef = k.coef[s][j];
+            if F > N {
+                coef += k.coef[N + s][j] * qs[s][j];
+                if s < F - 2 * N {
+                    coef += k.coef[2 * N + s][j] * qs[(s + 1) % N][j];
+                }
             }
-            tq[j] = acc;
+            acc += coef * qs[s][j];
         }
-    } else {
-        for j in 0..q.len() {
-            let mut acc = 0.0;
-            for s in 0..N {
-                acc += k.coef[s][j] * q[partner(j, s, N)];
-            }
-            tq[j] = acc;
-        }
+        tq[j] = if F > N { acc - k.offset[j] } else { acc };
     }
 }
 
@@ -169,18 +289,10 @@ fn update_block<const N: usize, const B: usize, const L: usize, const RIGID: boo
             rel[j] = x[j] - k.centre[j];
         }
         u[..L].copy_from_slice(&lin[..L]);
-        if L == B {
-            let p = const { partners::<N, B>() };
-            for s in 1..N {
-                for j in 0..B {
-                    u[j] += spin[s][j] * rel[p[s][j]];
-                }
-            }
-        } else {
-            for s in 1..N {
-                for j in 0..L {
-                    u[j] += spin[s][j] * rel[partner(j, s, N)];
-                }
+        let p = const { partners::<N, B>() };
+        for s in 1..N {
+            for j in 0..L {
+                u[j] += spin[s][j] * rel[p[s][j]];
             }
         }
     }
@@ -215,35 +327,53 @@ fn update_block<const N: usize, const B: usize, const L: usize, const RIGID: boo
 
 /// Lane-wise moment sums in the layout of a block: f32 lanes for the last few blocks, f64 lanes for
 /// the rest (see the module docs).
-struct LaneSums<const N: usize, const B: usize> {
+struct LaneSums<const N: usize, const B: usize, const F: usize> {
     sx: [f32; B],
-    sxq: [[f32; B]; 3],
+    sxq: [[f32; B]; F],
     blocks: usize,
     wide_x: [f64; B],
-    wide_xq: [[f64; B]; 3],
+    wide_xq: [[f64; B]; F],
 }
 
-impl<const N: usize, const B: usize> LaneSums<N, B> {
+impl<const N: usize, const B: usize, const F: usize> LaneSums<N, B, F> {
     fn new() -> Self {
         Self {
             sx: [0.0; B],
-            sxq: [[0.0; B]; 3],
+            sxq: [[0.0; B]; F],
             blocks: 0,
             wide_x: [0.0; B],
-            wide_xq: [[0.0; B]; 3],
+            wide_xq: [[0.0; B]; F],
         }
     }
 
-    /// Adds one full block: offsets `d = x − r` and rest offsets `q`.
+    /// Adds one full block of positions `x` relative to `r` (in a block's pattern), with the rest
+    /// offsets' shifts.
     #[inline(always)]
-    fn add(&mut self, d: &[f32; B], q: &[f32; B]) {
+    fn add_block(&mut self, x: &[f32; B], r: &[f32; W], qs: &[[f32; B]; N]) {
+        let mut d = [0.0f32; B];
+        for j in 0..B {
+            d[j] = x[j] - r[j];
+        }
         for j in 0..B {
             self.sx[j] += d[j];
         }
-        let p = const { partners::<N, B>() };
+        // `d q_s` for the offset's terms; the quadratic ones reuse it: `d q_s q_s` and
+        // `d q_s q_(s+1)`, uncentred (their means are taken off once, in `finish`).
         for s in 0..N {
+            let mut dq = [0.0f32; B];
             for j in 0..B {
-                self.sxq[s][j] += d[j] * q[p[s][j]];
+                dq[j] = d[j] * qs[s][j];
+                self.sxq[s][j] += dq[j];
+            }
+            if F > N {
+                for j in 0..B {
+                    self.sxq[N + s][j] += dq[j] * qs[s][j];
+                }
+                if s < F - 2 * N {
+                    for j in 0..B {
+                        self.sxq[2 * N + s][j] += dq[j] * qs[(s + 1) % N][j];
+                    }
+                }
             }
         }
         self.blocks += 1;
@@ -256,43 +386,70 @@ impl<const N: usize, const B: usize> LaneSums<N, B> {
         for j in 0..B {
             self.wide_x[j] += f64::from(self.sx[j]);
             self.sx[j] = 0.0;
-            for s in 0..N {
-                self.wide_xq[s][j] += f64::from(self.sxq[s][j]);
-                self.sxq[s][j] = 0.0;
+            for f in 0..F {
+                self.wide_xq[f][j] += f64::from(self.sxq[f][j]);
+                self.sxq[f][j] = 0.0;
             }
         }
         self.blocks = 0;
     }
 
-    /// The totals, per component, plus particles `tail_x − r`, `tail_q` taken one at a time.
-    fn finish(mut self, tail_x: &[f32], tail_q: &[f32], r: &[f32; W]) -> MomentSums {
+    /// The totals, per component and term, plus particles `tail_x − r`, `tail_q` taken one at a
+    /// time.
+    fn finish(
+        mut self,
+        tail_x: &[f32],
+        tail_q: &[f32],
+        r: &[f32; W],
+        mean: &BasisMean,
+    ) -> MomentSums {
         self.flush();
         let mut out = MomentSums::default();
         for j in 0..B {
             let a = j % N;
             out.sum_x[a] += self.wide_x[j];
-            for s in 0..N {
-                out.sum_xq[a][(a + s) % N] += self.wide_xq[s][j];
+            for f in 0..F {
+                out.sum_xq[a][column(f, a, N)] += self.wide_xq[f][j];
             }
         }
-        for i in 0..tail_x.len() / N {
+        for (x, q) in tail_x.chunks_exact(N).zip(tail_q.chunks_exact(N)) {
             for a in 0..N {
-                let xa = f64::from(tail_x[i * N + a] - r[a]);
+                let xa = f64::from(x[a] - r[a]);
                 out.sum_x[a] += xa;
-                for c in 0..N {
-                    out.sum_xq[a][c] += xa * f64::from(tail_q[i * N + c]);
+                for f in 0..F {
+                    let t = column(f, a, N);
+                    out.sum_xq[a][t] += xa * f64::from(uncentred_term::<N>(q, t));
                 }
+            }
+        }
+        // The quadratic terms were summed uncentred: Σ d (b − m) = Σ d b − m Σ d.
+        for a in 0..N {
+            for f in N..F {
+                out.sum_xq[a][column(f, a, N)] -= f64::from(mean.mean[f][a]) * out.sum_x[a];
             }
         }
         out
     }
 }
 
-/// Goals `g = T q + c` and one Euler step over a run of particles of `N` components (`x.len()` a
-/// multiple of `N`). Returns 1 when some particle is not within the tolerances afterwards, and — with
-/// `SUMS` — the moment sums of the *new* positions relative to `c`, which are what the next step's
-/// fit needs: the continuous mode then reads the particles once per step instead of twice.
-pub(crate) fn goals_step<const N: usize, const B: usize, const SUMS: bool>(
+/// Basis term `t` of one particle's rest offset `q`, not centred, with the arithmetic of the lanes.
+fn uncentred_term<const N: usize>(q: &[f32], t: usize) -> f32 {
+    if t < N {
+        q[t]
+    } else if t < 2 * N {
+        q[t - N] * q[t - N]
+    } else {
+        let c = t - 2 * N;
+        q[c] * q[(c + 1) % N]
+    }
+}
+
+/// Goals `g = T b(q) + c` over `F` basis terms and one Euler step over a run of particles of `N`
+/// components (`x.len()` a multiple of `N`). Returns 1 when some particle is not within the
+/// tolerances afterwards, and — with `SUMS` — the moment sums of the *new* positions relative to
+/// `c` over the same basis, which are what the next step's fit needs: the continuous mode then reads
+/// the particles once per step instead of twice.
+pub(crate) fn goals_step<const N: usize, const B: usize, const F: usize, const SUMS: bool>(
     x: &mut [f32],
     v: &mut [f32],
     q: &[f32],
@@ -300,46 +457,50 @@ pub(crate) fn goals_step<const N: usize, const B: usize, const SUMS: bool>(
     k: &GoalStep,
 ) -> (u64, MomentSums) {
     if k.rigid.is_some() {
-        goals_step_with::<N, B, SUMS, true>(x, v, q, g, k)
+        goals_step_with::<N, B, F, SUMS, true>(x, v, q, g, k)
     } else {
-        goals_step_with::<N, B, SUMS, false>(x, v, q, g, k)
+        goals_step_with::<N, B, F, SUMS, false>(x, v, q, g, k)
     }
 }
 
 /// [`goals_step`], with or without the rigid motion's share of the velocity.
-fn goals_step_with<const N: usize, const B: usize, const SUMS: bool, const RIGID: bool>(
+fn goals_step_with<
+    const N: usize,
+    const B: usize,
+    const F: usize,
+    const SUMS: bool,
+    const RIGID: bool,
+>(
     x: &mut [f32],
     v: &mut [f32],
     q: &[f32],
     g: &mut [f32],
     k: &GoalStep,
 ) -> (u64, MomentSums) {
-    debug_assert!(B.is_multiple_of(N) && B <= W);
+    debug_assert!(B.is_multiple_of(N) && B <= W && F <= MAX_TERMS);
     let mut moving = false;
     let full = x.len() / B * B;
     let mut tq = [0.0f32; B];
-    let mut sums = LaneSums::<N, B>::new();
+    let mut sums = LaneSums::<N, B, F>::new();
     {
         let (xb, _) = x[..full].as_chunks_mut::<B>();
         let (vb, _) = v[..full].as_chunks_mut::<B>();
         let (qb, _) = q[..full].as_chunks::<B>();
         let (gb, _) = g[..full].as_chunks_mut::<B>();
         for (((x, v), q), g) in xb.iter_mut().zip(vb.iter_mut()).zip(qb).zip(gb.iter_mut()) {
-            transform::<N, B>(q, k, &mut tq);
+            let qs = shifts::<N, B, B>(q);
+            transform::<N, B, F, B>(&qs, k, &mut tq);
             moving |= update_block::<N, B, B, RIGID>(x, v, g, &tq, k);
             if SUMS {
-                let mut d = [0.0f32; B];
-                for j in 0..B {
-                    d[j] = x[j] - k.centre[j];
-                }
-                sums.add(&d, q);
+                sums.add_block(x, &k.centre, &qs);
             }
         }
     }
     // The tail, one particle at a time.
     for start in (full..x.len()).step_by(N) {
         let end = start + N;
-        transform::<N, B>(&q[start..end], k, &mut tq);
+        let qs = shifts::<N, B, N>(&q[start..end]);
+        transform::<N, B, F, N>(&qs, k, &mut tq);
         moving |= update_block::<N, B, N, RIGID>(
             &mut x[start..end],
             &mut v[start..end],
@@ -349,39 +510,74 @@ fn goals_step_with<const N: usize, const B: usize, const SUMS: bool, const RIGID
         );
     }
     let sums = if SUMS {
-        sums.finish(&x[full..], &q[full..], &k.centre)
+        sums.finish(&x[full..], &q[full..], &k.centre, &k.mean)
     } else {
         MomentSums::default()
     };
     (u64::from(moving), sums)
 }
 
-/// `Σ (x − r)` and `Σ (x − r) qᵀ` over a run of particles of `N` components, uniform mass.
-pub(crate) fn moments<const N: usize, const B: usize>(
+/// `Σ (x − r)` and `Σ (x − r) bᵀ` over `F` basis terms (terms' means `mean`) for a run of particles
+/// of `N` components, uniform mass.
+pub(crate) fn moments<const N: usize, const B: usize, const F: usize>(
     x: &[f32],
     q: &[f32],
+    mean: &BasisMean,
     r: [f32; 3],
 ) -> MomentSums {
     let rp: [f32; W] = std::array::from_fn(|j| r[j % N]);
-    let mut sums = LaneSums::<N, B>::new();
+    let mut sums = LaneSums::<N, B, F>::new();
     let full = x.len() / B * B;
     let (xb, _) = x[..full].as_chunks::<B>();
     let (qb, _) = q[..full].as_chunks::<B>();
     for (xb, qb) in xb.iter().zip(qb) {
-        let mut d = [0.0f32; B];
-        for j in 0..B {
-            d[j] = xb[j] - rp[j];
-        }
-        sums.add(&d, qb);
+        sums.add_block(xb, &rp, &shifts::<N, B, B>(qb));
     }
-    sums.finish(&x[full..], &q[full..], &rp)
+    sums.finish(&x[full..], &q[full..], &rp, mean)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn check<const N: usize>() {
+    /// The basis terms of `q` (`n` components) as the kernels number them, centred on `mean`.
+    fn basis(q: &[f32], n: usize, terms: usize, mean: &[f32; MAX_TERMS]) -> Vec<f64> {
+        let mut b: Vec<f32> = q.to_vec();
+        if terms > n {
+            b.extend(q.iter().map(|v| v * v));
+            if n == 2 {
+                b.push(q[0] * q[1]);
+            } else {
+                b.extend([q[0] * q[1], q[1] * q[2], q[2] * q[0]]);
+            }
+        }
+        b.iter()
+            .zip(mean)
+            .map(|(&v, &m)| f64::from(v - m))
+            .collect()
+    }
+
+    fn means(n: usize, terms: usize) -> [f32; MAX_TERMS] {
+        std::array::from_fn(|t| {
+            if t >= n && t < terms {
+                40.0 + t as f32
+            } else {
+                0.0
+            }
+        })
+    }
+
+    fn sums_of<const N: usize, const F: usize>(x: &[f32], q: &[f32], r: [f32; 3]) -> MomentSums {
+        let mean = BasisMean::new(N, &means(N, F));
+        if N == 2 {
+            moments::<N, W2, F>(x, q, &mean, r)
+        } else {
+            moments::<N, W, F>(x, q, &mean, r)
+        }
+    }
+
+    fn check<const N: usize, const F: usize>() {
+        let mean = means(N, F);
         for particles in [0usize, 1, 3, 4, 5, 9, 33, 500] {
             let x: Vec<f32> = (0..N * particles)
                 .map(|i| (i as f32 * 0.7).sin() * 50.0 + 100.0)
@@ -390,32 +586,29 @@ mod tests {
                 .map(|i| (i as f32 * 1.3).cos() * 20.0)
                 .collect();
             let reference = [100.0, 90.0, 80.0];
-            let m = if N == 2 {
-                moments::<N, W2>(&x, &q, reference)
-            } else {
-                moments::<N, W>(&x, &q, reference)
-            };
+            let m = sums_of::<N, F>(&x, &q, reference);
             let mut want = MomentSums::default();
             let mut scale = 1.0f64;
             for i in 0..particles {
+                let b = basis(&q[N * i..N * i + N], N, F, &mean);
                 for a in 0..N {
                     let d = f64::from(x[N * i + a]) - f64::from(reference[a]);
                     want.sum_x[a] += d;
-                    for c in 0..N {
-                        want.sum_xq[a][c] += d * f64::from(q[N * i + c]);
-                        scale += (d * f64::from(q[N * i + c])).abs();
+                    for (t, &bt) in b.iter().enumerate() {
+                        want.sum_xq[a][t] += d * bt;
+                        scale += (d * bt).abs();
                     }
                 }
             }
             for a in 0..N {
                 assert!(
                     (m.sum_x[a] - want.sum_x[a]).abs() < 1e-5 * scale,
-                    "{N}D {particles}"
+                    "{N}D {F} terms, {particles}"
                 );
-                for c in 0..N {
+                for t in 0..MAX_TERMS {
                     assert!(
-                        (m.sum_xq[a][c] - want.sum_xq[a][c]).abs() < 1e-5 * scale,
-                        "{N}D {particles}"
+                        (m.sum_xq[a][t] - want.sum_xq[a][t]).abs() < 1e-5 * scale,
+                        "{N}D {F} terms, {particles}: row {a} term {t}"
                     );
                 }
             }
@@ -424,37 +617,79 @@ mod tests {
 
     #[test]
     fn moments_match_a_plain_sum_for_any_length() {
-        check::<2>();
-        check::<3>();
+        check::<2, 2>();
+        check::<3, 3>();
+    }
+
+    #[test]
+    fn quadratic_moments_match_a_plain_sum_for_any_length() {
+        check::<2, 5>();
+        check::<3, 9>();
+    }
+
+    #[test]
+    fn every_term_has_one_feature_per_lane() {
+        // At each component the features cover the basis' terms once each.
+        for (n, terms) in [(2, 2), (2, 5), (3, 3), (3, 9)] {
+            for a in 0..n {
+                let mut cols: Vec<usize> = (0..terms).map(|f| column(f, a, n)).collect();
+                cols.sort_unstable();
+                assert_eq!(
+                    cols,
+                    (0..terms).collect::<Vec<_>>(),
+                    "{n}D, {terms}, lane {a}"
+                );
+            }
+        }
+    }
+
+    fn goals_match<const N: usize, const B: usize, const F: usize>(rows: [[f32; MAX_TERMS]; 3]) {
+        let centre = [1.0, 2.0, 3.0];
+        let mean = means(N, F);
+        let t = GoalRows { rows, mean };
+        let k = GoalStep::new(N, F, &t, centre, [0.0; 3], 0.0, 1.0, 1.0, 1.0, 1.0, None);
+        // Four full blocks and a tail.
+        let particles = 4 * B / N + 3;
+        let q: Vec<f32> = (0..N * particles).map(|i| i as f32 * 0.37 - 7.0).collect();
+        let mut x = vec![0.0f32; q.len()];
+        let mut v = vec![0.0f32; q.len()];
+        let mut g = vec![0.0f32; q.len()];
+        goals_step::<N, B, F, false>(&mut x, &mut v, &q, &mut g, &k);
+        for p in 0..particles {
+            let b = basis(&q[N * p..N * p + N], N, F, &mean);
+            for r in 0..N {
+                let want: f64 = b
+                    .iter()
+                    .enumerate()
+                    .map(|(c, &bc)| f64::from(rows[r][c]) * bc)
+                    .sum::<f64>()
+                    + f64::from(centre[r]);
+                let tol = 1e-5 * (1.0 + want.abs());
+                assert!(
+                    (f64::from(g[N * p + r]) - want).abs() < tol,
+                    "{N}D {F} terms: particle {p} row {r}: {} against {want}",
+                    g[N * p + r]
+                );
+            }
+        }
     }
 
     #[test]
     fn goal_transform_matches_the_matrix_product() {
         // T q for a 3D rotation-and-shear matrix, through the block patterns.
-        let rows = [[0.0, -1.0, 0.5], [1.0, 0.0, 0.0], [0.2, 0.0, 1.0]];
-        let k = GoalStep::new(
-            3,
-            rows,
-            [1.0, 2.0, 3.0],
-            [0.0; 3],
-            0.0,
-            1.0,
-            1.0,
-            1.0,
-            1.0,
-            None,
-        );
-        let q: Vec<f32> = (0..15).map(|i| i as f32 - 7.0).collect();
-        let mut x = vec![0.0f32; 15];
-        let mut v = vec![0.0f32; 15];
-        let mut g = vec![0.0f32; 15];
-        goals_step::<3, W, false>(&mut x, &mut v, &q, &mut g, &k);
-        for p in 0..5 {
-            for r in 0..3 {
-                let want: f32 =
-                    (0..3).map(|c| rows[r][c] * q[3 * p + c]).sum::<f32>() + [1.0, 2.0, 3.0][r];
-                assert!((g[3 * p + r] - want).abs() < 1e-5, "particle {p} row {r}");
-            }
-        }
+        let mut rows = [[0.0f32; MAX_TERMS]; 3];
+        rows[0][..3].copy_from_slice(&[0.0, -1.0, 0.5]);
+        rows[1][..3].copy_from_slice(&[1.0, 0.0, 0.0]);
+        rows[2][..3].copy_from_slice(&[0.2, 0.0, 1.0]);
+        goals_match::<3, W, 3>(rows);
+        goals_match::<2, W2, 2>(rows);
+    }
+
+    #[test]
+    fn quadratic_goals_match_the_matrix_product() {
+        // Every term with a coefficient of its own, so that a term in the wrong column shows.
+        let rows = std::array::from_fn(|r| std::array::from_fn(|t| 0.1 * (r * 9 + t) as f32 - 0.9));
+        goals_match::<3, W, 9>(rows);
+        goals_match::<2, W2, 5>(rows);
     }
 }

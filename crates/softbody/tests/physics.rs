@@ -585,6 +585,11 @@ fn results_are_bit_identical_for_any_thread_count() {
             Deformation::Quadratic { beta: 0.4 },
             RotationEstimator::AverageAngle,
         ),
+        // The fused quadratic step: its fit's sums come from the integration pass.
+        (
+            Deformation::Quadratic { beta: 0.4 },
+            RotationEstimator::Optimal,
+        ),
     ] {
         let one = run(1, deformation, estimator);
         assert_eq!(one, run(2, deformation, estimator), "{deformation:?}");

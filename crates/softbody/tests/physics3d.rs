@@ -174,6 +174,94 @@ fn the_centre_of_mass_stays_without_external_force() {
     }
 }
 
+/// The continuous quadratic step sums its next fit's moments over the quadratic basis inside the
+/// integration pass (uniform mass); a body given explicit masses, all 1, fits with the weighted
+/// per-particle pass instead. Both agree to round-off after 200 steps of a bent, turning body far
+/// from the origin.
+fn fused_quadratic_sums_match_the_weighted_pass<D: Dim>(builder: BodyBuilder<D>, spacing: f32) {
+    let n = builder.clone().build().unwrap().len();
+    let make = |b: BodyBuilder<D>| {
+        let mut body = b
+            .mode(Mode::Continuous)
+            .deformation(Deformation::Quadratic { beta: 0.5 })
+            .stiffness(0.3)
+            .damping(0.05)
+            .build()
+            .unwrap();
+        let push = D::from_slice(&[8.0 * spacing, -5.0 * spacing, 6.0 * spacing][..D::N]);
+        body.drag(
+            0,
+            push,
+            Falloff::Gaussian {
+                radius: 3.0 * spacing,
+            },
+        )
+        .unwrap();
+        body
+    };
+    let mut fused = make(builder.clone());
+    let mut pass = make(builder.masses(vec![1.0; n]));
+    let start = fused.positions().to_vec();
+    for _ in 0..200 {
+        fused.step(0.1).unwrap();
+        pass.step(0.1).unwrap();
+    }
+    let moved = fused
+        .positions()
+        .iter()
+        .zip(&start)
+        .map(|(&a, &b)| D::length_squared(a - b))
+        .fold(0.0f32, f32::max)
+        .sqrt();
+    assert!(
+        moved > spacing,
+        "{}: the body barely moved ({moved})",
+        D::NAME
+    );
+    let worst = fused
+        .positions()
+        .iter()
+        .zip(pass.positions())
+        .map(|(&a, &b)| D::length_squared(a - b))
+        .fold(0.0f32, f32::max)
+        .sqrt();
+    // Far from the origin a step rounds every coordinate to its f32 spacing (`ulp`), and a bent,
+    // turning body carries such rounding on: two fits that differ in summation order end a few ulps
+    // apart. Either fit against the other, not against an exact answer.
+    let far = fused
+        .positions()
+        .iter()
+        .flat_map(|&p| (0..D::N).map(move |a| D::component(p, a).abs()))
+        .fold(0.0f32, f32::max);
+    let ulp = f32::EPSILON * far;
+    assert!(
+        worst < 16.0 * ulp,
+        "{}: fused and weighted fits differ by {worst} ({} ulps of {far})",
+        D::NAME,
+        worst / ulp
+    );
+}
+
+#[test]
+fn the_fused_quadratic_step_matches_the_weighted_fit_in_2d_and_3d() {
+    fused_quadratic_sums_match_the_weighted_pass(
+        BodyBuilder::<Dim2>::builtin(Builtin::Rectangle {
+            width: 30,
+            height: 9,
+        })
+        .unwrap()
+        .spacing(2.0)
+        .origin([900.0, -400.0]),
+        2.0,
+    );
+    fused_quadratic_sums_match_the_weighted_pass(
+        BodyBuilder::voxels(&VoxelBlueprint::cuboid(10, 5, 4).unwrap())
+            .spacing(S)
+            .origin([300.0, 200.0, -500.0]),
+        S,
+    );
+}
+
 #[test]
 fn a_2d_body_extruded_to_depth_one_moves_like_the_2d_original() {
     let bp = Builtin::Human.blueprint().unwrap();

@@ -681,11 +681,7 @@ impl<D: Dim> Body<D> {
     }
 
     fn fits_from_moments(&self) -> bool {
-        fits_from_moments_alone(
-            self.material.rotation,
-            self.material.deformation,
-            self.rest.masses().is_none(),
-        )
+        fits_from_moments_alone(self.material.rotation, self.rest.masses().is_none())
     }
 
     /// The continuous mode's goals and integration. Rigid and linear goals are computed inside the
@@ -698,23 +694,15 @@ impl<D: Dim> Body<D> {
         ledger: Option<Ledger<D>>,
         timer: &mut StageTimer,
     ) -> bool {
-        if self.fit.pose.quadratic.is_some() {
-            self.fit.goal_bias = write_goals(
-                &self.fit.pose,
-                &self.rest,
-                &mut self.particles.goals,
-                &mut self.scratch.fit,
-            );
-            timer.end(Stage::Goals);
-            let k = self.continuous_integrator(h, ledger);
-            let p = &mut self.particles;
-            return integrate::<D>(&mut p.positions, &mut p.velocities, &p.goals, &k);
-        }
         self.fit.goal_bias = goal_bias(&self.fit.pose, &self.rest);
+        timer.end(Stage::Goals);
         let sums = self.fits_from_moments();
-        let k = self
-            .continuous_integrator(h, ledger)
-            .with_goals::<D>(self.fit.pose.linear, D::narrow(self.fit.pose.centre));
+        let centre = D::narrow(self.fit.pose.centre);
+        let k = self.continuous_integrator(h, ledger);
+        let k = match &self.fit.pose.quadratic {
+            None => k.with_goals::<D>(self.fit.pose.linear, centre),
+            Some(t) => k.with_quadratic_goals::<D>(t, self.rest.quad_mean(), centre),
+        };
         let p = &mut self.particles;
         let moving = integrate_with_goals::<D>(
             &mut p.positions,
@@ -726,10 +714,10 @@ impl<D: Dim> Body<D> {
             &mut self.scratch.chunk_sums,
         );
         if sums {
-            let mut total = Moments::<D>::zero();
+            let quadratic = self.fit.pose.quadratic.is_some();
+            let mut total = Moments::<D>::zero_with(quadratic);
             for (_, chunk) in &self.scratch.chunk_sums {
-                total.mx += D::dfrom_slice(&chunk.sum_x);
-                total.mxq += D::dmat_from_fn(|r, c| chunk.sum_xq[r][c]);
+                total.add(&Moments::from_lanes(chunk, 0, quadratic));
             }
             total.mass = self.len() as f64;
             self.fit.fused = Some(total);
@@ -862,7 +850,7 @@ impl<D: Dim> Body<D> {
                 }
             })
         });
-        k = k.with_rigid::<D>(lin, rows, centre);
+        k = k.with_rigid::<D>(lin, rows);
         k
     }
 

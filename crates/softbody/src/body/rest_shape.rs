@@ -22,6 +22,7 @@ pub struct RestShape<D: Dim> {
     aqq: D::DMatrix,
     aqq_inv: D::DMatrix,
     quad_mean: [f32; MAX_QUAD_TERMS],
+    quad_sum: [f64; MAX_QUAD_TERMS],
     quad_inv: SmallMatrix,
 }
 
@@ -90,12 +91,16 @@ impl<D: Dim> RestShape<D> {
         let mut sum_mq = D::widen(D::zero());
         let mut aqq = D::dmat_zero();
         let mut quad = SmallMatrix::zeros(D::QUAD_TERMS, D::QUAD_TERMS);
+        let mut quad_sum = [0.0f64; MAX_QUAD_TERMS];
         for (i, &q) in offsets.iter().enumerate() {
             let w = weight(i);
             let qd = D::widen(q);
             sum_mq += qd * w;
             aqq += D::outer(qd, qd) * w;
             let basis = centred_basis::<D>(q, &quad_mean).map(f64::from);
+            for (s, b) in quad_sum.iter_mut().zip(basis) {
+                *s += w * b;
+            }
             quad.add_outer(&basis, &basis, w);
         }
         let mut aqq_small = SmallMatrix::zeros(D::N, D::N);
@@ -116,6 +121,7 @@ impl<D: Dim> RestShape<D> {
             aqq,
             aqq_inv,
             quad_mean,
+            quad_sum,
             quad_inv,
         })
     }
@@ -179,6 +185,17 @@ impl<D: Dim> RestShape<D> {
     #[inline]
     pub(crate) fn quad_basis(&self, q: D::Vector) -> [f32; MAX_QUAD_TERMS] {
         centred_basis::<D>(q, &self.quad_mean)
+    }
+
+    /// The means over the body that [`RestShape::quad_basis`] centres the quadratic terms on (zero
+    /// for the linear ones), in the basis' order.
+    pub(crate) fn quad_mean(&self) -> &[f32; MAX_QUAD_TERMS] {
+        &self.quad_mean
+    }
+
+    /// `Σ m q̃` of the centred quadratic basis as f32 computes it: zero but for rounding.
+    pub(crate) fn quad_sum(&self) -> &[f64; MAX_QUAD_TERMS] {
+        &self.quad_sum
     }
 
     /// `(Σ m q̃ q̃ᵀ)⁺` over the centred quadratic basis.

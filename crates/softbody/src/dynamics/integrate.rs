@@ -39,7 +39,8 @@
 //! block-long patterns — so the compiler turns it into straight SIMD code with no shuffles.
 //!
 //! In the continuous mode the goals are computed in the same pass, particle by particle, from the
-//! rest offsets (`g = T q + c`): one pass reads `x`, `v`, `q` and writes `x`, `v`, `g`.
+//! rest offsets (`g = T q + c`, or `T̃ q̃ + c` over the quadratic basis, its terms computed on the
+//! fly): one pass reads `x`, `v`, `q` and writes `x`, `v`, `g`.
 //!
 //! In the release mode the goals are fixed and every particle moves on its own, so
 //! [`integrate_many`] runs a batch of steps chunk by chunk (temporal blocking): a chunk's positions,
@@ -56,7 +57,8 @@
 //! is the exact Euclidean test.
 
 use crate::dim::Dim;
-use crate::kernels::{GoalStep, MomentSums, RigidShare, W, W2, goals_step};
+use crate::kernels::{GoalRows, GoalStep, MAX_TERMS, MomentSums, RigidShare, W, W2, goals_step};
+use crate::math::SmallMatrix;
 use crate::parallel::{CHUNK, zip3_map, zip3_or, zip4_map};
 
 /// Floats per block: a multiple of 2 and of 3, and of the SIMD widths in use.
@@ -76,15 +78,17 @@ pub(crate) struct Integrator {
     /// Goal transform for the continuous mode: `coef[s][j]` and `centre[j]`.
     transform: Option<GoalTransform>,
     /// The rigid motion's share of the damped velocity (continuous mode): `δ e^(−k h) (V + h a)`
-    /// and `δ e^(−k h) Ω`, about `rigid_centre`.
-    rigid: Option<(RigidShare, [f32; 3])>,
+    /// and `δ e^(−k h) Ω`, about the goals' centre.
+    rigid: Option<RigidShare>,
     dims: usize,
 }
 
 #[derive(Copy, Clone, Debug)]
 struct GoalTransform {
-    /// The `N × N` matrix, row-major.
-    rows: [[f32; 3]; 3],
+    /// The `N` rows over the basis' terms, and the terms' means.
+    rows: GoalRows,
+    /// How many basis terms: `N` (rigid and linear goals) or the quadratic basis' count.
+    terms: usize,
     centre: [f32; BLOCK],
 }
 
@@ -116,14 +120,40 @@ impl Integrator {
 
     /// Computes goals `g = t q + centre` in the same pass (continuous mode, rigid or linear).
     pub(crate) fn with_goals<D: Dim>(mut self, t: D::DMatrix, centre: D::Vector) -> Self {
-        let mut rows = [[0.0f32; 3]; 3];
+        let mut rows = [[0.0f32; MAX_TERMS]; 3];
         for (r, row) in rows.iter_mut().enumerate().take(D::N) {
             for (c, v) in row.iter_mut().enumerate().take(D::N) {
                 *v = D::dmat_get(t, r, c) as f32;
             }
         }
         self.transform = Some(GoalTransform {
-            rows,
+            rows: GoalRows {
+                rows,
+                mean: [0.0; MAX_TERMS],
+            },
+            terms: D::N,
+            centre: std::array::from_fn(|j| D::component(centre, j % D::N)),
+        });
+        self
+    }
+
+    /// Computes quadratic goals `g = t b(q) + centre` in the same pass (continuous mode): `t` is
+    /// `N × QUAD_TERMS`, `mean` the basis terms' means over the body, which `b` is centred on.
+    pub(crate) fn with_quadratic_goals<D: Dim>(
+        mut self,
+        t: &SmallMatrix,
+        mean: &[f32; MAX_TERMS],
+        centre: D::Vector,
+    ) -> Self {
+        let mut rows = [[0.0f32; MAX_TERMS]; 3];
+        for (r, row) in rows.iter_mut().enumerate().take(D::N) {
+            for (c, v) in row.iter_mut().enumerate().take(D::QUAD_TERMS) {
+                *v = t.get(r, c) as f32;
+            }
+        }
+        self.transform = Some(GoalTransform {
+            rows: GoalRows { rows, mean: *mean },
+            terms: D::QUAD_TERMS,
             centre: std::array::from_fn(|j| D::component(centre, j % D::N)),
         });
         self
@@ -147,26 +177,12 @@ impl Integrator {
     }
 
     /// Adds the rigid motion's share to the damped velocity (continuous mode): every particle's new
-    /// velocity gains `lin + spin (x − centre)` (see the module docs).
-    pub(crate) fn with_rigid<D: Dim>(
-        mut self,
-        lin: D::Vector,
-        spin_rows: [[f32; 3]; 3],
-        centre: D::Vector,
-    ) -> Self {
-        self.rigid = Some((
-            RigidShare {
-                lin: std::array::from_fn(|j| if j < D::N { D::component(lin, j) } else { 0.0 }),
-                spin: spin_rows,
-            },
-            std::array::from_fn(|j| {
-                if j < D::N {
-                    D::component(centre, j)
-                } else {
-                    0.0
-                }
-            }),
-        ));
+    /// velocity gains `lin + spin (x − c)` about the goals' centre `c` (see the module docs).
+    pub(crate) fn with_rigid<D: Dim>(mut self, lin: D::Vector, spin_rows: [[f32; 3]; 3]) -> Self {
+        self.rigid = Some(RigidShare {
+            lin: std::array::from_fn(|j| if j < D::N { D::component(lin, j) } else { 0.0 }),
+            spin: spin_rows,
+        });
         self
     }
 }
@@ -250,7 +266,8 @@ fn chunk_with_goals<D: Dim>(
     let t = k.transform.as_ref().expect("goal transform set");
     let step = GoalStep::new(
         D::N,
-        t.rows,
+        t.terms,
+        &t.rows,
         [t.centre[0], t.centre[1], t.centre[2 % D::N]],
         [k.accel_h[0], k.accel_h[1], k.accel_h[2 % D::N]],
         k.pull,
@@ -258,68 +275,38 @@ fn chunk_with_goals<D: Dim>(
         k.h,
         k.tol_position2,
         k.tol_velocity2,
-        k.rigid.map(|(share, _)| share),
+        k.rigid,
     );
     let (x, v) = (bytemuck::cast_slice_mut(x), bytemuck::cast_slice_mut(v));
     let (q, g) = (
         bytemuck::cast_slice(offsets),
         bytemuck::cast_slice_mut(goals),
     );
-    match (D::N, sums) {
-        (2, true) => goals_step::<2, W2, true>(x, v, q, g, &step),
-        (2, false) => goals_step::<2, W2, false>(x, v, q, g, &step),
-        (_, true) => goals_step::<3, W, true>(x, v, q, g, &step),
-        (_, false) => goals_step::<3, W, false>(x, v, q, g, &step),
+    let quadratic = t.terms > D::N;
+    match (D::N, quadratic, sums) {
+        (2, false, true) => goals_step::<2, W2, 2, true>(x, v, q, g, &step),
+        (2, false, false) => goals_step::<2, W2, 2, false>(x, v, q, g, &step),
+        (2, true, true) => goals_step::<2, W2, 5, true>(x, v, q, g, &step),
+        (2, true, false) => goals_step::<2, W2, 5, false>(x, v, q, g, &step),
+        (_, false, true) => goals_step::<3, W, 3, true>(x, v, q, g, &step),
+        (_, false, false) => goals_step::<3, W, 3, false>(x, v, q, g, &step),
+        (_, true, true) => goals_step::<3, W, 9, true>(x, v, q, g, &step),
+        (_, true, false) => goals_step::<3, W, 9, false>(x, v, q, g, &step),
     }
 }
 
-/// One step for every particle towards stored goals (release mode, or goals written by the quadratic
-/// fit); returns whether some particle is not at rest (the exact Euclidean test).
+/// One step for every particle towards stored goals (the release mode); returns whether some
+/// particle is not at rest (the exact Euclidean test).
 pub(crate) fn integrate<D: Dim>(
     positions: &mut [D::Vector],
     velocities: &mut [D::Vector],
     goals: &[D::Vector],
     k: &Integrator,
 ) -> bool {
-    debug_assert!(k.dims == D::N && k.transform.is_none());
+    debug_assert!(k.dims == D::N && k.transform.is_none() && k.rigid.is_none());
     zip3_or(positions, velocities, goals, |x, v, g| {
-        let moving = chunk_to_goals::<D>(x, v, g, k);
-        match &k.rigid {
-            None => moving,
-            Some((share, centre)) => add_rigid_share::<D>(x, v, g, k, share, centre),
-        }
+        chunk_to_goals::<D>(x, v, g, k)
     }) != 0
-}
-
-/// The rigid motion's share added after the update of stored goals (the quadratic continuous
-/// mode): `u = lin + spin (x₀ − c)` at the position `x₀ = x − h v` the step started from, added to
-/// the velocity and, times `h`, to the position. Returns 1 when some particle is not at rest.
-fn add_rigid_share<D: Dim>(
-    x: &mut [D::Vector],
-    v: &mut [D::Vector],
-    goals: &[D::Vector],
-    k: &Integrator,
-    share: &RigidShare,
-    centre: &[f32; 3],
-) -> u64 {
-    let mut moving = false;
-    for ((x, v), &g) in x.iter_mut().zip(v.iter_mut()).zip(goals) {
-        let start = *x - *v * k.h;
-        let mut u = [0.0f32; 3];
-        for (a, ua) in u.iter_mut().enumerate().take(D::N) {
-            let mut acc = share.lin[a];
-            for (b, &c) in centre.iter().enumerate().take(D::N) {
-                acc += share.spin[a][b] * (D::component(start, b) - c);
-            }
-            *ua = acc;
-        }
-        let u = D::from_slice(&u);
-        *v += u;
-        *x += u * k.h;
-        moving |=
-            D::length_squared(g - *x) > k.tol_position2 || D::length_squared(*v) > k.tol_velocity2;
-    }
-    u64::from(moving)
 }
 
 /// One step for every particle with the goals computed in the same pass from the rest offsets

@@ -5,13 +5,16 @@
 //! A fit is one pass over the particles for the moments `Σ m`, `Σ m x` and `Σ m x qᵀ`, from which
 //! come the centre of mass `c` and `Apq = Σ m x qᵀ − c (Σ m q)ᵀ = Σ m (x − c) qᵀ` (the rest offsets'
 //! weighted sum is zero up to rounding, and is subtracted exactly rather than assumed). The rotation
-//! comes from `Apq` in closed form, or — for the thesis's average-angle estimator and for the
-//! quadratic mode, which need `x − c` per particle — from a second pass. Sums are f64 and taken per
+//! comes from `Apq` in closed form, or — for the thesis's average-angle estimator, which needs
+//! `x − c` per particle — from a second pass. The quadratic mode's moments `Σ m (x − r) q̃ᵀ` over
+//! the quadratic basis come from the same first pass (the lane kernels compute the basis on the
+//! fly; particles of unequal mass take a second pass). Sums are f64 and taken per
 //! fixed chunk, then added in chunk order (see [`crate::parallel`]): a million particles fit without
 //! losing precision, with the same bits on any thread count.
 
 use crate::body::RestShape;
-use crate::dim::Dim;
+use crate::dim::{Dim, MAX_QUAD_TERMS};
+use crate::kernels::{BasisMean, MomentSums, W, W2, moments};
 use crate::math::SmallMatrix;
 use crate::parallel::{map_chunks, zip_chunks};
 
@@ -26,7 +29,13 @@ pub(crate) struct Moments<D: Dim> {
     pub mx: D::DVector,
     /// `Σ m (x − r) qᵀ`.
     pub mxq: D::DMatrix,
+    /// `Σ m (x − r) q̃ᵀ` over the centred quadratic basis (`N` rows, one column per term), when the
+    /// sums were taken for a quadratic fit.
+    pub quad: Option<QuadMoments>,
 }
+
+/// `Σ m (x − r) q̃ᵀ`: row `a`, term `t` at `[a][t]`.
+pub(crate) type QuadMoments = [[f64; MAX_QUAD_TERMS]; 3];
 
 impl<D: Dim> Moments<D> {
     /// No particles.
@@ -35,7 +44,47 @@ impl<D: Dim> Moments<D> {
             mass: 0.0,
             mx: D::DVector::default(),
             mxq: D::dmat_zero(),
+            quad: None,
         }
+    }
+
+    /// No particles, with the quadratic sums too when `quadratic` (a total to [`Moments::add`] the
+    /// chunks' sums to).
+    pub(crate) fn zero_with(quadratic: bool) -> Self {
+        Self {
+            quad: quadratic.then_some([[0.0; MAX_QUAD_TERMS]; 3]),
+            ..Self::zero()
+        }
+    }
+
+    /// The sums of a run of uniform-mass particles, as the lane kernels return them; `quadratic`
+    /// when they were taken over the quadratic basis.
+    pub(crate) fn from_lanes(sums: &MomentSums, particles: usize, quadratic: bool) -> Self {
+        Self {
+            mass: particles as f64,
+            mx: D::dfrom_slice(&sums.sum_x),
+            mxq: D::dmat_from_fn(|r, c| sums.sum_xq[r][c]),
+            quad: quadratic.then_some(sums.sum_xq),
+        }
+    }
+
+    /// Adds the sums of more particles (taken relative to the same point). The quadratic sums are
+    /// kept only when both have them.
+    pub(crate) fn add(&mut self, other: &Self) {
+        self.mass += other.mass;
+        self.mx += other.mx;
+        self.mxq += other.mxq;
+        self.quad = match (self.quad, other.quad) {
+            (Some(mut a), Some(b)) => {
+                for (ra, rb) in a.iter_mut().zip(&b) {
+                    for (x, y) in ra.iter_mut().zip(rb) {
+                        *x += y;
+                    }
+                }
+                Some(a)
+            }
+            _ => None,
+        };
     }
 }
 
@@ -104,39 +153,42 @@ pub(crate) fn fit_pose<D: Dim>(input: &FitInput<'_, D>, scratch: &mut FitScratch
         *r = D::component(reference32, i);
     }
 
-    map_chunks(n, &mut scratch.moments, |s, e| {
-        let mut m = Moments::<D>::zero();
-        match masses {
-            None => {
-                let (x, q) = (
-                    bytemuck::cast_slice(&positions[s..e]),
-                    bytemuck::cast_slice(&offsets[s..e]),
-                );
-                let sums = match D::N {
-                    2 => crate::kernels::moments::<2, { crate::kernels::W2 }>(x, q, reference3),
-                    _ => crate::kernels::moments::<3, { crate::kernels::W }>(x, q, reference3),
-                };
-                m.mx = D::dfrom_slice(&sums.sum_x);
-                m.mxq = D::dmat_from_fn(|r, c| sums.sum_xq[r][c]);
-                m.mass = (e - s) as f64;
-            }
-            Some(w) => {
-                for ((&x, &q), &w) in positions[s..e].iter().zip(&offsets[s..e]).zip(&w[s..e]) {
-                    let w = f64::from(w);
-                    let x = D::widen(x) - reference;
-                    m.mass += w;
-                    m.mx += x * w;
-                    m.mxq += D::outer(x, D::widen(q)) * w;
-                }
-            }
+    // Quadratic goals of uniform-mass particles take all their sums in this one pass.
+    let quadratic = masses.is_none() && matches!(input.deformation, Deformation::Quadratic { .. });
+    let mean = if quadratic {
+        BasisMean::new(D::N, rest.quad_mean())
+    } else {
+        BasisMean::none()
+    };
+    map_chunks(n, &mut scratch.moments, |s, e| match masses {
+        None => {
+            let (x, q) = (
+                bytemuck::cast_slice(&positions[s..e]),
+                bytemuck::cast_slice(&offsets[s..e]),
+            );
+            let sums = match (D::N, quadratic) {
+                (2, false) => moments::<2, W2, 2>(x, q, &mean, reference3),
+                (2, true) => moments::<2, W2, 5>(x, q, &mean, reference3),
+                (_, false) => moments::<3, W, 3>(x, q, &mean, reference3),
+                (_, true) => moments::<3, W, 9>(x, q, &mean, reference3),
+            };
+            Moments::<D>::from_lanes(&sums, e - s, quadratic)
         }
-        m
+        Some(w) => {
+            let mut m = Moments::<D>::zero();
+            for ((&x, &q), &w) in positions[s..e].iter().zip(&offsets[s..e]).zip(&w[s..e]) {
+                let w = f64::from(w);
+                let x = D::widen(x) - reference;
+                m.mass += w;
+                m.mx += x * w;
+                m.mxq += D::outer(x, D::widen(q)) * w;
+            }
+            m
+        }
     });
-    let mut total = Moments::<D>::zero();
+    let mut total = Moments::<D>::zero_with(quadratic);
     for m in &scratch.moments {
-        total.mass += m.mass;
-        total.mx += m.mx;
-        total.mxq += m.mxq;
+        total.add(m);
     }
     pose_from_moments(total, input, scratch)
 }
@@ -149,16 +201,12 @@ pub(crate) fn reference_of<D: Dim>(previous: &Pose<D>) -> D::Vector {
     D::narrow(previous.centre)
 }
 
-/// Whether a fit needs nothing but the moments `Σ m`, `Σ m (x − r)`, `Σ m (x − r) qᵀ` of
-/// uniform-mass particles — which the continuous mode's integration pass can sum on the way.
-pub(crate) fn fits_from_moments_alone(
-    estimator: RotationEstimator,
-    deformation: Deformation,
-    uniform_mass: bool,
-) -> bool {
-    uniform_mass
-        && estimator == RotationEstimator::Optimal
-        && matches!(deformation, Deformation::Rigid | Deformation::Linear { .. })
+/// Whether a fit needs nothing but the moments `Σ m`, `Σ m (x − r)`, `Σ m (x − r) qᵀ` (and, for
+/// quadratic goals, `Σ m (x − r) q̃ᵀ`) of uniform-mass particles — which the continuous mode's
+/// integration pass can sum on the way. Sums without the quadratic part (taken before the mode
+/// changed to quadratic) make the fit take its own pass for it.
+pub(crate) fn fits_from_moments_alone(estimator: RotationEstimator, uniform_mass: bool) -> bool {
+    uniform_mass && estimator == RotationEstimator::Optimal
 }
 
 /// The rest of a fit, from the moment sums (relative to [`reference_of`]`(previous)`). The
@@ -252,24 +300,43 @@ pub(crate) fn pose_from_moments<D: Dim>(
             }
         }
         Deformation::Quadratic { beta } => {
-            map_chunks(n, &mut scratch.quadratic, |s, e| {
-                let mut apq_quad = SmallMatrix::zeros(D::N, D::QUAD_TERMS);
-                for i in s..e {
-                    let p = D::widen(positions[i]) - centre;
-                    let p = [
-                        D::dcomponent(p, 0),
-                        D::dcomponent(p, 1),
-                        if D::N > 2 { D::dcomponent(p, 2) } else { 0.0 },
-                    ];
-                    let basis = rest.quad_basis(offsets[i]).map(f64::from);
-                    apq_quad.add_outer(&p, &basis, weight(i));
+            let apq_quad = match &total.quad {
+                // Σ m (x − c) q̃ᵀ = Σ m (x − r) q̃ᵀ − (c − r) (Σ m q̃)ᵀ.
+                Some(sums) => {
+                    let sum_b = rest.quad_sum();
+                    let mut apq_quad = SmallMatrix::zeros(D::N, D::QUAD_TERMS);
+                    for (row, sums) in sums.iter().enumerate().take(D::N) {
+                        let c = D::dcomponent(relative_centre, row);
+                        for (col, (&s, &b)) in
+                            sums.iter().zip(sum_b).enumerate().take(D::QUAD_TERMS)
+                        {
+                            apq_quad.set(row, col, s - c * b);
+                        }
+                    }
+                    apq_quad
                 }
-                apq_quad
-            });
-            let mut apq_quad = SmallMatrix::zeros(D::N, D::QUAD_TERMS);
-            for m in &scratch.quadratic {
-                apq_quad.add_assign(m);
-            }
+                None => {
+                    map_chunks(n, &mut scratch.quadratic, |s, e| {
+                        let mut apq_quad = SmallMatrix::zeros(D::N, D::QUAD_TERMS);
+                        for i in s..e {
+                            let p = D::widen(positions[i]) - centre;
+                            let p = [
+                                D::dcomponent(p, 0),
+                                D::dcomponent(p, 1),
+                                if D::N > 2 { D::dcomponent(p, 2) } else { 0.0 },
+                            ];
+                            let basis = rest.quad_basis(offsets[i]).map(f64::from);
+                            apq_quad.add_outer(&p, &basis, weight(i));
+                        }
+                        apq_quad
+                    });
+                    let mut apq_quad = SmallMatrix::zeros(D::N, D::QUAD_TERMS);
+                    for m in &scratch.quadratic {
+                        apq_quad.add_assign(m);
+                    }
+                    apq_quad
+                }
+            };
             let fit = apq_quad.mul(rest.quad_inv());
             let beta = f64::from(beta);
             let mut t = SmallMatrix::zeros(D::N, D::QUAD_TERMS);
@@ -401,8 +468,23 @@ pub(crate) fn write_goals<D: Dim>(
 /// The goal bias for goals computed inside the integration pass, which pulls by `T q − (x − c₃₂)`
 /// (relative coordinates, no rounding at the scale of the positions): `b = c − c₃₂ − T Σ m q / Σ m`,
 /// the centre of mass's rounding to f32 and the rest offsets' tiny weighted sum.
+///
+/// Quadratic goals pull by `T̃ q̃ − (x − c₃₂)`, so their bias is `c − c₃₂ − T̃ Σ m q̃ / Σ m`.
 pub(crate) fn goal_bias<D: Dim>(pose: &Pose<D>, rest: &RestShape<D>) -> D::Vector {
     let centre32 = D::widen(D::narrow(pose.centre));
-    let mean_q = rest.sum_mq() * (1.0 / rest.total_mass());
-    D::narrow(pose.centre - centre32 - pose.linear * mean_q)
+    let spread = match &pose.quadratic {
+        None => pose.linear * (rest.sum_mq() * (1.0 / rest.total_mass())),
+        Some(t) => {
+            let sum = rest.quad_sum();
+            let mut out = [0.0f64; 3];
+            for (r, o) in out.iter_mut().enumerate().take(D::N) {
+                *o = (0..D::QUAD_TERMS)
+                    .map(|c| t.get(r, c) * sum[c])
+                    .sum::<f64>()
+                    / rest.total_mass();
+            }
+            D::dfrom_slice(&out[..D::N])
+        }
+    };
+    D::narrow(pose.centre - centre32 - spread)
 }
