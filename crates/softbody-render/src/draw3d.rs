@@ -284,10 +284,9 @@ pub fn world_bounds3d(world: &World<Dim3>) -> (Vec3, Vec3) {
     let mut lo = Vec3::splat(f32::INFINITY);
     let mut hi = Vec3::splat(f32::NEG_INFINITY);
     for b in world.bodies() {
-        for &p in b.positions() {
-            lo = lo.min(p);
-            hi = hi.max(p);
-        }
+        let (l, h) = b.bounds();
+        lo = lo.min(l);
+        hi = hi.max(h);
     }
     if let Some(b) = world.settings().bounds {
         lo = lo.min(b.min);

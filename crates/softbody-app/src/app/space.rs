@@ -694,21 +694,11 @@ impl<D: SceneDim, V: SpaceView<D>> Space for SpaceOf<D, V> {
             let tolerance = body.rest_tolerance();
             let release = body.mode() == Mode::Release;
             let far = if release {
-                body.positions()
-                    .iter()
-                    .zip(body.goals())
-                    .map(|(&p, &g)| D::length_squared(p - g))
-                    .fold(0.0f32, f32::max)
-                    .sqrt()
+                body.farthest_from_goal()
             } else {
                 0.0
             };
-            let fast = body
-                .velocities()
-                .iter()
-                .map(|&v| D::length_squared(v))
-                .fold(0.0f32, f32::max)
-                .sqrt();
+            let fast = body.fastest_speed();
             let u = out.get_or_insert(Unrest {
                 goal_distance: 0.0,
                 position_tolerance: tolerance.position,

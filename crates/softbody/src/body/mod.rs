@@ -6,6 +6,7 @@ mod body;
 mod body_builder;
 mod body_scratch;
 mod builtin;
+mod extent;
 mod fit_state;
 mod lattice;
 mod material;
