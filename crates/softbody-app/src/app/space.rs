@@ -698,7 +698,7 @@ impl<D: SceneDim, V: SpaceView<D>> Space for SpaceOf<D, V> {
             } else {
                 0.0
             };
-            let fast = body.fastest_speed();
+            let fast = body.max_speed();
             let u = out.get_or_insert(Unrest {
                 goal_distance: 0.0,
                 position_tolerance: tolerance.position,

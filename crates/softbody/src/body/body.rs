@@ -924,16 +924,6 @@ impl<D: Dim> Body<D> {
         )
     }
 
-    /// The largest particle speed, world units/s.
-    pub fn max_speed(&self) -> f32 {
-        self.particles
-            .velocities
-            .iter()
-            .map(|&v| D::length_squared(v))
-            .fold(0.0f32, f32::max)
-            .sqrt()
-    }
-
     /// The body's rigid motion: the velocity field `V + Ω (x − c)` with its momentum and angular
     /// momentum about its centre of mass (see [`RigidMotion`](crate::RigidMotion)).
     ///

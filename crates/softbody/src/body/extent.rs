@@ -1,5 +1,6 @@
 //! How far a body reaches and how far it is from rest, over all its particles: what a viewer asks
-//! every frame (the extent a 3D view's ground grid spans, the HUD's why-not-at-rest line), for a
+//! every frame (the extent a 3D view's ground grid spans, the HUD's why-not-at-rest line) and the
+//! world asks every step (how many substeps the fastest particle needs), for a
 //! million particles at a time. Each measure runs over the fixed chunks of [`crate::parallel`] on
 //! the thread pool; minima and maxima are exact, so the answer is the same on any thread count.
 
@@ -75,8 +76,8 @@ impl<D: Dim> Body<D> {
         })
     }
 
-    /// The largest speed of a particle.
-    pub fn fastest_speed(&self) -> f32 {
+    /// The largest particle speed, world units/s.
+    pub fn max_speed(&self) -> f32 {
         let v = self.velocities();
         self.largest(|s, e| {
             v[s..e]
@@ -130,6 +131,6 @@ mod tests {
             .sqrt();
         assert!(far > 1.0 && fast > 0.0);
         assert_eq!(body.farthest_from_goal(), far);
-        assert_eq!(body.fastest_speed(), fast);
+        assert_eq!(body.max_speed(), fast);
     }
 }
