@@ -43,6 +43,34 @@ where
     }));
 }
 
+/// Combines `f(start, end)` over every chunk of `0..n` with `combine`, starting from `identity`. The
+/// order of combining depends on the thread count, so `combine` must give the same bits in any
+/// order (a minimum, a maximum, a bitwise OR — not a floating-point sum). Allocates nothing.
+pub(crate) fn combine_chunks<T, F, C>(n: usize, identity: T, f: F, combine: C) -> T
+where
+    T: Copy + Send + Sync,
+    F: Fn(usize, usize) -> T + Sync + Send,
+    C: Fn(T, T) -> T + Sync + Send,
+{
+    let chunks = n.div_ceil(CHUNK);
+    let bounds = move |k: usize| (k * CHUNK, ((k + 1) * CHUNK).min(n));
+    #[cfg(feature = "parallel")]
+    if n >= PARALLEL_MIN {
+        use rayon::prelude::*;
+        return (0..chunks)
+            .into_par_iter()
+            .map(|k| {
+                let (s, e) = bounds(k);
+                f(s, e)
+            })
+            .reduce(|| identity, &combine);
+    }
+    (0..chunks).fold(identity, |acc, k| {
+        let (s, e) = bounds(k);
+        combine(acc, f(s, e))
+    })
+}
+
 /// Runs `f` on matching chunks of two mutable slices and one shared slice (all of one length), and
 /// returns the bitwise OR of its results (order-independent, so deterministic).
 pub(crate) fn zip3_or<A, B, C, F>(a: &mut [A], b: &mut [B], c: &[C], f: F) -> u64

@@ -294,7 +294,8 @@ pub const REST_POSITION_TOLERANCE: ParamSpec = ParamSpec {
     logarithmic: true,
     default: 1.0e-3,
     effect: "A body is at rest when every particle is within this distance of its goal (and \
-             slower than the velocity tolerance).",
+             slower than the velocity tolerance). Never tighter than 4 steps of the f32 grid \
+             where the body is (far from the origin f32 resolves no less).",
     thesis: "the thesis's `eps` in its stop test",
 };
 
@@ -311,7 +312,8 @@ pub const REST_VELOCITY_TOLERANCE: ParamSpec = ParamSpec {
     logarithmic: true,
     default: 1.0e-3,
     effect: "A body is at rest when every particle is slower than this (and within the position \
-             tolerance of its goal).",
+             tolerance of its goal). Never tighter than 4 steps of the f32 grid where the body is \
+             per step.",
     thesis: "the thesis's zero-velocity check",
 };
 

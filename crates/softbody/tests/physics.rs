@@ -704,3 +704,45 @@ fn a_pinned_particle_pulls_the_body_along_in_the_continuous_mode() {
     assert!(body.pinned().is_none());
     assert!(body.pin(999, target).is_err());
 }
+
+/// Far from the origin f32 rounding alone can keep particles trembling at their goals by a few
+/// grid steps per step for ever; the rest test counts motion below what f32 resolves there as rest.
+/// A body of spacing 1 at 250 units stepped at h = 0.01 never came to rest before (2 · 10⁵ steps);
+/// near the origin it rests in about 800, and far away it must take no more.
+#[test]
+fn a_body_far_from_the_origin_comes_to_rest() {
+    let settle_at = |origin: f32, h: f32| {
+        let mut body = BodyBuilder::builtin(Builtin::Rectangle {
+            width: 10,
+            height: 10,
+        })
+        .unwrap()
+        .spacing(1.0)
+        .origin([origin, origin])
+        .stiffness(0.4)
+        .damping(0.02)
+        .build()
+        .unwrap();
+        let at = body.pick(Vec2::splat(origin), 1.0).unwrap();
+        body.drag(at, Vec2::new(3.0, 2.0), Falloff::Gaussian { radius: 5.0 })
+            .unwrap();
+        body.release();
+        let steps = settle(&mut body, h, 20_000);
+        assert!(
+            body.is_at_rest(),
+            "at {origin}, h = {h}: not at rest after {steps} steps"
+        );
+        // At rest means near the goals, within the tested tolerance.
+        let tol = body.tested_tolerance(h).position;
+        assert!(body.farthest_from_goal() <= tol);
+        steps
+    };
+    let near = settle_at(0.0, 0.01);
+    for (origin, h) in [(250.0, 0.01), (2500.0, 0.1), (25_000.0, 0.01)] {
+        let far = settle_at(origin, h);
+        assert!(far <= near + 10, "at {origin}: {far} steps against {near}");
+    }
+    // Near the origin the tolerance is the body's own.
+    let body = rectangle(3, 3).build().unwrap();
+    assert_eq!(body.tested_tolerance(H), body.rest_tolerance());
+}

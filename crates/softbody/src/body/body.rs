@@ -865,8 +865,21 @@ impl<D: Dim> Body<D> {
             keep: 1.0 - m.damping,
             pull: m.stiffness / h,
             accel_h: self.acceleration * h + self.fit.goal_bias * (m.stiffness / h),
-            tolerance: self.activation.tolerance,
+            tolerance: self.tested_tolerance(h),
         }
+    }
+
+    /// The rest tolerances a step of `h` seconds tests: [`Body::rest_tolerance`], floored at what
+    /// f32 resolves where the body is ([`RestTolerance::resolved`], at the pose's largest
+    /// coordinate plus the rest shape's radius).
+    pub fn tested_tolerance(&self, h: f32) -> RestTolerance {
+        let c = D::narrow(self.fit.pose.centre);
+        let far = (0..D::N)
+            .map(|a| D::component(c, a).abs())
+            .fold(0.0f32, f32::max);
+        self.activation
+            .tolerance
+            .resolved(far + self.rest.radius(), h)
     }
 
     /// Where this body's next continuous-mode step starts: what another backend (the GPU's,

@@ -2,10 +2,11 @@
 //! every frame (the extent a 3D view's ground grid spans, the HUD's why-not-at-rest line) and the
 //! world asks every step (how many substeps the fastest particle needs), for a
 //! million particles at a time. Each measure runs over the fixed chunks of [`crate::parallel`] on
-//! the thread pool; minima and maxima are exact, so the answer is the same on any thread count.
+//! the thread pool, allocating nothing; minima and maxima are exact, so the answer is the same on any
+//! thread count.
 
 use crate::dim::Dim;
-use crate::parallel::map_chunks;
+use crate::parallel::combine_chunks;
 
 use super::Body;
 
@@ -30,37 +31,38 @@ impl<D: Dim> Body<D> {
     pub fn bounds(&self) -> (D::Vector, D::Vector) {
         let positions: &[f32] = bytemuck::cast_slice(self.positions());
         let n = D::N;
-        let mut chunks = Vec::new();
-        map_chunks(self.len(), &mut chunks, |s, e| {
-            let x = &positions[s * n..e * n];
-            let mut lo = [f32::INFINITY; LANES];
-            let mut hi = [f32::NEG_INFINITY; LANES];
-            let (blocks, tail) = x.as_chunks::<LANES>();
-            for b in blocks {
-                for j in 0..LANES {
-                    lo[j] = lo[j].min(b[j]);
-                    hi[j] = hi[j].max(b[j]);
+        let (lo, hi) = combine_chunks(
+            self.len(),
+            ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]),
+            |s, e| {
+                let x = &positions[s * n..e * n];
+                let mut lo = [f32::INFINITY; LANES];
+                let mut hi = [f32::NEG_INFINITY; LANES];
+                let (blocks, tail) = x.as_chunks::<LANES>();
+                for b in blocks {
+                    for j in 0..LANES {
+                        lo[j] = lo[j].min(b[j]);
+                        hi[j] = hi[j].max(b[j]);
+                    }
                 }
-            }
-            for (j, &v) in tail.iter().enumerate() {
-                lo[j] = lo[j].min(v);
-                hi[j] = hi[j].max(v);
-            }
-            let mut out = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
-            for j in 0..LANES {
-                out.0[j % n] = out.0[j % n].min(lo[j]);
-                out.1[j % n] = out.1[j % n].max(hi[j]);
-            }
-            out
-        });
-        let mut lo = [f32::INFINITY; 3];
-        let mut hi = [f32::NEG_INFINITY; 3];
-        for (l, h) in &chunks {
-            for a in 0..n {
-                lo[a] = lo[a].min(l[a]);
-                hi[a] = hi[a].max(h[a]);
-            }
-        }
+                for (j, &v) in tail.iter().enumerate() {
+                    lo[j] = lo[j].min(v);
+                    hi[j] = hi[j].max(v);
+                }
+                let mut out = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
+                for j in 0..LANES {
+                    out.0[j % n] = out.0[j % n].min(lo[j]);
+                    out.1[j % n] = out.1[j % n].max(hi[j]);
+                }
+                out
+            },
+            |a, b| {
+                (
+                    std::array::from_fn(|k| a.0[k].min(b.0[k])),
+                    std::array::from_fn(|k| a.1[k].max(b.1[k])),
+                )
+            },
+        );
         (D::from_slice(&lo[..n]), D::from_slice(&hi[..n]))
     }
 
@@ -89,9 +91,7 @@ impl<D: Dim> Body<D> {
 
     /// The square root of the largest of `square(s, e)` over the particles' chunks.
     fn largest(&self, square: impl Fn(usize, usize) -> f32 + Sync + Send) -> f32 {
-        let mut chunks = Vec::new();
-        map_chunks(self.len(), &mut chunks, square);
-        chunks.into_iter().fold(0.0f32, f32::max).sqrt()
+        combine_chunks(self.len(), 0.0f32, square, f32::max).sqrt()
     }
 }
 

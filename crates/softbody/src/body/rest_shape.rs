@@ -24,6 +24,7 @@ pub struct RestShape<D: Dim> {
     quad_mean: [f32; MAX_QUAD_TERMS],
     quad_sum: [f64; MAX_QUAD_TERMS],
     quad_inv: SmallMatrix,
+    radius: f32,
 }
 
 impl<D: Dim> RestShape<D> {
@@ -112,6 +113,11 @@ impl<D: Dim> RestShape<D> {
         let aqq_inv_small = aqq_small.pseudo_inverse_symmetric(PSEUDO_INVERSE_CUTOFF);
         let aqq_inv = D::dmat_from_fn(|r, c| aqq_inv_small.get(r, c));
         let quad_inv = quad.pseudo_inverse_symmetric(PSEUDO_INVERSE_CUTOFF);
+        let radius = offsets
+            .iter()
+            .map(|&q| D::length_squared(q))
+            .fold(0.0f32, f32::max)
+            .sqrt();
         Ok(Self {
             offsets,
             masses,
@@ -123,6 +129,7 @@ impl<D: Dim> RestShape<D> {
             quad_mean,
             quad_sum,
             quad_inv,
+            radius,
         })
     }
 
@@ -134,6 +141,11 @@ impl<D: Dim> RestShape<D> {
     /// Always false: a rest shape has at least one particle.
     pub fn is_empty(&self) -> bool {
         self.offsets.is_empty()
+    }
+
+    /// The largest rest offset's length: how far the rest shape reaches from its centre of mass.
+    pub fn radius(&self) -> f32 {
+        self.radius
     }
 
     /// Rest offsets `q` from the rest centre of mass, in particle order.

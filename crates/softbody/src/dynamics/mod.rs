@@ -7,6 +7,6 @@ mod rigid_motion;
 
 pub(crate) use integrate::{Integrator, integrate, integrate_many, integrate_with_goals};
 pub use mode::Mode;
-pub use rest::RestTolerance;
+pub use rest::{RESOLVED_STEPS, RestTolerance};
 pub use rigid_motion::RigidMotion;
 pub(crate) use rigid_motion::{MotionSums, dot};

@@ -14,6 +14,10 @@ pub struct RestTolerance {
     pub velocity: f32,
 }
 
+/// How many steps of the f32 grid at a body's distance from the origin a particle may stay from its
+/// goal, and move per step, and still count as at rest ([`RestTolerance::resolved`]).
+pub const RESOLVED_STEPS: f32 = 4.0;
+
 impl RestTolerance {
     /// The defaults for a body of particle spacing `spacing`: `1e-3 × spacing` and
     /// `1e-3 × spacing` per second ([`REST_POSITION_TOLERANCE`], [`REST_VELOCITY_TOLERANCE`]).
@@ -21,6 +25,35 @@ impl RestTolerance {
         Self {
             position: REST_POSITION_TOLERANCE.default_f32() * spacing,
             velocity: REST_VELOCITY_TOLERANCE.default_f32() * spacing,
+        }
+    }
+
+    /// These tolerances, but none below what f32 resolves at `reach` world units from the origin
+    /// in steps of `h` seconds: [`RESOLVED_STEPS`] of f32's spacing there (`ε · reach`, ε = 2⁻²³·2)
+    /// of distance, and as many per step of speed.
+    ///
+    /// Near its goal a particle's update rounds to the f32 grid every step, and there the rounding
+    /// alone can keep it trembling by a few grid steps at a few grid steps per step for ever: a
+    /// body of spacing 1 at 250 units from the origin, stepped at h = 0.01, never came to rest by
+    /// the plain tolerance (its particles held at about 3 grid steps per step, 5·10⁻³ units/s,
+    /// against 10⁻³). Motion below the floor is not resolved where the body is; it counts as rest.
+    ///
+    /// ```
+    /// use softbody::dynamics::RestTolerance;
+    /// let t = RestTolerance { position: 1e-3, velocity: 1e-3 };
+    /// assert_eq!(t.resolved(10.0, 0.1), t); // near the origin: unchanged
+    /// let far = t.resolved(250.0, 0.01);
+    /// assert_eq!(far.position, 1e-3);
+    /// assert!(far.velocity > 1e-2); // 4 · ε · 250 / 0.01
+    /// ```
+    pub fn resolved(self, reach: f32, h: f32) -> Self {
+        let grid = RESOLVED_STEPS * f32::EPSILON * reach.abs();
+        if !(grid.is_finite() && h > 0.0) {
+            return self;
+        }
+        Self {
+            position: self.position.max(grid),
+            velocity: self.velocity.max(grid / h),
         }
     }
 

@@ -534,7 +534,8 @@ fn finish<D: Dim>(b: &mut Body<D>, step: &Substep<D>) {
     // Damping takes δ per step, shared out over the substeps; air drag k per second.
     let keep = libm::powf(1.0 - b.material.damping, 1.0 / step.count.max(1) as f32);
     let drag = libm::expf(-b.material.air_drag * h);
-    let tol2 = b.activation.tolerance.velocity * b.activation.tolerance.velocity;
+    let tol = b.tested_tolerance(h).velocity;
+    let tol2 = tol * tol;
     let p = &mut b.particles;
     let moving = zip2_mut_or(&mut p.velocities, &mut p.positions, |vs, xs| {
         let mut moving = false;
