@@ -295,7 +295,8 @@ pub const REST_POSITION_TOLERANCE: ParamSpec = ParamSpec {
     default: 1.0e-3,
     effect: "A body is at rest when every particle is within this distance of its goal (and \
              slower than the velocity tolerance). Never tighter than 4 steps of the f32 grid \
-             where the body is (far from the origin f32 resolves no less).",
+             where the body is, more under weak damping (far from the origin f32 resolves no \
+             less).",
     thesis: "the thesis's `eps` in its stop test",
 };
 
@@ -313,7 +314,7 @@ pub const REST_VELOCITY_TOLERANCE: ParamSpec = ParamSpec {
     default: 1.0e-3,
     effect: "A body is at rest when every particle is slower than this (and within the position \
              tolerance of its goal). Never tighter than 4 steps of the f32 grid where the body is \
-             per step.",
+             per step, more under weak damping.",
     thesis: "the thesis's zero-velocity check",
 };
 

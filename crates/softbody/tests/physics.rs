@@ -711,7 +711,7 @@ fn a_pinned_particle_pulls_the_body_along_in_the_continuous_mode() {
 /// near the origin it rests in about 800, and far away it must take no more.
 #[test]
 fn a_body_far_from_the_origin_comes_to_rest() {
-    let settle_at = |origin: f32, h: f32| {
+    let settle_at = |origin: f32, h: f32, damping: f32| {
         let mut body = BodyBuilder::builtin(Builtin::Rectangle {
             width: 10,
             height: 10,
@@ -720,27 +720,34 @@ fn a_body_far_from_the_origin_comes_to_rest() {
         .spacing(1.0)
         .origin([origin, origin])
         .stiffness(0.4)
-        .damping(0.02)
+        .damping(damping)
         .build()
         .unwrap();
         let at = body.pick(Vec2::splat(origin), 1.0).unwrap();
         body.drag(at, Vec2::new(3.0, 2.0), Falloff::Gaussian { radius: 5.0 })
             .unwrap();
         body.release();
-        let steps = settle(&mut body, h, 20_000);
+        let steps = settle(&mut body, h, 40_000);
         assert!(
             body.is_at_rest(),
-            "at {origin}, h = {h}: not at rest after {steps} steps"
+            "δ {damping} at {origin}, h = {h}: not at rest after {steps} steps"
         );
         // At rest means near the goals, within the tested tolerance.
         let tol = body.tested_tolerance(h).position;
         assert!(body.farthest_from_goal() <= tol);
         steps
     };
-    let near = settle_at(0.0, 0.01);
-    for (origin, h) in [(250.0, 0.01), (2500.0, 0.1), (25_000.0, 0.01)] {
-        let far = settle_at(origin, h);
-        assert!(far <= near + 10, "at {origin}: {far} steps against {near}");
+    for damping in [0.02, 0.002] {
+        let near = settle_at(0.0, 0.01, damping);
+        for (origin, h) in [(250.0, 0.01), (2500.0, 0.1), (25_000.0, 0.01)] {
+            let far = settle_at(origin, h, damping);
+            // Weakly damped, the last stretch of a far body's settle is below what f32 resolves:
+            // it may end sooner, never later.
+            assert!(
+                far <= near + 10,
+                "δ {damping} at {origin}: {far} steps against {near}"
+            );
+        }
     }
     // Near the origin the tolerance is the body's own.
     let body = rectangle(3, 3).build().unwrap();

@@ -871,7 +871,7 @@ impl<D: Dim> Body<D> {
 
     /// The rest tolerances a step of `h` seconds tests: [`Body::rest_tolerance`], floored at what
     /// f32 resolves where the body is ([`RestTolerance::resolved`], at the pose's largest
-    /// coordinate plus the rest shape's radius).
+    /// coordinate plus the rest shape's radius, for the body's damping).
     pub fn tested_tolerance(&self, h: f32) -> RestTolerance {
         let c = D::narrow(self.fit.pose.centre);
         let far = (0..D::N)
@@ -879,7 +879,7 @@ impl<D: Dim> Body<D> {
             .fold(0.0f32, f32::max);
         self.activation
             .tolerance
-            .resolved(far + self.rest.radius(), h)
+            .resolved(far + self.rest.radius(), h, self.material.damping)
     }
 
     /// Where this body's next continuous-mode step starts: what another backend (the GPU's,
