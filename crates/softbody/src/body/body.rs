@@ -35,6 +35,7 @@ use crate::dynamics::{
 };
 use crate::error::Error;
 use crate::fracture::{Links, Origin};
+use crate::parallel::CHUNK;
 use crate::params::{BETA, DAMPING, DT, STIFFNESS};
 use crate::shape::{
     Deformation, FitInput, Moments, Plasticity, Pose, Regions, RotationEstimator, fit_pose,
@@ -591,18 +592,15 @@ impl<D: Dim> Body<D> {
 
     /// A fit, from moment sums already taken when given, else with a pass of its own.
     pub(crate) fn fit_from(&mut self, moments: Option<Moments<D>>) -> Pose<D> {
-        let scratch = &mut self.scratch.fit;
-        let input = fit_input(
+        fit_parts(
             &self.particles,
             &self.rest,
             &self.material,
             &self.fit,
             self.pin,
-        );
-        match moments {
-            Some(moments) => pose_from_moments(moments, &input, scratch),
-            None => fit_pose(&input, scratch),
-        }
+            moments,
+            &mut self.scratch.fit,
+        )
     }
 
     /// The thesis's `s`: fits the pose of the deformed body, fixes the goals, zeroes the velocities
@@ -716,10 +714,11 @@ impl<D: Dim> Body<D> {
         if sums {
             let quadratic = self.fit.pose.quadratic.is_some();
             let mut total = Moments::<D>::zero_with(quadratic);
-            for (_, chunk) in &self.scratch.chunk_sums {
-                total.add(&Moments::from_lanes(chunk, 0, quadratic));
+            let n = self.len();
+            for (k, (_, chunk)) in self.scratch.chunk_sums.iter().enumerate() {
+                let particles = CHUNK.min(n - k * CHUNK);
+                total.add(&Moments::from_lanes(chunk, particles, quadratic));
             }
-            total.mass = self.len() as f64;
             self.fit.fused = Some(total);
         }
         moving
@@ -888,18 +887,15 @@ impl<D: Dim> Body<D> {
     /// from the positions), the rigid motion the one it damps towards (carried on from the last
     /// step, else the particles'); the rest shape's moments do not change. Nothing is changed.
     pub fn continuous_start(&self) -> ContinuousStart<D> {
-        let mut scratch = crate::shape::FitScratch::default();
-        let input = fit_input(
+        let pose = fit_parts(
             &self.particles,
             &self.rest,
             &self.material,
             &self.fit,
             self.pin,
+            self.fit.fused.filter(|_| self.fits_from_moments()),
+            &mut crate::shape::FitScratch::default(),
         );
-        let pose = match self.fit.fused.filter(|_| self.fits_from_moments()) {
-            Some(moments) => pose_from_moments(moments, &input, &mut scratch),
-            None => fit_pose(&input, &mut scratch),
-        };
         let (velocity, angular_momentum) = match self.fit.ledger {
             Some(l) => (l.velocity, l.angular_momentum),
             None => {
@@ -1149,16 +1145,18 @@ impl<D: Dim> Body<D> {
     }
 }
 
-/// What a fit of a body looks at, from its parts (taken apart so that the fit's scratch, another
-/// part, can be borrowed beside it).
-fn fit_input<'a, D: Dim>(
-    particles: &'a Particles<D>,
-    rest: &'a RestShape<D>,
+/// A fit of a body, from its parts (taken apart so that the fit's scratch, another part, can be
+/// borrowed beside them): from moment sums already taken when given, else with a pass of its own.
+fn fit_parts<D: Dim>(
+    particles: &Particles<D>,
+    rest: &RestShape<D>,
     material: &Material,
-    fit: &'a FitState<D>,
+    fit: &FitState<D>,
     pin: Option<(usize, D::Vector)>,
-) -> FitInput<'a, D> {
-    FitInput {
+    moments: Option<Moments<D>>,
+    scratch: &mut crate::shape::FitScratch<D>,
+) -> Pose<D> {
+    let input = FitInput {
         positions: &particles.positions,
         rest,
         estimator: material.rotation,
@@ -1166,6 +1164,10 @@ fn fit_input<'a, D: Dim>(
         previous: &fit.pose,
         pinned: pin.map(|(i, _)| i),
         plastic: material.plasticity.map(|_| fit.plastic),
+    };
+    match moments {
+        Some(moments) => pose_from_moments(moments, &input, scratch),
+        None => fit_pose(&input, scratch),
     }
 }
 
