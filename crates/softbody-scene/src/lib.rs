@@ -55,7 +55,7 @@ pub use rigid::{AttachmentDesc, MAX_RIGID_BODIES, SceneRigid};
 pub use run::RunOptions;
 pub use scene::{
     AnyScene, BUILTIN_TEXTURES, Drag, MAX_DRAG_WORK, MAX_MASS_RATIO, MAX_TRACE_ENTRIES,
-    MIN_PERIOD_STEPS, Scene, Scene3, SceneOf, Stop, TextureSource, load,
+    MIN_PERIOD_STEPS, Scene, Scene3, SceneOf, Stop, TextureSource, falloff_of, load, world_of,
 };
 pub use spec::{
     AttachmentSpec, BlueprintSpec, BodySpec, BoundsSpec, Coords, CutSpec, DragSpec, FalloffSpec,

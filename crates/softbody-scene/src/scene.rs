@@ -361,15 +361,7 @@ impl<D: SceneDim> SceneOf<D> {
                 "rigid bodies and attachments run in `softbody simulate` and `softbody render`, not yet in the web page",
             ));
         }
-        let mut world = World::new(dt).map_err(|e| core("dt", e))?;
-        world
-            .set_settings(crate::physics::world_settings::<D>(spec)?)
-            .map_err(|e| core("", e))?;
-        for (i, o) in spec.obstacles.iter().enumerate() {
-            let obstacle = crate::physics::obstacle::<D>(o, &format!("obstacles[{i}]"))?;
-            check_period(obstacle.motion(), dt, i)?;
-            world.add_obstacle(obstacle);
-        }
+        let mut world = empty_world::<D>(spec, dt)?;
         // Every body's particles are counted from its blueprint before any body is built, so a
         // scene past its limits is refused at once.
         let mut builders = Vec::with_capacity(spec.bodies.len());
@@ -714,6 +706,42 @@ fn build_body<D: SceneDim>(
             }
             other => core(at, other),
         })
+}
+
+/// The world a scene's world fields describe (`dt`, `gravity`, `bounds`, `obstacles`,
+/// `particle_collisions`, `restitution`, `friction`, `substeps`, `collision_iterations`), with
+/// no bodies: what a program that adds its own bodies starts from (the Python package's `World`).
+/// The scene's bodies, stop and rigid bodies are not read.
+///
+/// # Errors
+/// A [`SceneError`] naming the field at fault, as [`SceneOf::from_spec`] would.
+pub fn world_of<D: SceneDim>(spec: &SceneSpec) -> Result<World<D>, SceneError> {
+    let dt = spec.dt.unwrap_or(DT.default);
+    DT.check(dt).map_err(|e| core("dt", e))?;
+    empty_world(spec, dt)
+}
+
+/// The scene's world without its bodies: settings and obstacles.
+fn empty_world<D: SceneDim>(spec: &SceneSpec, dt: f64) -> Result<World<D>, SceneError> {
+    let mut world = World::new(dt).map_err(|e| core("dt", e))?;
+    world
+        .set_settings(crate::physics::world_settings::<D>(spec)?)
+        .map_err(|e| core("", e))?;
+    for (i, o) in spec.obstacles.iter().enumerate() {
+        let obstacle = crate::physics::obstacle::<D>(o, &format!("obstacles[{i}]"))?;
+        check_period(obstacle.motion(), dt, i)?;
+        world.add_obstacle(obstacle);
+    }
+    Ok(world)
+}
+
+/// A drag's falloff as a scene writes it (`"gaussian"`, `{"gaussian": {"radius": 20}}`; the
+/// default `inverse_distance` when absent), checked; errors are placed at `at`.
+///
+/// # Errors
+/// A [`SceneError`] at `at` for an unknown name or a parameter out of range.
+pub fn falloff_of(spec: Option<&FalloffSpec>, at: &str) -> Result<Falloff, SceneError> {
+    falloff(spec, at)
 }
 
 fn falloff(spec: Option<&FalloffSpec>, at: &str) -> Result<Falloff, SceneError> {
