@@ -18,8 +18,14 @@ use crate::convert::{core_error, scene_error, to_json};
 use crate::world::World;
 
 /// Particle-steps per stretch of stepping with the GIL released: between stretches, Ctrl-C is
-/// looked at (about 30 ms of work on two cores).
-const STEPS_BETWEEN_SIGNALS: u64 = 1 << 24;
+/// looked at (about 50 ms of work on two cores).
+const STEPS_BETWEEN_SIGNALS: u64 = 1 << 26;
+
+/// Steps per stretch for a body of `particles`: a multiple of 64, the release mode's block of
+/// steps taken together (a stretch cut shorter would cost it speed, never bits).
+pub fn stretch(particles: usize) -> u64 {
+    (STEPS_BETWEEN_SIGNALS / (particles as u64).max(1)).div_ceil(64) * 64
+}
 
 /// Where a `Body`'s body is.
 pub enum Place {
@@ -664,10 +670,10 @@ impl Body {
                 "this body is in a world: step the world (World.step)",
             ));
         };
-        let per = STEPS_BETWEEN_SIGNALS / (each!(AnyBody: &*body, b => b.len()) as u64).max(1);
+        let per = stretch(each!(AnyBody: &*body, b => b.len()));
         let mut left = n;
         while left > 0 {
-            let k = left.min(per.max(1));
+            let k = left.min(per);
             py.detach(|| each!(AnyBody: &mut *body, b => b.step_many(dt, k)))
                 .map_err(core_error)?;
             left -= k;

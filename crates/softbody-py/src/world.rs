@@ -11,9 +11,6 @@ use crate::body::{Body, Place};
 use crate::build;
 use crate::convert::core_error;
 
-/// Particle-steps per stretch of stepping with the GIL released (see `Body.step`).
-const STEPS_BETWEEN_SIGNALS: u64 = 1 << 24;
-
 /// A world: bodies on one clock, with gravity, walls (`bounds`), obstacles, particle collisions,
 /// restitution and friction, as a scene file's world fields (`docs/scene-format.md`), each a
 /// keyword argument of the same name: `World(gravity=(0, -98), bounds=((0, 0), (512, 512)),
@@ -166,7 +163,7 @@ impl World {
         let world = &mut slf.world;
         let particles: usize =
             each!(AnyWorld: &*world, w => w.bodies().iter().map(|b| b.len()).sum());
-        let per = (STEPS_BETWEEN_SIGNALS / (particles as u64).max(1)).max(1);
+        let per = crate::body::stretch(particles);
         let mut left = n;
         while left > 0 {
             let k = left.min(per);

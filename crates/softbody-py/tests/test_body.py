@@ -225,3 +225,10 @@ def test_docstrings_on_everything():
     assert softbody.render.__doc__ and softbody.params.__doc__
     keys = {p["key"] for p in softbody.params()}
     assert {"stiffness", "damping", "dt"} <= keys
+
+
+def test_the_package_docstring_example_runs():
+    import doctest
+
+    result = doctest.testmod(softbody)
+    assert result.attempted > 0 and result.failed == 0
