@@ -1,11 +1,13 @@
-"""What stepping from Python costs: the bench's body stepped by `Body.step`, beside `softbody bench`.
+"""What stepping from Python costs: the bench's body stepped by `Body.step`, beside Rust.
 
 The body is `softbody bench`'s own (a square lattice of 2^20 points, spacing 8, each displaced by
 the thesis's pseudo-random offsets; α 0.02, δ 0.02, h 10), built here from the same points and
-parameters, reset and released before each timed repetition as the bench does. Rounds alternate:
-the Rust bench (`softbody bench --json`, its median over its repetitions), then Python (the
-median of as many repetitions), so that both see the same machine. The ratio is Python's time per
-step over Rust's; 1.00 is no cost at all.
+parameters, reset and released before each timed repetition as the bench does. Two Rust
+references: the `softbody` binary's bench (`softbody bench --json`, its median over its
+repetitions), and one plain Rust call of the same steps from the same compiled extension
+(`softbody._softbody._step_in_rust`: no GIL release, no stretches), which leaves out how the
+compiler happened to arrange each program's code. Rounds alternate between the three, so that
+all see the same machine. A ratio is Python's time per step over Rust's; 1.00 is no cost at all.
 
     python examples/python/bench.py --softbody target/release/softbody
 """
@@ -38,13 +40,14 @@ def lattice(n):
     return goals, goals + offsets.reshape(n, 2)
 
 
-def python_rate(body, displaced, steps, repeats):
+def python_rate(body, displaced, steps, repeats, step=None):
+    step = step or (lambda: body.step(H, steps))
     rates = []
     for _ in range(repeats + 1):  # the first is a warm-up, as the bench's
         body.positions = displaced
         body.release()
         t = time.perf_counter()
-        body.step(H, steps)
+        step()
         rates.append(len(body) * steps / (time.perf_counter() - t))
         assert not body.is_at_rest, "came to rest: fewer steps"
     return statistics.median(rates[1:])
@@ -70,18 +73,23 @@ def main(argv=None):
     args = p.parse_args(argv)
     goals, displaced = lattice(args.particles)
     print(f"{args.particles} particles, {args.steps} steps a repetition, {args.repeats} repetitions, {args.rounds} rounds")
-    print(f"{'mode':<12} {'Rust (M/s)':>12} {'Python (M/s)':>13} {'Python/Rust time':>17}")
+    print(
+        f"{'mode':<12} {'binary (M/s)':>13} {'extension (M/s)':>16} {'Python (M/s)':>13}"
+        f" {'Python/binary':>14} {'Python/extension':>17}"
+    )
     for mode in args.modes.split(","):
         body = softbody.Body.from_points(
             goals, spacing=LATTICE, stiffness=ALPHA, damping=DAMPING, mode=mode,
             rest_position_tolerance=1e-4, rest_velocity_tolerance=1e-4,
         )
-        rust, python = [], []
+        in_rust = lambda: softbody._softbody._step_in_rust(body, H, args.steps)  # noqa: E731
+        binary, extension, python = [], [], []
         for _ in range(args.rounds):
-            rust.append(rust_rate(args.softbody, args.particles, mode, args.steps, args.repeats))
+            binary.append(rust_rate(args.softbody, args.particles, mode, args.steps, args.repeats))
+            extension.append(python_rate(body, displaced, args.steps, args.repeats, in_rust))
             python.append(python_rate(body, displaced, args.steps, args.repeats))
-        r, q = statistics.median(rust), statistics.median(python)
-        print(f"{mode:<12} {r / 1e6:>12.1f} {q / 1e6:>13.1f} {r / q:>17.3f}")
+        b, e, q = (statistics.median(x) for x in (binary, extension, python))
+        print(f"{mode:<12} {b / 1e6:>13.1f} {e / 1e6:>16.1f} {q / 1e6:>13.1f} {b / q:>14.3f} {e / q:>17.3f}")
 
 
 if __name__ == "__main__":

@@ -41,6 +41,23 @@ fn params(py: Python<'_>) -> PyResult<Vec<Bound<'_, pyo3::types::PyDict>>> {
         .collect()
 }
 
+/// The bench's reference (`examples/python/bench.py`): `n` steps of `dt` taken by one plain Rust
+/// call, with the GIL held and no stretches, from the same compiled code as `Body.step`; what
+/// stepping from Python is compared with, beside the `softbody` binary.
+#[pyfunction]
+fn _step_in_rust(mut body: PyRefMut<'_, body::Body>, dt: f32, n: u64) -> PyResult<()> {
+    match &mut body.place {
+        body::Place::Own(any::AnyBody::Two(b)) => b.step_many(dt, n),
+        body::Place::Own(any::AnyBody::Three(b)) => b.step_many(dt, n),
+        body::Place::InWorld { .. } => {
+            return Err(pyo3::exceptions::PyValueError::new_err(
+                "a body of its own, not in a world",
+            ));
+        }
+    }
+    .map_err(convert::core_error)
+}
+
 /// The extension module.
 #[pymodule]
 fn _softbody(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -51,6 +68,7 @@ fn _softbody(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scene::BodyOutput>()?;
     m.add_function(wrap_pyfunction!(render::render, m)?)?;
     m.add_function(wrap_pyfunction!(params, m)?)?;
+    m.add_function(wrap_pyfunction!(_step_in_rust, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
