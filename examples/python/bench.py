@@ -17,6 +17,7 @@ import json
 import pathlib
 import statistics
 import subprocess
+import threading
 import time
 
 import numpy as np
@@ -62,6 +63,37 @@ def rust_rate(exe, n, mode, steps, repeats):
     return json.loads(out)["measurements"][0]["particle_steps_per_second"]
 
 
+def two_threads(rounds):
+    """Two bodies of 16 384 particles (each stepped on its own thread: under the core's parallel
+    threshold) stepped one after the other, then on two Python threads at once; the speed-up
+    is what releasing the GIL buys."""
+    def make():
+        return softbody.Body.grid(128, 128, spacing=2.0, mode="continuous")
+
+    a, b = make(), make()
+    steps = 400
+
+    def serial():
+        a.step(0.01, steps)
+        b.step(0.01, steps)
+
+    def threaded():
+        ts = [threading.Thread(target=x.step, args=(0.01, steps)) for x in (a, b)]
+        for t in ts:
+            t.start()
+        for t in ts:
+            t.join()
+
+    times = {"serial": [], "threaded": []}
+    for _ in range(rounds):
+        for name, run in (("serial", serial), ("threaded", threaded)):
+            t = time.perf_counter()
+            run()
+            times[name].append(time.perf_counter() - t)
+    s, t = statistics.median(times["serial"]), statistics.median(times["threaded"])
+    print(f"two bodies, {steps} steps each: one after the other {s * 1e3:.0f} ms, on two threads {t * 1e3:.0f} ms ({s / t:.2f}x)")
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--softbody", default=str(ROOT / "target" / "release" / "softbody"), help="the softbody command")
@@ -90,6 +122,7 @@ def main(argv=None):
             python.append(python_rate(body, displaced, args.steps, args.repeats))
         b, e, q = (statistics.median(x) for x in (binary, extension, python))
         print(f"{mode:<12} {b / 1e6:>13.1f} {e / 1e6:>16.1f} {q / 1e6:>13.1f} {b / q:>14.3f} {e / q:>17.3f}")
+    two_threads(args.rounds)
 
 
 if __name__ == "__main__":

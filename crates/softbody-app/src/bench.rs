@@ -59,7 +59,7 @@ pub struct BenchArgs {
     #[arg(long, conflicts_with = "no_world")]
     world_only: bool,
     /// Where the bodies are stepped: `cpu`, `gpu` (wgpu compute, `softbody-gpu`; the modes it
-    /// runs so far: release, continuous, linear and their -3d forms) or `both`, side by side with
+    /// runs so far: release, continuous, linear, quadratic and their -3d forms) or `both`, side by side with
     /// the GPU/CPU ratio.
     #[arg(long, default_value = "cpu", value_parser = ["cpu", "gpu", "both"])]
     backend: String,

@@ -49,12 +49,12 @@ pub(crate) fn bytes_per_particle_step(mode: &str) -> f64 {
     }
 }
 
-/// Whether `mode` runs on the GPU yet: the release mode and the continuous mode's rigid and
-/// linear goals, not its quadratic ones.
+/// Whether `mode` runs on the GPU: the release mode and the continuous mode's rigid, linear and
+/// quadratic goals.
 pub(crate) fn supports(mode: &str) -> bool {
     matches!(
         mode.trim_end_matches("-3d"),
-        "release" | "continuous" | "linear"
+        "release" | "continuous" | "linear" | "quadratic"
     )
 }
 

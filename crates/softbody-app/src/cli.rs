@@ -70,8 +70,8 @@ enum Command {
         #[arg(long)]
         pretty: bool,
         /// Where the bodies are stepped: `cpu`, or `gpu` (wgpu compute; so far bodies alone in
-        /// the release mode and in the continuous mode with rigid or linear goals, anything
-        /// else refused with what it needs).
+        /// the release mode and in the continuous mode with rigid, linear or quadratic goals,
+        /// anything else refused with what it needs).
         #[arg(long, default_value = "cpu", value_parser = ["cpu", "gpu"])]
         backend: String,
     },

@@ -33,15 +33,29 @@ fn result(args: &[&str]) -> Option<serde_json::Value> {
     Some(serde_json::from_slice(&o.stdout).unwrap())
 }
 
+/// `scenes/quadratic.json` (a bar bent at both ends, quadratic goals) in the continuous mode,
+/// written into `dir`.
+fn continuous_quadratic(dir: &std::path::Path) -> std::path::PathBuf {
+    let path = dir.join("continuous-quadratic.json");
+    let mut q: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(repo().join("scenes/quadratic.json")).unwrap(),
+    )
+    .unwrap();
+    q["mode"] = "continuous".into();
+    std::fs::write(&path, q.to_string()).unwrap();
+    path
+}
+
 #[test]
 fn simulate_on_the_gpu_gives_the_cpus_result() {
-    // The release mode (2D, 3D) and the continuous mode, which runs a fixed number of steps.
+    let dir = temp_dir("gpu-same");
+    // The release mode (2D, 3D) and the continuous mode with rigid and quadratic goals.
     for (scene, spacing) in [
-        ("scenes/thesis-figure4.json", 1.0),
-        ("scenes/3d-glass.json", 1.0),
-        ("scenes/continuous.json", 6.0),
+        (repo().join("scenes/thesis-figure4.json"), 1.0),
+        (repo().join("scenes/3d-glass.json"), 1.0),
+        (repo().join("scenes/continuous.json"), 6.0),
+        (continuous_quadratic(&dir), 6.0),
     ] {
-        let scene = repo().join(scene);
         let scene = scene.to_str().unwrap();
         let cpu = result(&["simulate", scene, "-q"]).unwrap();
         let Some(gpu) = result(&["simulate", scene, "-q", "--backend", "gpu"]) else {
@@ -79,6 +93,7 @@ fn simulate_on_the_gpu_gives_the_cpus_result() {
             );
         }
     }
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -86,22 +101,17 @@ fn simulate_on_the_gpu_refuses_what_it_does_not_run_and_writes_nothing() {
     let dir = temp_dir("gpu-refuses");
     let out = dir.join("result.json");
     std::fs::write(&out, "kept").unwrap();
-    // The quadratic mode's goals in the continuous mode are not on the GPU yet.
-    let quadratic = dir.join("continuous-quadratic.json");
+    // Plasticity is not on the GPU yet.
+    let plastic = dir.join("continuous-plastic.json");
     let mut q: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(repo().join("scenes/quadratic.json")).unwrap(),
+        &std::fs::read_to_string(repo().join("scenes/continuous.json")).unwrap(),
     )
     .unwrap();
-    q["mode"] = "continuous".into();
-    q["until_rest"] = false.into();
-    q["steps"] = 50.into();
-    std::fs::write(&quadratic, q.to_string()).unwrap();
+    q["bodies"][0]["plasticity"] = serde_json::json!({ "yield": 0.1 });
+    std::fs::write(&plastic, q.to_string()).unwrap();
     for (scene, says) in [
         (repo().join("scenes/jelly-drop.json"), "the physical world"),
-        (
-            quadratic,
-            "body 0's quadratic deformation in the continuous mode",
-        ),
+        (plastic, "body 0's plasticity"),
         (repo().join("scenes/rigid-crate.json"), "rigid bodies"),
     ] {
         let scene = scene.to_str().unwrap();
@@ -162,10 +172,9 @@ fn bench_on_the_gpu_reports_rows_beside_the_cpus_with_the_adapter() {
     };
     assert_eq!(v["measurements"].as_array().unwrap().len(), 4);
     let rows = v["gpu"].as_array().unwrap();
-    // The quadratic mode is not on the GPU yet: no row.
-    assert_eq!(rows.len(), 3, "{rows:?}");
+    assert_eq!(rows.len(), 4, "{rows:?}");
     let modes: Vec<&str> = rows.iter().map(|r| r["mode"].as_str().unwrap()).collect();
-    assert_eq!(modes, ["release", "release-3d", "linear"]);
+    assert_eq!(modes, ["release", "release-3d", "linear", "quadratic"]);
     for r in rows {
         assert!(!r["adapter"].as_str().unwrap().is_empty());
         let timed_by = r["timed_by"].as_str().unwrap();

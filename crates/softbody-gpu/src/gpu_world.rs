@@ -4,12 +4,12 @@
 use std::marker::PhantomData;
 
 use bytemuck::Pod;
-use softbody::{BodyState, Deformation, Dim, Mode, Pose, RotationEstimator, World};
+use softbody::{BodyState, Dim, Mode, Pose, RotationEstimator, World};
 use wgpu::util::DeviceExt;
 
 use crate::layout::{
-    DEFORMING, GROUP, Globals, MOVING, MotionState, NONE, SUMS, Status, StepConstants,
-    constants_of, motion_of, pose_of, status_of,
+    DEFORMING, GROUP, Globals, MOVING, MotionState, NONE, PARTIAL, Status, StepConstants,
+    constants_of, motion_of, pose_of, quad_of, status_of,
 };
 use crate::{Gpu, GpuError};
 
@@ -25,6 +25,7 @@ const STEPS_PER_SUBMIT: u64 = 256;
 struct Pipelines {
     release: wgpu::ComputePipeline,
     continuous: wgpu::ComputePipeline,
+    quadratic: wgpu::ComputePipeline,
     bodies: wgpu::ComputePipeline,
     zero: wgpu::ComputePipeline,
     seed: wgpu::ComputePipeline,
@@ -72,6 +73,10 @@ pub struct GpuWorld<D: Dim> {
     /// Whether some body is in the release mode, in the continuous mode.
     any_release: bool,
     any_continuous: bool,
+    /// Whether some continuous body has quadratic goals.
+    any_quadratic: bool,
+    /// Each body's quadratic basis length (0: rigid or linear goals).
+    terms: Vec<usize>,
     /// The particle dispatch grid, workgroups.
     grid: (u32, u32),
     steps: u64,
@@ -113,11 +118,6 @@ fn refusal<D: Dim>(world: &World<D>) -> Option<GpuError> {
         }
         if b.region_width().is_some() {
             return Some(unsupported(format!("body {i}'s lattice regions")));
-        }
-        if matches!(b.deformation(), Deformation::Quadratic { .. }) {
-            return Some(unsupported(format!(
-                "body {i}'s quadratic deformation in the continuous mode"
-            )));
         }
         if b.rotation_estimator() != RotationEstimator::Optimal {
             return Some(unsupported(format!(
@@ -171,6 +171,7 @@ impl<D: Dim> GpuWorld<D> {
         let mut constants = Vec::with_capacity(bodies.len());
         let mut status = Vec::with_capacity(bodies.len());
         let mut motion = Vec::with_capacity(bodies.len());
+        let mut quads = Vec::with_capacity(bodies.len().max(1));
         let flat = |vs: &[D::Vector], out: &mut [f32]| {
             for (p, o) in vs.iter().zip(out.chunks_exact_mut(D::N)) {
                 for (k, o) in o.iter_mut().enumerate() {
@@ -190,6 +191,7 @@ impl<D: Dim> GpuWorld<D> {
             }
             constants.push(constants_of(b, start.as_ref(), h, first as u32));
             motion.push(motion_of(start.as_ref()));
+            quads.push(quad_of(start.as_ref()));
             status.push(status_of(b));
         }
         let groups = (slots as u32).div_ceil(GROUP).max(1);
@@ -204,7 +206,8 @@ impl<D: Dim> GpuWorld<D> {
         let storage = wgpu::BufferUsages::STORAGE;
         let io = storage | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST;
         // Zero-length buffers are not bindable, and a binding must hold one element of its array:
-        // every buffer holds at least 256 bytes (the largest struct is 224).
+        // every buffer holds at least 256 bytes (the largest struct but `Quad` is 256; `quads`
+        // has an entry even in a world of no bodies).
         let buffer = |label: &str, bytes: &[u8], usage| {
             let contents = if bytes.is_empty() {
                 &[0u8; 256][..]
@@ -217,8 +220,11 @@ impl<D: Dim> GpuWorld<D> {
                 usage,
             })
         };
+        if quads.is_empty() {
+            quads.push(quad_of::<D>(None));
+        }
         let partials = if any_continuous {
-            vec![0.0f32; groups as usize * SUMS]
+            vec![0.0f32; groups as usize * PARTIAL]
         } else {
             Vec::new()
         };
@@ -245,6 +251,11 @@ impl<D: Dim> GpuWorld<D> {
             buffer("partials", bytemuck::cast_slice(&partials), storage),
             buffer("motion", bytemuck::cast_slice(&motion), io),
             buffer("resting", bytemuck::cast_slice(&[0u32; 4]), io),
+            buffer(
+                "quadratic rest moments",
+                bytemuck::cast_slice(&quads),
+                storage,
+            ),
         ];
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("step"),
@@ -277,6 +288,7 @@ impl<D: Dim> GpuWorld<D> {
             rw,
             rw,
             rw,
+            ro,
         ];
         let entries: Vec<wgpu::BindGroupLayoutEntry> = kinds
             .iter()
@@ -305,6 +317,7 @@ impl<D: Dim> GpuWorld<D> {
         let pipelines = Pipelines {
             release: pipeline("release_step"),
             continuous: pipeline("continuous_step"),
+            quadratic: pipeline("quadratic_step"),
             bodies: pipeline("bodies_step"),
             zero: pipeline("zero"),
             seed: pipeline("seed"),
@@ -322,7 +335,8 @@ impl<D: Dim> GpuWorld<D> {
             layout: &layout,
             entries: &entries,
         });
-        let [_, x, v, goals, _, _, status, _, _, _, _, motion, resting] = buffers;
+        let [_, x, v, goals, _, _, status, _, _, _, _, motion, resting, _] = buffers;
+        let terms: Vec<usize> = constants.iter().map(|c| c.terms as usize).collect();
         let world = Self {
             device: device.clone(),
             queue: gpu.queue.clone(),
@@ -345,6 +359,8 @@ impl<D: Dim> GpuWorld<D> {
             bodies: bodies.len() as u32,
             any_release,
             any_continuous,
+            any_quadratic: terms.iter().any(|&t| t > 0),
+            terms,
             grid,
             steps: 0,
             timestamps: gpu.has_timestamps(),
@@ -466,6 +482,10 @@ impl<D: Dim> GpuWorld<D> {
                     pass.set_pipeline(&self.pipelines.continuous);
                     pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
                 }
+                if self.any_quadratic {
+                    pass.set_pipeline(&self.pipelines.quadratic);
+                    pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
+                }
                 pass.set_pipeline(&self.pipelines.bodies);
                 pass.dispatch_workgroups(self.bodies.max(1), 1, 1);
                 if self.any_release {
@@ -544,7 +564,7 @@ impl<D: Dim> GpuWorld<D> {
                     positions: vectors(&x, first, count),
                     velocities: vectors(&v, first, count),
                     goals: vectors(&g, first, count),
-                    pose: self.continuous[i].then(|| pose_of::<D>(&motion[i])),
+                    pose: self.continuous[i].then(|| pose_of::<D>(&motion[i], self.terms[i])),
                     state: match s.state {
                         MOVING => BodyState::Moving,
                         DEFORMING => BodyState::Deforming,

@@ -3,13 +3,15 @@
 //! their values for one body.
 
 use bytemuck::{Pod, Zeroable};
+use softbody::math::SmallMatrix;
 use softbody::{Body, BodyState, ContinuousStart, Deformation, Dim, Mode, Pose};
 
 /// Threads of a particle workgroup (the shader's `@workgroup_size`); every body's particles start
 /// at a multiple of it.
 pub(crate) const GROUP: u32 = 256;
 /// Floats in one workgroup's partial sums.
-pub(crate) const SUMS: usize = 12;
+/// Floats per workgroup partial: room for quadratic goals' 30 sums.
+pub(crate) const PARTIAL: usize = 32;
 /// The owner of a padding slot.
 pub(crate) const NONE: u32 = u32::MAX;
 
@@ -48,7 +50,8 @@ pub(crate) struct BodyConstants {
     pub group_first: u32,
     pub group_count: u32,
     pub first: u32,
-    pub pad: [u32; 2],
+    pub terms: u32,
+    pub pad: u32,
     pub accel_h: [f32; 4],
     pub accel: [f32; 4],
     pub sum_mq: [f32; 4],
@@ -79,6 +82,7 @@ pub(crate) struct StepConstants {
     pub keep: f32,
     pub rigid: u32,
     pub pad: [u32; 2],
+    pub quad: [[f32; 4]; 6],
 }
 
 /// The shader's `Motion`: a continuous body's pose and rigid motion.
@@ -91,6 +95,54 @@ pub(crate) struct MotionState {
     pub velocity: [f32; 4],
     pub momentum: [f32; 4],
     pub rotation: [f32; 4],
+    pub quad: [[f32; 4]; 6],
+}
+
+/// A quadratic body's rest moments (`Quad` in the shader), 9 × 9 row-major; `proj` is
+/// `Aq̃q̃ Aq̃q̃⁺`, in f64 before it is rounded.
+#[repr(C)]
+#[derive(Copy, Clone, Debug, Pod, Zeroable)]
+pub(crate) struct QuadConstants {
+    pub inv: [f32; 81],
+    pub aqq: [f32; 81],
+    pub proj: [f32; 81],
+    pub mean: [f32; 12],
+    pub sum: [f32; 12],
+}
+
+pub(crate) fn quad_of<D: Dim>(start: Option<&ContinuousStart<D>>) -> QuadConstants {
+    let mut out = QuadConstants::zeroed();
+    let Some(q) = start.and_then(|s| s.quadratic.as_ref()) else {
+        return out;
+    };
+    let proj = q.aqq.mul(&q.aqq_inv);
+    for r in 0..q.terms {
+        for c in 0..q.terms {
+            out.inv[r * 9 + c] = q.aqq_inv.get(r, c) as f32;
+            out.aqq[r * 9 + c] = q.aqq.get(r, c) as f32;
+            out.proj[r * 9 + c] = proj.get(r, c) as f32;
+        }
+        out.mean[r] = q.mean[r];
+        out.sum[r] = q.sum[r] as f32;
+    }
+    out
+}
+
+/// `T̃`'s columns past the linear ones, for the shader's `quad`.
+fn quad_columns<D: Dim>(pose: &Pose<D>) -> [[f32; 4]; 6] {
+    let mut out = [[0.0f32; 4]; 6];
+    if let Some(t) = &pose.quadratic {
+        for (k, col) in out
+            .iter_mut()
+            .enumerate()
+            .take(t.cols().saturating_sub(D::N))
+        {
+            for (r, v) in col.iter_mut().enumerate().take(D::N) {
+                *v = t.get(r, D::N + k) as f32;
+            }
+        }
+    }
+    out
 }
 
 /// `v`'s components, padded with zeros to four.
@@ -145,6 +197,9 @@ pub(crate) fn constants_of<D: Dim>(
     let c = body.release_constants(h);
     let m = body.material();
     let count = body.len() as u32;
+    let terms = start
+        .and_then(|s| s.quadratic.as_ref())
+        .map_or(0, |q| q.terms as u32);
     let (aqq, aqq_inv, sum_mq) = match start {
         Some(s) => (s.aqq, s.aqq_inv, s.sum_mq),
         None => (D::dmat_zero(), D::dmat_zero(), D::DVector::default()),
@@ -165,7 +220,8 @@ pub(crate) fn constants_of<D: Dim>(
         group_first: first / GROUP,
         group_count: count.div_ceil(GROUP),
         first,
-        pad: [0; 2],
+        terms,
+        pad: 0,
         accel_h: vec4::<D>(c.accel_h),
         accel: vec4::<D>(body.acceleration()),
         sum_mq: dvec4::<D>(sum_mq),
@@ -213,12 +269,14 @@ pub(crate) fn motion_of<D: Dim>(start: Option<&ContinuousStart<D>>) -> MotionSta
         velocity: dvec4::<D>(s.velocity),
         momentum,
         rotation,
+        quad: quad_columns(&s.pose),
     }
 }
 
 /// The pose a continuous body's `motion` holds: the centre as the exact sum of its two halves,
 /// the rotation, `T`.
-pub(crate) fn pose_of<D: Dim>(motion: &MotionState) -> Pose<D> {
+/// The pose the GPU holds for a body; `terms` is its quadratic basis' length (0: none).
+pub(crate) fn pose_of<D: Dim>(motion: &MotionState, terms: usize) -> Pose<D> {
     let centre: Vec<f64> = (0..D::N)
         .map(|k| f64::from(motion.centre_hi[k]) + f64::from(motion.centre_lo[k]))
         .collect();
@@ -233,6 +291,19 @@ pub(crate) fn pose_of<D: Dim>(motion: &MotionState) -> Pose<D> {
         centre: D::dfrom_slice(&centre),
         rotation,
         linear: D::dmat_from_fn(|row, col| f64::from(motion.t[col][row])),
-        quadratic: None,
+        quadratic: (terms > 0).then(|| {
+            let mut t = SmallMatrix::zeros(D::N, terms);
+            for r in 0..D::N {
+                for c in 0..terms {
+                    let v = if c < D::N {
+                        motion.t[c][r]
+                    } else {
+                        motion.quad[c - D::N][r]
+                    };
+                    t.set(r, c, f64::from(v));
+                }
+            }
+            t
+        }),
     }
 }

@@ -44,9 +44,9 @@
 //!
 //! What runs on the GPU so far: any number of 2D or 3D bodies stepped alone, in the **release
 //! mode** (the thesis's settle: fixed goals, the rest test, stopping at rest) or the **continuous
-//! mode** with rigid or linear goals (equal particle masses, the least-squares rotation), damped
-//! towards their rigid motion, with air drag and a body's own acceleration. The physical world
-//! (gravity, walls, obstacles), quadratic goals, plasticity and regions come next; a world that
+//! mode** with rigid, linear or quadratic goals (equal particle masses, the least-squares
+//! rotation), damped towards their rigid motion, with air drag and a body's own acceleration. The
+//! physical world (gravity, walls, obstacles), plasticity and regions come next; a world that
 //! needs them is refused by [`GpuWorld::upload`] with a message naming what.
 
 mod error;

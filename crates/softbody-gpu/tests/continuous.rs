@@ -1,5 +1,5 @@
-//! The continuous mode on the GPU against the CPU's: the pose fitted every step (rigid and linear
-//! goals, 2D and 3D), the rigid motion kept, the same bits run to run, and what is refused.
+//! The continuous mode on the GPU against the CPU's: the pose fitted every step (rigid, linear and
+//! quadratic goals, 2D and 3D), the rigid motion kept, the same bits run to run, and what is refused.
 //!
 //! These run on whatever GPU wgpu finds, lavapipe (Vulkan on the CPU) where there is none; see
 //! `common::gpu`.
@@ -18,13 +18,15 @@ use common::{farthest, gpu};
 const SPACING: f32 = 6.0;
 
 /// A 2D world of continuous bodies, each deformed by drags: rigid goals; linear goals (β 0.5),
-/// thrown and spun; rigid goals with air drag and an acceleration of its own.
+/// thrown and spun; rigid goals with air drag and an acceleration of its own; quadratic goals
+/// (β 0.5).
 fn world2() -> World<Dim2> {
     let mut world = World::new(1.0 / 60.0).unwrap();
     let setups = [
         (Deformation::Rigid, 0.2, 0.05, 0.0),
         (Deformation::Linear { beta: 0.5 }, 0.4, 0.02, 0.0),
         (Deformation::Rigid, 0.1, 0.1, 0.5),
+        (Deformation::Quadratic { beta: 0.5 }, 0.3, 0.05, 0.0),
     ];
     for (k, &(deformation, stiffness, damping, air_drag)) in setups.iter().enumerate() {
         let mut body = BodyBuilder::<Dim2>::builtin(Builtin::Rectangle {
@@ -66,12 +68,18 @@ fn world2() -> World<Dim2> {
 }
 
 /// A 3D block in the continuous mode with linear goals (β 0.3), squashed, thrown and spun about
-/// a tilted axis; and a rigid one beside it, squashed.
+/// a tilted axis; a rigid one beside it, squashed; and one with quadratic goals (β 0.4),
+/// squashed (spun as well, it is as sensitive to rounding as the spun linear block: 3e-4 from
+/// the CPU after 200 steps, as the first is at 2e-4).
 fn world3() -> World<Dim3> {
     let mut world = World::new(1.0 / 60.0).unwrap();
-    for (k, deformation) in [Deformation::Linear { beta: 0.3 }, Deformation::Rigid]
-        .into_iter()
-        .enumerate()
+    for (k, deformation) in [
+        Deformation::Linear { beta: 0.3 },
+        Deformation::Rigid,
+        Deformation::Quadratic { beta: 0.4 },
+    ]
+    .into_iter()
+    .enumerate()
     {
         let mut body = BodyBuilder::<Dim3>::voxels(&VoxelBlueprint::cuboid(10, 8, 6).unwrap())
             .spacing(2.0)
@@ -206,6 +214,20 @@ fn matches_after_200_steps<D: Dim>(world: World<D>, spacing: f32) {
             );
         }
         assert_eq!(g.goals.len(), g.positions.len());
+        // Quadratic goals: the same T̃ as the CPU's fit, every column.
+        assert_eq!(pose.quadratic.is_some(), fit.quadratic.is_some());
+        if let (Some(a), Some(b)) = (&pose.quadratic, &fit.quadratic) {
+            assert_eq!((a.rows(), a.cols()), (b.rows(), b.cols()));
+            for r in 0..a.rows() {
+                for c in 0..a.cols() {
+                    let (x, y) = (a.get(r, c), b.get(r, c));
+                    assert!(
+                        (x - y).abs() < 1e-3 * (1.0 + y.abs()),
+                        "T̃[{r}][{c}] {x} against {y}"
+                    );
+                }
+            }
+        }
     }
     for ((g, c), b) in read.iter().zip(cpu.bodies()).zip(&before) {
         assert_eq!(g.state, c.state());
@@ -312,13 +334,6 @@ fn what_the_continuous_mode_does_not_run_on_the_gpu_yet_is_refused_by_name() {
         let e = e.to_string();
         assert!(e.contains(what) && e.contains("CPU backend"), "{e}");
     };
-    refused(
-        &|b| {
-            b.set_deformation(Deformation::Quadratic { beta: 0.5 })
-                .unwrap()
-        },
-        "body 2's quadratic deformation",
-    );
     refused(
         &|b| b.set_rotation_estimator(RotationEstimator::AverageAngle),
         "body 2's average-angle rotation",

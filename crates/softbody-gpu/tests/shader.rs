@@ -23,6 +23,7 @@ fn the_step_shader_is_valid_wgsl_with_every_entry_point() {
     for name in [
         "release_step",
         "continuous_step",
+        "quadratic_step",
         "bodies_step",
         "zero",
         "seed",

@@ -1,5 +1,5 @@
 // A world's bodies on the GPU, one step at a time: the release mode (the thesis's settle, goals
-// fixed) and the continuous mode (the pose fitted every step: rigid or linear goals).
+// fixed) and the continuous mode (the pose fitted every step: rigid, linear or quadratic goals).
 //
 // Layout: every body's particles start at a multiple of 256, so that each workgroup of a particle
 // dispatch belongs to one body; the padding after a body's particles has owner NONE. Positions,
@@ -17,10 +17,15 @@
 //                     e = (x − c) − T q, from which `Σ (x − c)` and `Σ (x − c) qᵀ` follow
 //                     exactly), reduced over the workgroup in a fixed tree into one partial per
 //                     workgroup.
+//   `quadratic_step`  (a thread per particle of a continuous body with quadratic goals): as
+//                     `continuous_step` with goals g = T̃ q̃ + c over the centred quadratic basis
+//                     q̃ (taken from q on the fly, as the CPU's lane kernel does), and the sums
+//                     `Σ e`, `Σ e q̃ᵀ` over all its terms (30 floats, reduced in three rounds).
 //   `bodies_step`     (a workgroup per body): adds the body's partials in a fixed order
 //                     (compensated), counts the step and applies the rest test; for a continuous body
 //                     fits the next pose from the sums (centre, rotation: closed form in 2D, Horn's
-//                     quaternion in 3D; linear: the volume-preserving fit blended by β) and writes the
+//                     quaternion in 3D; linear: the volume-preserving fit blended by β; quadratic:
+//                     T̃ = β Apq̃ Aq̃q̃⁻¹ + (1 − β) [R 0], Müller et al. 2005) and writes the
 //                     next step's constants (the rigid motion carried on, as the CPU's ledger).
 //   `zero`            (a thread per particle): a release-mode body that came to rest in this step
 //                     stops (v ← 0), as the CPU's does.
@@ -55,7 +60,8 @@ struct Body {
     group_first: u32,
     group_count: u32,
     first: u32,
-    pad0: u32,
+    // The quadratic basis' length (5 in 2D, 9 in 3D) for quadratic goals, else 0.
+    terms: u32,
     pad1: u32,
     // Release mode: h a plus the goal bias correction.
     accel_h: vec4<f32>,
@@ -86,6 +92,8 @@ struct Step {
     rigid: u32,
     pad0: u32,
     pad1: u32,
+    // Quadratic goals: T̃'s columns past the linear ones (the squares, then the cross terms).
+    quad: array<vec4<f32>, 6>,
 }
 
 // Whether every body was at rest after a step: `unrested[k % 2]` counts the bodies not at rest
@@ -107,6 +115,19 @@ struct Motion {
     momentum: vec4<f32>,
     // 2D: (cos θ, sin θ); 3D: the quaternion (x, y, z, w).
     rotation: vec4<f32>,
+    // Quadratic goals: T̃'s columns past the linear ones, as in `Step`.
+    quad: array<vec4<f32>, 6>,
+}
+
+// A quadratic body's rest moments over the centred basis q̃ (`softbody::QuadraticRest`):
+// 9 × 9 row-major whatever the basis' length. `proj` is Aq̃q̃ Aq̃q̃⁺ (the identity where Aq̃q̃ has
+// full rank), taken in f64 on the CPU.
+struct Quad {
+    inv: array<f32, 81>,
+    aqq: array<f32, 81>,
+    proj: array<f32, 81>,
+    mean: array<f32, 12>,
+    sum: array<f32, 12>,
 }
 
 @group(0) @binding(0) var<uniform> globals: Globals;
@@ -122,6 +143,7 @@ struct Motion {
 @group(0) @binding(10) var<storage, read_write> partials: array<f32>;
 @group(0) @binding(11) var<storage, read_write> motion: array<Motion>;
 @group(0) @binding(12) var<storage, read_write> resting: Resting;
+@group(0) @binding(13) var<storage, read> quads: array<Quad>;
 
 const NONE: u32 = 0xffffffffu;
 const MOVING: u32 = 1u;
@@ -131,9 +153,14 @@ const CONTINUOUS: u32 = 1u;
 const LINEAR: u32 = 1u;
 // Floats in one partial: Σ d (3), Σ d qᵀ (3 × 3, row-major).
 const SUMS: u32 = 12u;
+// Quadratic goals' partial: Σ e (3), Σ e q̃ᵀ (3 × 9, row-major).
+const QSUMS: u32 = 30u;
+// The stride of the partials: room for either.
+const PARTIAL: u32 = 32u;
 
 var<workgroup> group_body: u32;
 var<workgroup> sums: array<array<f32, 12>, 256>;
+var<workgroup> total: array<f32, 30>;
 
 // A particle's position, velocity and rest offset as vectors (z = 0 in 2D).
 fn x_of(i: u32) -> vec3<f32> {
@@ -225,7 +252,7 @@ fn continuous_step(
         if (i < globals.particles) {
             b = owner[i];
         }
-        if (b != NONE && bodies[b].mode != CONTINUOUS) {
+        if (b != NONE && (bodies[b].mode != CONTINUOUS || bodies[b].terms != 0u)) {
             b = NONE;
         }
         group_body = b;
@@ -270,7 +297,104 @@ fn continuous_step(
     reduce_sums(li);
     if (li == 0u) {
         for (var k = 0u; k < SUMS; k = k + 1u) {
-            partials[group * SUMS + k] = sums[0][k];
+            partials[group * PARTIAL + k] = sums[0][k];
+        }
+    }
+}
+
+// The centred quadratic basis of rest offset `q` for body `b`: q, the squares, the cross terms
+// (2D: x y; 3D: x y, y z, z x), each quadratic term less its mean (`RestShape::quad_basis`).
+fn basis_of(q: vec3<f32>, b: u32) -> array<f32, 9> {
+    var out: array<f32, 9>;
+    if (globals.dims == 2u) {
+        out = array<f32, 9>(q.x, q.y, q.x * q.x, q.y * q.y, q.x * q.y, 0.0, 0.0, 0.0, 0.0);
+    } else {
+        out = array<f32, 9>(q.x, q.y, q.z, q.x * q.x, q.y * q.y, q.z * q.z, q.x * q.y, q.y * q.z, q.z * q.x);
+    }
+    for (var k = 0u; k < 9u; k = k + 1u) {
+        out[k] = out[k] - quads[b].mean[k];
+    }
+    return out;
+}
+
+// Reduces 30 sums per thread over the workgroup in three rounds of ten through `sums`; thread
+// 0 finds them in `total`.
+fn reduce_thirty(li: u32, acc: array<f32, 30>) {
+    for (var round = 0u; round < 3u; round = round + 1u) {
+        for (var k = 0u; k < 10u; k = k + 1u) {
+            sums[li][k] = acc[round * 10u + k];
+        }
+        sums[li][10] = 0.0;
+        sums[li][11] = 0.0;
+        reduce_sums(li);
+        if (li == 0u) {
+            for (var k = 0u; k < 10u; k = k + 1u) {
+                total[round * 10u + k] = sums[0][k];
+            }
+        }
+    }
+}
+
+@compute @workgroup_size(256)
+fn quadratic_step(
+    @builtin(global_invocation_id) id: vec3<u32>,
+    @builtin(local_invocation_index) li: u32,
+    @builtin(workgroup_id) wid: vec3<u32>,
+) {
+    let group = wid.x + wid.y * (globals.row / 256u);
+    let i = group * 256u + li;
+    if (li == 0u) {
+        var b = NONE;
+        if (i < globals.particles) {
+            b = owner[i];
+        }
+        if (b != NONE && (bodies[b].mode != CONTINUOUS || bodies[b].terms == 0u)) {
+            b = NONE;
+        }
+        group_body = b;
+    }
+    let b = workgroupUniformLoad(&group_body);
+    if (b == NONE) {
+        return;
+    }
+    var acc: array<f32, 30>;
+    if (i < globals.particles && owner[i] == b) {
+        let p = bodies[b];
+        let st = steps[b];
+        let xv = x_of(i);
+        let vv = v_of(i);
+        let q = q_of(i);
+        let qb = basis_of(q, b);
+        let c = st.centre.xyz;
+        let rel = xv - c;
+        var tq = st.t * q;
+        for (var k = globals.dims; k < p.terms; k = k + 1u) {
+            tq = tq + st.quad[k - globals.dims].xyz * qb[k];
+        }
+        let d = tq - rel;
+        var nv = (vv + d * p.pull + st.accel_h.xyz) * st.keep;
+        if (st.rigid == 1u) {
+            nv = nv + (st.lin.xyz + st.spin * rel);
+        }
+        let step = nv * p.h;
+        let left = d - step;
+        let nx = xv + step;
+        put(i, nx, nv, tq + c);
+        if (dot(left, left) > p.tol_position2 || dot(nv, nv) > p.tol_velocity2) {
+            atomicOr(&moving[b], 1u);
+        }
+        let e = (nx - c) - tq;
+        for (var r = 0u; r < 3u; r = r + 1u) {
+            acc[r] = e[r];
+            for (var k = 0u; k < p.terms; k = k + 1u) {
+                acc[3u + 9u * r + k] = e[r] * qb[k];
+            }
+        }
+    }
+    reduce_thirty(li, acc);
+    if (li == 0u) {
+        for (var k = 0u; k < QSUMS; k = k + 1u) {
+            partials[group * PARTIAL + k] = total[k];
         }
     }
 }
@@ -288,14 +412,30 @@ fn bodies_step(
         group_body = bodies[b].mode;
     }
     let mode = workgroupUniformLoad(&group_body);
-    if (mode == CONTINUOUS) {
+    let terms = bodies[b].terms;
+    if (mode == CONTINUOUS && terms != 0u) {
+        // As below, over the 30 sums of quadratic goals.
+        let p = bodies[b];
+        var acc: array<f32, 30>;
+        var lost: array<f32, 30>;
+        for (var g = li; g < p.group_count; g = g + 256u) {
+            let base = (p.group_first + g) * PARTIAL;
+            for (var k = 0u; k < QSUMS; k = k + 1u) {
+                let y = partials[base + k] - lost[k];
+                let t = acc[k] + y;
+                lost[k] = (t - acc[k]) - y;
+                acc[k] = t;
+            }
+        }
+        reduce_thirty(li, acc);
+    } else if (mode == CONTINUOUS) {
         // Each thread adds every 256th partial, compensated (the partials are large and cancel:
         // offsets from the centre), then the threads' sums are added in a tree.
         let p = bodies[b];
         var acc: array<f32, 12>;
         var lost: array<f32, 12>;
         for (var g = li; g < p.group_count; g = g + 256u) {
-            let base = (p.group_first + g) * SUMS;
+            let base = (p.group_first + g) * PARTIAL;
             for (var k = 0u; k < SUMS; k = k + 1u) {
                 let y = partials[base + k] - lost[k];
                 let t = acc[k] + y;
@@ -308,7 +448,10 @@ fn bodies_step(
     }
     if (li == 0u) {
         settle(b, mode);
-        if (mode == CONTINUOUS) {
+        if (mode == CONTINUOUS && terms != 0u) {
+            fit_quadratic(b);
+            prepare(b);
+        } else if (mode == CONTINUOUS) {
             fit(b, sums[0]);
             prepare(b);
         }
@@ -540,6 +683,114 @@ fn volume_preserving(a: mat3x3<f32>, r: mat3x3<f32>) -> mat3x3<f32> {
     return r;
 }
 
+// The rotation that best maps the rest offsets onto the current ones, from `Apq` (2D: closed
+// form, kept where `Apq` has no rotation in it; 3D: Horn's quaternion), as (cos θ, sin θ) or a
+// quaternion (x, y, z, w).
+fn rotation_of(apq: mat3x3<f32>, previous: vec4<f32>) -> vec4<f32> {
+    if (globals.dims == 2u) {
+        let dot_ = apq[0][0] + apq[1][1];
+        let cross_ = apq[0][1] - apq[1][0];
+        let scale = max(max(abs(apq[0][0]), abs(apq[0][1])), max(abs(apq[1][0]), abs(apq[1][1])));
+        let size = max(abs(dot_), abs(cross_));
+        if (finite(scale) && scale > 0.0 && finite(dot_) && finite(cross_) && size > scale * 1e-12) {
+            let len = sqrt(dot_ * dot_ + cross_ * cross_);
+            return vec4<f32>(dot_ / len, cross_ / len, 0.0, 0.0);
+        }
+        return previous;
+    }
+    return rotation_3d(apq, previous);
+}
+
+fn rotation_matrix(rotation: vec4<f32>) -> mat3x3<f32> {
+    if (globals.dims == 2u) {
+        let cs = rotation.x;
+        let sn = rotation.y;
+        return mat3x3<f32>(vec3<f32>(cs, sn, 0.0), vec3<f32>(-sn, cs, 0.0), vec3<f32>(0.0));
+    }
+    return quat_matrix(rotation);
+}
+
+// The next pose of quadratic body `b` from its moment sums in `total` (`pose_from_moments`'s
+// quadratic case): the centre as `fit`'s; `Apq̃ = Σ (x − c) q̃ᵀ = T̃ Aq̃q̃ + E` from the sums of
+// e = (x − c) − T̃ q̃, where E = Σ e q̃ᵀ less the centre's move times `Σ q̃`; the rotation from
+// its linear columns; T̃' = β Apq̃ Aq̃q̃⁻¹ + (1 − β) [R 0]. The product Apq̃ Aq̃q̃⁻¹ is taken as
+// T̃ (Aq̃q̃ Aq̃q̃⁺) + E Aq̃q̃⁻¹: formed in f32 from Apq̃ itself it would lose as many digits as Aq̃q̃'s
+// condition number has (squares of offsets beside offsets), here only E's small part does.
+fn fit_quadratic(b: u32) {
+    let p = bodies[b];
+    var m = motion[b];
+    if (p.count == 0u) {
+        return;
+    }
+    let n = f32(p.count);
+    let dims = globals.dims;
+    let terms = p.terms;
+    var cols: array<vec3<f32>, 9>;
+    for (var k = 0u; k < dims; k = k + 1u) {
+        cols[k] = m.t[k];
+    }
+    for (var k = dims; k < terms; k = k + 1u) {
+        cols[k] = m.quad[k - dims].xyz;
+    }
+    var tsum = vec3<f32>(0.0);
+    for (var k = 0u; k < terms; k = k + 1u) {
+        tsum = tsum + cols[k] * quads[b].sum[k];
+    }
+    let rel = (vec3<f32>(total[0], total[1], total[2]) + tsum) * (1.0 / n);
+    let hi0 = m.centre_hi.xyz;
+    let hi = hi0 + rel;
+    let back = hi - hi0;
+    let lo = (hi0 - (hi - back)) + (rel - back);
+    // E, column by column.
+    var e: array<vec3<f32>, 9>;
+    for (var k = 0u; k < terms; k = k + 1u) {
+        e[k] = vec3<f32>(total[3u + k], total[12u + k], total[21u + k]) - rel * quads[b].sum[k];
+    }
+    var apq = mat3x3<f32>(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
+    for (var k = 0u; k < dims; k = k + 1u) {
+        var col = e[k];
+        for (var j = 0u; j < terms; j = j + 1u) {
+            col = col + cols[j] * quads[b].aqq[j * 9u + k];
+        }
+        apq[k] = col;
+    }
+    m.rotation = rotation_of(apq, m.rotation);
+    let rm = rotation_matrix(m.rotation);
+    var good = true;
+    var t_cols: array<vec3<f32>, 9>;
+    for (var k = 0u; k < terms; k = k + 1u) {
+        var f = vec3<f32>(0.0);
+        var g = vec3<f32>(0.0);
+        for (var j = 0u; j < terms; j = j + 1u) {
+            f = f + cols[j] * quads[b].proj[j * 9u + k];
+            g = g + e[j] * quads[b].inv[j * 9u + k];
+        }
+        f = f + g;
+        var rigid = vec3<f32>(0.0);
+        if (k < dims) {
+            rigid = rm[k];
+        }
+        t_cols[k] = f * p.beta + rigid * (1.0 - p.beta);
+        good = good && finite(t_cols[k].x + t_cols[k].y + t_cols[k].z);
+    }
+    var t = rm;
+    for (var k = 0u; k < 6u; k = k + 1u) {
+        m.quad[k] = vec4<f32>(0.0);
+    }
+    if (good && finite(hi.x + hi.y + hi.z)) {
+        for (var k = 0u; k < dims; k = k + 1u) {
+            t[k] = t_cols[k];
+        }
+        for (var k = dims; k < terms; k = k + 1u) {
+            m.quad[k - dims] = vec4<f32>(t_cols[k], 0.0);
+        }
+    }
+    m.t = t;
+    m.centre_hi = vec4<f32>(hi, 0.0);
+    m.centre_lo = vec4<f32>(lo, 0.0);
+    motion[b] = m;
+}
+
 // The next pose of continuous body `b` from its moment sums `s`, relative to the centre of the
 // step just taken (`pose_from_moments`).
 fn fit(b: u32, s: array<f32, 12>) {
@@ -565,23 +816,8 @@ fn fit(b: u32, s: array<f32, 12>) {
     ) + t_step * p.aqq;
     let apq = mxq - outer(rel, p.sum_mq.xyz);
     let deformation_of = apq * p.aqq_inv;
-    var r: mat3x3<f32>;
-    if (globals.dims == 2u) {
-        let dot_ = apq[0][0] + apq[1][1];
-        let cross_ = apq[0][1] - apq[1][0];
-        let scale = max(max(abs(apq[0][0]), abs(apq[0][1])), max(abs(apq[1][0]), abs(apq[1][1])));
-        let size = max(abs(dot_), abs(cross_));
-        if (finite(scale) && scale > 0.0 && finite(dot_) && finite(cross_) && size > scale * 1e-12) {
-            let len = sqrt(dot_ * dot_ + cross_ * cross_);
-            m.rotation = vec4<f32>(dot_ / len, cross_ / len, 0.0, 0.0);
-        }
-        let cs = m.rotation.x;
-        let sn = m.rotation.y;
-        r = mat3x3<f32>(vec3<f32>(cs, sn, 0.0), vec3<f32>(-sn, cs, 0.0), vec3<f32>(0.0));
-    } else {
-        m.rotation = rotation_3d(apq, m.rotation);
-        r = quat_matrix(m.rotation);
-    }
+    m.rotation = rotation_of(apq, m.rotation);
+    let r = rotation_matrix(m.rotation);
     var t = r;
     if (p.deformation == LINEAR) {
         let a = volume_preserving(deformation_of, r);
@@ -631,7 +867,18 @@ fn prepare(b: u32) {
     var m = motion[b];
     let t = m.t;
     let c = m.centre_hi.xyz;
-    let bias = m.centre_lo.xyz - t * p.mean_q.xyz;
+    var bias = m.centre_lo.xyz - t * p.mean_q.xyz;
+    if (p.terms != 0u) {
+        // T̃ Σ q̃ / n over every term (`goal_bias`).
+        var spread = vec3<f32>(0.0);
+        for (var k = 0u; k < globals.dims; k = k + 1u) {
+            spread = spread + t[k] * quads[b].sum[k];
+        }
+        for (var k = globals.dims; k < p.terms; k = k + 1u) {
+            spread = spread + m.quad[k - globals.dims].xyz * quads[b].sum[k];
+        }
+        bias = m.centre_lo.xyz - spread * (1.0 / f32(p.count));
+    }
     let ah = p.accel.xyz * p.h;
     let velocity = m.velocity.xyz;
     let momentum = m.momentum.xyz;
@@ -666,6 +913,7 @@ fn prepare(b: u32) {
     let lin = (velocity + ah) * share;
     var st: Step;
     st.t = t;
+    st.quad = m.quad;
     st.centre = vec4<f32>(c, 0.0);
     st.keep = keep;
     var accel_h = ah + bias * p.pull;

@@ -916,6 +916,15 @@ impl<D: Dim> Body<D> {
             aqq: self.rest.aqq(),
             aqq_inv: self.rest.aqq_inv(),
             sum_mq: self.rest.sum_mq(),
+            quadratic: matches!(self.material.deformation, Deformation::Quadratic { .. }).then(
+                || QuadraticRest {
+                    terms: D::QUAD_TERMS,
+                    mean: *self.rest.quad_mean(),
+                    sum: *self.rest.quad_sum(),
+                    aqq: *self.rest.quad_moments(),
+                    aqq_inv: *self.rest.quad_inv(),
+                },
+            ),
         }
     }
 
@@ -1213,6 +1222,28 @@ pub struct ContinuousStart<D: Dim> {
     pub aqq_inv: D::DMatrix,
     /// `Σ m q`: zero up to rounding.
     pub sum_mq: D::DVector,
+    /// For quadratic goals, the rest shape's moments over the quadratic basis (`None` for rigid
+    /// and linear goals).
+    pub quadratic: Option<QuadraticRest>,
+}
+
+/// A rest shape's moments over the centred quadratic basis `q̃` (Müller et al. 2005, section
+/// 4.3): the linear terms `q`, then the squares, then the cross terms (`x y` in 2D; `x y`, `y z`,
+/// `z x` in 3D), each quadratic term less its mean over the body. Quadratic goals are
+/// `T̃ q̃ + c` with `T̃ = β Apq̃ Aq̃q̃⁻¹ + (1 − β) [R 0]`.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct QuadraticRest {
+    /// The basis' length: 5 in 2D, 9 in 3D.
+    pub terms: usize,
+    /// The means the quadratic terms are centred on (zero for the linear ones), in the basis'
+    /// order; entries past `terms` are zero.
+    pub mean: [f32; crate::dim::MAX_QUAD_TERMS],
+    /// `Σ m q̃` as f32 computes the basis: zero but for rounding.
+    pub sum: [f64; crate::dim::MAX_QUAD_TERMS],
+    /// `Aq̃q̃ = Σ m q̃ q̃ᵀ`, `terms × terms`.
+    pub aqq: crate::math::SmallMatrix,
+    /// Its pseudo-inverse.
+    pub aqq_inv: crate::math::SmallMatrix,
 }
 
 /// The constants of a release-mode step (see [`Body::release_constants`]).

@@ -17,7 +17,7 @@ mod voxels;
 
 pub use activation::{BodyState, REST_HOLD_STEPS};
 pub use blueprint::{Blueprint, MAX_BLUEPRINT_BYTES, MAX_BLUEPRINT_SIDE, MAX_CELLS, MAX_PARTICLES};
-pub use body::{Body, ContinuousStart, ReleaseConstants};
+pub use body::{Body, ContinuousStart, QuadraticRest, ReleaseConstants};
 pub use body_builder::BodyBuilder;
 pub use builtin::{BUILTIN_NAMES, Builtin};
 pub use lattice::Lattice;

@@ -24,6 +24,7 @@ pub struct RestShape<D: Dim> {
     quad_mean: [f32; MAX_QUAD_TERMS],
     quad_sum: [f64; MAX_QUAD_TERMS],
     quad_inv: SmallMatrix,
+    quad: SmallMatrix,
     radius: f32,
 }
 
@@ -129,6 +130,7 @@ impl<D: Dim> RestShape<D> {
             quad_mean,
             quad_sum,
             quad_inv,
+            quad,
             radius,
         })
     }
@@ -208,6 +210,11 @@ impl<D: Dim> RestShape<D> {
     /// `Σ m q̃` of the centred quadratic basis as f32 computes it: zero but for rounding.
     pub(crate) fn quad_sum(&self) -> &[f64; MAX_QUAD_TERMS] {
         &self.quad_sum
+    }
+
+    /// `Σ m q̃ q̃ᵀ` over the centred quadratic basis.
+    pub(crate) fn quad_moments(&self) -> &SmallMatrix {
+        &self.quad
     }
 
     /// `(Σ m q̃ q̃ᵀ)⁺` over the centred quadratic basis.
