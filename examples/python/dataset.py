@@ -46,7 +46,7 @@ def trajectory(task):
         throw = (float(rng.uniform(-40, 40)), float(rng.uniform(-20, 40)))
         body = softbody.Body.builtin(shape, origin=origin, velocity=throw, mode="continuous", **size, **params)
         body = world.add(body)
-        advance = lambda: world.step(1)  # noqa: E731
+        positions = world.trajectory(steps)  # (steps + 1, n, 2), filled in Rust
         params.update(origin=origin, velocity=throw)
     else:
         dt = 0.1
@@ -56,13 +56,8 @@ def trajectory(task):
         by = (float(rng.uniform(-40, 40)), float(rng.uniform(-40, 40)))
         body.drag(grabbed, by)
         body.release()
-        advance = lambda: body.step(dt)  # noqa: E731
+        positions = body.trajectory(dt, steps)
         params.update(origin=origin, grabbed=grabbed, by=by)
-    positions = np.empty((steps + 1, len(body), 2), dtype=np.float32)
-    body.copy_positions_to(positions[0])
-    for t in range(1, steps + 1):
-        advance()
-        body.copy_positions_to(positions[t])
     path = pathlib.Path(out) / f"trajectory-{index:06d}.npz"
     partial = path.with_suffix(".npz.partial")
     with open(partial, "wb") as f:

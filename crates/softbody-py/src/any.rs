@@ -93,6 +93,45 @@ pub fn owned_array(py: Python<'_>, flat: Vec<f32>, columns: usize) -> Bound<'_, 
     }
 }
 
+/// The most bytes a trajectory may take (`Body.trajectory`, `World.trajectory`): 8 GiB.
+pub const MAX_TRAJECTORY_BYTES: u64 = 8 << 30;
+
+/// Checks a trajectory's size: `frames` frames of `particles` particles in `dims` dimensions.
+///
+/// # Errors
+/// `ValueError` past [`MAX_TRAJECTORY_BYTES`] or for `every` of 0.
+pub fn trajectory_frames(n: u64, every: u64, particles: usize, dims: usize) -> PyResult<usize> {
+    if every == 0 {
+        return Err(PyValueError::new_err(
+            "every: at least 1 (record every step)",
+        ));
+    }
+    let frames = n / every + 1;
+    let bytes = frames
+        .saturating_mul(particles as u64)
+        .saturating_mul(dims as u64 * 4);
+    if bytes > MAX_TRAJECTORY_BYTES {
+        return Err(PyValueError::new_err(format!(
+            "n, every: {frames} frames of {particles} particles take {bytes} bytes, over the limit of {MAX_TRAJECTORY_BYTES}: record fewer (a larger `every`)"
+        )));
+    }
+    Ok(frames as usize)
+}
+
+/// A flat vector of `frames × particles × dims` floats as an array of that shape that takes the
+/// vector over: no copy.
+pub fn owned_array3(
+    py: Python<'_>,
+    flat: Vec<f32>,
+    frames: usize,
+    dims: usize,
+) -> PyResult<Bound<'_, numpy::PyArray3<f32>>> {
+    let particles = flat.len() / (frames * dims).max(1);
+    numpy::ndarray::Array3::from_shape_vec((frames, particles, dims), flat)
+        .map(|a| a.into_pyarray(py))
+        .map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
 /// The rows of an `(n, D)` array as vectors: `what` names it in errors, `n` is the count wanted
 /// (any when `None`).
 ///

@@ -682,6 +682,44 @@ impl Body {
         Ok(())
     }
 
+    /// Steps `n` times (as `step`) and returns the positions before the first step and after
+    /// every `every`-th: an array `(1 + n // every, particles, 2 or 3)` of float32, made on the
+    /// way with the GIL released and handed to NumPy without a copy. A trajectory larger than
+    /// 8 GiB is refused before any step.
+    #[pyo3(signature = (dt, n, every=1))]
+    fn trajectory<'py>(
+        mut slf: PyRefMut<'py, Self>,
+        dt: f32,
+        n: u64,
+        every: u64,
+    ) -> PyResult<Bound<'py, numpy::PyArray3<f32>>> {
+        let py = slf.py();
+        let Place::Own(body) = &mut slf.place else {
+            return Err(PyValueError::new_err(
+                "this body is in a world: record the world (World.trajectory)",
+            ));
+        };
+        let (len, dims) = (each!(AnyBody: &*body, b => b.len()), body.dimensions());
+        let frames = crate::any::trajectory_frames(n, every, len, dims)?;
+        let mut out: Vec<f32> = Vec::with_capacity(frames * len * dims);
+        each!(AnyBody: &*body, b => out.extend_from_slice(bytemuck::cast_slice(b.positions())));
+        let per = stretch(len);
+        let mut done = 0u64;
+        while done < n {
+            // Up to the next frame, a stretch at a time.
+            let next = ((done / every) + 1) * every;
+            let k = (next.min(n) - done).min(per);
+            py.detach(|| each!(AnyBody: &mut *body, b => b.step_many(dt, k)))
+                .map_err(core_error)?;
+            done += k;
+            if done.is_multiple_of(every) {
+                each!(AnyBody: &*body, b => out.extend_from_slice(bytemuck::cast_slice(b.positions())));
+            }
+            py.check_signals()?;
+        }
+        crate::any::owned_array3(py, out, frames, dims)
+    }
+
     /// `½ Σ m |v|²`.
     fn kinetic_energy(&self, py: Python<'_>) -> PyResult<f64> {
         self.read(py, |b| Ok(each!(BodyRef: b, b => b.kinetic_energy())))

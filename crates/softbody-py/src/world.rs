@@ -175,6 +175,48 @@ impl World {
         Ok(())
     }
 
+    /// Steps `n` times (as `step`) and returns every body's positions, in body order, before the
+    /// first step and after every `every`-th: an array `(1 + n // every, particles, 2 or 3)` of
+    /// float32, made with the GIL released and handed to NumPy without a copy. A body that breaks
+    /// adds its pieces at the end of the bodies, so a frame after a break lists its particles in
+    /// that order. A trajectory larger than 8 GiB is refused before any step.
+    #[pyo3(signature = (n, every=1))]
+    fn trajectory<'py>(
+        mut slf: PyRefMut<'py, Self>,
+        n: u64,
+        every: u64,
+    ) -> PyResult<Bound<'py, numpy::PyArray3<f32>>> {
+        let py = slf.py();
+        let dims = slf.world.dimensions();
+        let world = &mut slf.world;
+        let particles: usize =
+            each!(AnyWorld: &*world, w => w.bodies().iter().map(|b| b.len()).sum());
+        let frames = crate::any::trajectory_frames(n, every, particles, dims)?;
+        let mut out: Vec<f32> = Vec::with_capacity(frames * particles * dims);
+        let record = |w: &AnyWorld, out: &mut Vec<f32>| {
+            each!(AnyWorld: w, w => {
+                for b in w.bodies() {
+                    out.extend_from_slice(bytemuck::cast_slice(b.positions()));
+                }
+            });
+        };
+        record(world, &mut out);
+        let per = crate::body::stretch(particles);
+        let mut done = 0u64;
+        while done < n {
+            let next = ((done / every) + 1) * every;
+            let k = (next.min(n) - done).min(per);
+            py.detach(|| each!(AnyWorld: &mut *world, w => w.step_many(k)))
+                .map_err(core_error)?;
+            done += k;
+            if done.is_multiple_of(every) {
+                record(world, &mut out);
+            }
+            py.check_signals()?;
+        }
+        crate::any::owned_array3(py, out, frames, dims)
+    }
+
     /// Where each obstacle is now: a list of `(position, angle)`.
     #[getter]
     fn obstacles(&self) -> Vec<(Vec<f32>, f32)> {

@@ -232,3 +232,27 @@ def test_the_package_docstring_example_runs():
 
     result = doctest.testmod(softbody)
     assert result.attempted > 0 and result.failed == 0
+
+
+def test_a_trajectory_is_the_steps_recorded():
+    a, b = glass(), glass()
+    for x in (a, b):
+        x.drag(x.pick((322.0, 320.0)), (40.0, 20.0))
+        x.release()
+    path = a.trajectory(0.1, 10, every=3)
+    assert path.shape == (4, len(a), 2) and path.dtype == np.float32
+    assert path.flags.c_contiguous and not path.flags.owndata
+    frames = [b.positions]
+    for k in range(1, 11):
+        b.step(0.1)
+        if k % 3 == 0:
+            frames.append(b.positions)
+    assert np.array_equal(path, np.stack(frames))
+    # All ten steps were taken, the last frame after the ninth.
+    assert a.steps == b.steps == 10 and np.array_equal(a.positions, b.positions)
+    with pytest.raises(ValueError, match="every"):
+        a.trajectory(0.1, 10, every=0)
+    big = softbody.Body.grid(1024, 1024)
+    with pytest.raises(ValueError, match="limit"):
+        big.trajectory(0.1, 10_000)
+    assert big.steps == 0

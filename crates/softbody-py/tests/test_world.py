@@ -127,3 +127,16 @@ def test_bad_world_values_name_themselves(params, named):
 def test_unknown_world_keyword():
     with pytest.raises(TypeError, match="gravitee"):
         softbody.World(gravitee=(0, 1))
+
+
+def test_a_world_trajectory_holds_every_body():
+    world = softbody.World(gravity=(0, -98), bounds=((0, 0), (512, 512)), dt=0.02)
+    a = world.add(softbody.Body.grid(4, 4, spacing=6.0, origin=(100, 200), mode="continuous"))
+    b = world.add(softbody.Body.grid(3, 5, spacing=6.0, origin=(300, 200), mode="continuous"))
+    path = world.trajectory(20, every=5)
+    assert path.shape == (5, 31, 2)
+    assert np.array_equal(path[-1], np.concatenate([a.positions, b.positions]))
+    # Falling: every frame lower than the one before.
+    heights = path[:, :, 1].mean(axis=1)
+    assert (np.diff(heights) < 0).all()
+    assert world.steps == 20
