@@ -106,6 +106,27 @@ impl Body {
         }
     }
 
+    /// Sets the positions (or with `velocities`, the velocities) from an `(n, D)` array.
+    fn assign(
+        &mut self,
+        py: Python<'_>,
+        a: PyArrayLike2<'_, f32, AllowTypeChange>,
+        velocities: bool,
+    ) -> PyResult<()> {
+        let view = a.as_array();
+        let what = if velocities {
+            "velocities"
+        } else {
+            "positions"
+        };
+        self.write(py, |b| {
+            each!(BodyMut: b, b => {
+                let v = array_vectors_of(b, view, what)?;
+                if velocities { b.set_velocities(&v) } else { b.set_positions(&v) }.map_err(core_error)
+            })
+        })
+    }
+
     /// The body, copied out of wherever it is.
     pub fn snapshot(&self, py: Python<'_>) -> PyResult<AnyBody> {
         self.read(py, |b| {
@@ -412,13 +433,7 @@ impl Body {
         py: Python<'_>,
         a: PyArrayLike2<'_, f32, AllowTypeChange>,
     ) -> PyResult<()> {
-        let view = a.as_array();
-        self.write(py, |b| {
-            each!(BodyMut: b, b => {
-                let v = array_vectors_of(b, view, "positions")?;
-                b.set_positions(&v).map_err(core_error)
-            })
-        })
+        self.assign(py, a, false)
     }
 
     /// Particle velocities, world units/s: as `positions`.
@@ -435,13 +450,7 @@ impl Body {
         py: Python<'_>,
         a: PyArrayLike2<'_, f32, AllowTypeChange>,
     ) -> PyResult<()> {
-        let view = a.as_array();
-        self.write(py, |b| {
-            each!(BodyMut: b, b => {
-                let v = array_vectors_of(b, view, "velocities")?;
-                b.set_velocities(&v).map_err(core_error)
-            })
-        })
+        self.assign(py, a, true)
     }
 
     /// The goal position of each particle (where shape matching pulls it), as `positions`.

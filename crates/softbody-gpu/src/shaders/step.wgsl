@@ -239,6 +239,48 @@ fn reduce_sums(li: u32) {
     }
 }
 
+// The continuous body whose particles workgroup `i / 256` holds, with quadratic goals or
+// without them as `quadratic` asks; NONE for any other (thread 0 looks it up, all get it).
+fn continuous_group(li: u32, i: u32, quadratic: bool) -> u32 {
+    if (li == 0u) {
+        var b = NONE;
+        if (i < globals.particles) {
+            b = owner[i];
+        }
+        if (b != NONE && (bodies[b].mode != CONTINUOUS || (bodies[b].terms != 0u) != quadratic)) {
+            b = NONE;
+        }
+        group_body = b;
+    }
+    return workgroupUniformLoad(&group_body);
+}
+
+// Particle `i` of continuous body `b` pulled towards its goal `tq + c` (`tq` = T q or T̃ q̃, the
+// goal relative to the step's centre c): d = tq − (x − c), the velocity update damped towards the
+// rigid motion, the position update; writes x, v and the goal, and flags the body when the
+// particle is outside a tolerance. Returns the new position.
+fn update(i: u32, b: u32, tq: vec3<f32>) -> vec3<f32> {
+    let p = bodies[b];
+    let st = steps[b];
+    let xv = x_of(i);
+    let vv = v_of(i);
+    let c = st.centre.xyz;
+    let rel = xv - c;
+    let d = tq - rel;
+    var nv = (vv + d * p.pull + st.accel_h.xyz) * st.keep;
+    if (st.rigid == 1u) {
+        nv = nv + (st.lin.xyz + st.spin * rel);
+    }
+    let step = nv * p.h;
+    let left = d - step;
+    let nx = xv + step;
+    put(i, nx, nv, tq + c);
+    if (dot(left, left) > p.tol_position2 || dot(nv, nv) > p.tol_velocity2) {
+        atomicOr(&moving[b], 1u);
+    }
+    return nx;
+}
+
 @compute @workgroup_size(256)
 fn continuous_step(
     @builtin(global_invocation_id) id: vec3<u32>,
@@ -247,45 +289,18 @@ fn continuous_step(
 ) {
     let group = wid.x + wid.y * (globals.row / 256u);
     let i = group * 256u + li;
-    if (li == 0u) {
-        var b = NONE;
-        if (i < globals.particles) {
-            b = owner[i];
-        }
-        if (b != NONE && (bodies[b].mode != CONTINUOUS || bodies[b].terms != 0u)) {
-            b = NONE;
-        }
-        group_body = b;
-    }
-    let b = workgroupUniformLoad(&group_body);
+    let b = continuous_group(li, i, false);
     if (b == NONE) {
         return;
     }
     var acc: array<f32, 12>;
     if (i < globals.particles && owner[i] == b) {
-        let p = bodies[b];
-        let st = steps[b];
-        let xv = x_of(i);
-        let vv = v_of(i);
         let q = q_of(i);
-        let c = st.centre.xyz;
-        let rel = xv - c;
-        let tq = st.t * q;
-        let d = tq - rel;
-        var nv = (vv + d * p.pull + st.accel_h.xyz) * st.keep;
-        if (st.rigid == 1u) {
-            nv = nv + (st.lin.xyz + st.spin * rel);
-        }
-        let step = nv * p.h;
-        let left = d - step;
-        let nx = xv + step;
-        put(i, nx, nv, tq + c);
-        if (dot(left, left) > p.tol_position2 || dot(nv, nv) > p.tol_velocity2) {
-            atomicOr(&moving[b], 1u);
-        }
+        let tq = steps[b].t * q;
+        let nx = update(i, b, tq);
         // The sums are of e = (x − c) − T q, the particle's offset from its goal: small where
         // x − c is large and nearly cancels over the body, so that f32 keeps them well.
-        let e = (nx - c) - tq;
+        let e = (nx - steps[b].centre.xyz) - tq;
         for (var r = 0u; r < 3u; r = r + 1u) {
             acc[r] = e[r];
             for (var k = 0u; k < 3u; k = k + 1u) {
@@ -343,50 +358,25 @@ fn quadratic_step(
 ) {
     let group = wid.x + wid.y * (globals.row / 256u);
     let i = group * 256u + li;
-    if (li == 0u) {
-        var b = NONE;
-        if (i < globals.particles) {
-            b = owner[i];
-        }
-        if (b != NONE && (bodies[b].mode != CONTINUOUS || bodies[b].terms == 0u)) {
-            b = NONE;
-        }
-        group_body = b;
-    }
-    let b = workgroupUniformLoad(&group_body);
+    let b = continuous_group(li, i, true);
     if (b == NONE) {
         return;
     }
     var acc: array<f32, 30>;
     if (i < globals.particles && owner[i] == b) {
-        let p = bodies[b];
         let st = steps[b];
-        let xv = x_of(i);
-        let vv = v_of(i);
+        let terms = bodies[b].terms;
         let q = q_of(i);
         let qb = basis_of(q, b);
-        let c = st.centre.xyz;
-        let rel = xv - c;
         var tq = st.t * q;
-        for (var k = globals.dims; k < p.terms; k = k + 1u) {
+        for (var k = globals.dims; k < terms; k = k + 1u) {
             tq = tq + st.quad[k - globals.dims].xyz * qb[k];
         }
-        let d = tq - rel;
-        var nv = (vv + d * p.pull + st.accel_h.xyz) * st.keep;
-        if (st.rigid == 1u) {
-            nv = nv + (st.lin.xyz + st.spin * rel);
-        }
-        let step = nv * p.h;
-        let left = d - step;
-        let nx = xv + step;
-        put(i, nx, nv, tq + c);
-        if (dot(left, left) > p.tol_position2 || dot(nv, nv) > p.tol_velocity2) {
-            atomicOr(&moving[b], 1u);
-        }
-        let e = (nx - c) - tq;
+        let nx = update(i, b, tq);
+        let e = (nx - st.centre.xyz) - tq;
         for (var r = 0u; r < 3u; r = r + 1u) {
             acc[r] = e[r];
-            for (var k = 0u; k < p.terms; k = k + 1u) {
+            for (var k = 0u; k < terms; k = k + 1u) {
                 acc[3u + 9u * r + k] = e[r] * qb[k];
             }
         }
