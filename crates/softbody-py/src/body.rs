@@ -15,33 +15,7 @@ use softbody::{Dim, Mode};
 use crate::any::{AnyBody, AnyWorld, BodyMut, BodyRef, array_vectors, each, vectors_array};
 use crate::build;
 use crate::convert::{core_error, scene_error, to_json};
-use crate::world::World;
-
-/// Particle-steps per stretch of stepping with the GIL released: between stretches, Ctrl-C is
-/// looked at (about 50 ms of work on two cores).
-const STEPS_BETWEEN_SIGNALS: u64 = 1 << 26;
-
-/// Steps per stretch for a body of `particles`: a multiple of 64, the release mode's block of
-/// steps taken together (a stretch cut shorter would cost it speed, never bits).
-pub fn stretch(particles: usize) -> u64 {
-    (STEPS_BETWEEN_SIGNALS / (particles as u64).max(1)).div_ceil(64) * 64
-}
-
-/// Where a `Body`'s body is.
-pub enum Place {
-    /// Its own.
-    Own(AnyBody),
-    /// In a world: the `piece`-th of the world's bodies with key `key` (a body that broke is
-    /// several, its first piece first).
-    InWorld {
-        /// The world.
-        world: Py<World>,
-        /// The key the world gave the body.
-        key: u64,
-        /// Which of its pieces.
-        piece: usize,
-    },
-}
+use crate::place::{Place, stretch};
 
 /// A body of particles: built from a blueprint, grid, point set or image; dragged, released and
 /// stepped; its positions and velocities are NumPy arrays.

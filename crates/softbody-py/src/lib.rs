@@ -15,6 +15,7 @@ mod any;
 mod body;
 mod build;
 mod convert;
+mod place;
 mod render;
 mod scene;
 mod world;
@@ -47,9 +48,9 @@ fn params(py: Python<'_>) -> PyResult<Vec<Bound<'_, pyo3::types::PyDict>>> {
 #[pyfunction]
 fn _step_in_rust(mut body: PyRefMut<'_, body::Body>, dt: f32, n: u64) -> PyResult<()> {
     match &mut body.place {
-        body::Place::Own(any::AnyBody::Two(b)) => b.step_many(dt, n),
-        body::Place::Own(any::AnyBody::Three(b)) => b.step_many(dt, n),
-        body::Place::InWorld { .. } => {
+        place::Place::Own(any::AnyBody::Two(b)) => b.step_many(dt, n),
+        place::Place::Own(any::AnyBody::Three(b)) => b.step_many(dt, n),
+        place::Place::InWorld { .. } => {
             return Err(pyo3::exceptions::PyValueError::new_err(
                 "a body of its own, not in a world",
             ));
@@ -62,7 +63,7 @@ fn _step_in_rust(mut body: PyRefMut<'_, body::Body>, dt: f32, n: u64) -> PyResul
 #[pymodule]
 fn _softbody(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<body::Body>()?;
-    m.add_class::<world::World>()?;
+    m.add_class::<place::World>()?;
     m.add_class::<scene::Scene>()?;
     m.add_class::<scene::RunOutput>()?;
     m.add_class::<scene::BodyOutput>()?;

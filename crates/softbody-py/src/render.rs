@@ -14,8 +14,8 @@ use softbody_render::{
 
 use crate::any::{AnyBody, AnyWorld};
 use crate::body::Body;
+use crate::place::World;
 use crate::scene::Scene;
-use crate::world::World;
 
 /// Draws `what` (a `Body`, `World` or `Scene`) in a `width × height` picture: 2D seen whole
 /// (at one world unit per pixel when it fits) with its walls and obstacles, 3D through a camera

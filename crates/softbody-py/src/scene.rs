@@ -12,7 +12,7 @@ use softbody_scene::{AnyScene, RunOptions, RunResult};
 use crate::any::{AnyBody, AnyWorld, owned_array};
 use crate::body::{Body, value_to_py};
 use crate::convert::{scene_error, to_json};
-use crate::world::World;
+use crate::place::World;
 
 /// A scene: bodies, their deformations, a world and a run, as a JSON scene file describes them
 /// (`docs/scene-format.md`). `run()` gives what `softbody simulate` writes for the same file, bit

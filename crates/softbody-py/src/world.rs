@@ -7,35 +7,10 @@ use pyo3::types::PyDict;
 use softbody::{Dim, Mode};
 
 use crate::any::{AnyBody, AnyWorld, each};
-use crate::body::{Body, Place};
+use crate::body::Body;
 use crate::build;
 use crate::convert::core_error;
-
-/// A world: bodies on one clock, with gravity, walls (`bounds`), obstacles, particle collisions,
-/// restitution and friction, as a scene file's world fields (`docs/scene-format.md`), each a
-/// keyword argument of the same name: `World(gravity=(0, -98), bounds=((0, 0), (512, 512)),
-/// obstacles=[{"shape": {"type": "ball", "radius": 20}, "position": [256, 100]}])`.
-///
-/// Bodies in a world with gravity, walls, obstacles or collisions take the physical step, which
-/// is the continuous mode's: make them with `mode="continuous"`.
-#[pyclass(module = "softbody._softbody", name = "World")]
-pub struct World {
-    /// The world.
-    pub world: AnyWorld,
-}
-
-impl World {
-    /// The index of the `piece`-th body with key `key`.
-    pub fn index_of(&self, key: u64, piece: usize) -> PyResult<usize> {
-        each!(AnyWorld: &self.world, w => w.pieces_of(key).nth(piece))
-            .ok_or_else(|| PyValueError::new_err("the body is no longer in its world"))
-    }
-
-    /// A world of the scene's (for `Scene.world`).
-    pub fn of(world: AnyWorld) -> Self {
-        Self { world }
-    }
-}
+use crate::place::{Place, World};
 
 #[pymethods]
 impl World {
@@ -163,7 +138,7 @@ impl World {
         let world = &mut slf.world;
         let particles: usize =
             each!(AnyWorld: &*world, w => w.bodies().iter().map(|b| b.len()).sum());
-        let per = crate::body::stretch(particles);
+        let per = crate::place::stretch(particles);
         let mut left = n;
         while left > 0 {
             let k = left.min(per);
@@ -201,7 +176,7 @@ impl World {
             });
         };
         record(world, &mut out);
-        let per = crate::body::stretch(particles);
+        let per = crate::place::stretch(particles);
         let mut done = 0u64;
         while done < n {
             let next = ((done / every) + 1) * every;
