@@ -15,7 +15,7 @@ use softbody::{Dim, Mode};
 use crate::any::{AnyBody, AnyWorld, BodyMut, BodyRef, array_vectors, each, vectors_array};
 use crate::build;
 use crate::convert::{core_error, scene_error, to_json};
-use crate::place::{Place, stretch};
+use crate::place::{Place, in_stretches};
 
 /// A body of particles: built from a blueprint, grid, point set or image; dragged, released and
 /// stepped; its positions and velocities are NumPy arrays.
@@ -653,16 +653,9 @@ impl Body {
                 "this body is in a world: step the world (World.step)",
             ));
         };
-        let per = stretch(each!(AnyBody: &*body, b => b.len()));
-        let mut left = n;
-        while left > 0 {
-            let k = left.min(per);
-            py.detach(|| each!(AnyBody: &mut *body, b => b.step_many(dt, k)))
-                .map_err(core_error)?;
-            left -= k;
-            py.check_signals()?;
-        }
-        Ok(())
+        let len = each!(AnyBody: &*body, b => b.len());
+        let step = |b: &mut AnyBody, k| each!(AnyBody: b, b => b.step_many(dt, k));
+        in_stretches(py, body, len, n, None, step, |_| {})
     }
 
     /// Steps `n` times (as `step`) and returns the positions before the first step and after
@@ -686,20 +679,10 @@ impl Body {
         let frames = crate::any::trajectory_frames(n, every, len, dims)?;
         let mut out: Vec<f32> = Vec::with_capacity(frames * len * dims);
         each!(AnyBody: &*body, b => out.extend_from_slice(bytemuck::cast_slice(b.positions())));
-        let per = stretch(len);
-        let mut done = 0u64;
-        while done < n {
-            // Up to the next frame, a stretch at a time.
-            let next = ((done / every) + 1) * every;
-            let k = (next.min(n) - done).min(per);
-            py.detach(|| each!(AnyBody: &mut *body, b => b.step_many(dt, k)))
-                .map_err(core_error)?;
-            done += k;
-            if done.is_multiple_of(every) {
-                each!(AnyBody: &*body, b => out.extend_from_slice(bytemuck::cast_slice(b.positions())));
-            }
-            py.check_signals()?;
-        }
+        let step = |b: &mut AnyBody, k| each!(AnyBody: b, b => b.step_many(dt, k));
+        in_stretches(py, body, len, n, Some(every), step, |b| {
+            each!(AnyBody: b, b => out.extend_from_slice(bytemuck::cast_slice(b.positions())));
+        })?;
         crate::any::owned_array3(py, out, frames, dims)
     }
 

@@ -12,8 +12,40 @@ const STEPS_BETWEEN_SIGNALS: u64 = 1 << 26;
 
 /// Steps per stretch for a body of `particles`: a multiple of 64, the release mode's block of
 /// steps taken together (a stretch cut shorter would cost it speed, never bits).
-pub fn stretch(particles: usize) -> u64 {
+fn stretch(particles: usize) -> u64 {
     (STEPS_BETWEEN_SIGNALS / (particles as u64).max(1)).div_ceil(64) * 64
+}
+
+/// Takes `n` steps of `target` (`advance(target, k)` takes `k`), of `particles` particles, in
+/// stretches with the GIL released, looking at Ctrl-C between them; with `every`, calls
+/// `frame(target)` after each multiple of that many steps (a stretch ends there).
+///
+/// # Errors
+/// The core's error as `ValueError`, or the `KeyboardInterrupt` of a Ctrl-C.
+pub fn in_stretches<T: Send>(
+    py: Python<'_>,
+    target: &mut T,
+    particles: usize,
+    n: u64,
+    every: Option<u64>,
+    advance: impl Fn(&mut T, u64) -> Result<(), softbody::Error> + Sync,
+    mut frame: impl FnMut(&T),
+) -> PyResult<()> {
+    let per = stretch(particles);
+    let every = every.unwrap_or(u64::MAX).max(1);
+    let mut done = 0u64;
+    while done < n {
+        let next = (done / every).saturating_add(1).saturating_mul(every);
+        let k = (next.min(n) - done).min(per);
+        py.detach(|| advance(&mut *target, k))
+            .map_err(crate::convert::core_error)?;
+        done += k;
+        if done.is_multiple_of(every) {
+            frame(target);
+        }
+        py.check_signals()?;
+    }
+    Ok(())
 }
 
 /// Where a `Body`'s body is.

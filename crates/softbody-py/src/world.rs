@@ -9,8 +9,7 @@ use softbody::{Dim, Mode};
 use crate::any::{AnyBody, AnyWorld, each};
 use crate::body::Body;
 use crate::build;
-use crate::convert::core_error;
-use crate::place::{Place, World};
+use crate::place::{Place, World, in_stretches};
 
 #[pymethods]
 impl World {
@@ -138,16 +137,8 @@ impl World {
         let world = &mut slf.world;
         let particles: usize =
             each!(AnyWorld: &*world, w => w.bodies().iter().map(|b| b.len()).sum());
-        let per = crate::place::stretch(particles);
-        let mut left = n;
-        while left > 0 {
-            let k = left.min(per);
-            py.detach(|| each!(AnyWorld: &mut *world, w => w.step_many(k)))
-                .map_err(core_error)?;
-            left -= k;
-            py.check_signals()?;
-        }
-        Ok(())
+        let step = |w: &mut AnyWorld, k| each!(AnyWorld: w, w => w.step_many(k));
+        in_stretches(py, world, particles, n, None, step, |_| {})
     }
 
     /// Steps `n` times (as `step`) and returns every body's positions, in body order, before the
@@ -176,19 +167,10 @@ impl World {
             });
         };
         record(world, &mut out);
-        let per = crate::place::stretch(particles);
-        let mut done = 0u64;
-        while done < n {
-            let next = ((done / every) + 1) * every;
-            let k = (next.min(n) - done).min(per);
-            py.detach(|| each!(AnyWorld: &mut *world, w => w.step_many(k)))
-                .map_err(core_error)?;
-            done += k;
-            if done.is_multiple_of(every) {
-                record(world, &mut out);
-            }
-            py.check_signals()?;
-        }
+        let step = |w: &mut AnyWorld, k| each!(AnyWorld: w, w => w.step_many(k));
+        in_stretches(py, world, particles, n, Some(every), step, |w| {
+            record(w, &mut out);
+        })?;
         crate::any::owned_array3(py, out, frames, dims)
     }
 
