@@ -1,6 +1,9 @@
 //! [`Gpu`]: the adapter, device and queue, found once.
 
+use std::sync::{Arc, OnceLock};
+
 use crate::GpuError;
+use crate::kernels::Kernels;
 
 /// A GPU to run bodies on: its device and queue, and its name. Cloning shares them.
 #[derive(Clone, Debug)]
@@ -12,6 +15,8 @@ pub struct Gpu {
     limits: wgpu::Limits,
     /// Whether the device writes timestamps (`wgpu::Features::TIMESTAMP_QUERY`).
     timestamps: bool,
+    /// The compiled pipelines, made by the first upload and shared by every later one.
+    kernels: Arc<OnceLock<Arc<Kernels>>>,
 }
 
 impl Gpu {
@@ -46,6 +51,7 @@ impl Gpu {
             backend: format!("{:?}", info.backend),
             limits,
             timestamps: !features.is_empty(),
+            kernels: Arc::default(),
         })
     }
 
@@ -65,6 +71,14 @@ impl Gpu {
     /// [`GpuWorld::step_many_timed`]: crate::GpuWorld::step_many_timed
     pub fn has_timestamps(&self) -> bool {
         self.timestamps
+    }
+
+    /// The compute pipelines, compiled on first use.
+    pub(crate) fn kernels(&self) -> Arc<Kernels> {
+        Arc::clone(
+            self.kernels
+                .get_or_init(|| Arc::new(Kernels::new(&self.device))),
+        )
     }
 
     /// The largest storage buffer the device binds, bytes.

@@ -9,7 +9,11 @@ use wgpu::util::DeviceExt;
 
 use crate::layout::{
     DEFORMING, GROUP, Globals, MOVING, MotionState, NONE, PARTIAL, Status, StepConstants,
-    constants_of, motion_of, pose_of, quad_of, status_of,
+    constants_of, motion_of, motion_of_pose, pose_of, quad_of, status_of,
+};
+use crate::physical::{
+    PATCH, PhysState, PlanState, fastest_of, first_count, obstacle_constants, parts, phys_of,
+    physical_refusal, slots_of, start_pose, surfaces, tables_of, world_constants,
 };
 use crate::{Gpu, GpuError};
 
@@ -19,17 +23,17 @@ const SEED_GROUP: u32 = 64;
 const MAX_GROUPS: u32 = 65_535;
 /// Steps recorded into one submission.
 const STEPS_PER_SUBMIT: u64 = 256;
+/// Steps of a physical world recorded into one submission, after which its substep plan is read
+/// back.
+const PHYSICAL_STEPS_PER_SUBMIT: u64 = 16;
+/// Bytes between two substep slots' uniforms (at least the device's offset alignment).
+const SLOT_STRIDE: u64 = 256;
 
-/// The compute passes of a step, in order, and the seed pass.
-#[derive(Debug)]
-struct Pipelines {
-    release: wgpu::ComputePipeline,
-    continuous: wgpu::ComputePipeline,
-    quadratic: wgpu::ComputePipeline,
-    bodies: wgpu::ComputePipeline,
-    zero: wgpu::ComputePipeline,
-    seed: wgpu::ComputePipeline,
-}
+/// Which of a substep's stages (`Pipelines::physical`) run a thread per particle; the others run
+/// a workgroup per body.
+const PHYSICAL_PER_PARTICLE: [bool; 7] = [true, false, true, false, true, false, true];
+/// Byte offset of `Plan::halt`, from which the host clears the plan before a submission.
+const PLAN_CLEARED: u64 = 12;
 
 /// One body as read back from the GPU.
 #[derive(Clone, Debug, PartialEq)]
@@ -46,6 +50,9 @@ pub struct GpuBody<D: Dim> {
     /// Its state, with the step it came to rest at counted as the CPU counts
     /// ([`softbody::Body::steps`]).
     pub state: BodyState,
+    /// Its calm steps ([`softbody::Body::calm_steps`]): counted on the GPU in a physical world,
+    /// else as uploaded. [`softbody::Body::adopt_calm_steps`] takes it.
+    pub calm_steps: u32,
 }
 
 /// The bodies of a [`World`] on the GPU: uploaded once, stepped there, read back when asked.
@@ -53,8 +60,12 @@ pub struct GpuBody<D: Dim> {
 pub struct GpuWorld<D: Dim> {
     device: wgpu::Device,
     queue: wgpu::Queue,
-    pipelines: Pipelines,
+    kernels: std::sync::Arc<crate::kernels::Kernels>,
     bind_group: wgpu::BindGroup,
+    /// Group 1: the substep slot's uniform, at a dynamic offset.
+    slot_group: wgpu::BindGroup,
+    phys: wgpu::Buffer,
+    plan: wgpu::Buffer,
     x: wgpu::Buffer,
     v: wgpu::Buffer,
     goals: wgpu::Buffer,
@@ -75,6 +86,16 @@ pub struct GpuWorld<D: Dim> {
     any_continuous: bool,
     /// Whether some continuous body has quadratic goals.
     any_quadratic: bool,
+    /// Whether the world takes the physical step; its substeps setting, the most substeps a step
+    /// may take, and the substep slots each step of the next submission records.
+    physical: bool,
+    base_substeps: u32,
+    slots: u32,
+    recorded: u32,
+    /// Why stepping stopped, when the device failed between submissions of a physical world.
+    lost: Option<String>,
+    /// Each body's calm steps at upload.
+    calm_at_upload: Vec<u32>,
     /// Each body's quadratic basis length (0: rigid or linear goals).
     terms: Vec<usize>,
     /// The particle dispatch grid, workgroups.
@@ -92,10 +113,8 @@ fn refusal<D: Dim>(world: &World<D>) -> Option<GpuError> {
         what,
         instead: "use the CPU backend".to_string(),
     };
-    if world.is_physical() {
-        return Some(unsupported(
-            "the physical world (gravity, walls, obstacles, collisions between bodies)".into(),
-        ));
+    if let Some(what) = physical_refusal(world) {
+        return Some(unsupported(what));
     }
     if world.bodies().len() > MAX_GROUPS as usize {
         return Some(unsupported(format!(
@@ -162,6 +181,7 @@ impl<D: Dim> GpuWorld<D> {
         }
         let any_continuous = bodies.iter().any(|b| b.mode() == Mode::Continuous);
         let any_release = bodies.iter().any(|b| b.mode() == Mode::Release);
+        let physical = world.is_physical() && any_continuous;
         let floats = slots * D::N;
         let mut x = vec![0.0f32; floats];
         let mut v = vec![0.0f32; floats];
@@ -189,13 +209,40 @@ impl<D: Dim> GpuWorld<D> {
             if start.is_some() {
                 flat(b.rest().offsets(), &mut q[span]);
             }
-            constants.push(constants_of(b, start.as_ref(), h, first as u32));
-            motion.push(motion_of(start.as_ref()));
+            let mut c = constants_of(b, start.as_ref(), h, first as u32);
+            if physical && start.is_some() {
+                c.physical = 1;
+                motion.push(motion_of_pose(&start_pose(b)));
+            } else {
+                motion.push(motion_of(start.as_ref()));
+            }
+            constants.push(c);
             quads.push(quad_of(start.as_ref()));
             status.push(status_of(b));
         }
         let groups = (slots as u32).div_ceil(GROUP).max(1);
         let grid = (groups.min(MAX_GROUPS), groups.div_ceil(MAX_GROUPS));
+        // The physical world's data (placeholders in any other).
+        let substep_slots = if physical { slots_of(world) } else { 1 };
+        let world_constants = world_constants(world, h, substep_slots, grid);
+        let obstacles = obstacle_constants(world);
+        let phys: Vec<PhysState> = if bodies.is_empty() {
+            vec![<PhysState as bytemuck::Zeroable>::zeroed()]
+        } else {
+            bodies.iter().map(|b| phys_of(world, b, h)).collect()
+        };
+        let (x0, patches) = if physical {
+            let records = groups as usize * 2 * surfaces(world) * parts::<D>() * PATCH;
+            (vec![0.0f32; floats], vec![0.0f32; records])
+        } else {
+            (Vec::new(), Vec::new())
+        };
+        let plan = PlanState {
+            fastest: fastest_of(world, h),
+            count: 1,
+            ..<PlanState as bytemuck::Zeroable>::zeroed()
+        };
+        let tables = tables_of(world, h, substep_slots);
         let globals = Globals {
             particles: slots as u32,
             dims: D::N as u32,
@@ -256,72 +303,34 @@ impl<D: Dim> GpuWorld<D> {
                 bytemuck::cast_slice(&quads),
                 storage,
             ),
+            buffer(
+                "physical world",
+                bytemuck::bytes_of(&world_constants),
+                storage,
+            ),
+            buffer("obstacles", bytemuck::cast_slice(&obstacles), storage),
+            buffer("physical bodies", bytemuck::cast_slice(&phys), io),
+            buffer(
+                "substep start positions",
+                bytemuck::cast_slice(&x0),
+                storage,
+            ),
+            buffer("contact patches", bytemuck::cast_slice(&patches), storage),
+            buffer("substep plan", bytemuck::bytes_of(&plan), io),
+            buffer("substep tables", bytemuck::cast_slice(&tables), storage),
+            buffer("predicted positions", bytemuck::cast_slice(&x0), storage),
         ];
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("step"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("shaders/step.wgsl").into()),
-        });
-        // One layout for every entry point, so that one bind group serves them all.
-        let entry = |binding: u32, ty: wgpu::BufferBindingType| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::COMPUTE,
-            ty: wgpu::BindingType::Buffer {
-                ty,
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        };
-        let rw = wgpu::BufferBindingType::Storage { read_only: false };
-        let ro = wgpu::BufferBindingType::Storage { read_only: true };
-        let kinds = [
-            wgpu::BufferBindingType::Uniform,
-            rw,
-            rw,
-            rw,
-            ro,
-            ro,
-            rw,
-            rw,
-            ro,
-            rw,
-            rw,
-            rw,
-            rw,
-            ro,
-        ];
-        let entries: Vec<wgpu::BindGroupLayoutEntry> = kinds
-            .iter()
-            .enumerate()
-            .map(|(i, &k)| entry(i as u32, k))
-            .collect();
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("step"),
-            entries: &entries,
-        });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("step"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let pipeline = |entry: &str| {
-            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some(entry),
-                layout: Some(&pipeline_layout),
-                module: &module,
-                entry_point: Some(entry),
-                compilation_options: Default::default(),
-                cache: None,
+        // One uniform per substep slot, read at a dynamic offset.
+        let slot_bytes: Vec<u8> = (0..substep_slots)
+            .flat_map(|k| {
+                let mut entry = vec![0u8; SLOT_STRIDE as usize];
+                entry[..4].copy_from_slice(&k.to_le_bytes());
+                entry
             })
-        };
-        let pipelines = Pipelines {
-            release: pipeline("release_step"),
-            continuous: pipeline("continuous_step"),
-            quadratic: pipeline("quadratic_step"),
-            bodies: pipeline("bodies_step"),
-            zero: pipeline("zero"),
-            seed: pipeline("seed"),
-        };
+            .collect();
+        let slot_buffer = buffer("substep slots", &slot_bytes, wgpu::BufferUsages::UNIFORM);
+
+        let kernels = gpu.kernels();
         let entries: Vec<wgpu::BindGroupEntry> = buffers
             .iter()
             .enumerate()
@@ -332,16 +341,54 @@ impl<D: Dim> GpuWorld<D> {
             .collect();
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("step"),
-            layout: &layout,
+            layout: &kernels.layout,
             entries: &entries,
         });
-        let [_, x, v, goals, _, _, status, _, _, _, _, motion, resting, _] = buffers;
+        let slot_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("substep slot"),
+            layout: &kernels.slot_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &slot_buffer,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(16),
+                }),
+            }],
+        });
+        let [
+            _,
+            x,
+            v,
+            goals,
+            _,
+            _,
+            status,
+            _,
+            _,
+            _,
+            _,
+            motion,
+            resting,
+            _,
+            _,
+            _,
+            phys,
+            _,
+            _,
+            plan,
+            _,
+            _,
+        ] = buffers;
         let terms: Vec<usize> = constants.iter().map(|c| c.terms as usize).collect();
         let world = Self {
             device: device.clone(),
             queue: gpu.queue.clone(),
-            pipelines,
+            kernels,
             bind_group,
+            slot_group,
+            phys,
+            plan,
             x,
             v,
             goals,
@@ -360,6 +407,12 @@ impl<D: Dim> GpuWorld<D> {
             any_release,
             any_continuous,
             any_quadratic: terms.iter().any(|&t| t > 0),
+            physical,
+            base_substeps: world.settings().substeps.max(1),
+            slots: substep_slots,
+            recorded: first_count(world, h).min(substep_slots),
+            lost: None,
+            calm_at_upload: bodies.iter().map(|b| b.calm_steps()).collect(),
             terms,
             grid,
             steps: 0,
@@ -370,7 +423,7 @@ impl<D: Dim> GpuWorld<D> {
         if any_continuous {
             // The first step's constants, from the pose and rigid motion uploaded.
             world.record(None, |pass| {
-                pass.set_pipeline(&world.pipelines.seed);
+                pass.set_pipeline(&world.kernels.pipelines.seed);
                 pass.dispatch_workgroups(world.bodies.div_ceil(SEED_GROUP).max(1), 1, 1);
             });
         }
@@ -399,6 +452,7 @@ impl<D: Dim> GpuWorld<D> {
                 }),
             });
             pass.set_bind_group(0, &self.bind_group, &[]);
+            pass.set_bind_group(1, &self.slot_group, &[0]);
             f(&mut pass);
         }
         self.queue.submit([encoder.finish()]);
@@ -409,8 +463,16 @@ impl<D: Dim> GpuWorld<D> {
         self.steps
     }
 
-    /// Runs `n` steps: recorded and submitted in batches, nothing read back.
+    /// Runs `n` steps: recorded and submitted in batches, nothing read back (a physical world
+    /// reads its 32-byte substep plan back after each batch of
+    /// 16 steps, to record the next with as many substeps as its steps take).
     pub fn step_many(&mut self, n: u64) {
+        if self.physical {
+            if let Err(e) = self.physical_steps(n, false) {
+                self.lost = Some(e.to_string());
+            }
+            return;
+        }
         let mut left = n;
         while left > 0 {
             let batch = left.min(STEPS_PER_SUBMIT);
@@ -427,6 +489,9 @@ impl<D: Dim> GpuWorld<D> {
     /// # Errors
     /// [`GpuError::Readback`] when the timestamps cannot be read back.
     pub fn step_many_timed(&mut self, n: u64) -> Result<Option<f64>, GpuError> {
+        if self.physical {
+            return self.physical_steps(n, self.timestamps);
+        }
         if !self.timestamps {
             self.step_many(n);
             return Ok(None);
@@ -436,64 +501,147 @@ impl<D: Dim> GpuWorld<D> {
         while left > 0 {
             // A query set holds at most 4096 timestamps: two per submission.
             let batches = left.div_ceil(STEPS_PER_SUBMIT).min(2048) as u32;
-            let set = self.device.create_query_set(&wgpu::QuerySetDescriptor {
-                label: Some("step times"),
-                ty: wgpu::QueryType::Timestamp,
-                count: 2 * batches,
-            });
+            let set = self.timestamp_set(2 * batches);
             for k in 0..batches {
                 let batch = left.min(STEPS_PER_SUBMIT);
                 self.submit_steps(batch, Some((&set, 2 * k)));
                 left -= batch;
             }
-            let resolve = self.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("step times"),
-                size: u64::from(2 * batches) * 8,
-                usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-                mapped_at_creation: false,
-            });
-            let mut encoder = self
-                .device
-                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                    label: Some("step times"),
-                });
-            encoder.resolve_query_set(&set, 0..2 * batches, &resolve, 0);
-            self.queue.submit([encoder.finish()]);
-            let ticks: Vec<u64> = self.read_buffer(&resolve)?;
-            let total: u64 = ticks
-                .chunks_exact(2)
-                .map(|t| t[1].saturating_sub(t[0]))
-                .sum();
-            seconds += total as f64 * self.period * 1e-9;
+            seconds += self.timed_seconds(&set, batches)?;
         }
         self.steps += n;
         Ok(Some(seconds))
+    }
+
+    /// A query set of `count` timestamps.
+    fn timestamp_set(&self, count: u32) -> wgpu::QuerySet {
+        self.device.create_query_set(&wgpu::QuerySetDescriptor {
+            label: Some("step times"),
+            ty: wgpu::QueryType::Timestamp,
+            count,
+        })
+    }
+
+    /// The seconds between the start and end timestamps of `passes` passes in `set`.
+    fn timed_seconds(&self, set: &wgpu::QuerySet, passes: u32) -> Result<f64, GpuError> {
+        let resolve = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("step times"),
+            size: u64::from(2 * passes) * 8,
+            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("step times"),
+            });
+        encoder.resolve_query_set(set, 0..2 * passes, &resolve, 0);
+        self.queue.submit([encoder.finish()]);
+        let ticks: Vec<u64> = self.read_buffer(&resolve)?;
+        let total: u64 = ticks
+            .chunks_exact(2)
+            .map(|t| t[1].saturating_sub(t[0]))
+            .sum();
+        Ok(total as f64 * self.period * 1e-9)
+    }
+
+    /// Runs `n` steps of a physical world, in submissions of at most 16 steps, each recording
+    /// `recorded` substep slots per step. A step that needs more halts its submission on the GPU
+    /// (nothing of it is done); the plan read back says how many steps were done and how many
+    /// substeps the halted one needs, and the rest are recorded again with that many. With
+    /// `timed`, returns the GPU's seconds by its timestamps.
+    fn physical_steps(&mut self, n: u64, timed: bool) -> Result<Option<f64>, GpuError> {
+        if let Some(e) = &self.lost {
+            return Err(GpuError::Readback(e.clone()));
+        }
+        let mut seconds = 0.0;
+        let mut left = n;
+        while left > 0 {
+            let batch = left.min(PHYSICAL_STEPS_PER_SUBMIT);
+            // halt, done, needed, recorded, most.
+            let cleared = [0u32, 0, 0, self.recorded, 0];
+            self.queue
+                .write_buffer(&self.plan, PLAN_CLEARED, bytemuck::cast_slice(&cleared));
+            let set = timed.then(|| self.timestamp_set(2));
+            self.submit_steps(batch, set.as_ref().map(|s| (s, 0)));
+            if let Some(set) = &set {
+                seconds += self.timed_seconds(set, 1)?;
+            }
+            let plan: Vec<PlanState> = self.read_buffer(&self.plan)?;
+            let plan = plan[0];
+            let done = u64::from(plan.done).min(left);
+            left -= done;
+            self.steps += done;
+            if plan.halt == 1 {
+                if plan.needed <= self.recorded || plan.needed > self.slots {
+                    return Err(GpuError::Readback(format!(
+                        "the GPU's substep plan asked for {} substeps with {} recorded",
+                        plan.needed, self.recorded
+                    )));
+                }
+                self.recorded = plan.needed;
+            } else {
+                // As many as the last batch took: fewer slots to record, more if the next needs.
+                self.recorded = plan.most.max(self.base_substeps).min(self.slots);
+            }
+        }
+        Ok(timed.then_some(seconds))
     }
 
     /// Records `batch` steps into one submission.
     fn submit_steps(&self, batch: u64, timing: Option<(&wgpu::QuerySet, u32)>) {
         self.record(timing, |pass| {
             for _ in 0..batch {
+                if self.physical {
+                    // First, so that a halted step runs nothing of itself.
+                    pass.set_pipeline(&self.kernels.pipelines.plan);
+                    pass.dispatch_workgroups(1, 1, 1);
+                }
                 if self.any_release {
-                    pass.set_pipeline(&self.pipelines.release);
+                    pass.set_pipeline(&self.kernels.pipelines.release);
                     pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
                 }
-                if self.any_continuous {
-                    pass.set_pipeline(&self.pipelines.continuous);
+                if self.physical {
+                    self.record_substeps(pass);
+                } else if self.any_continuous {
+                    pass.set_pipeline(&self.kernels.pipelines.continuous);
                     pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
                 }
-                if self.any_quadratic {
-                    pass.set_pipeline(&self.pipelines.quadratic);
+                if self.any_quadratic && !self.physical {
+                    pass.set_pipeline(&self.kernels.pipelines.quadratic);
                     pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
                 }
-                pass.set_pipeline(&self.pipelines.bodies);
+                pass.set_pipeline(&self.kernels.pipelines.bodies);
                 pass.dispatch_workgroups(self.bodies.max(1), 1, 1);
                 if self.any_release {
-                    pass.set_pipeline(&self.pipelines.zero);
+                    pass.set_pipeline(&self.kernels.pipelines.zero);
                     pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
                 }
             }
         });
+    }
+
+    /// Records the substep slots of a physical step: each slot's stages (doing nothing past the
+    /// step's substep count).
+    fn record_substeps(&self, pass: &mut wgpu::ComputePass<'_>) {
+        for slot in 0..self.recorded {
+            pass.set_bind_group(1, &self.slot_group, &[slot * SLOT_STRIDE as u32]);
+            for (stage, &per_particle) in self
+                .kernels
+                .pipelines
+                .physical
+                .iter()
+                .zip(&PHYSICAL_PER_PARTICLE)
+            {
+                pass.set_pipeline(stage);
+                if per_particle {
+                    pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
+                } else {
+                    pass.dispatch_workgroups(self.bodies.max(1), 1, 1);
+                }
+            }
+        }
+        pass.set_bind_group(1, &self.slot_group, &[0]);
     }
 
     /// Waits until the GPU has run every step submitted.
@@ -501,6 +649,9 @@ impl<D: Dim> GpuWorld<D> {
     /// # Errors
     /// [`GpuError::Readback`] when the device is lost.
     pub fn finish(&self) -> Result<(), GpuError> {
+        if let Some(e) = &self.lost {
+            return Err(GpuError::Readback(e.clone()));
+        }
         self.device
             .poll(wgpu::PollType::wait_indefinitely())
             .map(|_| ())
@@ -538,12 +689,20 @@ impl<D: Dim> GpuWorld<D> {
     /// # Errors
     /// [`GpuError::Readback`] when the device is lost or the copy cannot be mapped.
     pub fn read(&self) -> Result<Vec<GpuBody<D>>, GpuError> {
+        if let Some(e) = &self.lost {
+            return Err(GpuError::Readback(e.clone()));
+        }
         let x: Vec<f32> = self.read_buffer(&self.x)?;
         let v: Vec<f32> = self.read_buffer(&self.v)?;
         let g: Vec<f32> = self.read_buffer(&self.goals)?;
         let status: Vec<Status> = self.read_buffer(&self.status)?;
         let motion: Vec<MotionState> = if self.continuous.iter().any(|&c| c) {
             self.read_buffer(&self.motion)?
+        } else {
+            Vec::new()
+        };
+        let phys: Vec<PhysState> = if self.physical {
+            self.read_buffer(&self.phys)?
         } else {
             Vec::new()
         };
@@ -572,6 +731,11 @@ impl<D: Dim> GpuWorld<D> {
                         _ => BodyState::AtRest {
                             step: at_upload + u64::from(s.rest_step),
                         },
+                    },
+                    calm_steps: if self.physical && self.continuous[i] {
+                        phys[i].calm
+                    } else {
+                        self.calm_at_upload[i]
                     },
                 }
             })

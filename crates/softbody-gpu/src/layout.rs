@@ -51,7 +51,7 @@ pub(crate) struct BodyConstants {
     pub group_count: u32,
     pub first: u32,
     pub terms: u32,
-    pub pad: u32,
+    pub physical: u32,
     pub accel_h: [f32; 4],
     pub accel: [f32; 4],
     pub sum_mq: [f32; 4],
@@ -221,7 +221,7 @@ pub(crate) fn constants_of<D: Dim>(
         group_count: count.div_ceil(GROUP),
         first,
         terms,
-        pad: 0,
+        physical: 0,
         accel_h: vec4::<D>(c.accel_h),
         accel: vec4::<D>(body.acceleration()),
         sum_mq: dvec4::<D>(sum_mq),
@@ -237,15 +237,25 @@ pub(crate) fn motion_of<D: Dim>(start: Option<&ContinuousStart<D>>) -> MotionSta
     let Some(s) = start else {
         return MotionState::zeroed();
     };
-    let hi = D::narrow(s.pose.centre);
-    let lo = s.pose.centre - D::widen(hi);
     let l = |r, c| D::dmat_get(s.angular_momentum, r, c) as f32;
     let momentum = if D::N == 2 {
         [0.0, 0.0, l(0, 1), 0.0]
     } else {
         [l(1, 2), l(2, 0), l(0, 1), 0.0]
     };
-    let rotation = D::rotation_components(s.pose.rotation);
+    MotionState {
+        velocity: dvec4::<D>(s.velocity),
+        momentum,
+        ..motion_of_pose(&s.pose)
+    }
+}
+
+/// The motion state holding `pose` (no rigid motion): where a physical body's first substep
+/// starts its fit from.
+pub(crate) fn motion_of_pose<D: Dim>(pose: &Pose<D>) -> MotionState {
+    let hi = D::narrow(pose.centre);
+    let lo = pose.centre - D::widen(hi);
+    let rotation = D::rotation_components(pose.rotation);
     let rotation = if D::N == 2 {
         [
             libm::cos(rotation[0]) as f32,
@@ -263,13 +273,13 @@ pub(crate) fn motion_of<D: Dim>(start: Option<&ContinuousStart<D>>) -> MotionSta
         ]
     };
     MotionState {
-        t: mat3::<D>(s.pose.linear),
+        t: mat3::<D>(pose.linear),
         centre_hi: vec4::<D>(hi),
         centre_lo: dvec4::<D>(lo),
-        velocity: dvec4::<D>(s.velocity),
-        momentum,
+        velocity: [0.0; 4],
+        momentum: [0.0; 4],
         rotation,
-        quad: quad_columns(&s.pose),
+        quad: quad_columns(pose),
     }
 }
 

@@ -52,8 +52,21 @@
 mod error;
 mod gpu;
 mod gpu_world;
+mod kernels;
 mod layout;
+mod physical;
 
 pub use error::GpuError;
 pub use gpu::Gpu;
 pub use gpu_world::{GpuBody, GpuWorld};
+
+/// The WGSL source of the compute shaders: the steps (`shaders/step.wgsl`), then the physical
+/// world's stages (`shaders/physical.wgsl`), one module.
+pub fn shader_source() -> String {
+    concat!(
+        include_str!("shaders/step.wgsl"),
+        "\n",
+        include_str!("shaders/physical.wgsl")
+    )
+    .to_string()
+}

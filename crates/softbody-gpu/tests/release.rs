@@ -194,13 +194,23 @@ fn what_the_gpu_does_not_run_yet_is_refused_by_name() {
     assert!(e.to_string().contains("body 1's pinned particle"), "{e}");
     let mut world = world2();
     let mut s = world.settings();
-    s.gravity = [0.0, -9.81].into();
+    s.particle_collisions = true;
     world.set_settings(s).unwrap();
     let e = GpuWorld::upload(&gpu, &world).unwrap_err().to_string();
     assert!(
-        e.contains("physical world") && e.contains("CPU backend"),
+        e.contains("collisions between particles") && e.contains("CPU backend"),
         "{e}"
     );
+    // Gravity leaves release-mode bodies alone, on the GPU as on the CPU.
+    let mut world = world2();
+    let mut s = world.settings();
+    s.gravity = [0.0, -9.81].into();
+    world.set_settings(s).unwrap();
+    let mut falling = GpuWorld::upload(&gpu, &world).unwrap();
+    let mut plain = GpuWorld::upload(&gpu, &world2()).unwrap();
+    falling.step_many(50);
+    plain.step_many(50);
+    assert_eq!(falling.read().unwrap(), plain.read().unwrap());
     // An empty world is no error: nothing to step.
     let empty = World::<Dim2>::new(1.0 / 60.0).unwrap();
     let mut w = GpuWorld::upload(&gpu, &empty).unwrap();

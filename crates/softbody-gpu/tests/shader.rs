@@ -4,7 +4,8 @@
 
 #[test]
 fn the_step_shader_is_valid_wgsl_with_every_entry_point() {
-    let source = include_str!("../src/shaders/step.wgsl");
+    // The module wgpu compiles: the step and the physical stages after it.
+    let source = &softbody_gpu::shader_source();
     let module = naga::front::wgsl::parse_str(source).unwrap_or_else(|e| {
         panic!("{}", e.emit_to_string(source));
     });
@@ -27,6 +28,14 @@ fn the_step_shader_is_valid_wgsl_with_every_entry_point() {
         "bodies_step",
         "zero",
         "seed",
+        "plan_step",
+        "physical_predict",
+        "physical_fit",
+        "physical_goals",
+        "physical_turn",
+        "physical_pull",
+        "physical_respond",
+        "physical_finish",
     ] {
         assert!(entries.contains(&name), "{name} missing from {entries:?}");
     }

@@ -62,7 +62,9 @@ struct Body {
     first: u32,
     // The quadratic basis' length (5 in 2D, 9 in 3D) for quadratic goals, else 0.
     terms: u32,
-    pad1: u32,
+    // Whether the body takes the physical step (`physical.wgsl`): a continuous body in a world
+    // with gravity, walls or obstacles.
+    physical: u32,
     // Release mode: h a plus the goal bias correction.
     accel_h: vec4<f32>,
     // Continuous mode: the acceleration.
@@ -150,6 +152,8 @@ const MOVING: u32 = 1u;
 const AT_REST: u32 = 2u;
 const RELEASE: u32 = 0u;
 const CONTINUOUS: u32 = 1u;
+// A physical world's step that does nothing (`Plan::halt`).
+const HALTED: u32 = 0xfffffffeu;
 const LINEAR: u32 = 1u;
 // Floats in one partial: Σ d (3), Σ d qᵀ (3 × 3, row-major).
 const SUMS: u32 = 12u;
@@ -204,7 +208,7 @@ fn release_step(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let b = owner[i];
-    if (b == NONE || status[b].state != MOVING || bodies[b].mode != RELEASE) {
+    if (b == NONE || status[b].state != MOVING || bodies[b].mode != RELEASE || plan.halt == 1u) {
         return;
     }
     let p = bodies[b];
@@ -399,10 +403,20 @@ fn bodies_step(
         return;
     }
     if (li == 0u) {
-        group_body = bodies[b].mode;
+        group_body = select(bodies[b].mode, HALTED, plan.halt == 1u);
     }
     let mode = workgroupUniformLoad(&group_body);
+    if (mode == HALTED) {
+        return;
+    }
     let terms = bodies[b].terms;
+    if (mode == CONTINUOUS && bodies[b].physical == 1u) {
+        // Fitted in every substep (`physical_fit`): only the rest rule is left.
+        if (li == 0u) {
+            settle(b, mode);
+        }
+        return;
+    }
     if (mode == CONTINUOUS && terms != 0u) {
         // As below, over the 30 sums of quadratic goals.
         let p = bodies[b];
@@ -469,6 +483,17 @@ fn settle(b: u32, mode: u32) {
             s.state = AT_REST;
             s.rest_step = s.steps;
             s.just_rested = 1u;
+        }
+    } else if (bodies[b].physical == 1u) {
+        // `Activation::physical`: at rest once calm for REST_HOLD_STEPS steps running.
+        var q = phys[b];
+        q.calm = select(0u, q.calm + 1u, still);
+        phys[b] = q;
+        if (q.calm < REST_HOLD_STEPS) {
+            s.state = MOVING;
+        } else if (s.state != AT_REST) {
+            s.state = AT_REST;
+            s.rest_step = s.steps;
         }
     } else if (!still) {
         s.state = MOVING;
@@ -925,7 +950,7 @@ fn prepare(b: u32) {
 @compute @workgroup_size(64)
 fn seed(@builtin(global_invocation_id) id: vec3<u32>) {
     let b = id.x;
-    if (b >= globals.bodies || bodies[b].mode != CONTINUOUS) {
+    if (b >= globals.bodies || bodies[b].mode != CONTINUOUS || bodies[b].physical == 1u) {
         return;
     }
     prepare(b);
@@ -938,7 +963,7 @@ fn zero(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let b = owner[i];
-    if (b != NONE && status[b].just_rested == 1u) {
+    if (b != NONE && status[b].just_rested == 1u && plan.halt == 0u) {
         for (var k = 0u; k < globals.dims; k = k + 1u) {
             v[i * globals.dims + k] = 0.0;
         }

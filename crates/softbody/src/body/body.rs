@@ -332,6 +332,19 @@ impl<D: Dim> Body<D> {
         }
     }
 
+    /// Consecutive physical steps so far with every particle slower than the velocity tolerance:
+    /// a body in a physical world comes to rest after
+    /// [`REST_HOLD_STEPS`](crate::body::REST_HOLD_STEPS) of them.
+    pub fn calm_steps(&self) -> u32 {
+        self.activation.calm_steps
+    }
+
+    /// Takes on the count of calm steps that steps run elsewhere (the GPU's) left; see
+    /// [`Body::calm_steps`]. Call it after [`Body::adopt_steps`].
+    pub fn adopt_calm_steps(&mut self, calm: u32) {
+        self.activation.calm_steps = calm;
+    }
+
     /// The rest tolerances.
     pub fn rest_tolerance(&self) -> RestTolerance {
         self.activation.tolerance
