@@ -17,8 +17,8 @@ const BATCH: u64 = 64;
 /// Runs `scene` on `gpu` to its stop and returns its result.
 ///
 /// # Errors
-/// The GPU's message for a scene it does not run yet (rigid bodies, the continuous mode, the
-/// physical world, …) or a failed read-back.
+/// The GPU's message for a scene it does not run yet (rigid bodies, plasticity, collisions
+/// between bodies, …) or a failed read-back.
 pub fn run_on_gpu<D: SceneDim>(gpu: &Gpu, scene: &mut SceneOf<D>) -> Result<RunResult, String> {
     if !scene.rigid.is_empty() {
         return Err("not on the GPU yet: rigid bodies; use the CPU backend".into());
@@ -47,6 +47,11 @@ pub fn run_on_gpu<D: SceneDim>(gpu: &Gpu, scene: &mut SceneOf<D>) -> Result<RunR
     for (body, r) in scene.world.bodies_mut().iter_mut().zip(read) {
         body.adopt_steps(&r.positions, &r.velocities, r.state, steps)
             .map_err(|e| e.to_string())?;
+        body.adopt_calm_steps(r.calm_steps);
+        if let Some(sp) = r.plastic {
+            body.adopt_plastic_deformation(sp)
+                .map_err(|e| e.to_string())?;
+        }
         if let Some(pose) = r.pose {
             body.adopt_pose(&r.goals, pose).map_err(|e| e.to_string())?;
         }

@@ -135,6 +135,11 @@ impl<D: Dim> GpuStep<D> {
             for (body, r) in world.bodies_mut().iter_mut().zip(read) {
                 body.adopt_steps(&r.positions, &r.velocities, r.state, n)
                     .map_err(|e| e.to_string())?;
+                body.adopt_calm_steps(r.calm_steps);
+                if let Some(sp) = r.plastic {
+                    body.adopt_plastic_deformation(sp)
+                        .map_err(|e| e.to_string())?;
+                }
                 if let Some(pose) = r.pose {
                     body.adopt_pose(&r.goals, pose).map_err(|e| e.to_string())?;
                 }

@@ -49,12 +49,15 @@ fn continuous_quadratic(dir: &std::path::Path) -> std::path::PathBuf {
 #[test]
 fn simulate_on_the_gpu_gives_the_cpus_result() {
     let dir = temp_dir("gpu-same");
-    // The release mode (2D, 3D) and the continuous mode with rigid and quadratic goals.
+    // The release mode (2D, 3D), the continuous mode with rigid and quadratic goals, and the
+    // physical world.
     for (scene, spacing) in [
         (repo().join("scenes/thesis-figure4.json"), 1.0),
         (repo().join("scenes/3d-glass.json"), 1.0),
         (repo().join("scenes/continuous.json"), 6.0),
         (continuous_quadratic(&dir), 6.0),
+        // The physical world: gravity, walls, restitution.
+        (repo().join("scenes/jelly-drop.json"), 6.0),
     ] {
         let scene = scene.to_str().unwrap();
         let cpu = result(&["simulate", scene, "-q"]).unwrap();
@@ -101,17 +104,12 @@ fn simulate_on_the_gpu_refuses_what_it_does_not_run_and_writes_nothing() {
     let dir = temp_dir("gpu-refuses");
     let out = dir.join("result.json");
     std::fs::write(&out, "kept").unwrap();
-    // Plasticity is not on the GPU yet.
-    let plastic = dir.join("continuous-plastic.json");
-    let mut q: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(repo().join("scenes/continuous.json")).unwrap(),
-    )
-    .unwrap();
-    q["bodies"][0]["plasticity"] = serde_json::json!({ "yield": 0.1 });
-    std::fs::write(&plastic, q.to_string()).unwrap();
     for (scene, says) in [
-        (repo().join("scenes/jelly-drop.json"), "the physical world"),
-        (plastic, "body 0's plasticity"),
+        (
+            repo().join("scenes/3d-drop.json"),
+            "collisions between particles",
+        ),
+        (repo().join("scenes/tower.json"), "body 0's lattice regions"),
         (repo().join("scenes/rigid-crate.json"), "rigid bodies"),
     ] {
         let scene = scene.to_str().unwrap();

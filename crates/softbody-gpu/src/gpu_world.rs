@@ -12,8 +12,8 @@ use crate::layout::{
     constants_of, motion_of, motion_of_pose, pose_of, quad_of, status_of,
 };
 use crate::physical::{
-    PATCH, PhysState, PlanState, fastest_of, first_count, obstacle_constants, parts, phys_of,
-    physical_refusal, slots_of, start_pose, surfaces, tables_of, world_constants,
+    PATCH, PhysState, PlanState, fastest_of, first_count, is_physical, obstacle_constants, parts,
+    phys_of, physical_refusal, slots_of, start_pose, surfaces, tables_of, world_constants,
 };
 use crate::{Gpu, GpuError};
 
@@ -53,6 +53,9 @@ pub struct GpuBody<D: Dim> {
     /// Its calm steps ([`softbody::Body::calm_steps`]): counted on the GPU in a physical world,
     /// else as uploaded. [`softbody::Body::adopt_calm_steps`] takes it.
     pub calm_steps: u32,
+    /// A plastic body's plastic state ([`softbody::Body::plastic_deformation`]); `None` for an
+    /// elastic one. [`softbody::Body::adopt_plastic_deformation`] takes it.
+    pub plastic: Option<D::DMatrix>,
 }
 
 /// The bodies of a [`World`] on the GPU: uploaded once, stepped there, read back when asked.
@@ -81,9 +84,10 @@ pub struct GpuWorld<D: Dim> {
     states_at_upload: Vec<BodyState>,
     particles: usize,
     bodies: u32,
-    /// Whether some body is in the release mode, in the continuous mode.
+    /// Whether some body is in the release mode.
     any_release: bool,
-    any_continuous: bool,
+    /// Whether some continuous body takes the continuous mode's step (not the physical one).
+    any_plain: bool,
     /// Whether some continuous body has quadratic goals.
     any_quadratic: bool,
     /// Whether the world takes the physical step; its substeps setting, the most substeps a step
@@ -96,6 +100,9 @@ pub struct GpuWorld<D: Dim> {
     lost: Option<String>,
     /// Each body's calm steps at upload.
     calm_at_upload: Vec<u32>,
+    /// Which bodies take the physical step, and which of those are plastic.
+    physical_bodies: Vec<bool>,
+    plastic_bodies: Vec<bool>,
     /// Each body's quadratic basis length (0: rigid or linear goals).
     terms: Vec<usize>,
     /// The particle dispatch grid, workgroups.
@@ -131,9 +138,6 @@ fn refusal<D: Dim>(world: &World<D>) -> Option<GpuError> {
         }
         if b.mode() != Mode::Continuous {
             continue;
-        }
-        if b.plasticity().is_some() {
-            return Some(unsupported(format!("body {i}'s plasticity")));
         }
         if b.region_width().is_some() {
             return Some(unsupported(format!("body {i}'s lattice regions")));
@@ -181,7 +185,13 @@ impl<D: Dim> GpuWorld<D> {
         }
         let any_continuous = bodies.iter().any(|b| b.mode() == Mode::Continuous);
         let any_release = bodies.iter().any(|b| b.mode() == Mode::Release);
-        let physical = world.is_physical() && any_continuous;
+        // Which continuous bodies take the physical step, and whether any does, or any does not.
+        let physical_bodies: Vec<bool> = bodies.iter().map(|b| is_physical(world, b)).collect();
+        let physical = physical_bodies.iter().any(|&p| p);
+        let any_plain = bodies
+            .iter()
+            .zip(&physical_bodies)
+            .any(|(b, &p)| b.mode() == Mode::Continuous && !p);
         let floats = slots * D::N;
         let mut x = vec![0.0f32; floats];
         let mut v = vec![0.0f32; floats];
@@ -210,7 +220,7 @@ impl<D: Dim> GpuWorld<D> {
                 flat(b.rest().offsets(), &mut q[span]);
             }
             let mut c = constants_of(b, start.as_ref(), h, first as u32);
-            if physical && start.is_some() {
+            if physical_bodies[i] {
                 c.physical = 1;
                 motion.push(motion_of_pose(&start_pose(b)));
             } else {
@@ -405,7 +415,7 @@ impl<D: Dim> GpuWorld<D> {
             particles,
             bodies: bodies.len() as u32,
             any_release,
-            any_continuous,
+            any_plain,
             any_quadratic: terms.iter().any(|&t| t > 0),
             physical,
             base_substeps: world.settings().substeps.max(1),
@@ -413,6 +423,12 @@ impl<D: Dim> GpuWorld<D> {
             recorded: first_count(world, h).min(substep_slots),
             lost: None,
             calm_at_upload: bodies.iter().map(|b| b.calm_steps()).collect(),
+            plastic_bodies: bodies
+                .iter()
+                .zip(&physical_bodies)
+                .map(|(b, &p)| p && b.plasticity().is_some())
+                .collect(),
+            physical_bodies,
             terms,
             grid,
             steps: 0,
@@ -603,11 +619,12 @@ impl<D: Dim> GpuWorld<D> {
                 }
                 if self.physical {
                     self.record_substeps(pass);
-                } else if self.any_continuous {
+                }
+                if self.any_plain {
                     pass.set_pipeline(&self.kernels.pipelines.continuous);
                     pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
                 }
-                if self.any_quadratic && !self.physical {
+                if self.any_quadratic {
                     pass.set_pipeline(&self.kernels.pipelines.quadratic);
                     pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
                 }
@@ -732,11 +749,13 @@ impl<D: Dim> GpuWorld<D> {
                             step: at_upload + u64::from(s.rest_step),
                         },
                     },
-                    calm_steps: if self.physical && self.continuous[i] {
+                    calm_steps: if self.physical_bodies[i] {
                         phys[i].calm
                     } else {
                         self.calm_at_upload[i]
                     },
+                    plastic: self.plastic_bodies[i]
+                        .then(|| D::dmat_from_fn(|r, c| f64::from(phys[i].plastic[c][r]))),
                 }
             })
             .collect())

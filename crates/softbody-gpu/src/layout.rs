@@ -160,7 +160,7 @@ fn dvec4<D: Dim>(v: D::DVector) -> [f32; 4] {
     })
 }
 
-fn mat3<D: Dim>(m: D::DMatrix) -> Mat3 {
+pub(crate) fn mat3<D: Dim>(m: D::DMatrix) -> Mat3 {
     std::array::from_fn(|c| {
         std::array::from_fn(|r| {
             if r < D::N && c < D::N {

@@ -5,7 +5,7 @@ use bytemuck::{Pod, Zeroable};
 use softbody::world::{Motion, Shape};
 use softbody::{Body, Deformation, Dim, Mode, Pose, World};
 
-use crate::layout::Mat3;
+use crate::layout::{Mat3, mat3};
 
 /// The most substeps a world's step may take on the GPU (the CPU's
 /// [`softbody::world::MAX_AUTO_SUBSTEPS`], and the substeps setting's maximum).
@@ -80,6 +80,11 @@ pub(crate) struct PhysState {
     pub keep: f32,
     pub drag: f32,
     pub tol_velocity2: f32,
+    pub plastic: Mat3,
+    pub yield_strain: f32,
+    pub creep: f32,
+    pub max_strain: f32,
+    pub plastic_on: u32,
 }
 
 /// The shader's `Plan`.
@@ -179,13 +184,20 @@ pub(crate) fn world_constants<D: Dim>(
         .filter(|b| b.mode() == Mode::Continuous)
         .map(Body::collision_radius)
         .fold(f32::INFINITY, f32::min);
+    // A world that is not physical steps its plastic bodies as the CPU steps a body alone: one
+    // substep, nothing to collide with.
+    let base = if world.is_physical() {
+        s.substeps.max(1)
+    } else {
+        1
+    };
     WorldConstants {
         gravity: vec4::<D>(s.gravity),
         lo,
         hi,
         has_bounds: u32::from(s.bounds.is_some()),
         obstacles: world.obstacles().len() as u32,
-        base: s.substeps.max(1),
+        base,
         slots,
         collides: u32::from(s.bounds.is_some() || !world.obstacles().is_empty()),
         restitution: s.restitution,
@@ -201,9 +213,18 @@ pub(crate) fn world_constants<D: Dim>(
     }
 }
 
+/// Whether body `b` of `world` takes the physical step: a continuous body in a physical world, or a
+/// plastic one in any world (as the CPU's `Body::step` takes it alone).
+pub(crate) fn is_physical<D: Dim>(world: &World<D>, b: &Body<D>) -> bool {
+    b.mode() == Mode::Continuous && (world.is_physical() || b.plasticity().is_some())
+}
+
 /// Substep slots a step records: as many as the world may take.
 pub(crate) fn slots_of<D: Dim>(world: &World<D>) -> u32 {
     let s = world.settings();
+    if !world.is_physical() {
+        return 1;
+    }
     let base = s.substeps.max(1);
     if s.bounds.is_some() || !world.obstacles().is_empty() {
         MAX_SLOTS.max(base)
@@ -266,6 +287,11 @@ pub(crate) fn phys_of<D: Dim>(world: &World<D>, b: &Body<D>, h: f32) -> PhysStat
         tol_velocity: tol.velocity,
         weak,
         calm: b.calm_steps(),
+        plastic: mat3::<D>(b.plastic_deformation()),
+        yield_strain: b.plasticity().map_or(0.0, |p| p.yield_strain),
+        creep: b.plasticity().map_or(0.0, |p| p.creep),
+        max_strain: b.plasticity().map_or(0.0, |p| p.max),
+        plastic_on: u32::from(b.plasticity().is_some()),
         ..PhysState::zeroed()
     }
 }
@@ -290,6 +316,9 @@ pub(crate) fn fastest_of<D: Dim>(world: &World<D>, h: f32) -> u32 {
 /// where the first submission's recording starts.
 pub(crate) fn first_count<D: Dim>(world: &World<D>, h: f32) -> u32 {
     let s = world.settings();
+    if !world.is_physical() {
+        return 1;
+    }
     let base = s.substeps.max(1);
     let radius = world_constants(world, h, 1, (1, 1)).radius;
     if !radius.is_finite() || s.bounds.is_none() && world.obstacles().is_empty() {

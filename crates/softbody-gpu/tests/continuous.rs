@@ -7,8 +7,7 @@
 
 use softbody::body::VoxelBlueprint;
 use softbody::{
-    BodyBuilder, Builtin, Deformation, Dim, Dim2, Dim3, Falloff, Mode, Plasticity,
-    RotationEstimator, World,
+    BodyBuilder, Builtin, Deformation, Dim, Dim2, Dim3, Falloff, Mode, RotationEstimator, World,
 };
 use softbody_gpu::{GpuBody, GpuError, GpuWorld};
 
@@ -340,8 +339,8 @@ fn what_the_continuous_mode_does_not_run_on_the_gpu_yet_is_refused_by_name() {
     );
     refused(
         &|b| {
-            b.set_plasticity(Some(Plasticity::default())).unwrap();
+            b.set_regions(Some(2)).unwrap();
         },
-        "body 2's plasticity",
+        "body 2's lattice regions",
     );
 }

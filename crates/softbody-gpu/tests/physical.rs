@@ -483,3 +483,66 @@ fn timed_physical_steps_are_the_same_steps() {
     assert_eq!(plain.read().unwrap(), timed.read().unwrap());
     assert_eq!(seconds.is_some(), gpu.has_timestamps());
 }
+
+/// A plastic block (linear goals, β 0.5) stretched and let go: alone, where the CPU
+/// steps it through the physical step of an empty world, or dropped in a room with gravity.
+fn plastic2(room: bool) -> World<Dim2> {
+    let mut world = World::new(1.0 / 60.0).unwrap();
+    let mut body = BodyBuilder::<Dim2>::builtin(Builtin::Rectangle {
+        width: 12,
+        height: 8,
+    })
+    .unwrap()
+    .spacing(SPACING)
+    .origin([0.0, 30.0])
+    .stiffness(0.3)
+    .damping(0.05)
+    .deformation(Deformation::Linear { beta: 0.5 })
+    .mode(Mode::Continuous)
+    .build()
+    .unwrap();
+    body.set_plasticity(Some(softbody::Plasticity {
+        yield_strain: 0.02,
+        creep: 20.0,
+        max: 0.8,
+    }))
+    .unwrap();
+    // Stretched by 1.3 along x and squashed to keep its area: a strain far past the yield.
+    let c = body.centre_of_mass();
+    let c = glam::Vec2::new(c.x as f32, c.y as f32);
+    let stretched: Vec<_> = body
+        .positions()
+        .iter()
+        .map(|&p| c + (p - c) * glam::Vec2::new(1.3, 1.0 / 1.3))
+        .collect();
+    body.set_positions(&stretched).unwrap();
+    world.add(body);
+    if room {
+        let mut settings = world.settings();
+        settings.gravity = [0.0, -290.0].into();
+        settings.bounds = Some(Bounds::new([-150.0, 0.0].into(), [150.0, 300.0].into()).unwrap());
+        settings.friction = 0.6;
+        world.set_settings(settings).unwrap();
+    }
+    world
+}
+
+#[test]
+fn a_plastic_body_keeps_the_cpus_permanent_set_on_the_gpu() {
+    let Some(gpu) = gpu() else { return };
+    for room in [false, true] {
+        let start = plastic2(room);
+        let mut cpu = start.clone();
+        let (read, _) = matches_the_cpu(&gpu, start);
+        for _ in 0..200 {
+            cpu.step().unwrap();
+        }
+        let c = cpu.bodies()[0].plastic_deformation();
+        let g = read[0].plastic.unwrap();
+        let id = glam::DMat2::IDENTITY;
+        // The squash stayed in the body (a plastic state well away from the identity), and the
+        // GPU's state is the CPU's.
+        assert!(Dim2::dmat_max_abs(c - id) > 0.02, "{c:?}");
+        assert!(Dim2::dmat_max_abs(g - c) < 1e-4, "{g:?} against {c:?}");
+    }
+}

@@ -102,6 +102,13 @@ struct Phys {
     keep: f32,
     drag: f32,
     tol_velocity2: f32,
+    // Plasticity: the plastic state Sp (the rest shape is Sp q), the yield, creep (1/s) and most
+    // plastic strain, and whether the body is plastic.
+    plastic: mat3x3<f32>,
+    yield_strain: f32,
+    creep: f32,
+    max_strain: f32,
+    plastic_on: u32,
 }
 
 // The step's substeps, planned on the GPU. The host sets `recorded` (the substep slots each step
@@ -736,8 +743,70 @@ fn physical_fit(
         for (var k = 0u; k < SUMS; k = k + 1u) {
             s[k] = total[k];
         }
-        fit(b, s);
+        var q = phys[b];
+        let elastic = fit_plastic(b, s, q.plastic, q.plastic_on == 1u);
+        if (q.plastic_on == 1u) {
+            // The goals of this substep take the state the fit had; the flow changes the next's.
+            q.plastic = plastic_flow(q, elastic, sub_h());
+            phys[b] = q;
+        }
     }
+}
+
+// The identity of the body's dimensions (2D: zero past the upper 2 × 2 block).
+fn identity_dims() -> mat3x3<f32> {
+    var id = mat3x3<f32>(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0));
+    if (globals.dims == 2u) {
+        id[2][2] = 0.0;
+    }
+    return id;
+}
+
+fn frobenius(m: mat3x3<f32>) -> f32 {
+    return sqrt(dot(m[0], m[0]) + dot(m[1], m[1]) + dot(m[2], m[2]));
+}
+
+fn det_dims(m: mat3x3<f32>) -> f32 {
+    if (globals.dims == 2u) {
+        return m[0][0] * m[1][1] - m[1][0] * m[0][1];
+    }
+    return determinant(m);
+}
+
+// One step of the plastic flow (`Plasticity::update`): the strain of the elastic deformation
+// past the yield creeps into the plastic state, at most `max_strain` from the identity, kept of
+// unit determinant; the state is kept where the update would invert or overflow it.
+fn plastic_flow(q: Phys, elastic: Elastic, h: f32) -> mat3x3<f32> {
+    let sp = q.plastic;
+    let id = identity_dims();
+    var st = transpose(elastic.r) * elastic.a;
+    st = (st + transpose(st)) * 0.5;
+    let strain = st - id;
+    let size = frobenius(strain);
+    if (!finite(size) || size <= q.yield_strain || q.creep == 0.0) {
+        return sp;
+    }
+    let rate = min(h * q.creep, 1.0);
+    var next = (id + strain * rate) * sp;
+    let off = next - id;
+    let off_size = frobenius(off);
+    if (off_size > q.max_strain) {
+        next = id + off * (q.max_strain / off_size);
+    }
+    let det = det_dims(next);
+    if (!(finite(det) && det > 1e-6)) {
+        return sp;
+    }
+    var root = sqrt(det);
+    if (globals.dims == 3u) {
+        root = pow(det, 1.0 / 3.0);
+        root = root - (root * root * root - det) / (3.0 * root * root);
+    }
+    next = next * (1.0 / root);
+    if (!mat_finite(next)) {
+        return sp;
+    }
+    return next;
 }
 
 @compute @workgroup_size(256)

@@ -251,7 +251,8 @@ fn continuous_group(li: u32, i: u32, quadratic: bool) -> u32 {
         if (i < globals.particles) {
             b = owner[i];
         }
-        if (b != NONE && (bodies[b].mode != CONTINUOUS || (bodies[b].terms != 0u) != quadratic)) {
+        if (b != NONE && (bodies[b].mode != CONTINUOUS || (bodies[b].terms != 0u) != quadratic
+            || bodies[b].physical == 1u)) {
             b = NONE;
         }
         group_body = b;
@@ -809,11 +810,55 @@ fn fit_quadratic(b: u32) {
 // The next pose of continuous body `b` from its moment sums `s`, relative to the centre of the
 // step just taken (`pose_from_moments`).
 fn fit(b: u32, s: array<f32, 12>) {
+    fit_plastic(b, s, mat3x3<f32>(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0)), false);
+}
+
+// The inverse of `m` (2D: of its upper 2 × 2 block, the rest zero), and whether it has one.
+struct Inverse {
+    m: mat3x3<f32>,
+    ok: bool,
+}
+
+fn inverse_of(m: mat3x3<f32>) -> Inverse {
+    if (globals.dims == 2u) {
+        let det = m[0][0] * m[1][1] - m[1][0] * m[0][1];
+        if (!(finite(det) && det != 0.0)) {
+            return Inverse(m, false);
+        }
+        let k = 1.0 / det;
+        return Inverse(mat3x3<f32>(
+            vec3<f32>(m[1][1] * k, -m[0][1] * k, 0.0),
+            vec3<f32>(-m[1][0] * k, m[0][0] * k, 0.0),
+            vec3<f32>(0.0),
+        ), true);
+    }
+    let det = determinant(m);
+    if (!(finite(det) && det != 0.0)) {
+        return Inverse(m, false);
+    }
+    let k = 1.0 / det;
+    // The adjugate: column c of the inverse is (row c+1 × row c+2 of m)… by cofactors.
+    let c0 = cross(m[1], m[2]);
+    let c1 = cross(m[2], m[0]);
+    let c2 = cross(m[0], m[1]);
+    return Inverse(transpose(mat3x3<f32>(c0, c1, c2)) * k, true);
+}
+
+// What a fit of a plastic body hands its plastic flow: the elastic deformation A' relative to the
+// plastic rest shape, and the fitted rotation.
+struct Elastic {
+    a: mat3x3<f32>,
+    r: mat3x3<f32>,
+}
+
+// `fit` for a body whose rest shape is `sp q` (`plastic`; `sp` its plastic state): Apq' = Apq Spᵀ
+// for the rotation, A' = Apq Aqq⁻¹ Sp⁻¹ for the linear fit, and goals T' Sp q + c.
+fn fit_plastic(b: u32, s: array<f32, 12>, sp: mat3x3<f32>, plastic: bool) -> Elastic {
     let p = bodies[b];
     var m = motion[b];
     let n = f32(p.count);
     if (p.count == 0u) {
-        return;
+        return Elastic(mat3x3<f32>(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0)), mat3x3<f32>(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0)));
     }
     // The sums are of e = (x − c) − T q (see `continuous_step`): Σ (x − c) = Σ e + T Σ q and
     // Σ (x − c) qᵀ = Σ e qᵀ + T Aqq.
@@ -830,13 +875,23 @@ fn fit(b: u32, s: array<f32, 12>) {
         vec3<f32>(s[5], s[8], s[11]),
     ) + t_step * p.aqq;
     let apq = mxq - outer(rel, p.sum_mq.xyz);
-    let deformation_of = apq * p.aqq_inv;
-    m.rotation = rotation_of(apq, m.rotation);
+    var deformation_of = apq * p.aqq_inv;
+    var turned = apq;
+    let inv = inverse_of(sp);
+    let plastic_on = plastic && inv.ok;
+    if (plastic_on) {
+        turned = apq * transpose(sp);
+        deformation_of = deformation_of * inv.m;
+    }
+    m.rotation = rotation_of(turned, m.rotation);
     let r = rotation_matrix(m.rotation);
     var t = r;
     if (p.deformation == LINEAR) {
         let a = volume_preserving(deformation_of, r);
         t = a * p.beta + r * (1.0 - p.beta);
+    }
+    if (plastic_on) {
+        t = t * sp;
     }
     if (!mat_finite(t) || !finite(hi.x + hi.y + hi.z)) {
         t = r;
@@ -845,6 +900,7 @@ fn fit(b: u32, s: array<f32, 12>) {
     m.centre_hi = vec4<f32>(hi, 0.0);
     m.centre_lo = vec4<f32>(lo, 0.0);
     motion[b] = m;
+    return Elastic(deformation_of, r);
 }
 
 // The symmetric pseudo-inverse of `k` (eigenvalues below 1e-5 of the largest left out), as the

@@ -1098,6 +1098,32 @@ impl<D: Dim> Body<D> {
         self.fit.plastic
     }
 
+    /// Takes on the plastic state that steps run elsewhere (the GPU's) left; see
+    /// [`Body::plastic_deformation`].
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] for a state that is not finite or not of positive determinant, or
+    /// for an elastic body; the body is unchanged.
+    pub fn adopt_plastic_deformation(&mut self, sp: D::DMatrix) -> Result<(), Error> {
+        let det = D::determinant(sp);
+        let reason = if self.material.plasticity.is_none() {
+            Some("the body is not plastic")
+        } else if !(D::dmat_max_abs(sp).is_finite() && det.is_finite() && det > 0.0) {
+            Some("not a finite matrix of positive determinant")
+        } else {
+            None
+        };
+        if let Some(message) = reason {
+            return Err(Error::InvalidValue {
+                what: "plastic deformation".into(),
+                index: 0,
+                message: message.into(),
+            });
+        }
+        self.fit.plastic = sp;
+        Ok(())
+    }
+
     /// The half-width of the body's lattice regions, if it has them.
     pub fn region_width(&self) -> Option<usize> {
         self.regions.as_ref().map(|r| r.width())
