@@ -1,6 +1,6 @@
 //! The app on the GPU (`softbody --backend gpu`), driven through its real UI: a settle runs on
-//! the GPU and draws what the CPU would; a world the GPU does not run yet steps on the CPU and the
-//! HUD says why; a missing GPU leaves the app on the CPU with a note.
+//! the GPU and draws what the CPU would, and so does the physical world; a world the GPU does not
+//! run yet steps on the CPU and the HUD says why; a missing GPU leaves the app on the CPU with a note.
 //!
 //! These run on whatever GPU wgpu finds, lavapipe (Vulkan on the CPU) where there is none. With no
 //! adapter at all they say so and pass, unless `SOFTBODY_REQUIRE_GPU` is set (as `.ci/run` sets it).
@@ -90,11 +90,47 @@ fn a_settle_on_the_gpu_draws_what_the_cpu_would() {
 }
 
 #[test]
+fn the_physical_world_runs_on_the_gpu_and_falls_as_on_the_cpu() {
+    let Some(gpu) = gpu() else { return };
+    let run = |gpu: Option<softbody_gpu::Gpu>| {
+        let mut h = settle(gpu, 5);
+        // The physical world (w): gravity and walls.
+        h.key_press(egui::Key::W);
+        h.step();
+        for _ in 0..40 {
+            h.state_mut().step_once();
+        }
+        h.step();
+        h
+    };
+    let (on_gpu, on_cpu) = (run(Some(gpu)), run(None));
+    let line = on_gpu.state().backend_line().unwrap();
+    assert!(line.starts_with("GPU "), "{line}");
+    let body = |h: &Harness<'_, SoftbodyApp>| h.state().world2().unwrap().bodies()[0].clone();
+    let (g, c) = (body(&on_gpu), body(&on_cpu));
+    assert_eq!(
+        on_gpu.state().world2().unwrap().steps(),
+        on_cpu.state().world2().unwrap().steps()
+    );
+    let start = body(&settle(None, 5)).centre_of_mass().y;
+    assert!(c.centre_of_mass().y < start - 1.0, "the body falls");
+    let spacing = c.spacing();
+    for (a, b) in g.positions().iter().zip(c.positions()) {
+        assert!(
+            (*a - *b).length() <= 1e-4 * spacing,
+            "{a} against the CPU's {b}"
+        );
+    }
+}
+
+#[test]
 fn what_the_gpu_does_not_run_steps_on_the_cpu_and_says_why() {
     let Some(gpu) = gpu() else { return };
     let mut h = settle(Some(gpu), 5);
-    // The physical world (w): gravity pulls the body down, on the CPU.
+    // The physical world with collisions between bodies' particles: on the CPU.
     h.key_press(egui::Key::W);
+    h.state_mut().settings.particle_collisions = true;
+    h.state_mut().apply_physics();
     h.step();
     let y =
         |h: &Harness<'_, SoftbodyApp>| h.state().world2().unwrap().bodies()[0].centre_of_mass().y;
@@ -104,12 +140,13 @@ fn what_the_gpu_does_not_run_steps_on_the_cpu_and_says_why() {
     }
     let line = h.state().backend_line().unwrap();
     assert!(
-        line.starts_with("CPU this frame") && line.contains("physical world"),
+        line.starts_with("CPU this frame") && line.contains("collisions between particles"),
         "{line}"
     );
     assert!(y(&h) < before - 1.0, "the body falls on the CPU");
     // Off again: back on the GPU.
-    h.key_press(egui::Key::W);
+    h.state_mut().settings.particle_collisions = false;
+    h.state_mut().apply_physics();
     h.step();
     h.state_mut().step_once();
     let line = h.state().backend_line().unwrap();
