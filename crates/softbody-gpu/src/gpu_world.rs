@@ -235,7 +235,7 @@ impl<D: Dim> GpuWorld<D> {
         // The physical world's data (placeholders in any other).
         let substep_slots = if physical { slots_of(world) } else { 1 };
         let world_constants = world_constants(world, h, substep_slots, grid);
-        let obstacles = obstacle_constants(world);
+        let (obstacles, corners) = obstacle_constants(world);
         let phys: Vec<PhysState> = if bodies.is_empty() {
             vec![<PhysState as bytemuck::Zeroable>::zeroed()]
         } else {
@@ -329,6 +329,7 @@ impl<D: Dim> GpuWorld<D> {
             buffer("substep plan", bytemuck::bytes_of(&plan), io),
             buffer("substep tables", bytemuck::cast_slice(&tables), storage),
             buffer("predicted positions", bytemuck::cast_slice(&x0), storage),
+            buffer("polygon corners", bytemuck::cast_slice(&corners), storage),
         ];
         // One uniform per substep slot, read at a dynamic offset.
         let slot_bytes: Vec<u8> = (0..substep_slots)
@@ -387,6 +388,7 @@ impl<D: Dim> GpuWorld<D> {
             _,
             _,
             plan,
+            _,
             _,
             _,
         ] = buffers;

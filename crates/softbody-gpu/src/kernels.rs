@@ -70,6 +70,7 @@ impl Kernels {
             rw,
             ro,
             rw,
+            ro,
         ];
         let entries: Vec<wgpu::BindGroupLayoutEntry> = kinds
             .iter()

@@ -50,7 +50,8 @@ pub(crate) struct ObstacleConstants {
     pub size: [f32; 4],
     pub kind: u32,
     pub radius: f32,
-    pub pad: [u32; 2],
+    pub first: u32,
+    pub corners: u32,
 }
 
 /// The shader's `Phys`.
@@ -113,9 +114,6 @@ pub(crate) fn physical_refusal<D: Dim>(world: &World<D>) -> Option<String> {
     for (j, o) in world.obstacles().iter().enumerate() {
         if !matches!(o.motion(), Motion::Static) {
             return Some(format!("obstacle {j}'s scripted path (moving obstacles)"));
-        }
-        if matches!(o.shape(), Shape::Convex { .. }) {
-            return Some(format!("obstacle {j}'s convex polygon shape"));
         }
     }
     let patches = surfaces::<D>(world) * parts::<D>();
@@ -233,12 +231,17 @@ pub(crate) fn slots_of<D: Dim>(world: &World<D>) -> u32 {
     }
 }
 
-/// The world's obstacles (at least one entry, for a bindable buffer).
-pub(crate) fn obstacle_constants<D: Dim>(world: &World<D>) -> Vec<ObstacleConstants> {
+/// The world's obstacles (at least one entry, for a bindable buffer), and its polygons' corners
+/// with their edges' normals (at least one).
+pub(crate) fn obstacle_constants<D: Dim>(
+    world: &World<D>,
+) -> (Vec<ObstacleConstants>, Vec<[f32; 4]>) {
+    let mut corners = Vec::new();
     let mut out: Vec<ObstacleConstants> = world
         .obstacles()
         .iter()
         .map(|o| {
+            let first = corners.len() as u32;
             let (rot, inv) = D::rotation_z(o.angle());
             let (kind, size) = match o.shape() {
                 Shape::Ball { radius } => (0, [*radius, 0.0, 0.0, 0.0]),
@@ -247,8 +250,13 @@ pub(crate) fn obstacle_constants<D: Dim>(world: &World<D>) -> Vec<ObstacleConsta
                     half_length,
                     radius,
                 } => (2, [*half_length, *radius, 0.0, 0.0]),
-                // Refused before (`physical_refusal`).
-                Shape::Convex { .. } => (3, [0.0; 4]),
+                Shape::Convex { vertices, normals } => {
+                    for (v, n) in vertices.iter().zip(normals) {
+                        let (v, n) = (vec4::<D>(*v), vec4::<D>(*n));
+                        corners.push([v[0], v[1], n[0], n[1]]);
+                    }
+                    (3, [0.0; 4])
+                }
             };
             ObstacleConstants {
                 position: vec4::<D>(o.position()),
@@ -257,14 +265,18 @@ pub(crate) fn obstacle_constants<D: Dim>(world: &World<D>) -> Vec<ObstacleConsta
                 size,
                 kind,
                 radius: o.shape().bounding_radius(),
-                pad: [0; 2],
+                first,
+                corners: corners.len() as u32 - first,
             }
         })
         .collect();
     if out.is_empty() {
         out.push(ObstacleConstants::zeroed());
     }
-    out
+    if corners.is_empty() {
+        corners.push([0.0; 4]);
+    }
+    (out, corners)
 }
 
 /// Body `b`'s physical state at upload, for a step of `h`.

@@ -18,8 +18,8 @@ use common::{farthest, gpu};
 
 const SPACING: f32 = 4.0;
 
-/// A busy 2D room (floor, walls, ceiling) with gravity, friction and restitution, a ball, a turned
-/// box and a turned capsule in it, and three continuous bodies dropped onto them: rigid goals; linear
+/// A busy 2D room (floor, walls, ceiling) with gravity, friction and restitution, a wedge (a
+/// convex polygon), a ball, a turned box and a turned capsule in it, and three continuous bodies dropped onto them: rigid goals; linear
 /// goals (β 0.5), thrown sideways fast enough to need more substeps than the setting; rigid goals
 /// with air drag. And a release-mode body, which the world's forces leave alone.
 fn busy2() -> World<Dim2> {
@@ -72,6 +72,12 @@ fn busy2() -> World<Dim2> {
         ),
         (Shape::capsule(25.0, 5.0).unwrap(), [95.0, 25.0], -0.4),
     ];
+    let wedge = Shape::convex_polygon(vec![
+        [-20.0, -10.0].into(),
+        [20.0, -10.0].into(),
+        [20.0, 30.0].into(),
+    ]);
+    world.add_obstacle(Obstacle::new(wedge.unwrap(), [125.0, 10.0].into()).unwrap());
     for (shape, at, angle) in obstacles {
         let o = Obstacle::new(shape, at.into()).unwrap();
         world.add_obstacle(o.with_angle(angle).unwrap());
@@ -86,7 +92,7 @@ fn busy2() -> World<Dim2> {
 }
 
 /// A 2D room with friction and restitution, and three continuous bodies that land and settle
-/// where small differences stay small: a rigid block dropped flat on the floor (it bounces), a
+/// where small differences stay small: a rigid block dropped flat on a trapezoid (it bounces), a
 /// linear one (β 0.5) thrown along the floor (friction stops it; fast enough to take two
 /// substeps), a rigid one dropped onto a flat box. And a release-mode body, which the world's
 /// forces leave alone. (Contacts that graze the resting threshold, as sliding down a slope does,
@@ -94,7 +100,7 @@ fn busy2() -> World<Dim2> {
 fn calm2() -> World<Dim2> {
     let mut world = World::new(1.0 / 60.0).unwrap();
     let setups = [
-        (Deformation::Rigid, [-100.0, 80.0], [0.0, 0.0]),
+        (Deformation::Rigid, [-120.0, 80.0], [0.0, 0.0]),
         (
             Deformation::Linear { beta: 0.5 },
             [-60.0, 14.0],
@@ -138,6 +144,14 @@ fn calm2() -> World<Dim2> {
         [70.0, 20.0].into(),
     );
     world.add_obstacle(shelf.unwrap());
+    // A trapezoid under the first block: a convex polygon with a flat top at y = 20.
+    let trapezoid = Shape::convex_polygon(vec![
+        [-28.0, -10.0].into(),
+        [28.0, -10.0].into(),
+        [22.0, 10.0].into(),
+        [-22.0, 10.0].into(),
+    ]);
+    world.add_obstacle(Obstacle::new(trapezoid.unwrap(), [-120.0, 10.0].into()).unwrap());
     let mut settings = world.settings();
     settings.gravity = [0.0, -290.0].into();
     settings.bounds = Some(Bounds::new([-150.0, 0.0].into(), [150.0, 300.0].into()).unwrap());
@@ -456,15 +470,7 @@ fn what_the_physical_world_does_not_run_on_the_gpu_yet_is_refused_by_name() {
         })
         .unwrap();
     w.add_obstacle(moving);
-    refused(w, "obstacle 3's scripted path");
-    let mut w = busy2();
-    let triangle = Shape::convex_polygon(vec![
-        [0.0, 0.0].into(),
-        [10.0, 0.0].into(),
-        [0.0, 10.0].into(),
-    ]);
-    w.add_obstacle(Obstacle::new(triangle.unwrap(), [0.0, 200.0].into()).unwrap());
-    refused(w, "obstacle 3's convex polygon");
+    refused(w, "obstacle 4's scripted path");
     let mut w = busy2();
     w.bodies_mut()[0]
         .set_deformation(Deformation::Quadratic { beta: 0.5 })

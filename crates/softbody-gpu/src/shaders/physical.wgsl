@@ -63,12 +63,13 @@ struct Obstacle {
     inv: mat3x3<f32>,
     // Ball: (radius); cuboid: the half extents; capsule: (half length, radius).
     size: vec4<f32>,
-    // 0 ball, 1 cuboid, 2 capsule.
+    // 0 ball, 1 cuboid, 2 capsule, 3 convex polygon (2D).
     kind: u32,
     // Its bounding radius about `position`.
     radius: f32,
-    pad0: u32,
-    pad1: u32,
+    // A polygon's first corner in `corners`, and how many it has.
+    first: u32,
+    corners: u32,
 }
 
 // One physical body's constants (uploaded) and what its substep's stages hand on.
@@ -149,6 +150,9 @@ struct Slot {
 // (x − x̂)/h from these, not from x̂ computed again (a fused multiply-add there but not here would
 // differ by a rounding, which 1/h makes large).
 @group(0) @binding(21) var<storage, read_write> predicted: array<f32>;
+// The convex polygons' corners, each with the outward normal of the edge from it to the next:
+// (x, y, nx, ny), counter-clockwise.
+@group(0) @binding(22) var<storage, read> corners: array<vec4<f32>>;
 @group(1) @binding(0) var<uniform> slot: Slot;
 
 // Floats of one contact patch: push, at (3), normal (3), carried (3), fast mass, fast speed,
@@ -264,6 +268,9 @@ fn shape_distance(o: Obstacle, p: vec3<f32>) -> Distance {
         }
         return Distance(best, axis(best_k, select(1.0, -1.0, p[best_k] < 0.0)));
     }
+    if (o.kind == 3u) {
+        return polygon_distance(o, p);
+    }
     let half = o.size.x;
     let cx = clamp(p.x, -half, half);
     let d = p - axis(0u, cx);
@@ -273,6 +280,43 @@ fn shape_distance(o: Obstacle, p: vec3<f32>) -> Distance {
         n = d * (1.0 / l);
     }
     return Distance(l - o.size.y, n);
+}
+
+// A convex polygon's signed distance: the deepest edge inside, else the nearest boundary point.
+fn polygon_distance(o: Obstacle, p: vec3<f32>) -> Distance {
+    var best = -3.4028234e38;
+    var best_i = 0u;
+    for (var i = 0u; i < o.corners; i = i + 1u) {
+        let c = corners[o.first + i];
+        let s = dot(vec2<f32>(c.z, c.w), p.xy - c.xy);
+        if (s > best) {
+            best = s;
+            best_i = i;
+        }
+    }
+    let normal = corners[o.first + best_i].zw;
+    if (best <= 0.0) {
+        return Distance(best, vec3<f32>(normal, 0.0));
+    }
+    var nearest = 3.4028234e38;
+    var towards = vec2<f32>(0.0, 1.0);
+    for (var i = 0u; i < o.corners; i = i + 1u) {
+        let a = corners[o.first + i].xy;
+        let b = corners[o.first + (i + 1u) % o.corners].xy;
+        let e = b - a;
+        let t = clamp(dot(p.xy - a, e) / dot(e, e), 0.0, 1.0);
+        let d = p.xy - (a + e * t);
+        let l2 = dot(d, d);
+        if (l2 < nearest) {
+            nearest = l2;
+            towards = d;
+        }
+    }
+    let l = sqrt(nearest);
+    if (l > 0.0) {
+        return Distance(l, vec3<f32>(towards * (1.0 / l), 0.0));
+    }
+    return Distance(0.0, vec3<f32>(normal, 0.0));
 }
 
 // The part of a patch for a contact at offset `d` from the body's centre with normal `n`, and
