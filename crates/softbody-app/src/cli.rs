@@ -69,9 +69,10 @@ enum Command {
         /// Indent the JSON (one value per line) instead of one compact line.
         #[arg(long)]
         pretty: bool,
-        /// Where the bodies are stepped: `cpu`, or `gpu` (wgpu compute; so far bodies alone in
-        /// the release mode and in the continuous mode with rigid, linear or quadratic goals,
-        /// anything else refused with what it needs).
+        /// Where the bodies are stepped: `cpu`, or `gpu` (wgpu compute: the release mode, the
+        /// continuous mode with rigid, linear or quadratic goals, the physical world with gravity,
+        /// walls and obstacles that stand still, plasticity; anything else refused with what it
+        /// needs).
         #[arg(long, default_value = "cpu", value_parser = ["cpu", "gpu"])]
         backend: String,
     },

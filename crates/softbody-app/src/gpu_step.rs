@@ -8,8 +8,8 @@
 //! fingerprint of everything the step reads (particles, parameters, states) is taken after each
 //! read-back and compared before the next steps — so that a settle or a live body runs on the GPU
 //! frame after frame, its rigid motion carried there, while a drag or a new parameter uploads it
-//! afresh. A world the GPU does not run yet (the physical world, a held particle, rigid bodies, …)
-//! steps on the CPU, and the HUD says why; a GPU that fails hands the world back to the CPU for
+//! afresh. A world the GPU does not run yet (collisions between bodies, a held particle, rigid
+//! bodies, …) steps on the CPU, and the HUD says why; a GPU that fails hands the world back to the CPU for
 //! good, with its message.
 
 #[cfg(not(target_arch = "wasm32"))]

@@ -42,12 +42,23 @@
 //! sensitive). Flags are set by `atomicOr` and sums reduced in a fixed tree, which do not depend on
 //! the order threads run in: one device gives the same bits run to run.
 //!
-//! What runs on the GPU so far: any number of 2D or 3D bodies stepped alone, in the **release
-//! mode** (the thesis's settle: fixed goals, the rest test, stopping at rest) or the **continuous
-//! mode** with rigid, linear or quadratic goals (equal particle masses, the least-squares
-//! rotation), damped towards their rigid motion, with air drag and a body's own acceleration. The
-//! physical world (gravity, walls, obstacles), plasticity and regions come next; a world that
-//! needs them is refused by [`GpuWorld::upload`] with a message naming what.
+//! What runs on the GPU so far: any number of 2D or 3D bodies in the **release mode** (the
+//! thesis's settle: fixed goals, the rest test, stopping at rest) or the **continuous mode** with
+//! rigid, linear or quadratic goals (equal particle masses, the least-squares rotation), damped
+//! towards their rigid motion, with air drag and a body's own acceleration; and the **physical
+//! world**: gravity, walls and static obstacles (balls, boxes, capsules, convex polygons) with
+//! friction and restitution, substeps counted from the fastest particle as the CPU counts them,
+//! and **plasticity** (`shaders/physical.wgsl`, seven dispatches a substep, the stages of the
+//! CPU's `world::pipeline`). Collisions between bodies' particles, moving obstacles, lattice
+//! regions, held particles, fracture and rigid bodies are refused by [`GpuWorld::upload`] with a
+//! message naming what.
+//!
+//! A physical world's step takes as many substeps as its fastest particle needs, which only the
+//! GPU knows. Each submission records a number of substep slots per step (the stages of a slot
+//! past the step's count do nothing); a step that needs more halts the rest of its submission on
+//! the GPU, and the host, reading a 32-byte plan back after each submission of 16 steps, records
+//! them again with enough. The pipelines are compiled once per [`Gpu`] and shared by every world
+//! uploaded to it.
 
 mod error;
 mod gpu;
