@@ -71,8 +71,8 @@ enum Command {
         pretty: bool,
         /// Where the bodies are stepped: `cpu`, or `gpu` (wgpu compute: the release mode, the
         /// continuous mode with rigid, linear or quadratic goals, the physical world with gravity,
-        /// walls and obstacles that stand still, plasticity; anything else refused with what it
-        /// needs).
+        /// walls and obstacles that stand still, plasticity, lattice regions; anything else
+        /// refused with what it needs).
         #[arg(long, default_value = "cpu", value_parser = ["cpu", "gpu"])]
         backend: String,
     },

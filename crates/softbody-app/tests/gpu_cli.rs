@@ -109,7 +109,10 @@ fn simulate_on_the_gpu_refuses_what_it_does_not_run_and_writes_nothing() {
             repo().join("scenes/3d-drop.json"),
             "collisions between particles",
         ),
-        (repo().join("scenes/tower.json"), "body 0's lattice regions"),
+        (
+            repo().join("scenes/squeeze.json"),
+            "obstacle 0's scripted path",
+        ),
         (repo().join("scenes/rigid-crate.json"), "rigid bodies"),
     ] {
         let scene = scene.to_str().unwrap();

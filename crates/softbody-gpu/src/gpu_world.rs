@@ -13,7 +13,8 @@ use crate::layout::{
 };
 use crate::physical::{
     PATCH, PhysState, PlanState, fastest_of, first_count, is_physical, obstacle_constants, parts,
-    phys_of, physical_refusal, slots_of, start_pose, surfaces, tables_of, world_constants,
+    phys_of, physical_refusal, region_data, slots_of, start_pose, surfaces, tables_of,
+    world_constants,
 };
 use crate::{Gpu, GpuError};
 
@@ -88,6 +89,9 @@ pub struct GpuWorld<D: Dim> {
     any_release: bool,
     /// Whether some continuous body takes the continuous mode's step (not the physical one).
     any_plain: bool,
+    /// Whether some physical body has lattice regions, and the dispatch grid of the region cells.
+    any_regions: bool,
+    cell_grid: (u32, u32),
     /// Whether some continuous body has quadratic goals.
     any_quadratic: bool,
     /// Whether the world takes the physical step; its substeps setting, the most substeps a step
@@ -138,9 +142,6 @@ fn refusal<D: Dim>(world: &World<D>) -> Option<GpuError> {
         }
         if b.mode() != Mode::Continuous {
             continue;
-        }
-        if b.region_width().is_some() {
-            return Some(unsupported(format!("body {i}'s lattice regions")));
         }
         if b.rotation_estimator() != RotationEstimator::Optimal {
             return Some(unsupported(format!(
@@ -234,13 +235,43 @@ impl<D: Dim> GpuWorld<D> {
         let grid = (groups.min(MAX_GROUPS), groups.div_ceil(MAX_GROUPS));
         // The physical world's data (placeholders in any other).
         let substep_slots = if physical { slots_of(world) } else { 1 };
-        let world_constants = world_constants(world, h, substep_slots, grid);
+        let mut world_constants = world_constants(world, h, substep_slots, grid);
+        let regions = region_data(world, &ranges, slots);
+        let cell_groups = (regions.cells.len() as u32).div_ceil(GROUP).max(1);
+        let cell_grid = (
+            cell_groups.min(MAX_GROUPS),
+            cell_groups.div_ceil(MAX_GROUPS),
+        );
+        world_constants.cells = regions.cells.len() as u32;
+        world_constants.cell_row = cell_grid.0 * GROUP;
+        let any_regions = regions.first.iter().any(|&(_, dims)| dims[0] > 0);
         let (obstacles, corners) = obstacle_constants(world);
         let phys: Vec<PhysState> = if bodies.is_empty() {
             vec![<PhysState as bytemuck::Zeroable>::zeroed()]
         } else {
-            bodies.iter().map(|b| phys_of(world, b, h)).collect()
+            bodies
+                .iter()
+                .zip(&regions.first)
+                .map(|(b, &(first, dims))| PhysState {
+                    cell_first: first,
+                    cell_dims: [dims[0], dims[1], dims[2], 0],
+                    ..phys_of(world, b, h)
+                })
+                .collect()
         };
+        let grid_floats = if any_regions {
+            vec![0.0f32; regions.cells.len() * 12]
+        } else {
+            Vec::new()
+        };
+        let rotations: Vec<[f32; 4]> = vec![
+            if D::N == 2 {
+                [1.0, 0.0, 0.0, 0.0]
+            } else {
+                [0.0, 0.0, 0.0, 1.0]
+            };
+            slots.max(1)
+        ];
         let (x0, patches) = if physical {
             let records = groups as usize * 2 * surfaces(world) * parts::<D>() * PATCH;
             (vec![0.0f32; floats], vec![0.0f32; records])
@@ -330,6 +361,23 @@ impl<D: Dim> GpuWorld<D> {
             buffer("substep tables", bytemuck::cast_slice(&tables), storage),
             buffer("predicted positions", bytemuck::cast_slice(&x0), storage),
             buffer("polygon corners", bytemuck::cast_slice(&corners), storage),
+            buffer(
+                "region particles",
+                bytemuck::cast_slice(&regions.particles),
+                storage,
+            ),
+            buffer(
+                "region cells",
+                bytemuck::cast_slice(&regions.cells),
+                storage,
+            ),
+            buffer(
+                "region rotations",
+                bytemuck::cast_slice(&rotations),
+                storage,
+            ),
+            buffer("region grid", bytemuck::cast_slice(&grid_floats), storage),
+            buffer("region grid 2", bytemuck::cast_slice(&grid_floats), storage),
         ];
         // One uniform per substep slot, read at a dynamic offset.
         let slot_bytes: Vec<u8> = (0..substep_slots)
@@ -388,9 +436,7 @@ impl<D: Dim> GpuWorld<D> {
             _,
             _,
             plan,
-            _,
-            _,
-            _,
+            ..,
         ] = buffers;
         let terms: Vec<usize> = constants.iter().map(|c| c.terms as usize).collect();
         let world = Self {
@@ -418,6 +464,8 @@ impl<D: Dim> GpuWorld<D> {
             bodies: bodies.len() as u32,
             any_release,
             any_plain,
+            any_regions,
+            cell_grid,
             any_quadratic: terms.iter().any(|&t| t > 0),
             physical,
             base_substeps: world.settings().substeps.max(1),
@@ -645,18 +693,30 @@ impl<D: Dim> GpuWorld<D> {
     fn record_substeps(&self, pass: &mut wgpu::ComputePass<'_>) {
         for slot in 0..self.recorded {
             pass.set_bind_group(1, &self.slot_group, &[slot * SLOT_STRIDE as u32]);
-            for (stage, &per_particle) in self
-                .kernels
-                .pipelines
+            let pipelines = &self.kernels.pipelines;
+            for (k, (stage, &per_particle)) in pipelines
                 .physical
                 .iter()
                 .zip(&PHYSICAL_PER_PARTICLE)
+                .enumerate()
             {
                 pass.set_pipeline(stage);
                 if per_particle {
                     pass.dispatch_workgroups(self.grid.0, self.grid.1, 1);
                 } else {
                     pass.dispatch_workgroups(self.bodies.max(1), 1, 1);
+                }
+                if k == 1 && self.any_regions {
+                    // After the fit: the regions' goals, two box sums around the regions' fits.
+                    let boxes = &pipelines.region_boxes[..D::N];
+                    let cells = |pass: &mut wgpu::ComputePass<'_>, p: &wgpu::ComputePipeline| {
+                        pass.set_pipeline(p);
+                        pass.dispatch_workgroups(self.cell_grid.0, self.cell_grid.1, 1);
+                    };
+                    cells(pass, &pipelines.region_moments);
+                    boxes.iter().for_each(|b| cells(pass, b));
+                    cells(pass, &pipelines.region_fit);
+                    boxes.iter().for_each(|b| cells(pass, b));
                 }
             }
         }

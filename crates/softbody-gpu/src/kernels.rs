@@ -14,6 +14,10 @@ pub(crate) struct Pipelines {
     /// The physical world's: the substep count, then a substep's stages in order.
     pub plan: wgpu::ComputePipeline,
     pub physical: [wgpu::ComputePipeline; 7],
+    /// Lattice regions': the moments into the grid, the box sum along x, y, z, the regions' fits.
+    pub region_moments: wgpu::ComputePipeline,
+    pub region_boxes: [wgpu::ComputePipeline; 3],
+    pub region_fit: wgpu::ComputePipeline,
 }
 
 /// The pipelines and the layouts of their bind groups: group 0 the world's buffers, group 1 the
@@ -71,6 +75,12 @@ impl Kernels {
             ro,
             rw,
             ro,
+            // Lattice regions: particles, cells, rotations, the two grids.
+            ro,
+            ro,
+            rw,
+            rw,
+            rw,
         ];
         let entries: Vec<wgpu::BindGroupLayoutEntry> = kinds
             .iter()
@@ -127,6 +137,9 @@ impl Kernels {
                 "physical_finish",
             ]
             .map(pipeline),
+            region_moments: pipeline("region_moments"),
+            region_boxes: ["region_box_x", "region_box_y", "region_box_z"].map(pipeline),
+            region_fit: pipeline("region_fit"),
         };
         Self {
             layout,

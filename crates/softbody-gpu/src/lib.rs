@@ -48,10 +48,11 @@
 //! towards their rigid motion, with air drag and a body's own acceleration; and the **physical
 //! world**: gravity, walls and static obstacles (balls, boxes, capsules, convex polygons) with
 //! friction and restitution, substeps counted from the fastest particle as the CPU counts them,
-//! and **plasticity** (`shaders/physical.wgsl`, seven dispatches a substep, the stages of the
-//! CPU's `world::pipeline`). Collisions between bodies' particles, moving obstacles, lattice
-//! regions, held particles, fracture and rigid bodies are refused by [`GpuWorld::upload`] with a
-//! message naming what.
+//! **plasticity** and **lattice regions** (FastLSM: the regions' sums are box sums on the lattice,
+//! one axis at a time, a thread a cell) (`shaders/physical.wgsl`, seven dispatches a substep, the
+//! stages of the CPU's `world::pipeline`, and the regions' between them). Collisions between
+//! bodies' particles, moving obstacles, regions over a point set (clusters), held particles,
+//! fracture and rigid bodies are refused by [`GpuWorld::upload`] with a message naming what.
 //!
 //! A physical world's step takes as many substeps as its fastest particle needs, which only the
 //! GPU knows. Each submission records a number of substep slots per step (the stages of a slot

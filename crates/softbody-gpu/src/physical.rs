@@ -37,7 +37,8 @@ pub(crate) struct WorldConstants {
     pub parts: u32,
     pub grid_x: u32,
     pub grid_y: u32,
-    pub pad: [u32; 2],
+    pub cells: u32,
+    pub cell_row: u32,
 }
 
 /// The shader's `Obstacle`.
@@ -86,6 +87,79 @@ pub(crate) struct PhysState {
     pub creep: f32,
     pub max_strain: f32,
     pub plastic_on: u32,
+    pub regions_on: u32,
+    pub width: u32,
+    pub cell_first: u32,
+    pub pad: u32,
+    pub cell_dims: [u32; 4],
+}
+
+/// The shader's `RegionParticle`.
+#[repr(C)]
+#[derive(Copy, Clone, Debug, Pod, Zeroable)]
+pub(crate) struct RegionParticle {
+    pub cell: u32,
+    pub inv_count: f32,
+    pub mass: f32,
+    pub pad: u32,
+    pub sum_q: [f32; 4],
+}
+
+/// Every body's lattice regions laid out for the GPU: per particle slot its constants, per cell
+/// of the world's region grid its particle slot (or `NONE`) and body, and where each body's cells
+/// start.
+pub(crate) struct RegionData {
+    pub particles: Vec<RegionParticle>,
+    pub cells: Vec<[u32; 2]>,
+    /// Per body: its first cell, and its lattice's dimensions (zeros without regions).
+    pub first: Vec<(u32, [u32; 3])>,
+}
+
+/// The region data of `world`'s bodies, whose particles start at the slots `ranges` gives, in a
+/// world of `slots` particle slots (at least one entry each, for bindable buffers).
+pub(crate) fn region_data<D: Dim>(
+    world: &World<D>,
+    ranges: &[(usize, usize)],
+    slots: usize,
+) -> RegionData {
+    let mut particles = vec![RegionParticle::zeroed(); slots.max(1)];
+    let mut cells: Vec<[u32; 2]> = Vec::new();
+    let mut first = Vec::with_capacity(ranges.len());
+    for (b, (body, &(start, _))) in world.bodies().iter().zip(ranges).enumerate() {
+        let Some(layout) = body.region_layout().filter(|_| is_physical(world, body)) else {
+            first.push((0, [0; 3]));
+            continue;
+        };
+        let at = cells.len();
+        let count: usize = layout.dims.iter().product();
+        cells.resize(at + count, [crate::layout::NONE, b as u32]);
+        for (i, &c) in layout.cell_of.iter().enumerate() {
+            cells[at + c as usize][0] = (start + i) as u32;
+            let q = layout.region_sum_q[i];
+            particles[start + i] = RegionParticle {
+                cell: (at + c as usize) as u32,
+                inv_count: layout.inv_count[i] as f32,
+                mass: layout.region_mass[i] as f32,
+                pad: 0,
+                sum_q: std::array::from_fn(|k| {
+                    if k < D::N {
+                        D::dcomponent(q, k) as f32
+                    } else {
+                        0.0
+                    }
+                }),
+            };
+        }
+        first.push((at as u32, layout.dims.map(|d| d as u32)));
+    }
+    if cells.is_empty() {
+        cells.push([crate::layout::NONE, crate::layout::NONE]);
+    }
+    RegionData {
+        particles,
+        cells,
+        first,
+    }
 }
 
 /// The shader's `Plan`.
@@ -104,9 +178,6 @@ pub(crate) struct PlanState {
 
 /// Why `world`'s physical step cannot run on the GPU yet, if it cannot.
 pub(crate) fn physical_refusal<D: Dim>(world: &World<D>) -> Option<String> {
-    if !world.is_physical() {
-        return None;
-    }
     let settings = world.settings();
     if settings.particle_collisions {
         return Some("collisions between particles of different bodies".into());
@@ -126,11 +197,19 @@ pub(crate) fn physical_refusal<D: Dim>(world: &World<D>) -> Option<String> {
         ));
     }
     for (i, b) in world.bodies().iter().enumerate() {
-        if b.mode() == Mode::Continuous
+        if b.mode() == Mode::Continuous && b.region_width().is_some() && b.region_layout().is_none()
+        {
+            return Some(format!(
+                "body {i}'s regions over a point set (clusters, not lattice boxes)"
+            ));
+        }
+    }
+    for (i, b) in world.bodies().iter().enumerate() {
+        if is_physical(world, b)
             && matches!(b.material().deformation, Deformation::Quadratic { .. })
         {
             return Some(format!(
-                "body {i}'s quadratic goals in a physical world (gravity, walls, obstacles)"
+                "body {i}'s quadratic goals in a physical world (gravity, walls, obstacles) or with regions"
             ));
         }
     }
@@ -207,14 +286,16 @@ pub(crate) fn world_constants<D: Dim>(
         parts: parts::<D>() as u32,
         grid_x: grid.0,
         grid_y: grid.1,
-        pad: [0; 2],
+        cells: 0,
+        cell_row: 0,
     }
 }
 
 /// Whether body `b` of `world` takes the physical step: a continuous body in a physical world, or a
-/// plastic one in any world (as the CPU's `Body::step` takes it alone).
+/// plastic one or one with regions in any world (as the CPU's `Body::step` takes it alone).
 pub(crate) fn is_physical<D: Dim>(world: &World<D>, b: &Body<D>) -> bool {
-    b.mode() == Mode::Continuous && (world.is_physical() || b.plasticity().is_some())
+    b.mode() == Mode::Continuous
+        && (world.is_physical() || b.plasticity().is_some() || b.region_width().is_some())
 }
 
 /// Substep slots a step records: as many as the world may take.
@@ -304,6 +385,8 @@ pub(crate) fn phys_of<D: Dim>(world: &World<D>, b: &Body<D>, h: f32) -> PhysStat
         creep: b.plasticity().map_or(0.0, |p| p.creep),
         max_strain: b.plasticity().map_or(0.0, |p| p.max),
         plastic_on: u32::from(b.plasticity().is_some()),
+        regions_on: u32::from(b.region_layout().is_some()),
+        width: b.region_layout().map_or(0, |l| l.width as u32),
         ..PhysState::zeroed()
     }
 }

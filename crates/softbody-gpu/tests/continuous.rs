@@ -339,8 +339,8 @@ fn what_the_continuous_mode_does_not_run_on_the_gpu_yet_is_refused_by_name() {
     );
     refused(
         &|b| {
-            b.set_regions(Some(2)).unwrap();
+            b.pin(3, [0.0, 0.0].into()).unwrap();
         },
-        "body 2's lattice regions",
+        "body 2's pinned particle",
     );
 }

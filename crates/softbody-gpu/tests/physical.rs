@@ -476,6 +476,24 @@ fn what_the_physical_world_does_not_run_on_the_gpu_yet_is_refused_by_name() {
         .set_deformation(Deformation::Quadratic { beta: 0.5 })
         .unwrap();
     refused(w, "body 0's quadratic goals");
+    // Regions over a point set are clusters, not lattice boxes.
+    let mut w = busy2();
+    let points: Vec<glam::Vec2> = (0..40)
+        .map(|k| {
+            glam::Vec2::new(
+                (k % 8) as f32 * 4.0 + 0.3 * (k / 8) as f32,
+                (k / 8) as f32 * 4.0,
+            )
+        })
+        .collect();
+    let mut cloud = BodyBuilder::<Dim2>::points(points)
+        .spacing(SPACING)
+        .mode(Mode::Continuous)
+        .build()
+        .unwrap();
+    cloud.set_regions(Some(1)).unwrap();
+    w.add(cloud);
+    refused(w, "body 4's regions over a point set");
 }
 
 #[test]
@@ -551,4 +569,109 @@ fn a_plastic_body_keeps_the_cpus_permanent_set_on_the_gpu() {
         assert!(Dim2::dmat_max_abs(c - id) > 0.02, "{c:?}");
         assert!(Dim2::dmat_max_abs(g - c) < 1e-4, "{g:?} against {c:?}");
     }
+}
+
+/// Lattice regions (FastLSM): two towers of half-widths 1 and 3 pushed sideways at the top and
+/// let go in a room with gravity.
+fn regions2() -> World<Dim2> {
+    let mut world = World::new(1.0 / 60.0).unwrap();
+    for (k, width) in [1usize, 3].into_iter().enumerate() {
+        let mut body = BodyBuilder::<Dim2>::builtin(Builtin::Rectangle {
+            width: 5,
+            height: 16,
+        })
+        .unwrap()
+        .spacing(SPACING)
+        .origin([-60.0 + 90.0 * k as f32, 34.0])
+        .stiffness(0.6)
+        .damping(0.03)
+        .mode(Mode::Continuous)
+        .build()
+        .unwrap();
+        body.set_regions(Some(width)).unwrap();
+        let top = body.len() - 3;
+        let falloff = softbody::Falloff::Gaussian { radius: 30.0 };
+        body.drag(top, [8.0, 0.0].into(), falloff).unwrap();
+        world.add(body);
+    }
+    let mut settings = world.settings();
+    settings.gravity = [0.0, -150.0].into();
+    settings.bounds = Some(Bounds::new([-150.0, 0.0].into(), [150.0, 300.0].into()).unwrap());
+    settings.friction = 1.0;
+    settings.substeps = 2;
+    world.set_settings(settings).unwrap();
+    world
+}
+
+/// A block with regions of half-width 2 alone (no world: the CPU steps it through the physical
+/// step of an empty world), stretched and let go.
+fn regions_alone() -> World<Dim2> {
+    let mut world = World::new(1.0 / 60.0).unwrap();
+    let mut body = BodyBuilder::<Dim2>::builtin(Builtin::Rectangle {
+        width: 8,
+        height: 6,
+    })
+    .unwrap()
+    .spacing(SPACING)
+    .stiffness(0.5)
+    .damping(0.1)
+    .mode(Mode::Continuous)
+    .build()
+    .unwrap();
+    body.set_regions(Some(2)).unwrap();
+    let c = body.centre_of_mass();
+    let c = glam::Vec2::new(c.x as f32, c.y as f32);
+    let stretched: Vec<_> = body
+        .positions()
+        .iter()
+        .map(|&p| c + (p - c) * glam::Vec2::new(1.3, 0.8))
+        .collect();
+    body.set_positions(&stretched).unwrap();
+    world.add(body);
+    world
+}
+
+/// A 3D block with regions of half-width 1 on the floor of a room, pushed at a corner.
+fn regions3() -> World<Dim3> {
+    let mut world = World::new(1.0 / 60.0).unwrap();
+    let mut body = BodyBuilder::<Dim3>::voxels(&VoxelBlueprint::cuboid(4, 6, 3).unwrap())
+        .spacing(SPACING)
+        .origin([0.0, 14.0, 0.0])
+        .stiffness(0.5)
+        .damping(0.05)
+        .mode(Mode::Continuous)
+        .build()
+        .unwrap();
+    body.set_regions(Some(1)).unwrap();
+    let falloff = softbody::Falloff::Gaussian { radius: 8.0 };
+    body.drag(body.len() - 1, [5.0, 0.0, 3.0].into(), falloff)
+        .unwrap();
+    world.add(body);
+    let mut settings = world.settings();
+    settings.gravity = [0.0, -150.0, 0.0].into();
+    settings.bounds =
+        Some(Bounds::new([-60.0, 0.0, -60.0].into(), [60.0, 100.0, 60.0].into()).unwrap());
+    settings.friction = 1.0;
+    world.set_settings(settings).unwrap();
+    world
+}
+
+#[test]
+fn lattice_regions_match_the_cpu_after_200_steps() {
+    let Some(gpu) = gpu() else { return };
+    let start = regions2();
+    let (read, _) = matches_the_cpu(&gpu, start.clone());
+    // The towers bend back: from a lean of 8 units at the top to less than a quarter of it.
+    for (g, b) in read.iter().zip(start.bodies()) {
+        let top = b.len() - 3;
+        let lean = |x: &[glam::Vec2]| x[top].x - x[2].x;
+        assert!(lean(b.positions()) > 7.0);
+        assert!(lean(&g.positions).abs() < 2.0, "{}", lean(&g.positions));
+    }
+    // Alone, a stretched block comes back to its rest shape's extent.
+    let (read, _) = matches_the_cpu(&gpu, regions_alone());
+    let xs = read[0].positions.iter().map(|p| p.x);
+    let width = xs.clone().fold(f32::MIN, f32::max) - xs.fold(f32::MAX, f32::min);
+    assert!((width - 7.0 * SPACING).abs() < 0.05 * SPACING, "{width}");
+    matches_the_cpu(&gpu, regions3());
 }

@@ -52,8 +52,9 @@ struct World {
     parts: u32,
     grid_x: u32,
     grid_y: u32,
-    pad0: u32,
-    pad1: u32,
+    // Lattice region cells in the world, and threads per row of their dispatch grid.
+    cells: u32,
+    cell_row: u32,
 }
 
 // A static obstacle: its frame (rotation local → world and back) and shape.
@@ -110,6 +111,23 @@ struct Phys {
     creep: f32,
     max_strain: f32,
     plastic_on: u32,
+    // Lattice regions: whether the body has them, their half-width, its first cell in the
+    // world's region grid, and its lattice's cells along x, y, z.
+    regions_on: u32,
+    width: u32,
+    cell_first: u32,
+    pad: u32,
+    cell_dims: vec4<u32>,
+}
+
+// A particle's region constants (`softbody::shape::RegionLayout`): its cell, 1 / N_i, and its
+// region's Σ m̃ and Σ m̃ q.
+struct RegionParticle {
+    cell: u32,
+    inv_count: f32,
+    mass: f32,
+    pad: u32,
+    sum_q: vec4<f32>,
 }
 
 // The step's substeps, planned on the GPU. The host sets `recorded` (the substep slots each step
@@ -153,6 +171,14 @@ struct Slot {
 // The convex polygons' corners, each with the outward normal of the edge from it to the next:
 // (x, y, nx, ny), counter-clockwise.
 @group(0) @binding(22) var<storage, read> corners: array<vec4<f32>>;
+// Lattice regions: per particle slot its constants and its region's last rotation; per cell of
+// the world's region grid its particle (NONE: an empty cell) and body; the grid's 12 channels a
+// cell, summed along one axis at a time from `grid` to `grid2` and back.
+@group(0) @binding(23) var<storage, read> region_particles: array<RegionParticle>;
+@group(0) @binding(24) var<storage, read> region_cells: array<vec2<u32>>;
+@group(0) @binding(25) var<storage, read_write> region_rotations: array<vec4<f32>>;
+@group(0) @binding(26) var<storage, read_write> grid: array<f32>;
+@group(0) @binding(27) var<storage, read_write> grid2: array<f32>;
 @group(1) @binding(0) var<uniform> slot: Slot;
 
 // Floats of one contact patch: push, at (3), normal (3), carried (3), fast mass, fast speed,
@@ -868,7 +894,10 @@ fn physical_goals(
     if (i < globals.particles && owner[i] == b) {
         let m = motion[b];
         let c = m.centre_hi.xyz;
-        let g = m.t * q_of(i) + c;
+        var g = m.t * q_of(i) + c;
+        if (phys[b].regions_on == 1u) {
+            g = region_goal(b, i, c);
+        }
         put_goal(i, g);
         let terms = motion_terms(x0_of(i) - c, g - x_of(i));
         for (var k = 0u; k < 21u; k = k + 1u) {
@@ -1200,4 +1229,203 @@ fn physical_finish(
         }
         atomicMax(&plan.fastest, bitcast<u32>(sqrt(s2) + q.extra));
     }
+}
+
+// ---- Lattice regions (`softbody::shape::regions`, FastLSM): each particle's region is the box of
+// cells within `width` of its own, fitted rigidly; its goal is the mean of its regions' goals for
+// it. Both sums over regions are box sums, taken one axis at a time: a cell sums the 2 w + 1 cells
+// around it along the axis.
+
+const CHANNELS: u32 = 12u;
+
+// The cell of region-grid thread `id`, and its body if that body's regions run in this substep;
+// NONE for any other.
+struct Cell {
+    c: u32,
+    p: u32,
+    b: u32,
+}
+
+fn region_cell(id: vec3<u32>) -> Cell {
+    let c = id.x + id.y * world.cell_row;
+    if (c >= world.cells || plan.halt == 1u || slot.index >= plan.count) {
+        return Cell(c, NONE, NONE);
+    }
+    let pb = region_cells[c];
+    return Cell(c, pb.x, pb.y);
+}
+
+// A particle's rest offset as its regions see it: Sp q for a plastic body.
+fn region_q(b: u32, i: u32) -> vec3<f32> {
+    let q = q_of(i);
+    if (phys[b].plastic_on == 1u) {
+        return phys[b].plastic * q;
+    }
+    return q;
+}
+
+// The first pass: each cell's weighted offset from the body's centre and its outer product with
+// the rest offset, `m̃ (x − c)` and `m̃ (x − c) qᵀ` (row-major).
+@compute @workgroup_size(256)
+fn region_moments(@builtin(global_invocation_id) id: vec3<u32>) {
+    let cell = region_cell(id);
+    if (cell.b == NONE) {
+        return;
+    }
+    var ch: array<f32, 12>;
+    if (cell.p != NONE) {
+        let w = region_particles[cell.p].inv_count;
+        let xw = (x_of(cell.p) - motion[cell.b].centre_hi.xyz) * w;
+        let q = region_q(cell.b, cell.p);
+        for (var a = 0u; a < 3u; a = a + 1u) {
+            ch[a] = xw[a];
+            for (var k = 0u; k < 3u; k = k + 1u) {
+                ch[3u + 3u * a + k] = xw[a] * q[k];
+            }
+        }
+    }
+    for (var k = 0u; k < CHANNELS; k = k + 1u) {
+        grid[cell.c * CHANNELS + k] = ch[k];
+    }
+}
+
+// The window along `axis` of cell `c` of body `b`: its first and last cell, and the stride.
+struct Window {
+    first: u32,
+    count: u32,
+    stride: u32,
+}
+
+fn window(c: u32, b: u32, axis: u32) -> Window {
+    let q = phys[b];
+    let local = c - q.cell_first;
+    let dims = q.cell_dims.xyz;
+    var stride = 1u;
+    for (var k = 0u; k < axis; k = k + 1u) {
+        stride = stride * dims[k];
+    }
+    let at = (local / stride) % dims[axis];
+    let lo = select(0u, at - q.width, at >= q.width);
+    let hi = min(at + q.width, dims[axis] - 1u);
+    return Window(c - (at - lo) * stride, hi - lo + 1u, stride);
+}
+
+@compute @workgroup_size(256)
+fn region_box_x(@builtin(global_invocation_id) id: vec3<u32>) {
+    let cell = region_cell(id);
+    if (cell.b == NONE) {
+        return;
+    }
+    let w = window(cell.c, cell.b, 0u);
+    var acc: array<f32, 12>;
+    for (var t = 0u; t < w.count; t = t + 1u) {
+        let src = (w.first + t * w.stride) * CHANNELS;
+        for (var k = 0u; k < CHANNELS; k = k + 1u) {
+            acc[k] = acc[k] + grid[src + k];
+        }
+    }
+    for (var k = 0u; k < CHANNELS; k = k + 1u) {
+        grid2[cell.c * CHANNELS + k] = acc[k];
+    }
+}
+
+@compute @workgroup_size(256)
+fn region_box_y(@builtin(global_invocation_id) id: vec3<u32>) {
+    let cell = region_cell(id);
+    if (cell.b == NONE) {
+        return;
+    }
+    let w = window(cell.c, cell.b, 1u);
+    var acc: array<f32, 12>;
+    for (var t = 0u; t < w.count; t = t + 1u) {
+        let src = (w.first + t * w.stride) * CHANNELS;
+        for (var k = 0u; k < CHANNELS; k = k + 1u) {
+            acc[k] = acc[k] + grid2[src + k];
+        }
+    }
+    for (var k = 0u; k < CHANNELS; k = k + 1u) {
+        grid[cell.c * CHANNELS + k] = acc[k];
+    }
+}
+
+@compute @workgroup_size(256)
+fn region_box_z(@builtin(global_invocation_id) id: vec3<u32>) {
+    let cell = region_cell(id);
+    if (cell.b == NONE) {
+        return;
+    }
+    let w = window(cell.c, cell.b, 2u);
+    var acc: array<f32, 12>;
+    for (var t = 0u; t < w.count; t = t + 1u) {
+        let src = (w.first + t * w.stride) * CHANNELS;
+        for (var k = 0u; k < CHANNELS; k = k + 1u) {
+            acc[k] = acc[k] + grid[src + k];
+        }
+    }
+    for (var k = 0u; k < CHANNELS; k = k + 1u) {
+        grid2[cell.c * CHANNELS + k] = acc[k];
+    }
+}
+
+// Channel `k` of cell `c` after a full box sum (along every axis): in `grid` in 2D, `grid2` in 3D.
+fn summed(c: u32, k: u32) -> f32 {
+    if (globals.dims == 2u) {
+        return grid[c * CHANNELS + k];
+    }
+    return grid2[c * CHANNELS + k];
+}
+
+// Each region's rigid fit from its summed moments: R (row-major) and t = c − R Σ m̃ q / Σ m̃, into
+// `grid` for the second box sum; the rotation kept for the next fit.
+@compute @workgroup_size(256)
+fn region_fit(@builtin(global_invocation_id) id: vec3<u32>) {
+    let cell = region_cell(id);
+    if (cell.b == NONE) {
+        return;
+    }
+    var ch: array<f32, 12>;
+    if (cell.p != NONE) {
+        let rp = region_particles[cell.p];
+        let m = rp.mass;
+        let mx = vec3<f32>(summed(cell.c, 0u), summed(cell.c, 1u), summed(cell.c, 2u));
+        // mxq(row a, column k) = channel 3 + 3 a + k.
+        let mxq = mat3x3<f32>(
+            vec3<f32>(summed(cell.c, 3u), summed(cell.c, 6u), summed(cell.c, 9u)),
+            vec3<f32>(summed(cell.c, 4u), summed(cell.c, 7u), summed(cell.c, 10u)),
+            vec3<f32>(summed(cell.c, 5u), summed(cell.c, 8u), summed(cell.c, 11u)),
+        );
+        let c = mx * (1.0 / m);
+        var sq = rp.sum_q.xyz;
+        if (phys[cell.b].plastic_on == 1u) {
+            sq = phys[cell.b].plastic * sq;
+        }
+        let apq = mxq - outer(c, sq);
+        let rot = rotation_of(apq, region_rotations[cell.p]);
+        region_rotations[cell.p] = rot;
+        let r = rotation_matrix(rot);
+        let t = c - r * (sq * (1.0 / m));
+        for (var a = 0u; a < 3u; a = a + 1u) {
+            for (var k = 0u; k < 3u; k = k + 1u) {
+                ch[3u * a + k] = r[k][a];
+            }
+            ch[9u + a] = t[a];
+        }
+    }
+    for (var k = 0u; k < CHANNELS; k = k + 1u) {
+        grid[cell.c * CHANNELS + k] = ch[k];
+    }
+}
+
+// Particle `i`'s goal from its regions (the second box sum at its cell): the mean of what they want
+// for it, `(Σ R (Sp q) + Σ t) / N_i + c`.
+fn region_goal(b: u32, i: u32, centre: vec3<f32>) -> vec3<f32> {
+    let rp = region_particles[i];
+    let c = rp.cell;
+    let r = mat3x3<f32>(
+        vec3<f32>(summed(c, 0u), summed(c, 3u), summed(c, 6u)),
+        vec3<f32>(summed(c, 1u), summed(c, 4u), summed(c, 7u)),
+        vec3<f32>(summed(c, 2u), summed(c, 5u), summed(c, 8u)),
+    );
+    let t = vec3<f32>(summed(c, 9u), summed(c, 10u), summed(c, 11u));
+    return (r * region_q(b, i) + t) * rp.inv_count + centre;
 }

@@ -1129,6 +1129,12 @@ impl<D: Dim> Body<D> {
         self.regions.as_ref().map(|r| r.width())
     }
 
+    /// The layout of the body's lattice regions (`None` without regions, or with clusters over a
+    /// point set): what another backend needs to take them.
+    pub fn region_layout(&self) -> Option<crate::shape::RegionLayout<'_, D>> {
+        self.regions.as_ref().and_then(|r| r.layout())
+    }
+
     /// Whether the regions are lattice boxes summed separably (`Some(true)`), overlapping clusters
     /// (`Some(false)`, a point-set body) or absent.
     pub fn regions_on_lattice(&self) -> Option<bool> {

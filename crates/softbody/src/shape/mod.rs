@@ -17,5 +17,6 @@ pub(crate) use fit::{
 };
 pub use plasticity::Plasticity;
 pub use pose::Pose;
+pub use regions::RegionLayout;
 pub(crate) use regions::Regions;
 pub use rotation_estimator::RotationEstimator;

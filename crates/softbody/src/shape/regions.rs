@@ -34,6 +34,25 @@ use crate::error::Error;
 use crate::fracture::Links;
 use crate::params::REGION_WIDTH;
 
+/// What another backend (the GPU's, `softbody-gpu`) needs to take a body's lattice regions as
+/// [`Body::step`](crate::Body::step) does: the lattice, the half-width, and per particle (its
+/// region's) the constants of the rest shape. See [`Body::region_layout`](crate::Body::region_layout).
+#[derive(Copy, Clone, Debug)]
+pub struct RegionLayout<'a, D: Dim> {
+    /// The half-width `w`, lattice cells.
+    pub width: usize,
+    /// The lattice's cells along x, y, z (1 past the body's dimensions).
+    pub dims: [usize; 3],
+    /// Each particle's cell, `x + dims[0] (y + dims[1] z)`.
+    pub cell_of: &'a [u32],
+    /// `1 / N_i`: each particle is in `N_i` regions.
+    pub inv_count: &'a [f64],
+    /// Per region (the region of particle `i`): `Σ m̃`, `m̃ = m / N`.
+    pub region_mass: &'a [f64],
+    /// Per region: `Σ m̃ q`.
+    pub region_sum_q: &'a [D::DVector],
+}
+
 /// Channels per cell: the larger of the moment pass (`N + N²`) and the transform pass (`N² + N`).
 const MAX_CHANNELS: usize = 12;
 
@@ -392,6 +411,21 @@ impl<D: Dim> Regions<D> {
     /// The half-width `w`.
     pub(crate) fn width(&self) -> usize {
         self.width
+    }
+
+    /// The lattice regions' layout, for another backend (`None` for clusters).
+    pub(crate) fn layout(&self) -> Option<RegionLayout<'_, D>> {
+        match &self.kind {
+            Kind::Lattice { dims, cell_of } => Some(RegionLayout {
+                width: self.width,
+                dims: *dims,
+                cell_of,
+                inv_count: &self.inv_count,
+                region_mass: &self.region_mass,
+                region_sum_q: &self.region_sum_q,
+            }),
+            Kind::Clusters { .. } => None,
+        }
     }
 
     /// Whether the regions are lattice boxes (else clusters).
