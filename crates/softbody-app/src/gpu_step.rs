@@ -199,10 +199,10 @@ fn fingerprint<D: Dim>(world: &World<D>) -> u64 {
         }
     };
     let text = format!(
-        "{:?} {} {} {}",
+        "{:?} {} {:?} {}",
         world.settings(),
         world.dt(),
-        world.obstacles().len(),
+        world.obstacles(),
         world.bodies().len()
     );
     words(text.as_bytes());
@@ -221,7 +221,7 @@ fn fingerprint<D: Dim>(world: &World<D>) -> u64 {
 #[cfg(not(target_arch = "wasm32"))]
 fn describe<D: Dim>(b: &Body<D>) -> String {
     format!(
-        "{} {:?} {:?} {:?} {:?} {:?} {:?} {:?} {}",
+        "{} {:?} {:?} {:?} {:?} {:?} {:?} {:?} {} {} {:?}",
         b.len(),
         b.mode(),
         b.state(),
@@ -230,7 +230,9 @@ fn describe<D: Dim>(b: &Body<D>) -> String {
         b.rest_tolerance(),
         b.pinned(),
         b.pose().centre,
-        b.steps()
+        b.steps(),
+        b.calm_steps(),
+        b.plastic_deformation()
     )
 }
 
@@ -295,7 +297,21 @@ mod tests {
             "the same world, the same print"
         );
         type Change = dyn Fn(&mut World<Dim2>);
-        let changed: [&Change; 5] = [
+        let changed: [&Change; 7] = [
+            // An obstacle added, and one moved (the obstacle tool moves them between frames).
+            &|w| {
+                let ball = softbody::Shape::ball(3.0).unwrap_or_else(|e| panic!("{e}"));
+                let o = softbody::Obstacle::new(ball, [10.0, 0.0].into());
+                w.add_obstacle(o.unwrap_or_else(|e| panic!("{e}")));
+            },
+            &|w| {
+                let ball = softbody::Shape::ball(3.0).unwrap_or_else(|e| panic!("{e}"));
+                let o = softbody::Obstacle::new(ball, [10.0, 0.0].into());
+                w.add_obstacle(o.unwrap_or_else(|e| panic!("{e}")));
+                w.obstacles_mut()[0]
+                    .move_to([11.0, 0.0].into())
+                    .unwrap_or_else(|e| panic!("{e}"));
+            },
             &|w| {
                 w.bodies_mut()[0]
                     .drag(0, [1.0, 0.0].into(), Falloff::default())
@@ -314,10 +330,13 @@ mod tests {
             },
             &|w| w.bodies_mut()[0].set_mode(softbody::Mode::Continuous),
         ];
+        let mut prints = vec![base];
         for (i, change) in changed.iter().enumerate() {
             let mut w = world();
             change(&mut w);
-            assert_ne!(fingerprint(&w), base, "change {i} unseen");
+            let print = fingerprint(&w);
+            assert!(!prints.contains(&print), "change {i} unseen");
+            prints.push(print);
         }
     }
 }
