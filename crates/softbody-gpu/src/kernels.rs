@@ -138,7 +138,19 @@ impl Kernels {
             ]
             .map(pipeline),
             region_moments: pipeline("region_moments"),
-            region_boxes: ["region_box_x", "region_box_y", "region_box_z"].map(pipeline),
+            region_boxes: [0.0, 1.0, 2.0].map(|axis| {
+                device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some("region_box"),
+                    layout: Some(&pipeline_layout),
+                    module: &module,
+                    entry_point: Some("region_box"),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &[("AXIS", axis)],
+                        ..Default::default()
+                    },
+                    cache: None,
+                })
+            }),
             region_fit: pipeline("region_fit"),
         };
         Self {

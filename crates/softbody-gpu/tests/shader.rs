@@ -37,9 +37,7 @@ fn the_step_shader_is_valid_wgsl_with_every_entry_point() {
         "physical_respond",
         "physical_finish",
         "region_moments",
-        "region_box_x",
-        "region_box_y",
-        "region_box_z",
+        "region_box",
         "region_fit",
     ] {
         assert!(entries.contains(&name), "{name} missing from {entries:?}");

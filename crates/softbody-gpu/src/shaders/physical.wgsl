@@ -560,6 +560,8 @@ fn motion_terms(d: vec3<f32>, w: vec3<f32>) -> array<f32, 21> {
 
 // Body `b`'s sums of `floats` floats per workgroup partial, added over its workgroups in order
 // (compensated) and over the threads in a tree: thread 0 finds them in `total[0..24]`.
+// (`bodies_step` has its own loops of 12 and 30 sums: with every bound a constant, the shader
+// compilers unroll them, and one loop of a variable length for all three ran twice as slow.)
 fn body_total(li: u32, b: u32, floats: u32) {
     let p = bodies[b];
     var acc: array<f32, 24>;
@@ -1310,60 +1312,37 @@ fn window(c: u32, b: u32, axis: u32) -> Window {
     return Window(c - (at - lo) * stride, hi - lo + 1u, stride);
 }
 
-@compute @workgroup_size(256)
-fn region_box_x(@builtin(global_invocation_id) id: vec3<u32>) {
-    let cell = region_cell(id);
-    if (cell.b == NONE) {
-        return;
+// The axis a box-sum pipeline sums along (its pipeline-overridable constant: one pipeline an
+// axis). Along x and z it sums `grid` into `grid2`, along y `grid2` back into `grid`.
+override AXIS: u32 = 0u;
+
+fn box_source(i: u32) -> f32 {
+    if (AXIS == 1u) {
+        return grid2[i];
     }
-    let w = window(cell.c, cell.b, 0u);
-    var acc: array<f32, 12>;
-    for (var t = 0u; t < w.count; t = t + 1u) {
-        let src = (w.first + t * w.stride) * CHANNELS;
-        for (var k = 0u; k < CHANNELS; k = k + 1u) {
-            acc[k] = acc[k] + grid[src + k];
-        }
-    }
-    for (var k = 0u; k < CHANNELS; k = k + 1u) {
-        grid2[cell.c * CHANNELS + k] = acc[k];
-    }
+    return grid[i];
 }
 
 @compute @workgroup_size(256)
-fn region_box_y(@builtin(global_invocation_id) id: vec3<u32>) {
+fn region_box(@builtin(global_invocation_id) id: vec3<u32>) {
     let cell = region_cell(id);
     if (cell.b == NONE) {
         return;
     }
-    let w = window(cell.c, cell.b, 1u);
+    let w = window(cell.c, cell.b, AXIS);
     var acc: array<f32, 12>;
     for (var t = 0u; t < w.count; t = t + 1u) {
         let src = (w.first + t * w.stride) * CHANNELS;
         for (var k = 0u; k < CHANNELS; k = k + 1u) {
-            acc[k] = acc[k] + grid2[src + k];
+            acc[k] = acc[k] + box_source(src + k);
         }
     }
     for (var k = 0u; k < CHANNELS; k = k + 1u) {
-        grid[cell.c * CHANNELS + k] = acc[k];
-    }
-}
-
-@compute @workgroup_size(256)
-fn region_box_z(@builtin(global_invocation_id) id: vec3<u32>) {
-    let cell = region_cell(id);
-    if (cell.b == NONE) {
-        return;
-    }
-    let w = window(cell.c, cell.b, 2u);
-    var acc: array<f32, 12>;
-    for (var t = 0u; t < w.count; t = t + 1u) {
-        let src = (w.first + t * w.stride) * CHANNELS;
-        for (var k = 0u; k < CHANNELS; k = k + 1u) {
-            acc[k] = acc[k] + grid[src + k];
+        if (AXIS == 1u) {
+            grid[cell.c * CHANNELS + k] = acc[k];
+        } else {
+            grid2[cell.c * CHANNELS + k] = acc[k];
         }
-    }
-    for (var k = 0u; k < CHANNELS; k = k + 1u) {
-        grid2[cell.c * CHANNELS + k] = acc[k];
     }
 }
 
