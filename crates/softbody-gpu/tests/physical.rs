@@ -237,8 +237,8 @@ fn busy3() -> World<Dim3> {
 }
 
 /// `cpu` stepped 200 times on the GPU and on the CPU, 20 at a time: the particles and the fitted
-/// poses agree within 1e-4 × the spacing at every look and the states agree (a rest step within
-/// one). Returns the GPU's bodies and the most substeps a step took on the CPU.
+/// poses agree within 1e-4 × the spacing at every look and the states agree (at rest within one
+/// step of each other). Returns the GPU's bodies and the most substeps a step took on the CPU.
 fn matches_the_cpu<D: Dim>(gpu: &softbody_gpu::Gpu, mut cpu: World<D>) -> (Vec<GpuBody<D>>, u32) {
     let mut on_gpu = GpuWorld::upload(gpu, &cpu).unwrap();
     let mut most = 0;
@@ -258,10 +258,14 @@ fn matches_the_cpu<D: Dim>(gpu: &softbody_gpu::Gpu, mut cpu: World<D>) -> (Vec<G
             cpu.steps()
         );
         for (i, (g, c)) in read.iter().zip(cpu.bodies()).enumerate() {
+            // At rest within one step of each other: either both are, or one came to rest in the
+            // step just taken.
             let same = match (g.state, c.state()) {
                 (BodyState::AtRest { step: a }, BodyState::AtRest { step: b }) => {
                     a.abs_diff(b) <= 1
                 }
+                (BodyState::AtRest { step }, BodyState::Moving)
+                | (BodyState::Moving, BodyState::AtRest { step }) => step == cpu.steps(),
                 (a, b) => a == b,
             };
             assert!(
@@ -674,4 +678,62 @@ fn lattice_regions_match_the_cpu_after_200_steps() {
     let width = xs.clone().fold(f32::MIN, f32::max) - xs.fold(f32::MAX, f32::min);
     assert!((width - 7.0 * SPACING).abs() < 0.05 * SPACING, "{width}");
     matches_the_cpu(&gpu, regions3());
+}
+
+/// A plastic 3D block (linear goals, β 0.5) stretched along x and squashed across, dropped on the
+/// floor of a room.
+fn plastic3() -> World<Dim3> {
+    let mut world = World::new(1.0 / 60.0).unwrap();
+    let mut body = BodyBuilder::<Dim3>::voxels(&VoxelBlueprint::cuboid(6, 4, 4).unwrap())
+        .spacing(SPACING)
+        .origin([0.0, 20.0, 0.0])
+        .stiffness(0.3)
+        .damping(0.05)
+        .deformation(Deformation::Linear { beta: 0.5 })
+        .mode(Mode::Continuous)
+        .build()
+        .unwrap();
+    body.set_plasticity(Some(softbody::Plasticity {
+        yield_strain: 0.02,
+        creep: 20.0,
+        max: 0.8,
+    }))
+    .unwrap();
+    let c = body.centre_of_mass();
+    let c = glam::Vec3::new(c.x as f32, c.y as f32, c.z as f32);
+    let across = 1.0 / 1.3f32.sqrt();
+    let stretched: Vec<_> = body
+        .positions()
+        .iter()
+        .map(|&p| c + (p - c) * glam::Vec3::new(1.3, across, across))
+        .collect();
+    body.set_positions(&stretched).unwrap();
+    world.add(body);
+    let mut settings = world.settings();
+    settings.gravity = [0.0, -290.0, 0.0].into();
+    settings.bounds =
+        Some(Bounds::new([-60.0, 0.0, -60.0].into(), [60.0, 100.0, 60.0].into()).unwrap());
+    settings.friction = 0.6;
+    world.set_settings(settings).unwrap();
+    world
+}
+
+#[test]
+fn a_plastic_3d_body_keeps_the_cpus_permanent_set_on_the_gpu() {
+    let Some(gpu) = gpu() else { return };
+    let start = plastic3();
+    let mut cpu = start.clone();
+    let (read, _) = matches_the_cpu(&gpu, start);
+    for _ in 0..200 {
+        cpu.step().unwrap();
+    }
+    let c = cpu.bodies()[0].plastic_deformation();
+    let g = read[0].plastic.unwrap();
+    assert!(
+        Dim3::dmat_max_abs(c - glam::DMat3::IDENTITY) > 0.02,
+        "{c:?}"
+    );
+    assert!(Dim3::dmat_max_abs(g - c) < 1e-4, "{g:?} against {c:?}");
+    // Its volume is kept: the plastic state has unit determinant.
+    assert!((g.determinant() - 1.0).abs() < 1e-4, "{}", g.determinant());
 }
