@@ -57,6 +57,7 @@ pub fn run_on_gpu<D: SceneDim>(gpu: &Gpu, scene: &mut SceneOf<D>) -> Result<RunR
         }
     }
     scene.world.adopt_steps(steps);
+    scene.world.adopt_substeps(on_gpu.last_substeps());
     Ok(scene.result_after(steps))
 }
 

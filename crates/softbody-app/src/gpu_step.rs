@@ -149,6 +149,7 @@ impl<D: Dim> GpuStep<D> {
         match adopted {
             Ok(()) => {
                 world.adopt_steps(n);
+                world.adopt_substeps(on_gpu.last_substeps());
                 *print = fingerprint(world);
                 self.cpu_because = None;
                 self.seconds = t0.elapsed().as_secs_f64();

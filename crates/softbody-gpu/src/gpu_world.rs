@@ -102,6 +102,8 @@ pub struct GpuWorld<D: Dim> {
     recorded: u32,
     /// Why stepping stopped, when the device failed between submissions of a physical world.
     lost: Option<String>,
+    /// Substeps the last step took (read back with the plan in a physical world).
+    last_substeps: u32,
     /// Each body's calm steps at upload.
     calm_at_upload: Vec<u32>,
     /// Which bodies take the physical step, and which of those are plastic.
@@ -472,6 +474,7 @@ impl<D: Dim> GpuWorld<D> {
             slots: substep_slots,
             recorded: first_count(world, h).min(substep_slots),
             lost: None,
+            last_substeps: world.last_substeps(),
             calm_at_upload: bodies.iter().map(|b| b.calm_steps()).collect(),
             plastic_bodies: bodies
                 .iter()
@@ -527,6 +530,12 @@ impl<D: Dim> GpuWorld<D> {
     /// Steps taken on the GPU since the upload.
     pub fn steps(&self) -> u64 {
         self.steps
+    }
+
+    /// Substeps the last step took: in a physical world as many as its fastest particle needed,
+    /// counted on the GPU as the CPU counts them ([`World::last_substeps`]); else as uploaded.
+    pub fn last_substeps(&self) -> u32 {
+        self.last_substeps
     }
 
     /// Runs `n` steps: recorded and submitted in batches, nothing read back (a physical world
@@ -638,6 +647,9 @@ impl<D: Dim> GpuWorld<D> {
             let done = u64::from(plan.done).min(left);
             left -= done;
             self.steps += done;
+            if done > 0 {
+                self.last_substeps = plan.count;
+            }
             if plan.halt == 1 {
                 if plan.needed <= self.recorded || plan.needed > self.slots {
                     return Err(GpuError::Readback(format!(

@@ -249,6 +249,11 @@ fn matches_the_cpu<D: Dim>(gpu: &softbody_gpu::Gpu, mut cpu: World<D>) -> (Vec<G
             most = most.max(cpu.last_substeps());
         }
         on_gpu.step_many(20);
+        assert_eq!(
+            on_gpu.last_substeps(),
+            cpu.last_substeps(),
+            "the last step's substeps"
+        );
         let read = on_gpu.read().unwrap();
         let d = farthest(&read, &cpu);
         worst = worst.max(d);

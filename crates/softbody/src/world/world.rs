@@ -524,6 +524,12 @@ impl<D: Dim> World<D> {
         self.steps += n;
     }
 
+    /// Takes on the substeps of the last step taken elsewhere ([`World::adopt_steps`]), for
+    /// [`World::last_substeps`].
+    pub fn adopt_substeps(&mut self, substeps: u32) {
+        self.substeps_last = substeps.max(1);
+    }
+
     /// Adds `elapsed` seconds of wall time to the clock and runs the steps that are due; returns
     /// how many ran.
     ///
