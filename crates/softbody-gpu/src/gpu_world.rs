@@ -179,7 +179,20 @@ impl<D: Dim> GpuWorld<D> {
             slots += b.len().div_ceil(GROUP as usize) * GROUP as usize;
         }
         let particles: usize = bodies.iter().map(|b| b.len()).sum();
-        let bytes = (slots * D::N * 4) as u64;
+        // The largest buffers: the particles' vectors; in a physical world the contact patches
+        // (two passes' records per workgroup, surface and part) and the lattice regions' grid.
+        let stepped_physically = bodies.iter().any(|b| is_physical(world, b));
+        let patch_bytes = if stepped_physically {
+            slots / GROUP as usize * 2 * surfaces(world) * parts::<D>() * PATCH * 4
+        } else {
+            0
+        };
+        let grid_bytes: usize = bodies
+            .iter()
+            .filter_map(|b| b.region_layout())
+            .map(|l| l.dims.iter().product::<usize>() * 12 * 4)
+            .sum();
+        let bytes = ((slots * D::N * 4).max(patch_bytes).max(grid_bytes)) as u64;
         if bytes > gpu.max_buffer() || slots > u32::MAX as usize / 4 {
             return Err(GpuError::TooLarge {
                 bytes,
