@@ -12,9 +12,8 @@ use crate::layout::{
     constants_of, motion_of, motion_of_pose, pose_of, quad_of, status_of,
 };
 use crate::physical::{
-    PATCH, PhysState, PlanState, fastest_of, first_count, is_physical, obstacle_constants, parts,
-    phys_of, physical_refusal, region_data, slots_of, start_pose, surfaces, tables_of,
-    world_constants,
+    PATCH, PhysState, PlanState, fastest_of, is_physical, obstacle_constants, parts, phys_of,
+    physical_refusal, region_data, slots_of, start_pose, surfaces, tables_of, world_constants,
 };
 use crate::{Gpu, GpuError};
 
@@ -485,7 +484,9 @@ impl<D: Dim> GpuWorld<D> {
             physical,
             base_substeps: world.settings().substeps.max(1),
             slots: substep_slots,
-            recorded: first_count(world, h).min(substep_slots),
+            // The setting's count to start with: a first step that needs more halts its
+            // submission, which is then recorded again with enough.
+            recorded: world_constants.base.min(substep_slots),
             lost: None,
             last_substeps: world.last_substeps(),
             calm_at_upload: bodies.iter().map(|b| b.calm_steps()).collect(),

@@ -146,7 +146,7 @@ fn quad_columns<D: Dim>(pose: &Pose<D>) -> [[f32; 4]; 6] {
 }
 
 /// `v`'s components, padded with zeros to four.
-fn vec4<D: Dim>(v: D::Vector) -> [f32; 4] {
+pub(crate) fn vec4<D: Dim>(v: D::Vector) -> [f32; 4] {
     std::array::from_fn(|k| if k < D::N { D::component(v, k) } else { 0.0 })
 }
 

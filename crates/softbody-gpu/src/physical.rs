@@ -5,7 +5,7 @@ use bytemuck::{Pod, Zeroable};
 use softbody::world::{Motion, Shape};
 use softbody::{Body, Deformation, Dim, Mode, Pose, World};
 
-use crate::layout::{Mat3, mat3};
+use crate::layout::{Mat3, mat3, vec4};
 
 /// The most substeps a world's step may take on the GPU (the CPU's
 /// [`softbody::world::MAX_AUTO_SUBSTEPS`], and the substeps setting's maximum).
@@ -226,10 +226,6 @@ pub(crate) fn parts<D: Dim>() -> usize {
     1 << (D::N - 1)
 }
 
-fn vec4<D: Dim>(v: D::Vector) -> [f32; 4] {
-    std::array::from_fn(|k| if k < D::N { D::component(v, k) } else { 0.0 })
-}
-
 /// A `D::Matrix` as WGSL's `mat3x3`: column k is `m` times the k-th axis (exact).
 fn mat3_f32<D: Dim>(m: D::Matrix) -> Mat3 {
     std::array::from_fn(|c| {
@@ -405,30 +401,6 @@ pub(crate) fn fastest_of<D: Dim>(world: &World<D>, h: f32) -> u32 {
         })
         .fold(0.0f32, f32::max)
         .to_bits()
-}
-
-/// The substeps the world's next step takes, as the CPU's `World::substeps_for` counts them:
-/// where the first submission's recording starts.
-pub(crate) fn first_count<D: Dim>(world: &World<D>, h: f32) -> u32 {
-    let s = world.settings();
-    if !world.is_physical() {
-        return 1;
-    }
-    let base = s.substeps.max(1);
-    let radius = world_constants(world, h, 1, (1, 1)).radius;
-    if !radius.is_finite() || s.bounds.is_none() && world.obstacles().is_empty() {
-        return base;
-    }
-    let travel = (f32::from_bits(fastest_of(world, h)) * h).max(0.0);
-    let needed = (travel / radius).ceil();
-    if !needed.is_finite() {
-        return MAX_SLOTS.max(base);
-    }
-    if needed > base as f32 {
-        (needed as u32).min(MAX_SLOTS).max(base)
-    } else {
-        base
-    }
 }
 
 /// The substep tables: for each count n of `slots` (index n − 1) h/n and n/h, then per body

@@ -18,10 +18,31 @@ use common::{farthest, gpu};
 
 const SPACING: f32 = 4.0;
 
+/// Walls from `lo` to `hi`, gravity `g` (world units/s², along y), friction, restitution (`None`:
+/// the default) and the substeps setting for `world`.
+fn room<D: Dim>(
+    world: &mut World<D>,
+    lo: [f32; 3],
+    hi: [f32; 3],
+    g: f32,
+    friction: f32,
+    restitution: Option<f32>,
+    substeps: u32,
+) {
+    let mut settings = world.settings();
+    settings.gravity = D::from_slice(&[0.0, g, 0.0][..D::N]);
+    settings.bounds =
+        Some(Bounds::new(D::from_slice(&lo[..D::N]), D::from_slice(&hi[..D::N])).unwrap());
+    settings.friction = friction;
+    settings.restitution = restitution.unwrap_or(settings.restitution);
+    settings.substeps = substeps;
+    world.set_settings(settings).unwrap();
+}
+
 /// A busy 2D room (floor, walls, ceiling) with gravity, friction and restitution, a wedge (a
-/// convex polygon), a ball, a turned box and a turned capsule in it, and three continuous bodies dropped onto them: rigid goals; linear
-/// goals (β 0.5), thrown sideways fast enough to need more substeps than the setting; rigid goals
-/// with air drag. And a release-mode body, which the world's forces leave alone.
+/// convex polygon), a ball, a turned box and a turned capsule in it, and three continuous bodies
+/// dropped onto them: rigid goals; linear goals (β 0.5), thrown sideways fast enough to need more
+/// substeps than the setting; rigid goals with air drag. And a release-mode body, which the world's forces leave alone.
 fn busy2() -> World<Dim2> {
     let mut world = World::new(1.0 / 60.0).unwrap();
     let setups = [
@@ -82,12 +103,15 @@ fn busy2() -> World<Dim2> {
         let o = Obstacle::new(shape, at.into()).unwrap();
         world.add_obstacle(o.with_angle(angle).unwrap());
     }
-    let mut settings = world.settings();
-    settings.gravity = [0.0, -290.0].into();
-    settings.bounds = Some(Bounds::new([-150.0, 0.0].into(), [150.0, 300.0].into()).unwrap());
-    settings.friction = 0.5;
-    settings.restitution = 0.3;
-    world.set_settings(settings).unwrap();
+    room(
+        &mut world,
+        [-150.0, 0.0, 0.0],
+        [150.0, 300.0, 0.0],
+        -290.0,
+        0.5,
+        Some(0.3),
+        1,
+    );
     world
 }
 
@@ -152,12 +176,15 @@ fn calm2() -> World<Dim2> {
         [-22.0, 10.0].into(),
     ]);
     world.add_obstacle(Obstacle::new(trapezoid.unwrap(), [-120.0, 10.0].into()).unwrap());
-    let mut settings = world.settings();
-    settings.gravity = [0.0, -290.0].into();
-    settings.bounds = Some(Bounds::new([-150.0, 0.0].into(), [150.0, 300.0].into()).unwrap());
-    settings.friction = 0.6;
-    settings.restitution = 0.4;
-    world.set_settings(settings).unwrap();
+    room(
+        &mut world,
+        [-150.0, 0.0, 0.0],
+        [150.0, 300.0, 0.0],
+        -290.0,
+        0.6,
+        Some(0.4),
+        1,
+    );
     world
 }
 
@@ -186,14 +213,15 @@ fn calm3() -> World<Dim3> {
         [30.0, 8.0, 0.0].into(),
     );
     world.add_obstacle(shelf.unwrap());
-    let mut settings = world.settings();
-    settings.gravity = [0.0, -290.0, 0.0].into();
-    settings.bounds =
-        Some(Bounds::new([-100.0, 0.0, -60.0].into(), [100.0, 200.0, 60.0].into()).unwrap());
-    settings.friction = 0.6;
-    settings.restitution = 0.3;
-    settings.substeps = 2;
-    world.set_settings(settings).unwrap();
+    room(
+        &mut world,
+        [-100.0, 0.0, -60.0],
+        [100.0, 200.0, 60.0],
+        -290.0,
+        0.6,
+        Some(0.3),
+        2,
+    );
     world
 }
 
@@ -225,14 +253,15 @@ fn busy3() -> World<Dim3> {
     )
     .unwrap();
     world.add_obstacle(shelf.with_angle(0.25).unwrap());
-    let mut settings = world.settings();
-    settings.gravity = [0.0, -290.0, 0.0].into();
-    settings.bounds =
-        Some(Bounds::new([-100.0, 0.0, -60.0].into(), [100.0, 200.0, 60.0].into()).unwrap());
-    settings.friction = 0.6;
-    settings.restitution = 0.2;
-    settings.substeps = 2;
-    world.set_settings(settings).unwrap();
+    room(
+        &mut world,
+        [-100.0, 0.0, -60.0],
+        [100.0, 200.0, 60.0],
+        -290.0,
+        0.6,
+        Some(0.2),
+        2,
+    );
     world
 }
 
@@ -398,11 +427,15 @@ fn a_body_dropped_on_the_floor_comes_to_rest_on_it_where_the_cpu_does() {
     .build()
     .unwrap();
     world.add(body);
-    let mut settings = world.settings();
-    settings.gravity = [0.0, -200.0].into();
-    settings.bounds = Some(Bounds::new([-100.0, 0.0].into(), [100.0, 100.0].into()).unwrap());
-    settings.friction = 0.8;
-    world.set_settings(settings).unwrap();
+    room(
+        &mut world,
+        [-100.0, 0.0, 0.0],
+        [100.0, 100.0, 0.0],
+        -200.0,
+        0.8,
+        None,
+        1,
+    );
     let mut cpu = world.clone();
     let mut cpu_rest = None;
     for _ in 0..1200 {
@@ -519,7 +552,7 @@ fn timed_physical_steps_are_the_same_steps() {
 
 /// A plastic block (linear goals, β 0.5) stretched and let go: alone, where the CPU
 /// steps it through the physical step of an empty world, or dropped in a room with gravity.
-fn plastic2(room: bool) -> World<Dim2> {
+fn plastic2(in_room: bool) -> World<Dim2> {
     let mut world = World::new(1.0 / 60.0).unwrap();
     let mut body = BodyBuilder::<Dim2>::builtin(Builtin::Rectangle {
         width: 12,
@@ -550,12 +583,16 @@ fn plastic2(room: bool) -> World<Dim2> {
         .collect();
     body.set_positions(&stretched).unwrap();
     world.add(body);
-    if room {
-        let mut settings = world.settings();
-        settings.gravity = [0.0, -290.0].into();
-        settings.bounds = Some(Bounds::new([-150.0, 0.0].into(), [150.0, 300.0].into()).unwrap());
-        settings.friction = 0.6;
-        world.set_settings(settings).unwrap();
+    if in_room {
+        room(
+            &mut world,
+            [-150.0, 0.0, 0.0],
+            [150.0, 300.0, 0.0],
+            -290.0,
+            0.6,
+            None,
+            1,
+        );
     }
     world
 }
@@ -563,8 +600,8 @@ fn plastic2(room: bool) -> World<Dim2> {
 #[test]
 fn a_plastic_body_keeps_the_cpus_permanent_set_on_the_gpu() {
     let Some(gpu) = gpu() else { return };
-    for room in [false, true] {
-        let start = plastic2(room);
+    for in_room in [false, true] {
+        let start = plastic2(in_room);
         let mut cpu = start.clone();
         let (read, _) = matches_the_cpu(&gpu, start);
         for _ in 0..200 {
@@ -603,12 +640,15 @@ fn regions2() -> World<Dim2> {
         body.drag(top, [8.0, 0.0].into(), falloff).unwrap();
         world.add(body);
     }
-    let mut settings = world.settings();
-    settings.gravity = [0.0, -150.0].into();
-    settings.bounds = Some(Bounds::new([-150.0, 0.0].into(), [150.0, 300.0].into()).unwrap());
-    settings.friction = 1.0;
-    settings.substeps = 2;
-    world.set_settings(settings).unwrap();
+    room(
+        &mut world,
+        [-150.0, 0.0, 0.0],
+        [150.0, 300.0, 0.0],
+        -150.0,
+        1.0,
+        None,
+        2,
+    );
     world
 }
 
@@ -656,12 +696,15 @@ fn regions3() -> World<Dim3> {
     body.drag(body.len() - 1, [5.0, 0.0, 3.0].into(), falloff)
         .unwrap();
     world.add(body);
-    let mut settings = world.settings();
-    settings.gravity = [0.0, -150.0, 0.0].into();
-    settings.bounds =
-        Some(Bounds::new([-60.0, 0.0, -60.0].into(), [60.0, 100.0, 60.0].into()).unwrap());
-    settings.friction = 1.0;
-    world.set_settings(settings).unwrap();
+    room(
+        &mut world,
+        [-60.0, 0.0, -60.0],
+        [60.0, 100.0, 60.0],
+        -150.0,
+        1.0,
+        None,
+        1,
+    );
     world
 }
 
@@ -714,12 +757,15 @@ fn plastic3() -> World<Dim3> {
         .collect();
     body.set_positions(&stretched).unwrap();
     world.add(body);
-    let mut settings = world.settings();
-    settings.gravity = [0.0, -290.0, 0.0].into();
-    settings.bounds =
-        Some(Bounds::new([-60.0, 0.0, -60.0].into(), [60.0, 100.0, 60.0].into()).unwrap());
-    settings.friction = 0.6;
-    world.set_settings(settings).unwrap();
+    room(
+        &mut world,
+        [-60.0, 0.0, -60.0],
+        [60.0, 100.0, 60.0],
+        -290.0,
+        0.6,
+        None,
+        1,
+    );
     world
 }
 
