@@ -75,6 +75,11 @@ impl Texture {
         }
     }
 
+    /// The pixels, row by row from the top, `width × height` of them.
+    pub fn pixels(&self) -> &[[u8; 4]] {
+        &self.pixels
+    }
+
     /// Width in pixels.
     pub fn width(&self) -> u32 {
         self.width
