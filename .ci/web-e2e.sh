@@ -36,8 +36,10 @@ if [ -n "$need" ]; then
   # shellcheck disable=SC2086
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $need >/dev/null
 fi
-if [ ! -f "$out/node_modules/playwright-core/index.mjs" ]; then
-  (cd "$out" && npm install --no-audit --no-fund --silent --no-save playwright-core@1.66.0)
+# The pinned version, also where an earlier run's install is kept (CI's build cache keeps target/).
+playwright=1.66.0
+if ! grep -q "\"version\": \"$playwright\"" "$out/node_modules/playwright-core/package.json" 2>/dev/null; then
+  (cd "$out" && npm install --no-audit --no-fund --silent --no-save "playwright-core@$playwright")
 fi
 export PLAYWRIGHT="$PWD/$out/node_modules/playwright-core/index.mjs"
 # The native binary: the release build when there is one, else the tests' debug build.

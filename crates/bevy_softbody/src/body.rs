@@ -13,13 +13,19 @@ use crate::BevyDim;
 /// parameter) or from a built [`Body`]. The plugin builds it and adds it to the world in
 /// `PreUpdate` of the frame after it was spawned (or the next fixed step, whichever comes first).
 ///
-/// **The entity's `Transform` places the body**, as it is when the body is added: the rest centre
-/// of mass goes to its translation and the rest shape is turned by its rotation (2D: about `z`; a
-/// 2D body keeps the translation's `z` for drawing order). Its scale is not applied. From then on
-/// the plugin **writes** the `Transform` after every step: the translation is the centre of mass
-/// and the rotation the body's fitted rotation, so children and cameras can follow the body. Use
+/// **The entity's `Transform` places a body made from a builder**, as it is when the body is
+/// added: the rest centre of mass goes to its translation (this replaces the builder's
+/// [`origin`](BodyBuilder::origin), and a point set's own place) and the body is turned by its
+/// rotation (2D: by the twist about `z`; a 2D body keeps the translation's `z` for drawing order),
+/// keeping its state: a body at rest stays at rest, turned. Its scale is not applied to the
+/// physics. A body made with [`SoftBody::from_body`] keeps the positions it has. From then on the
+/// plugin **writes** the `Transform` after every step: the translation is the centre of mass and
+/// the rotation the body's fitted rotation, so children and cameras can follow the body. Use
 /// top-level entities (a parent's transform is not taken into account), and move a body through
 /// the world ([`SoftBodyWorld::body_mut`](crate::SoftBodyWorld::body_mut)), not by its transform.
+///
+/// Replacing the component (inserting another `SoftBody`) or removing it takes the old body out
+/// of the world at once; the new one is added as any new body is.
 ///
 /// A body that cannot be built (bad parameters, an empty blueprint) is not added: the entity gets
 /// a [`SoftBodyError`] that says why, and the error is logged.
@@ -32,8 +38,8 @@ pub struct SoftBody<D: BevyDim> {
     pub(crate) pending: Option<Pending<D>>,
     /// The body's key in the core world once added (0 before).
     pub(crate) key: u64,
-    /// Whether the body was at rest after the last step, to tell when it comes to rest.
-    pub(crate) was_at_rest: bool,
+    /// The rest step last reported by a [`SoftBodyAtRest`](crate::SoftBodyAtRest) message.
+    pub(crate) reported_rest: Option<u64>,
 }
 
 /// A body waiting to be added to the world.
@@ -48,7 +54,7 @@ impl<D: BevyDim> SoftBody<D> {
         Self::pending(Pending::Builder(Box::new(builder)))
     }
 
-    /// A body already built.
+    /// A body already built, added where its particles are (its transform does not move it).
     pub fn from_body(body: Body<D>) -> Self {
         Self::pending(Pending::Body(Box::new(body)))
     }
@@ -57,7 +63,7 @@ impl<D: BevyDim> SoftBody<D> {
         Self {
             pending: Some(pending),
             key: 0,
-            was_at_rest: false,
+            reported_rest: None,
         }
     }
 

@@ -20,12 +20,16 @@ pub trait BevyDim: Dim + private::Sealed + Send + Sync + 'static {
     fn from_vec3(v: Vec3) -> Self::Vector;
     /// A core rotation as a quaternion (2D: about `z`).
     fn to_quat(r: Self::Rotation) -> Quat;
-    /// The part of a quaternion the dimension can turn by (2D: the angle about `z`), applied to `v`.
+    /// The part of a quaternion the dimension can turn by, as a core rotation: in 2D the twist
+    /// about `z` (a tilt about `x` or `y` is dropped), in 3D all of it.
+    fn from_quat(r: Quat) -> Self::Rotation;
+    /// `v` turned by [`BevyDim::from_quat`]`(r)`.
     fn turn(r: Quat, v: Self::Vector) -> Self::Vector;
     /// The render mesh over the body's particles (see [`Surface`]).
     fn surface(body: &Body<Self>) -> Surface;
-    /// What the mesh's topology depends on: when it changes (a body tears), the mesh is rebuilt.
-    fn topology(body: &Body<Self>) -> (usize, u64);
+    /// What the mesh's topology depends on (the body's key, its particle count and broken links):
+    /// when it changes (the body was replaced, or tore), the mesh is rebuilt.
+    fn topology(body: &Body<Self>) -> (u64, usize, u64);
     /// The component that draws `mesh` in this dimension.
     fn mesh_component(mesh: Handle<Mesh>) -> impl Bundle;
 }
@@ -46,15 +50,19 @@ impl BevyDim for Dim2 {
     fn to_quat(r: f32) -> Quat {
         Quat::from_rotation_z(r)
     }
+    fn from_quat(r: Quat) -> f32 {
+        // The twist about z of r = (x, y, z, w): the angle 2 atan2(z, w).
+        2.0 * r.z.atan2(r.w)
+    }
     fn turn(r: Quat, v: glam::Vec2) -> glam::Vec2 {
-        let t = r * Vec3::new(v.x, v.y, 0.0);
-        glam::Vec2::new(t.x, t.y)
+        glam::Vec2::from_angle(Self::from_quat(r)).rotate(v)
     }
     fn surface(body: &Body<Dim2>) -> Surface {
         Surface::flat(body)
     }
-    fn topology(body: &Body<Dim2>) -> (usize, u64) {
-        softbody_render::Mesh::topology(body)
+    fn topology(body: &Body<Dim2>) -> (u64, usize, u64) {
+        let (len, broken) = softbody_render::Mesh::topology(body);
+        (body.key(), len, broken)
     }
     fn mesh_component(mesh: Handle<Mesh>) -> impl Bundle {
         Mesh2d(mesh)
@@ -71,14 +79,23 @@ impl BevyDim for Dim3 {
     fn to_quat(r: glam::DQuat) -> Quat {
         Quat::from_xyzw(r.x as f32, r.y as f32, r.z as f32, r.w as f32).normalize()
     }
+    fn from_quat(r: Quat) -> glam::DQuat {
+        let r = r.normalize();
+        glam::DQuat::from_xyzw(
+            f64::from(r.x),
+            f64::from(r.y),
+            f64::from(r.z),
+            f64::from(r.w),
+        )
+    }
     fn turn(r: Quat, v: glam::Vec3) -> glam::Vec3 {
-        Self::from_vec3(r * Self::to_vec3(v))
+        Self::from_vec3(r.normalize() * Self::to_vec3(v))
     }
     fn surface(body: &Body<Dim3>) -> Surface {
         Surface::voxel(body)
     }
-    fn topology(body: &Body<Dim3>) -> (usize, u64) {
-        (body.len(), body.broken_links())
+    fn topology(body: &Body<Dim3>) -> (u64, usize, u64) {
+        (body.key(), body.len(), body.broken_links())
     }
     fn mesh_component(mesh: Handle<Mesh>) -> impl Bundle {
         Mesh3d(mesh)

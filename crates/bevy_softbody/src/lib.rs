@@ -64,6 +64,11 @@ pub use points::SoftBodyPoints;
 pub use texture::image_of;
 pub use world::SoftBodyWorld;
 
+/// The core library (bodies, builders, worlds, parameters), as the plugin uses it.
+pub use softbody;
+/// The CPU renderer, for its textures ([`image_of`]) and the 2D mesh.
+pub use softbody_render;
+
 /// The plugin's types, and the core's dimensions, in one `use`.
 pub mod prelude {
     pub use crate::{

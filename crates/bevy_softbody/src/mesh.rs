@@ -12,16 +12,16 @@ use crate::{BevyDim, SoftBody, SoftBodyParticles, SoftBodyWorld};
 /// material (`MeshMaterial2d` in 2D, `MeshMaterial3d` in 3D). The plugin makes the mesh asset when
 /// the body is added and inserts the `Mesh2d` or `Mesh3d` that draws it; the mesh's texture
 /// coordinates come from the rest shape, so a texture stays on the same part of the body however
-/// it bends (see [`Surface`] for the mesh itself). Its vertices are in the entity's frame, which
-/// the plugin moves with the body, and its bounding box is kept up to date for culling and
-/// picking.
+/// it bends (see [`Surface`] for the mesh itself). Its vertices are in the entity's frame (its
+/// translation and rotation, which the plugin moves with the body), and its bounding box is kept
+/// up to date for culling and picking.
 ///
 /// See also [`SoftBodyPoints`](crate::SoftBodyPoints), the particles drawn one by one.
 #[derive(Component, Clone, Debug, Default)]
 pub struct SoftBodyMesh {
     handle: Option<Handle<Mesh>>,
     surface: Surface,
-    topology: (usize, u64),
+    topology: (u64, usize, u64),
     /// The body's step count and transform when the mesh was last moved.
     drawn: Option<(u64, Transform)>,
 }
@@ -76,7 +76,13 @@ fn sync_meshes<D: BevyDim>(
         if drawn.drawn == Some(now) {
             continue;
         }
-        let to_local = transform.compute_affine().inverse();
+        // The entity's frame without its scale (the physics never applies it): a scale other than
+        // one still draws the mesh scaled about the body's centre, and a zero scale cannot make
+        // the positions non-finite.
+        let to_local = Transform::from_translation(transform.translation)
+            .with_rotation(transform.rotation)
+            .compute_affine()
+            .inverse();
         let local: Vec<Vec3> = particles
             .positions
             .iter()

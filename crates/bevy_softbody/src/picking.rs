@@ -65,7 +65,7 @@ pub(crate) fn build<D: BevyDim>(app: &mut App) {
 fn grab<D: BevyDim>(
     press: On<Pointer<DragStart>>,
     mut drag: ResMut<SoftBodyDrag>,
-    world: Res<SoftBodyWorld<D>>,
+    mut world: ResMut<SoftBodyWorld<D>>,
 ) {
     let entity = press.entity;
     if !drag.enabled || press.event.button != drag.button {
@@ -76,6 +76,10 @@ fn grab<D: BevyDim>(
     };
     let reach = drag.reach * body.spacing();
     if let Some(particle) = world.grab(entity, at, reach) {
+        // One particle is held at a time: a second pointer's grab lets the first go.
+        if let Some(before) = drag.held {
+            world.let_go(before.entity);
+        }
         drag.held = Some(Held {
             entity,
             particle,
@@ -99,7 +103,7 @@ fn pull<D: BevyDim>(
     else {
         return;
     };
-    if moved.entity != entity || moved.event.button != drag.button {
+    if !drag.enabled || moved.entity != entity || moved.event.button != drag.button {
         return;
     }
     let Some(&at) = particles
@@ -125,14 +129,18 @@ fn let_go<D: BevyDim>(
     mut drag: ResMut<SoftBodyDrag>,
     mut world: ResMut<SoftBodyWorld<D>>,
 ) {
-    if drag.held.is_some_and(|h| h.entity == up.entity) {
+    // The 2D and 3D plugins share the drag: each lets go of its own bodies only.
+    if up.event.button == drag.button
+        && drag.held.is_some_and(|h| h.entity == up.entity)
+        && world.body(up.entity).is_some()
+    {
         world.let_go(up.entity);
         drag.held = None;
     }
 }
 
-/// Where the ray through `pixel` (viewport coordinates) of `camera` meets the plane through `at`:
-/// the `xy` plane at `at`'s depth in 2D, the plane facing the camera in 3D.
+/// Where the ray through `pixel` (viewport coordinates) of `camera` meets the plane through `at`
+/// (see [`drag_plane_hit`]).
 pub fn pointer_target<D: BevyDim>(
     camera: &Camera,
     eye: &GlobalTransform,
@@ -140,11 +148,43 @@ pub fn pointer_target<D: BevyDim>(
     at: Vec3,
 ) -> Option<Vec3> {
     let ray = camera.viewport_to_world(eye, pixel).ok()?;
-    let normal = if D::N == 2 {
-        Vec3::Z
-    } else {
-        eye.forward().as_vec3()
-    };
-    let t = ray.intersect_plane(at, InfinitePlane3d::new(normal))?;
+    drag_plane_hit::<D>(ray, eye.forward(), at)
+}
+
+/// Where `ray` meets the plane a dragged particle at `at` moves in: the `xy` plane at `at`'s depth
+/// in 2D, the plane facing the camera (whose view direction is `forward`) in 3D. `None` for a
+/// ray along the plane or pointing away from it.
+pub fn drag_plane_hit<D: BevyDim>(ray: Ray3d, forward: Dir3, at: Vec3) -> Option<Vec3> {
+    let normal = if D::N == 2 { Dir3::Z } else { forward };
+    let t = ray.intersect_plane(at, InfinitePlane3d { normal })?;
     Some(ray.get_point(t))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use softbody::{Dim2, Dim3};
+
+    #[test]
+    fn a_drag_ray_meets_the_body_s_plane() {
+        // 2D: the xy plane at the particle's depth, whatever the camera looks along.
+        let ray = Ray3d::new(Vec3::new(3.0, 4.0, 100.0), Dir3::NEG_Z);
+        let hit = drag_plane_hit::<Dim2>(ray, Dir3::NEG_Z, Vec3::new(0.0, 0.0, 2.0)).unwrap();
+        assert!(hit.distance(Vec3::new(3.0, 4.0, 2.0)) < 1e-5);
+        // 3D: the plane through the particle facing the camera.
+        let eye = Vec3::new(0.0, 0.0, 50.0);
+        let forward = Dir3::NEG_Z;
+        let ray = Ray3d::new(eye, Dir3::new(Vec3::new(0.1, 0.0, -1.0)).unwrap());
+        let at = Vec3::new(0.0, 5.0, 10.0);
+        let hit = drag_plane_hit::<Dim3>(ray, forward, at).unwrap();
+        assert!(
+            (hit.z - 10.0).abs() < 1e-4 && (hit.x - 4.0).abs() < 1e-4,
+            "{hit}"
+        );
+        // A ray along the plane, or away from it, meets nothing.
+        let along = Ray3d::new(eye, Dir3::X);
+        assert!(drag_plane_hit::<Dim3>(along, forward, at).is_none());
+        let away = Ray3d::new(eye, Dir3::Z);
+        assert!(drag_plane_hit::<Dim3>(away, forward, at).is_none());
+    }
 }

@@ -7,17 +7,19 @@
 //! added, and the plugin copies results back to components after each step — the same split as
 //! `bevy_rapier`'s. The order, every frame:
 //!
-//! 1. `PreUpdate`: bodies of despawned entities are removed; new [`SoftBody`] entities are built
-//!    and added, in entity order (so a scene spawned the same way steps the same way); Bevy's
-//!    fixed timestep is set to the world's.
+//! 1. `PreUpdate`: new [`SoftBody`] entities are built and added, in the order of their entity
+//!    indices (so a scene spawned the same way steps the same way); Bevy's fixed timestep is set
+//!    to the world's (unless [`SoftBodyPlugin::keep_fixed_timestep`]).
 //! 2. `FixedUpdate` ([`SoftBodySystems`]): bodies spawned since are added; the world takes one
 //!    step; every body's [`SoftBodyParticles`] and `Transform` are written, and a
-//!    [`SoftBodyAtRest`] message is sent for each body that came to rest in that step.
+//!    [`SoftBodyAtRest`] message is sent for each body that came to rest.
 //! 3. `PostUpdate`: meshes follow the particles ([`SoftBodyMesh`](crate::SoftBodyMesh)), and the
 //!    points view is drawn where gizmos are on.
 //!
-//! A step that fails (a body driven to non-finite values by a parameter set from outside) is
-//! logged and kept as [`SoftBodyWorld::last_error`]; the world stays as it was before that step.
+//! A body leaves the world the moment its component is removed or replaced, or its entity
+//! despawned (an observer of the component's discard), so no step ever sees a body whose entity
+//! is gone, whichever schedule despawned it. A step that returns an error is logged and kept as
+//! [`SoftBodyWorld::last_error`].
 
 use std::marker::PhantomData;
 use std::time::Duration;
@@ -33,8 +35,22 @@ use crate::{BevyDim, SoftBody, SoftBodyError, SoftBodyParticles, SoftBodyWorld};
 ///
 /// Add it once per dimension the game uses ([`SoftBodyPlugin2d`], [`SoftBodyPlugin3d`]); the two
 /// worlds are apart.
+///
+/// Both plugins set Bevy's fixed timestep to their world's step: give the two worlds the same step,
+/// or call [`SoftBodyPlugin::keep_fixed_timestep`] on one (or both, to keep a timestep the game
+/// chose, e.g. for its rigid bodies: the world then takes one step of its own `dt` per fixed
+/// update, and runs faster or slower than real time by their ratio).
 pub struct SoftBodyPlugin<D: BevyDim> {
+    set_timestep: bool,
     _dim: PhantomData<D>,
+}
+
+impl<D: BevyDim> SoftBodyPlugin<D> {
+    /// Leaves Bevy's fixed timestep as the game set it.
+    pub fn keep_fixed_timestep(mut self) -> Self {
+        self.set_timestep = false;
+        self
+    }
 }
 
 /// The plugin for 2D bodies.
@@ -44,7 +60,10 @@ pub type SoftBodyPlugin3d = SoftBodyPlugin<softbody::Dim3>;
 
 impl<D: BevyDim> Default for SoftBodyPlugin<D> {
     fn default() -> Self {
-        Self { _dim: PhantomData }
+        Self {
+            set_timestep: true,
+            _dim: PhantomData,
+        }
     }
 }
 
@@ -60,8 +79,9 @@ pub enum SoftBodySystems {
     Writeback,
 }
 
-/// Sent when a body comes to rest: in the step it came to rest in (the core's
-/// [`BodyState::AtRest`](softbody::BodyState::AtRest)), once until it moves again.
+/// Sent when a body comes to rest (the core's [`BodyState::AtRest`](softbody::BodyState::AtRest)),
+/// after the step it came to rest in: once for each time it does, even where it moved and came to
+/// rest again between two fixed updates.
 #[derive(Message, Clone, Copy, Debug, PartialEq, Eq)]
 pub struct SoftBodyAtRest {
     /// The body's entity.
@@ -83,15 +103,8 @@ impl<D: BevyDim> Plugin for SoftBodyPlugin<D> {
                 )
                     .chain(),
             )
-            .add_systems(
-                PreUpdate,
-                (
-                    remove_bodies::<D>,
-                    add_bodies::<D>,
-                    match_fixed_timestep::<D>,
-                )
-                    .chain(),
-            )
+            .add_observer(take_out::<D>)
+            .add_systems(PreUpdate, add_bodies::<D>)
             .add_systems(
                 FixedUpdate,
                 (
@@ -100,6 +113,14 @@ impl<D: BevyDim> Plugin for SoftBodyPlugin<D> {
                     write_back::<D>.in_set(SoftBodySystems::Writeback),
                 ),
             );
+        if self.set_timestep {
+            app.add_systems(
+                PreUpdate,
+                match_fixed_timestep::<D>
+                    .after(add_bodies::<D>)
+                    .run_if(resource_exists::<Time<Fixed>>),
+            );
+        }
         crate::mesh::build::<D>(app);
         crate::points::build::<D>(app);
         crate::picking::build::<D>(app);
@@ -114,13 +135,17 @@ fn match_fixed_timestep<D: BevyDim>(world: Res<SoftBodyWorld<D>>, mut time: ResM
     }
 }
 
-/// Removes the bodies of entities that lost their [`SoftBody`] or were despawned.
-fn remove_bodies<D: BevyDim>(
-    mut removed: RemovedComponents<SoftBody<D>>,
+/// Takes a body out of the world when its component is removed or replaced, or its entity
+/// despawned.
+fn take_out<D: BevyDim>(
+    discarded: On<Discard, SoftBody<D>>,
+    bodies: Query<&SoftBody<D>>,
     mut world: ResMut<SoftBodyWorld<D>>,
 ) {
-    for entity in removed.read() {
-        world.remove(entity);
+    if let Ok(soft) = bodies.get(discarded.entity)
+        && soft.key != 0
+    {
+        world.remove_key(soft.key);
     }
 }
 
@@ -157,8 +182,9 @@ fn add_bodies<D: BevyDim>(
                     continue;
                 };
                 soft.key = body.key();
-                soft.was_at_rest = body.is_at_rest();
+                soft.reported_rest = body.rest_step();
                 write_body::<D>(body, &mut transform, &mut particles);
+                commands.entity(entity).remove::<SoftBodyError>();
             }
             Err(e) => {
                 error!("soft body {entity}: {e}");
@@ -168,29 +194,38 @@ fn add_bodies<D: BevyDim>(
     }
 }
 
-/// Builds a pending body; a builder's body goes where `transform` says (see [`SoftBody`]).
+/// Builds a pending body; a builder's body goes where `transform` says (see [`SoftBody`]), in
+/// the state it was built in, its goals and pose turned with it.
 fn place<D: BevyDim>(
     pending: Pending<D>,
     transform: &Transform,
 ) -> Result<softbody::Body<D>, softbody::Error> {
-    match pending {
-        Pending::Body(body) => Ok(*body),
-        Pending::Builder(builder) => {
-            let mut body = builder
-                .origin(D::from_vec3(transform.translation))
-                .build()?;
-            if transform.rotation != Quat::IDENTITY {
-                let c = D::narrow(body.centre_of_mass());
-                let turned: Vec<D::Vector> = body
-                    .positions()
-                    .iter()
-                    .map(|&p| c + D::turn(transform.rotation, p - c))
-                    .collect();
-                body.set_positions(&turned)?;
-            }
-            Ok(body)
-        }
+    let builder = match pending {
+        Pending::Body(body) => return Ok(*body),
+        Pending::Builder(builder) => builder,
+    };
+    let mut body = builder
+        .origin(D::from_vec3(transform.translation))
+        .build()?;
+    let turn = D::from_quat(transform.rotation);
+    if turn == D::Rotation::default() {
+        return Ok(body);
     }
+    let c = D::narrow(body.centre_of_mass());
+    let turned: Vec<D::Vector> = body
+        .positions()
+        .iter()
+        .map(|&p| c + D::turn(transform.rotation, p - c))
+        .collect();
+    let still = vec![D::zero(); body.len()];
+    let state = body.state();
+    body.adopt_steps(&turned, &still, state, 0)?;
+    let mut pose = *body.pose();
+    pose.rotation = turn;
+    pose.linear = D::rotation_matrix(turn);
+    pose.quadratic = None;
+    body.adopt_pose(&turned, pose)?;
+    Ok(body)
 }
 
 /// Steps the world once.
@@ -216,15 +251,12 @@ fn write_back<D: BevyDim>(
             continue;
         };
         write_body::<D>(body, &mut transform, &mut particles);
-        let rest = body.is_at_rest();
-        if rest && !soft.was_at_rest {
-            at_rest.write(SoftBodyAtRest {
-                entity,
-                step: body.rest_step().unwrap_or(body.steps()),
-            });
-        }
-        if soft.was_at_rest != rest {
-            soft.was_at_rest = rest;
+        let rest = body.rest_step();
+        if rest != soft.reported_rest {
+            if let Some(step) = rest {
+                at_rest.write(SoftBodyAtRest { entity, step });
+            }
+            soft.reported_rest = rest;
         }
     }
 }

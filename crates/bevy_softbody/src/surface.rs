@@ -11,7 +11,7 @@
 //! is *full*, and a side of a full cube that no other full cube shares is a face of the surface.
 //! Each face has its own four vertices, so its normal is flat and its texture coordinates can be
 //! projected along its own axis (a box mapping: `x` and `y` on the front and back, `z` and `y` on
-//! the sides, `x` and `z` on top and bottom). The surface is closed and wound counter-clockwise
+//! the sides, `x` and `z` on top and bottom, each the right way round seen from outside). The surface is closed and wound counter-clockwise
 //! seen from outside. A body one particle thin has no full cube and no surface; so has a 3D point
 //! set. Draw those with the points view ([`SoftBodyPoints`](crate::SoftBodyPoints)).
 //!
@@ -97,14 +97,18 @@ impl Surface {
             [lo.x, lo.y, lo.z],
             [hi.x - lo.x + s, hi.y - lo.y + s, hi.z - lo.z + s].map(|v| v.max(1e-6)),
         );
-        let uv_of = |i: u32, axis: usize| {
+        let uv_of = |i: u32, axis: usize, side: usize| {
             let q = rest.position(i as usize);
             let t = |k: usize| ([q.x, q.y, q.z][k] - lo[k] + 0.5 * s) / size[k];
-            // The texture's (u, v) axes for a face across `axis`: a box mapping, v down along y.
-            match axis {
-                0 => [t(2), 1.0 - t(1)],
-                1 => [t(0), t(2)],
-                _ => [t(0), 1.0 - t(1)],
+            // The texture's (u, v) on a face across `axis`, as seen from outside the face: u to
+            // the right, v down (a box mapping; nothing is mirrored).
+            match (axis, side) {
+                (0, 1) => [1.0 - t(2), 1.0 - t(1)],
+                (0, _) => [t(2), 1.0 - t(1)],
+                (1, 1) => [t(0), t(2)],
+                (1, _) => [t(0), 1.0 - t(2)],
+                (_, 1) => [t(0), 1.0 - t(1)],
+                _ => [1.0 - t(0), 1.0 - t(1)],
             }
         };
         for z in 0..cubes[2] {
@@ -137,7 +141,7 @@ impl Surface {
                                 p[v] += dv;
                                 let i = particle(p[0], p[1], p[2]);
                                 surface.vertex_particle.push(i);
-                                surface.uv.push(uv_of(i, axis));
+                                surface.uv.push(uv_of(i, axis, side));
                             }
                             surface.indices.extend_from_slice(&[
                                 base,
@@ -263,6 +267,18 @@ mod tests {
                 .flatten()
                 .all(|&t| (0.0..=1.0).contains(&t))
         );
+        // Seen from outside, no face's texture is mirrored: with v down, a triangle that is
+        // counter-clockwise seen from outside is clockwise in (u, v).
+        for uv in surface.uv.chunks_exact(4) {
+            let (d1, d2) = (
+                [uv[1][0] - uv[0][0], uv[1][1] - uv[0][1]],
+                [uv[2][0] - uv[0][0], uv[2][1] - uv[0][1]],
+            );
+            assert!(
+                d1[0] * d2[1] - d1[1] * d2[0] < 0.0,
+                "a mirrored face: {uv:?}"
+            );
+        }
     }
 
     #[test]

@@ -11,6 +11,10 @@ use crate::BevyDim;
 /// The soft bodies' world: the core [`World`] (gravity, walls, obstacles, collisions between
 /// bodies, its fixed step), and which entity each body belongs to.
 ///
+/// A body that breaks (fracture, cuts) falls into pieces in the core world; all of them step and
+/// collide, and the entity keeps the piece that stayed in the body's place (the first): its
+/// particles, mesh and messages are that piece's.
+///
 /// The plugin steps it once per `FixedUpdate` and sets Bevy's fixed timestep to its
 /// [`dt`](World::dt). Insert one of your own before or after adding the plugin to choose the step
 /// and settings; the plugin inserts [`SoftBodyWorld::default`] (1/60 s, no gravity, no walls) where
@@ -140,9 +144,14 @@ impl<D: BevyDim> SoftBodyWorld<D> {
         self.entities.get(&key).copied()
     }
 
-    /// The entities with bodies, in the order the world steps them.
+    /// The entities with bodies, once each, in the order the world steps them.
     pub fn entities(&self) -> impl Iterator<Item = Entity> + '_ {
-        (0..self.world.bodies().len()).filter_map(|i| self.entity_of(i))
+        self.world
+            .bodies()
+            .iter()
+            .enumerate()
+            .filter(|(i, b)| self.index.get(&b.key()) == Some(i))
+            .filter_map(|(_, b)| self.entities.get(&b.key()).copied())
     }
 
     /// The index of `entity`'s body in the core world.
@@ -213,7 +222,7 @@ impl<D: BevyDim> SoftBodyWorld<D> {
         }
     }
 
-    /// The error of the last step, if it failed (the world is then as it was before that step).
+    /// The error of the last step, if it failed.
     pub fn last_error(&self) -> Option<&Error> {
         self.last_error.as_ref()
     }
@@ -229,8 +238,9 @@ impl<D: BevyDim> SoftBodyWorld<D> {
         result
     }
 
-    /// Adds `body` for `entity`; returns its index.
+    /// Adds `body` for `entity` (first taking out the body it had, if any); returns its index.
     pub(crate) fn add(&mut self, entity: Entity, body: Body<D>) -> usize {
+        self.remove(entity);
         let index = self.world.add(body);
         let key = self.world.bodies()[index].key();
         self.keys.insert(entity, key);
@@ -244,13 +254,22 @@ impl<D: BevyDim> SoftBodyWorld<D> {
         let Some(key) = self.keys.remove(&entity) else {
             return false;
         };
-        self.entities.remove(&key);
+        self.remove_key(key);
+        true
+    }
+
+    /// Removes the body with `key` and its pieces (a body replaced on its entity).
+    pub(crate) fn remove_key(&mut self, key: u64) {
+        if let Some(entity) = self.entities.remove(&key)
+            && self.keys.get(&entity) == Some(&key)
+        {
+            self.keys.remove(&entity);
+        }
         let pieces: Vec<usize> = self.world.pieces_of(key).collect();
         for &i in pieces.iter().rev() {
             self.world.remove(i);
         }
         self.reindex();
-        true
     }
 
     /// Rebuilds the key → index map (bodies shift when one is removed; pieces are appended).

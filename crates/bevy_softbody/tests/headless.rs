@@ -177,8 +177,10 @@ fn soft_cubes_dropped_in_3d_rest_on_the_floor_as_the_core_s_do() {
     let mut rested: Vec<Entity> = rest_messages(&mut app).iter().map(|m| m.entity).collect();
     rested.sort_by_key(|e| e.index_u32());
     assert_eq!(rested, entities, "every cube came to rest, once");
+    assert_eq!(core.bodies().len(), entities.len());
     for (entity, body) in entities.iter().zip(core.bodies()) {
         let particles = app.world().get::<SoftBodyParticles>(*entity).unwrap();
+        assert_eq!(particles.positions.len(), body.len());
         for (p, q) in particles.positions.iter().zip(body.positions()) {
             assert_eq!((p.x, p.y, p.z), (q.x, q.y, q.z));
         }
@@ -197,13 +199,20 @@ fn soft_cubes_dropped_in_3d_rest_on_the_floor_as_the_core_s_do() {
 }
 
 #[test]
-fn the_transform_places_and_turns_a_new_body() {
+fn the_transform_places_and_turns_a_new_body_which_stays_at_rest() {
     let mut app = app(WorldSettings::<Dim2>::default());
     let turn = Quat::from_rotation_z(std::f32::consts::FRAC_PI_2);
+    // A release-mode body, as built: at rest.
+    let builder = BodyBuilder::builtin(Builtin::Rectangle {
+        width: 6,
+        height: 4,
+    })
+    .unwrap()
+    .spacing(5.0);
     let entity = app
         .world_mut()
         .spawn((
-            SoftBody::new(jelly()),
+            SoftBody::new(builder),
             Transform::from_xyz(50.0, 70.0, 0.0).with_rotation(turn),
         ))
         .id();
@@ -213,57 +222,300 @@ fn the_transform_places_and_turns_a_new_body() {
     let com = body.centre_of_mass();
     assert!((com.x - 50.0).abs() < 1e-4 && (com.y - 70.0).abs() < 1e-4);
     // 6 × 4 particles 5 apart, turned a quarter: 15 wide and 25 tall.
-    let (lo, hi) = body.positions().iter().fold(
-        (glam::Vec2::splat(f32::MAX), glam::Vec2::splat(f32::MIN)),
-        |(lo, hi), &p| (lo.min(p), hi.max(p)),
-    );
+    let extent = |body: &softbody::Body<Dim2>| {
+        let (lo, hi) = body.positions().iter().fold(
+            (glam::Vec2::splat(f32::MAX), glam::Vec2::splat(f32::MIN)),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        );
+        hi - lo
+    };
     assert!(
-        ((hi - lo) - glam::Vec2::new(15.0, 25.0))
+        (extent(body) - glam::Vec2::new(15.0, 25.0))
             .abs()
             .max_element()
             < 1e-3
     );
-    // Once fitted, the transform carries the turn.
-    app.world_mut()
-        .resource_mut::<SoftBodyWorld<Dim2>>()
-        .release(entity);
-    run_steps::<Dim2>(&mut app, 1);
+    assert!(body.is_at_rest(), "{:?}", body.state());
+    assert!(body.max_goal_distance() < 1e-3, "its goals turned with it");
     let transform = app.world().get::<Transform>(entity).unwrap();
     assert!(
         transform.rotation.angle_between(turn) < 1e-3,
         "{:?}",
         transform.rotation
     );
+    // Dragged and released, it springs back to the turned shape, not the built one.
+    let top = world.grab(entity, Vec3::new(50.0, 90.0, 0.0), 6.0).unwrap();
+    let at = body.positions()[top];
+    let mut world = app.world_mut().resource_mut::<SoftBodyWorld<Dim2>>();
+    world
+        .drag_to(
+            entity,
+            top,
+            Vec3::new(at.x + 20.0, at.y, 0.0),
+            Falloff::Individual,
+        )
+        .unwrap();
+    world.release(entity);
+    run_steps::<Dim2>(&mut app, 400);
+    let world = app.world().resource::<SoftBodyWorld<Dim2>>();
+    let body = world.body(entity).unwrap();
+    assert!(body.is_at_rest());
+    assert!(
+        body.max_goal_distance() < 0.05,
+        "{}",
+        body.max_goal_distance()
+    );
+    // The drag turned it a little more; it is still the turned shape, not the built one.
+    let transform = app.world().get::<Transform>(entity).unwrap();
+    assert!(
+        transform.rotation.angle_between(turn) < 0.2,
+        "{:?}",
+        transform.rotation
+    );
+}
+
+#[test]
+fn a_body_released_again_after_resting_sends_a_second_message() {
+    let mut app = app(WorldSettings::<Dim2>::default());
+    let figure = BodyBuilder::builtin(Builtin::Human).unwrap().spacing(4.0);
+    let entity = app
+        .world_mut()
+        .spawn((SoftBody::new(figure), Transform::default()))
+        .id();
+    app.update();
+    assert!(
+        rest_messages(&mut app).is_empty(),
+        "a body built at rest sends none"
+    );
+    let mut steps = 0;
+    for round in 1..=2 {
+        let mut world = app.world_mut().resource_mut::<SoftBodyWorld<Dim2>>();
+        world
+            .drag_to(entity, 0, Vec3::new(-60.0, 90.0, 0.0), Falloff::default())
+            .unwrap();
+        world.release(entity);
+        steps += 500;
+        run_steps::<Dim2>(&mut app, steps);
+        let messages = rest_messages(&mut app);
+        let body = app
+            .world()
+            .resource::<SoftBodyWorld<Dim2>>()
+            .body(entity)
+            .unwrap();
+        assert_eq!(
+            messages,
+            vec![SoftBodyAtRest {
+                entity,
+                step: body.rest_step().unwrap()
+            }],
+            "round {round}"
+        );
+    }
+}
+
+#[test]
+fn the_2d_and_3d_plugins_run_side_by_side_and_drag_only_their_own_bodies() {
+    let mut app = app(room2());
+    app.add_plugins(SoftBodyPlugin3d::default());
+    let mut world3 = SoftBodyWorld::<Dim3>::new(DT).unwrap();
+    world3.set_settings(room3()).unwrap();
+    app.insert_resource(world3);
+    let flat = app
+        .world_mut()
+        .spawn((SoftBody::new(jelly()), Transform::from_xyz(0.0, 100.0, 0.0)))
+        .id();
+    let solid = app
+        .world_mut()
+        .spawn((SoftBody::new(cube()), Transform::from_xyz(0.0, 100.0, 0.0)))
+        .id();
+    run_steps::<Dim2>(&mut app, 10);
+    assert_eq!(
+        app.world().resource::<SoftBodyWorld<Dim3>>().core().steps(),
+        10
+    );
+    // A press on the cube grabs its nearest particle; the drag holds it (continuous mode: a
+    // pin); letting go releases it, whichever plugin's observer sees the event first.
+    let camera = app.world_mut().spawn_empty().id();
+    let location = bevy::picking::pointer::Location {
+        target: bevy::camera::NormalizedRenderTarget::None {
+            width: 800,
+            height: 600,
+        },
+        position: Vec2::new(400.0, 300.0),
+    };
+    let corner = app
+        .world()
+        .get::<SoftBodyParticles>(solid)
+        .unwrap()
+        .positions[0];
+    let id = bevy::picking::pointer::PointerId::Mouse;
+    let button = bevy::picking::pointer::PointerButton::Primary;
+    let hit = bevy::picking::backend::HitData::new(camera, 1.0, Some(corner), None);
+    app.world_mut().trigger(bevy::picking::events::Pointer::new(
+        id,
+        location.clone(),
+        bevy::picking::events::DragStart { button, hit },
+        solid,
+    ));
+    let held = app.world().resource::<SoftBodyDrag>().held.unwrap();
+    assert_eq!(
+        (held.entity, held.particle, held.camera),
+        (solid, 0, camera)
+    );
+    app.world_mut()
+        .resource_mut::<SoftBodyWorld<Dim3>>()
+        .drag_to(
+            solid,
+            0,
+            corner + Vec3::new(0.0, 30.0, 0.0),
+            Falloff::default(),
+        )
+        .unwrap();
+    assert!(
+        app.world()
+            .resource::<SoftBodyWorld<Dim3>>()
+            .body(solid)
+            .unwrap()
+            .pinned()
+            .is_some()
+    );
+    app.world_mut().trigger(bevy::picking::events::Pointer::new(
+        id,
+        location,
+        bevy::picking::events::DragEnd {
+            button,
+            distance: Vec2::ZERO,
+        },
+        solid,
+    ));
+    assert!(app.world().resource::<SoftBodyDrag>().held.is_none());
+    let world3 = app.world().resource::<SoftBodyWorld<Dim3>>();
+    assert!(world3.body(solid).unwrap().pinned().is_none(), "let go");
+    // Each world has its own body only.
+    assert!(world3.body(flat).is_none());
+    assert!(
+        app.world()
+            .resource::<SoftBodyWorld<Dim2>>()
+            .body(solid)
+            .is_none()
+    );
 }
 
 #[test]
 fn despawned_bodies_leave_the_world_and_the_others_keep_their_entities() {
+    let xs = [-120.0, 0.0, 120.0];
     let mut app = app(room2());
-    let ids: Vec<Entity> = (0..3)
-        .map(|k| {
+    let ids: Vec<Entity> = xs
+        .iter()
+        .map(|&x| {
             app.world_mut()
-                .spawn((
-                    SoftBody::new(jelly()),
-                    Transform::from_xyz(-120.0 + 120.0 * k as f32, 100.0, 0.0),
-                ))
+                .spawn((SoftBody::new(jelly()), Transform::from_xyz(x, 100.0, 0.0)))
                 .id()
         })
         .collect();
+    // The same world in the core, without the middle body after step 5.
+    let mut core = World::<Dim2>::new(DT).unwrap();
+    core.set_settings(room2()).unwrap();
+    for x in xs {
+        core.add(jelly().origin([x, 100.0]).build().unwrap());
+    }
     run_steps::<Dim2>(&mut app, 5);
+    core.step_many(5).unwrap();
     app.world_mut().despawn(ids[1]);
-    run_steps::<Dim2>(&mut app, 10);
+    core.remove(1);
+    // Gone at once, before any other system runs.
     let world = app.world().resource::<SoftBodyWorld<Dim2>>();
     assert_eq!(world.core().bodies().len(), 2);
     assert!(world.body(ids[1]).is_none());
+    run_steps::<Dim2>(&mut app, 40);
+    core.step_many(35).unwrap();
+    let world = app.world().resource::<SoftBodyWorld<Dim2>>();
     assert_eq!(world.entities().collect::<Vec<_>>(), vec![ids[0], ids[2]]);
-    for &e in &[ids[0], ids[2]] {
+    for (e, body) in [ids[0], ids[2]].into_iter().zip(core.bodies()) {
         let particles = app.world().get::<SoftBodyParticles>(e).unwrap();
-        assert_eq!(particles.positions[0].x, {
-            let b = world.body(e).unwrap();
-            b.positions()[0].x
-        });
-        assert_eq!(particles.steps, 10);
+        assert_eq!(particles.steps, 40);
+        assert_eq!(particles.positions.len(), body.len());
+        for (p, q) in particles.positions.iter().zip(body.positions()) {
+            assert_eq!((p.x, p.y), (q.x, q.y));
+        }
     }
+}
+
+#[test]
+fn a_body_despawned_inside_the_fixed_step_never_steps_again() {
+    let mut app = app(room2());
+    let doomed = app
+        .world_mut()
+        .spawn((
+            SoftBody::new(jelly()),
+            Transform::from_xyz(-50.0, 100.0, 0.0),
+        ))
+        .id();
+    let kept = app
+        .world_mut()
+        .spawn((
+            SoftBody::new(jelly()),
+            Transform::from_xyz(50.0, 100.0, 0.0),
+        ))
+        .id();
+    app.add_systems(
+        FixedUpdate,
+        (move |mut commands: Commands, world: Res<SoftBodyWorld<Dim2>>| {
+            if world.core().steps() == 7 {
+                commands.entity(doomed).despawn();
+            }
+        })
+        .after(SoftBodySystems::Writeback),
+    );
+    run_steps::<Dim2>(&mut app, 20);
+    let world = app.world().resource::<SoftBodyWorld<Dim2>>();
+    assert_eq!(world.core().bodies().len(), 1);
+    assert_eq!(world.entities().collect::<Vec<_>>(), vec![kept]);
+    // The kept body's steps are those of a world that lost the other after step 7.
+    let mut core = World::<Dim2>::new(DT).unwrap();
+    core.set_settings(room2()).unwrap();
+    core.add(jelly().origin([-50.0, 100.0]).build().unwrap());
+    core.add(jelly().origin([50.0, 100.0]).build().unwrap());
+    core.step_many(7).unwrap();
+    core.remove(0);
+    core.step_many(13).unwrap();
+    let particles = app.world().get::<SoftBodyParticles>(kept).unwrap();
+    for (p, q) in particles.positions.iter().zip(core.bodies()[0].positions()) {
+        assert_eq!((p.x, p.y), (q.x, q.y));
+    }
+}
+
+#[test]
+fn a_replaced_soft_body_takes_the_old_one_out_of_the_world() {
+    let mut app = app(room2());
+    let entity = app
+        .world_mut()
+        .spawn((SoftBody::new(jelly()), Transform::from_xyz(0.0, 100.0, 0.0)))
+        .id();
+    run_steps::<Dim2>(&mut app, 3);
+    let bigger = BodyBuilder::builtin(Builtin::Rectangle {
+        width: 8,
+        height: 5,
+    })
+    .unwrap()
+    .spacing(5.0)
+    .mode(Mode::Continuous);
+    app.world_mut()
+        .entity_mut(entity)
+        .insert(SoftBody::new(bigger));
+    run_steps::<Dim2>(&mut app, 6);
+    let world = app.world().resource::<SoftBodyWorld<Dim2>>();
+    assert_eq!(world.core().bodies().len(), 1, "no orphan left stepping");
+    assert_eq!(world.body(entity).unwrap().len(), 40);
+    assert_eq!(world.entities().collect::<Vec<_>>(), vec![entity]);
+    assert_eq!(
+        app.world()
+            .get::<SoftBodyParticles>(entity)
+            .unwrap()
+            .positions
+            .len(),
+        40
+    );
 }
 
 #[test]

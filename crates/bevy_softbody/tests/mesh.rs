@@ -47,7 +47,7 @@ fn step(app: &mut App, n: usize) {
     app.update();
 }
 
-fn check_follows<D: bevy_softbody::BevyDim>(app: &App, entity: Entity) -> Handle<Mesh> {
+fn check_follows(app: &App, entity: Entity) -> Handle<Mesh> {
     let drawn = app.world().get::<SoftBodyMesh>(entity).unwrap();
     let handle = drawn.handle().unwrap().clone();
     let particles = app.world().get::<SoftBodyParticles>(entity).unwrap();
@@ -90,17 +90,21 @@ fn a_2d_body_s_mesh_is_made_drawn_with_mesh2d_and_follows_its_particles() {
         ))
         .id();
     app.update();
-    let handle = check_follows::<Dim2>(&app, entity);
+    let handle = check_follows(&app, entity);
     assert_eq!(app.world().get::<Mesh2d>(entity).unwrap().0, handle);
     let mesh = app.world().resource::<Assets<Mesh>>().get(&handle).unwrap();
     let Some(VertexAttributeValues::Float32x2(uv)) = mesh.attribute(Mesh::ATTRIBUTE_UV_0) else {
         panic!("texture coordinates are Float32x2");
     };
+    // The texture coordinates are the CPU renderer's, laid over the rest shape.
+    let world = app.world().resource::<SoftBodyWorld<Dim2>>();
+    let expected = softbody_render::Mesh::of(world.body(entity).unwrap()).uv;
+    assert_eq!(*uv, expected);
     let before = uv.clone();
     assert!(mesh.indices().unwrap().len() > 3 * 100);
     // Falling: the vertices stay on the particles, the texture on the body.
     step(&mut app, 25);
-    check_follows::<Dim2>(&app, entity);
+    check_follows(&app, entity);
     let mesh = app.world().resource::<Assets<Mesh>>().get(&handle).unwrap();
     let Some(VertexAttributeValues::Float32x2(uv)) = mesh.attribute(Mesh::ATTRIBUTE_UV_0) else {
         panic!("texture coordinates are Float32x2");
@@ -141,7 +145,7 @@ fn a_3d_body_s_surface_mesh_follows_it_as_it_turns() {
         body.set_velocities(&v).unwrap();
     }
     step(&mut app, 20);
-    let handle = check_follows::<Dim3>(&app, entity);
+    let handle = check_follows(&app, entity);
     assert_eq!(app.world().get::<Mesh3d>(entity).unwrap().0, handle);
     let turned = app.world().get::<Transform>(entity).unwrap().rotation;
     assert!(turned.angle_between(Quat::IDENTITY) > 0.3, "{turned:?}");
