@@ -90,6 +90,32 @@ fn run_steps<D: bevy_softbody::BevyDim>(app: &mut App, steps: u64) -> u64 {
     updates
 }
 
+/// Spawns a jelly with its rest centre of mass at `(x, y)`.
+fn spawn_jelly(app: &mut App, x: f32, y: f32) -> Entity {
+    app.world_mut()
+        .spawn((SoftBody::new(jelly()), Transform::from_xyz(x, y, 0.0)))
+        .id()
+}
+
+/// The core world of [`room2`] with jellies at `spots`, as the plugin's would be.
+fn core_room2(spots: &[[f32; 2]]) -> World<Dim2> {
+    let mut core = World::<Dim2>::new(DT).unwrap();
+    core.set_settings(room2()).unwrap();
+    for &s in spots {
+        core.add(jelly().origin(s).build().unwrap());
+    }
+    core
+}
+
+/// The entity's particles are `body`'s, bit for bit.
+fn assert_same_particles(app: &App, entity: Entity, body: &softbody::Body<Dim2>) {
+    let particles = app.world().get::<SoftBodyParticles>(entity).unwrap();
+    assert_eq!(particles.positions.len(), body.len());
+    for (p, q) in particles.positions.iter().zip(body.positions()) {
+        assert_eq!((p.x, p.y), (q.x, q.y));
+    }
+}
+
 fn rest_messages(app: &mut App) -> Vec<SoftBodyAtRest> {
     std::mem::take(&mut app.world_mut().resource_mut::<Rested>().0)
 }
@@ -104,9 +130,7 @@ fn a_2d_body_falls_comes_to_rest_on_the_floor_and_matches_the_core_step_for_step
             Transform::from_xyz(10.0, 120.0, 3.0),
         ))
         .id();
-    let mut core = World::<Dim2>::new(DT).unwrap();
-    core.set_settings(room2()).unwrap();
-    core.add(jelly().origin([10.0, 120.0]).build().unwrap());
+    let mut core = core_room2(&[[10.0, 120.0]]);
 
     let mut rested = Vec::new();
     for target in (20..=600).step_by(20) {
@@ -407,18 +431,10 @@ fn despawned_bodies_leave_the_world_and_the_others_keep_their_entities() {
     let mut app = app(room2());
     let ids: Vec<Entity> = xs
         .iter()
-        .map(|&x| {
-            app.world_mut()
-                .spawn((SoftBody::new(jelly()), Transform::from_xyz(x, 100.0, 0.0)))
-                .id()
-        })
+        .map(|&x| spawn_jelly(&mut app, x, 100.0))
         .collect();
     // The same world in the core, without the middle body after step 5.
-    let mut core = World::<Dim2>::new(DT).unwrap();
-    core.set_settings(room2()).unwrap();
-    for x in xs {
-        core.add(jelly().origin([x, 100.0]).build().unwrap());
-    }
+    let mut core = core_room2(&xs.map(|x| [x, 100.0]));
     run_steps::<Dim2>(&mut app, 5);
     core.step_many(5).unwrap();
     app.world_mut().despawn(ids[1]);
@@ -432,32 +448,16 @@ fn despawned_bodies_leave_the_world_and_the_others_keep_their_entities() {
     let world = app.world().resource::<SoftBodyWorld<Dim2>>();
     assert_eq!(world.entities().collect::<Vec<_>>(), vec![ids[0], ids[2]]);
     for (e, body) in [ids[0], ids[2]].into_iter().zip(core.bodies()) {
-        let particles = app.world().get::<SoftBodyParticles>(e).unwrap();
-        assert_eq!(particles.steps, 40);
-        assert_eq!(particles.positions.len(), body.len());
-        for (p, q) in particles.positions.iter().zip(body.positions()) {
-            assert_eq!((p.x, p.y), (q.x, q.y));
-        }
+        assert_eq!(app.world().get::<SoftBodyParticles>(e).unwrap().steps, 40);
+        assert_same_particles(&app, e, body);
     }
 }
 
 #[test]
 fn a_body_despawned_inside_the_fixed_step_never_steps_again() {
     let mut app = app(room2());
-    let doomed = app
-        .world_mut()
-        .spawn((
-            SoftBody::new(jelly()),
-            Transform::from_xyz(-50.0, 100.0, 0.0),
-        ))
-        .id();
-    let kept = app
-        .world_mut()
-        .spawn((
-            SoftBody::new(jelly()),
-            Transform::from_xyz(50.0, 100.0, 0.0),
-        ))
-        .id();
+    let doomed = spawn_jelly(&mut app, -50.0, 100.0);
+    let kept = spawn_jelly(&mut app, 50.0, 100.0);
     app.add_systems(
         FixedUpdate,
         (move |mut commands: Commands, world: Res<SoftBodyWorld<Dim2>>| {
@@ -472,26 +472,17 @@ fn a_body_despawned_inside_the_fixed_step_never_steps_again() {
     assert_eq!(world.core().bodies().len(), 1);
     assert_eq!(world.entities().collect::<Vec<_>>(), vec![kept]);
     // The kept body's steps are those of a world that lost the other after step 7.
-    let mut core = World::<Dim2>::new(DT).unwrap();
-    core.set_settings(room2()).unwrap();
-    core.add(jelly().origin([-50.0, 100.0]).build().unwrap());
-    core.add(jelly().origin([50.0, 100.0]).build().unwrap());
+    let mut core = core_room2(&[[-50.0, 100.0], [50.0, 100.0]]);
     core.step_many(7).unwrap();
     core.remove(0);
     core.step_many(13).unwrap();
-    let particles = app.world().get::<SoftBodyParticles>(kept).unwrap();
-    for (p, q) in particles.positions.iter().zip(core.bodies()[0].positions()) {
-        assert_eq!((p.x, p.y), (q.x, q.y));
-    }
+    assert_same_particles(&app, kept, &core.bodies()[0]);
 }
 
 #[test]
 fn a_replaced_soft_body_takes_the_old_one_out_of_the_world() {
     let mut app = app(room2());
-    let entity = app
-        .world_mut()
-        .spawn((SoftBody::new(jelly()), Transform::from_xyz(0.0, 100.0, 0.0)))
-        .id();
+    let entity = spawn_jelly(&mut app, 0.0, 100.0);
     run_steps::<Dim2>(&mut app, 3);
     let bigger = BodyBuilder::builtin(Builtin::Rectangle {
         width: 8,

@@ -26,6 +26,17 @@ fn app<D: bevy_softbody::BevyDim>(settings: WorldSettings<D>) -> App {
     app
 }
 
+/// Spawns a body drawn with a mesh.
+fn spawn_drawn<D: bevy_softbody::BevyDim>(
+    app: &mut App,
+    builder: BodyBuilder<D>,
+    transform: Transform,
+) -> Entity {
+    app.world_mut()
+        .spawn((SoftBody::new(builder), SoftBodyMesh::default(), transform))
+        .id()
+}
+
 /// The mesh's vertices in world coordinates (through the entity's transform).
 fn world_vertices(app: &App, entity: Entity, handle: &Handle<Mesh>) -> Vec<Vec3> {
     let mesh = app.world().resource::<Assets<Mesh>>().get(handle).unwrap();
@@ -81,14 +92,7 @@ fn a_2d_body_s_mesh_is_made_drawn_with_mesh2d_and_follows_its_particles() {
         .unwrap()
         .spacing(3.0)
         .mode(Mode::Continuous);
-    let entity = app
-        .world_mut()
-        .spawn((
-            SoftBody::new(builder),
-            SoftBodyMesh::default(),
-            Transform::from_xyz(0.0, 0.0, 1.0),
-        ))
-        .id();
+    let entity = spawn_drawn(&mut app, builder, Transform::from_xyz(0.0, 0.0, 1.0));
     app.update();
     let handle = check_follows(&app, entity);
     assert_eq!(app.world().get::<Mesh2d>(entity).unwrap().0, handle);
@@ -120,14 +124,7 @@ fn a_3d_body_s_surface_mesh_follows_it_as_it_turns() {
     let builder = BodyBuilder::voxels(&VoxelBlueprint::cuboid(4, 3, 3).unwrap())
         .spacing(5.0)
         .mode(Mode::Continuous);
-    let entity = app
-        .world_mut()
-        .spawn((
-            SoftBody::new(builder),
-            SoftBodyMesh::default(),
-            Transform::from_xyz(5.0, 20.0, -3.0),
-        ))
-        .id();
+    let entity = spawn_drawn(&mut app, builder, Transform::from_xyz(5.0, 20.0, -3.0));
     app.update();
     // Spin it about y: the transform turns with the fitted rotation, the mesh stays on the body.
     {
