@@ -5,21 +5,7 @@
 //! The core world owns the bodies, as it must: collisions between bodies and the world's stages
 //! see all of them at once. Entities hold a [`SoftBody`] that is only a handle once the body is
 //! added, and the plugin copies results back to components after each step — the same split as
-//! `bevy_rapier`'s. The order, every frame:
-//!
-//! 1. `PreUpdate`: new [`SoftBody`] entities are built and added, in the order of their entity
-//!    indices (so a scene spawned the same way steps the same way); Bevy's fixed timestep is set
-//!    to the world's (unless [`SoftBodyPlugin::keep_fixed_timestep`]).
-//! 2. `FixedUpdate` ([`SoftBodySystems`]): bodies spawned since are added; the world takes one
-//!    step; every body's [`SoftBodyParticles`] and `Transform` are written, and a
-//!    [`SoftBodyAtRest`] message is sent for each body that came to rest.
-//! 3. `PostUpdate`: meshes follow the particles ([`SoftBodyMesh`](crate::SoftBodyMesh)), and the
-//!    points view is drawn where gizmos are on.
-//!
-//! A body leaves the world the moment its component is removed or replaced, or its entity
-//! despawned (an observer of the component's discard), so no step ever sees a body whose entity
-//! is gone, whichever schedule despawned it. A step that returns an error is logged and kept as
-//! [`SoftBodyWorld::last_error`].
+//! `bevy_rapier`'s. [`SoftBodyPlugin`]'s docs give the order of the systems.
 
 use std::marker::PhantomData;
 use std::time::Duration;
@@ -31,10 +17,24 @@ use crate::{BevyDim, SoftBody, SoftBodyError, SoftBodyParticles, SoftBodyWorld};
 
 /// Adds soft bodies of dimension `D` ([`softbody::Dim2`] or [`softbody::Dim3`]) to an app: the
 /// [`SoftBodyWorld`] resource, stepping in `FixedUpdate`, meshes, the points view and dragging
-/// through Bevy's picking. See the [module docs](self) for the order of its systems.
+/// through Bevy's picking. Its systems, every frame:
 ///
-/// Add it once per dimension the game uses ([`SoftBodyPlugin2d`], [`SoftBodyPlugin3d`]); the two
-/// worlds are apart.
+/// 1. `PreUpdate`: new [`SoftBody`] entities are built and added, in the order of their entity
+///    indices (so a scene spawned the same way steps the same way); Bevy's fixed timestep is set
+///    to the world's (unless [`SoftBodyPlugin::keep_fixed_timestep`]).
+/// 2. `FixedUpdate` ([`SoftBodySystems`]): bodies spawned since are added; the world takes one
+///    step; every body's [`SoftBodyParticles`] and `Transform` are written, and a
+///    [`SoftBodyAtRest`] message is sent for each body that came to rest.
+/// 3. `PostUpdate`: meshes follow the particles ([`SoftBodyMesh`](crate::SoftBodyMesh)), and the
+///    points view is drawn where gizmos are on.
+///
+/// A body leaves the world the moment its component is removed or replaced, or its entity
+/// despawned (an observer of the component's discard), so no step ever sees a body whose entity
+/// is gone, whichever schedule despawned it. A step that returns an error is logged and kept as
+/// [`SoftBodyWorld::last_error`].
+///
+/// Add it once per dimension the game uses ([`SoftBodyPlugin2d`], [`SoftBodyPlugin3d`]): the two
+/// worlds do not see each other's bodies; they share the [`SoftBodyDrag`](crate::SoftBodyDrag).
 ///
 /// Both plugins set Bevy's fixed timestep to their world's step: give the two worlds the same step,
 /// or call [`SoftBodyPlugin::keep_fixed_timestep`] on one (or both, to keep a timestep the game
