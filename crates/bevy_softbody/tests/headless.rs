@@ -90,6 +90,20 @@ fn run_steps<D: bevy_softbody::BevyDim>(app: &mut App, steps: u64) -> u64 {
     updates
 }
 
+/// The body rests on the floor at `y = 0`: its lowest particle one collision radius above it.
+fn assert_on_the_floor<D: bevy_softbody::BevyDim>(body: &softbody::Body<D>) {
+    let lowest = body
+        .positions()
+        .iter()
+        .map(|&p| D::component(p, 1))
+        .fold(f32::MAX, f32::min);
+    let r = body.collision_radius();
+    assert!(
+        (lowest - r).abs() < 0.05 * r,
+        "on the floor, one collision radius ({r}) above it: {lowest}"
+    );
+}
+
 /// Spawns a jelly with its rest centre of mass at `(x, y)`.
 fn spawn_jelly(app: &mut App, x: f32, y: f32) -> Entity {
     app.world_mut()
@@ -164,16 +178,7 @@ fn a_2d_body_falls_comes_to_rest_on_the_floor_and_matches_the_core_step_for_step
         }],
         "one message, in the step the body came to rest"
     );
-    let lowest = body
-        .positions()
-        .iter()
-        .map(|p| p.y)
-        .fold(f32::MAX, f32::min);
-    let r = body.collision_radius();
-    assert!(
-        (lowest - r).abs() < 0.05 * r,
-        "on the floor, one collision radius ({r}) above it: {lowest}"
-    );
+    assert_on_the_floor(body);
     let particles = app.world().get::<SoftBodyParticles>(entity).unwrap();
     assert!(particles.is_at_rest());
     assert!(particles.velocities.iter().all(|v| v.length() < 1.0));
@@ -208,16 +213,7 @@ fn soft_cubes_dropped_in_3d_rest_on_the_floor_as_the_core_s_do() {
         for (p, q) in particles.positions.iter().zip(body.positions()) {
             assert_eq!((p.x, p.y, p.z), (q.x, q.y, q.z));
         }
-        let lowest = body
-            .positions()
-            .iter()
-            .map(|p| p.y)
-            .fold(f32::MAX, f32::min);
-        let r = body.collision_radius();
-        assert!(
-            (lowest - r).abs() < 0.05 * r,
-            "on the floor, {r} above it: {lowest}"
-        );
+        assert_on_the_floor(body);
         assert!(body.is_at_rest());
     }
 }
