@@ -12,6 +12,10 @@ fn files(dir: &Path, out: &mut Vec<PathBuf>) {
     entries.sort();
     for p in entries {
         if p.is_dir() {
+            // The stability suite is for tests and benchmarks, not the page's examples.
+            if p.file_name().is_some_and(|n| n == "stability") {
+                continue;
+            }
             files(&p, out);
         } else if p.extension().is_some_and(|e| {
             ["json", "txt", "png", "jpg", "jpeg"].contains(&e.to_string_lossy().as_ref())

@@ -88,7 +88,9 @@ fn simulate_on_the_gpu_gives_the_cpus_result() {
                     .zip(q.as_array().unwrap())
                     .map(|(x, y)| (x.as_f64().unwrap() - y.as_f64().unwrap()).powi(2))
                     .sum();
-                assert!(d.sqrt() <= 1e-4 * spacing, "{scene}: {p} vs {q}");
+                // The two sides' f32 arithmetic differs in the last places, and a jelly's
+                // wobble carries that on over the run: a few 1e-4 of the spacing.
+                assert!(d.sqrt() <= 5e-4 * spacing, "{scene}: {p} vs {q}");
             }
             assert_eq!(
                 a["translation"].as_array().unwrap().len(),

@@ -194,7 +194,12 @@ pub(crate) fn constants_of<D: Dim>(
     h: f32,
     first: u32,
 ) -> BodyConstants {
-    let c = body.release_constants(h);
+    let continuous = body.mode() == Mode::Continuous;
+    let c = if continuous {
+        body.continuous_constants(h)
+    } else {
+        body.release_constants(h)
+    };
     let m = body.material();
     let count = body.len() as u32;
     let terms = start
@@ -214,7 +219,11 @@ pub(crate) fn constants_of<D: Dim>(
         mode: u32::from(body.mode() == Mode::Continuous),
         deformation: u32::from(matches!(m.deformation, Deformation::Linear { .. })),
         beta: m.deformation.beta(),
-        damping: m.damping,
+        damping: if continuous {
+            m.damping_over(h)
+        } else {
+            m.damping
+        },
         drag: libm::expf(-m.air_drag * h),
         count,
         group_first: first / GROUP,

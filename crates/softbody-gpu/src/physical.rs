@@ -404,17 +404,19 @@ pub(crate) fn fastest_of<D: Dim>(world: &World<D>, h: f32) -> u32 {
 }
 
 /// The substep tables: for each count n of `slots` (index n − 1) h/n and n/h, then per body
-/// the damping a substep keeps and its air drag, as the CPU's `finish` computes them.
+/// the damping a substep keeps, its air drag and its stiffness over the substep, as the CPU's
+/// `finish` and `shape_match` compute them.
 pub(crate) fn tables_of<D: Dim>(world: &World<D>, h: f32, slots: u32) -> Vec<f32> {
     let s = slots as usize;
-    let mut out = Vec::with_capacity(2 * s * (1 + world.bodies().len()));
+    let mut out = Vec::with_capacity(s * (2 + 3 * world.bodies().len()));
     let hs: Vec<f32> = (1..=slots).map(|n| h / n as f32).collect();
     out.extend(&hs);
     out.extend(hs.iter().map(|&hs| 1.0 / hs));
     for b in world.bodies() {
         let m = b.material();
-        out.extend((1..=slots).map(|n| libm::powf(1.0 - m.damping, 1.0 / n as f32)));
+        out.extend(hs.iter().map(|&hs| m.keep_over(hs)));
         out.extend(hs.iter().map(|&hs| libm::expf(-m.air_drag * hs)));
+        out.extend(hs.iter().map(|&hs| m.stiffness_over(hs)));
     }
     out
 }

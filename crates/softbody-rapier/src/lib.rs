@@ -63,12 +63,16 @@
 //! proportional to the approach speed. Every positional correction `Δx` of a particle of mass `m`
 //! changes its velocity by `Δx / h` (the soft world's velocity pass), and the rigid body receives
 //! the opposite impulse, `−m Δx / h`, at the contact point: the momentum of the pair is kept. The
-//! impulses act as a force over Rapier's step, as gravity does, so a box resting on a soft body
-//! reads at rest.
+//! impulses change the rigid bodies' velocities just before Rapier's step, which then moves each
+//! by `h Δv`, the displacement the passes reckoned with: a rigid body's velocity follows its
+//! position as a particle's does, so the coupling makes no energy (a hinge swings down, never
+//! up). Rapier's own cap on rigid speeds (400 units/s by default) is lifted
+//! ([`dim2::Coupling::new`]): the substeps bound every collider's travel instead.
 //! Fixed and kinematic bodies take no impulse, as the soft world's own obstacles.
 //!
 //! **Attachments** ([`dim2::Attachment`]) hold particles to points in a rigid body's frame or to
-//! fixed points with a stiffness (the fraction of the gap closed per substep); the pull is shared
+//! fixed points with a stiffness (the fraction of the gap closed per reference step of 1/60 s, as
+//! a soft body's stiffness is, so the same at any substep count); the pull is shared
 //! and returned as an impulse like a contact, so a hanging soft body pulls its rigid body down.
 //!
 //! **Holding by a point** ([`dim2::Hold`]): an app's pointer picks a rigid body by a point or a

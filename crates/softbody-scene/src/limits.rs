@@ -170,12 +170,12 @@ pub const PAIRS: &[(&str, &str)] = &[
         "the creep per step `h · creep` is capped at 1 (Müller et al. 2005 keep it in [0, 1]): a larger value would overshoot the stretch it creeps towards, so that the body never settles",
     ),
     (
-        "`stiffness` × `substeps`",
-        "stiffness acts on each substep: n substeps close 1 − (1 − α)^n of the way to the goals per step, so more substeps make a body stiffer (and never unstable: α ≤ 1 per substep)",
+        "`stiffness` × `dt` × `substeps`",
+        "in the continuous mode and the physical world α is per reference step of 1/60 s and a substep of h takes α_h = α r²/(1 − α + α r²), r = h·60 (an implicit spring of k = 3600·α/(1 − α) per s²): neither dt nor the substep count, automatic substeps included, changes how stiff a body is, and α_h ≤ 1 is never unstable; the release mode keeps the thesis's α per step",
     ),
     (
-        "`damping` × `substeps`",
-        "damping is per step: each of n substeps keeps (1 − δ)^(1/n) of the velocity relative to the body's rigid motion, so substeps do not change it; air drag is per second (e^(−k h) per substep of h)",
+        "`damping` × `dt` × `substeps`",
+        "in the continuous mode damping is per reference step of 1/60 s: a step or substep of h keeps (1 − δ)^(h·60) of the velocity relative to the body's rigid motion, so neither dt nor substeps change it; air drag is per second (e^(−k h) per substep of h); the release mode keeps the thesis's δ per step",
     ),
     (
         "`dt` × `collision_radius` × speed",

@@ -45,7 +45,7 @@ pub struct AttachmentDesc<D: Dim> {
     pub radius: f32,
     /// The rigid body's index, or `None` for a pin in place.
     pub rigid_body: Option<usize>,
-    /// The fraction of the gap closed per substep.
+    /// The fraction of the gap closed per reference step of 1/60 s.
     pub stiffness: f32,
 }
 

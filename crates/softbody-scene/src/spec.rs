@@ -606,7 +606,8 @@ pub struct AttachmentSpec {
     /// The rigid body, an index into `rigid_bodies`; absent: the particles are pinned in place.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rigid_body: Option<usize>,
-    /// The fraction of the gap closed per substep, in (0, 1] (default 1).
+    /// The fraction of the gap closed per reference step of 1/60 s, in (0, 1] (default 1: the
+    /// whole gap in every substep).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stiffness: Option<f64>,
 }

@@ -135,9 +135,12 @@ pub const STIFFNESS: ParamSpec = ParamSpec {
     slider_max: 1.0,
     logarithmic: true,
     default: 0.1,
-    effect: "How hard particles are pulled to their goals: each step adds α·(g − x)/h to the velocity. \
+    effect: "How hard particles are pulled to their goals: a step adds α·(g − x)/h to the velocity. \
              Higher is stiffer and faster to return; 1 reaches the goal in one undamped step. In the \
-             physical world it acts on each substep: n substeps close 1 − (1 − α)^n of the way per step.",
+             release mode (the thesis's settle) α is per step. In the continuous mode and the \
+             physical world it is per reference step of 1/60 s, and a step or substep of h takes \
+             α_h = α r²/(1 − α + α r²), r = h·60: a spring of k = 3600·α/(1 − α) per s², the \
+             same at any dt and substep count.",
     thesis: "the thesis's stiffness factor `a`",
 };
 
@@ -154,10 +157,11 @@ pub const DAMPING: ParamSpec = ParamSpec {
     logarithmic: false,
     default: 0.1,
     effect: "Fraction of the wobble's velocity lost each step: in the continuous mode \
-             v ← v_r + (1 − damping)·(v − v_r), v_r the body's rigid motion (its momentum and \
-             angular momentum), so the body calms down but flies and spins on; in the release mode \
-             the thesis's v ← (1 − damping)·(…). 0 oscillates for ever; near 1 creeps back without \
-             overshoot.",
+             v ← v_r + (1 − damping)·(v − v_r) per reference step of 1/60 s ((1 − damping)^(h·60) \
+             kept per step or substep of h), v_r the body's rigid motion (its momentum and angular \
+             momentum), so the body calms down but flies and spins on; in the release mode the \
+             thesis's v ← (1 − damping)·(…) per step. 0 oscillates for ever; near 1 creeps back \
+             without overshoot.",
     thesis: "1 − the thesis's damping factor `fp`",
 };
 
@@ -421,7 +425,8 @@ pub const SUBSTEPS: ParamSpec = ParamSpec {
     logarithmic: false,
     default: 1.0,
     effect: "Each step of a physical world is split into at least this many substeps of \
-             dt/substeps. More make stacks stiffer and contacts finer. The world adds substeps of \
+             dt/substeps. More make contacts finer and stacks firmer; bodies stay as stiff \
+             (stiffness and damping are per second, not per substep). The world adds substeps of \
              its own wherever a particle or a kinematic obstacle would otherwise travel further than \
              a collision radius in one (up to 64; past that, speeds are capped and the cap reported).",
     thesis: "",

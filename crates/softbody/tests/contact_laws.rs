@@ -20,7 +20,7 @@ fn block(width: usize, rows: usize, x: f32, floor: f32) -> Body<Dim2> {
     })
     .unwrap()
     .spacing(SPACING)
-    .stiffness(0.8)
+    .stiffness(0.9412)
     .damping(0.05)
     .mode(Mode::Continuous)
     .build()
@@ -484,7 +484,9 @@ fn a_region_body_keeps_its_centre_of_mass_and_does_not_spin_up() {
             // Round-off is relative to the coordinates: the body's size or its distance from
             // the origin, whichever is larger.
             let scale = size.max(c0.length());
-            let mut world = World::<Dim2>::new(0.02).unwrap();
+            // At the reference step, where α = 0.5 is the step's own stiffness: a power of two,
+            // whose pull rounds least (what is left is the f32 rounding of the positions).
+            let mut world = World::<Dim2>::new(f64::from(softbody::body::REFERENCE_STEP)).unwrap();
             if in_world {
                 world
                     .set_settings(WorldSettings {

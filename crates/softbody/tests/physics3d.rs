@@ -355,7 +355,8 @@ fn voxel_blueprints_read_and_build() {
 
 #[test]
 fn the_physical_world_works_in_3d() {
-    // A box with regions and plasticity, dropped onto the floor of a walled room.
+    // A box with regions and plasticity, dropped onto the floor of a walled room. Stiffness 0.735
+    // per reference step closes half the gap in each substep of 0.01 s.
     let mut world = World::<Dim3>::new(0.02).unwrap();
     world
         .set_settings(WorldSettings {
@@ -372,7 +373,7 @@ fn the_physical_world_works_in_3d() {
     let mut a = BodyBuilder::voxels(&VoxelBlueprint::cuboid(10, 4, 10).unwrap())
         .spacing(S)
         .origin([0.0, 20.0, 0.0])
-        .stiffness(0.5)
+        .stiffness(0.735)
         .mode(Mode::Continuous)
         .build()
         .unwrap();
@@ -380,7 +381,7 @@ fn the_physical_world_works_in_3d() {
     let mut b = BodyBuilder::voxels(&VoxelBlueprint::sphere(3.0).unwrap())
         .spacing(S)
         .origin([0.0, 70.0, 0.0])
-        .stiffness(0.5)
+        .stiffness(0.735)
         .mode(Mode::Continuous)
         .rotation(RotationEstimator::Optimal)
         .build()

@@ -973,7 +973,9 @@ fn physical_pull(
         g = g - q.turn_spin * (start - q.turn_centre.xyz);
         put_goal(i, g);
         let before = x_of(i);
-        p = before + ((g + q.bias.xyz) - before) * q.stiffness;
+        // The stiffness over this substep's h (`Material::stiffness_over`), from the tables.
+        let alpha = tables[2u * world.slots + (3u * b + 2u) * world.slots + plan.count - 1u];
+        p = before + ((g + q.bias.xyz) - before) * alpha;
         rounding = p - before;
     }
     surface_pass(li, group, b, 1u, mine, &p, start, h);
@@ -1183,8 +1185,8 @@ fn physical_respond(
     q.vr = vec4<f32>(after.velocity, 0.0);
     q.wr = after.spin;
     q.changed = u32(changed);
-    q.keep = tables[2u * world.slots + 2u * b * world.slots + plan.count - 1u];
-    q.drag = tables[2u * world.slots + (2u * b + 1u) * world.slots + plan.count - 1u];
+    q.keep = tables[2u * world.slots + 3u * b * world.slots + plan.count - 1u];
+    q.drag = tables[2u * world.slots + (3u * b + 1u) * world.slots + plan.count - 1u];
     // The rest test's velocity tolerance, resolved for how far out the body is
     // (`RestTolerance::resolved`).
     let cf = motion[b].centre_hi.xyz;

@@ -43,7 +43,10 @@ impl Attachment {
         self.anchor
     }
 
-    /// The fraction of the gap to its target that each particle closes per substep, in (0, 1].
+    /// The fraction of the gap to its target that each particle closes per reference step
+    /// ([`softbody::body::REFERENCE_STEP`], 1/60 s), in (0, 1]; a substep of `h` closes
+    /// [`softbody::body::stiffness_over`] of it, so the hold is as stiff at any substep count.
+    /// 1 closes the whole gap in every substep.
     pub fn stiffness(&self) -> f32 {
         self.stiffness
     }

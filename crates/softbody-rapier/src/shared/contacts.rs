@@ -16,11 +16,11 @@
 //! multiplied by its number of constraints in the substep (mass splitting: each pass moves it by
 //! all of them at once, so no order of the constraints is favoured and none is given the whole
 //! body). At the end of each pass the rigid body's share moves it in the passes' reckoning (its
-//! centre by `P/m`, its turn by `I⁻¹ (r × P)`, scaled by how much of that Rapier's own substeps
-//! will move it), so that the next pass sees it there: a box pressed between two soft bodies is
-//! pushed by both consistently. Coulomb friction follows, up to μ times each contact's total
-//! push. The impulses on each rigid body are added up and given to it once, as a force over
-//! Rapier's step (beside the user's own forces, which are put back after it).
+//! centre by `P/m`, its turn by `I⁻¹ (r × P)`), so that the next pass sees it there: a box pressed
+//! between two soft bodies is pushed by both consistently. Coulomb friction follows, up to μ times
+//! each contact's total push. The impulses on each rigid body are added up and given to its
+//! velocity once, before Rapier's step, so that Rapier moves it by just what the passes reckoned:
+//! its change of velocity is its change of position over the substep, as a particle's is.
 
 use super::rapier::math::{AngVector, Pose, Vector};
 use super::rapier::parry::bounding_volume::{Aabb, BoundingVolume};
@@ -33,8 +33,8 @@ use super::rapier::prelude::{
 use super::{
     Anchor, Attachment, D, displacement, inv_mass_along, spin_at, spin_speed, to_rapier, torque,
 };
-use softbody::world::{ExternalStage, Substep};
-use softbody::{Body, Mode};
+use softbody::world::{ExternalContacts, ExternalStage, Substep, Surface};
+use softbody::{Body, Dim, Mode};
 
 /// The user data of a collider that mirrors one of the soft world's own surfaces (a wall, an
 /// obstacle) for the rigid bodies: particles skip it, as they meet the surface itself.
@@ -57,6 +57,10 @@ struct Target {
     com: Vector,
     linvel: Vector,
     angvel: AngVector,
+    /// The velocity now, before the substep's gravity (the same as `linvel` but for a dynamic
+    /// body): what restitution measures approach against, since a body held up by others (a box
+    /// on the ground) will not fall by gravity's `h` in the substep, as its predicted pose does.
+    linvel_now: Vector,
     friction: f32,
     restitution: f32,
 }
@@ -65,6 +69,11 @@ impl Target {
     /// The target's velocity at the point `p`.
     fn velocity_at(&self, p: Vector) -> Vector {
         self.linvel + spin_at(self.angvel, p - self.com)
+    }
+
+    /// The target's velocity at the point `p` without the substep's gravity.
+    fn velocity_now_at(&self, p: Vector) -> Vector {
+        self.linvel_now + spin_at(self.angvel, p - self.com)
     }
 }
 
@@ -80,10 +89,13 @@ struct Found {
     point: Vector,
     /// The particle's position when found.
     at: Vector,
-    /// The extra push of a bounce (restitution), world units.
+    /// A dynamic target's: the extra push of a bounce (restitution), world units.
     bounce: f32,
-    /// The passes' total push along the normal (mass × length).
+    /// A dynamic target's: the projections' total push along the normal (mass × length).
     pushed: f32,
+    /// A dynamic target's: the friction taken so far in the substep (mass × length), at most
+    /// μ × `pushed`.
+    rubbed: f32,
 }
 
 /// One soft body's targets and contacts in the current substep.
@@ -98,6 +110,8 @@ pub(crate) struct BodyContacts {
 pub(crate) struct Scratch {
     per_body: Vec<BodyContacts>,
     impulses: Impulses,
+    /// The substep's pushes and incoming speeds, for the soft world's contact response.
+    external: ExternalContacts<D>,
 }
 
 /// What one rigid body received in the substep.
@@ -106,6 +120,10 @@ struct Slot {
     /// The velocity impulse and torque impulse, for Rapier's step.
     impulse: Vector,
     torque: AngVector,
+    /// The impulse and torque impulse of joints (attachments), given to the velocity before
+    /// Rapier's step.
+    held: Vector,
+    held_torque: AngVector,
     /// How far the passes before this one have moved and turned it.
     moved: Vector,
     turned: AngVector,
@@ -151,6 +169,8 @@ pub(crate) struct Stage<'a> {
     pub hold: Option<super::Hold>,
     pub rapier_seconds: f64,
     pub coupling_seconds: f64,
+    /// The search of the substep's first projection, for its second (`settle`); `None` before.
+    pub search: Option<Search>,
     pub contacts: u64,
 }
 
@@ -165,8 +185,24 @@ impl ExternalStage<D> for Stage<'_> {
             stale: self.stale,
         };
         find(self.rapier, bodies, &mut self.scratch.per_body, search);
-        self.apply(step, bodies, search);
+        self.prepare(step, bodies);
+        self.project(step, bodies, search, false);
+        self.search = Some(search);
         self.coupling_seconds += (softbody::stats::now() - start).max(0.0);
+    }
+
+    fn settle(&mut self, step: &Substep<D>, bodies: &mut [Body<D>]) {
+        let Some(search) = self.search.take() else {
+            return;
+        };
+        let start = softbody::stats::now();
+        self.project(step, bodies, search, true);
+        self.coupling_seconds += (softbody::stats::now() - start).max(0.0);
+    }
+
+    fn contacts(&mut self) -> Option<&mut ExternalContacts<D>> {
+        let external = &mut self.scratch.external;
+        (!external.is_empty()).then_some(external)
     }
 
     fn end_substep(&mut self, step: &Substep<D>, _: &[Body<D>]) {
@@ -177,7 +213,10 @@ impl ExternalStage<D> for Stage<'_> {
         // Each rigid body's impulses from the particles act as a force over the step, beside
         // gravity and the user's own forces, so that Rapier's inner substeps see them as they see
         // gravity (a box resting on particles then reads at rest); the user's forces are put back
-        // as they were afterwards.
+        // as they were afterwards. Rapier's `k` inner substeps move a body by `(k + 1) / 2k` of
+        // what such a force's velocity would over the whole step, as they do under gravity: the
+        // passes reckon with that share (`Impulses::reach`). Joints' impulses change the velocity
+        // before the step instead (`Impulses::hold`).
         let impulses = &mut self.scratch.impulses;
         let inv_h = 1.0 / step.h;
         impulses.user.clear();
@@ -186,12 +225,16 @@ impl ExternalStage<D> for Stage<'_> {
             let Slot {
                 impulse: j,
                 torque: t,
+                held,
+                held_torque,
                 ..
             } = impulses.sums[k];
             if let Some(rb) = rapier.bodies.get_mut(handle) {
                 impulses.user.push((rb.user_force(), rb.user_torque()));
                 rb.add_force(j * inv_h, true);
                 rb.add_torque(t * inv_h, true);
+                rb.apply_impulse(held, true);
+                rb.apply_torque_impulse(held_torque, true);
             }
         }
         if let Some(hold) = &self.hold {
@@ -264,21 +307,23 @@ impl Stage<'_> {
         2.0 * (fastest + self.gravity * h) * h + rapier.integration_parameters.prediction_distance()
     }
 
-    /// Pushes the particles out of the colliders and pulls the attached ones, in [`PASSES`]
-    /// passes (see the file's design notes). Friction follows, on each contact's total push. What the rigid bodies received is
-    /// given to them in `end_substep`, as forces over Rapier's step.
-    fn apply(&mut self, step: &Substep<D>, bodies: &mut [Body<D>], search: Search) {
+    /// Counts the constraints on each rigid body, and records the contacts that came in fast
+    /// (restitution) for the response, with each collider's friction and restitution.
+    fn prepare(&mut self, step: &Substep<D>, bodies: &mut [Body<D>]) {
         let h = step.h;
         let Scratch {
-            per_body, impulses, ..
+            per_body,
+            impulses,
+            external,
         } = &mut *self.scratch;
-        let rigid = &self.rapier.bodies;
+        external.clear();
         let k = self
             .rapier
             .integration_parameters
             .num_solver_iterations
             .max(1) as f32;
         impulses.reach = (k + 1.0) / (2.0 * k);
+        let rigid = &self.rapier.bodies;
         let g = step.gravity.length();
         for contacts in per_body.iter().take(bodies.len()) {
             for f in &contacts.found {
@@ -295,38 +340,89 @@ impl Stage<'_> {
                 impulses.count(handle, held as u32);
             }
         }
-        for (body, contacts) in bodies.iter_mut().zip(per_body.iter_mut()) {
+        for (bi, (body, contacts)) in bodies.iter_mut().zip(per_body.iter_mut()).enumerate() {
             self.contacts += contacts.found.len() as u64;
             if contacts.found.is_empty() {
                 continue;
             }
             let r = body.collision_radius();
+            let centre = <D as Dim>::narrow(body.pose().centre);
             // Incoming normal speeds up to this are resting contact, not a bounce (as the soft
             // world's own contacts).
             let resting = 2.0 * g * h + 0.01 * r / h;
+            for t in contacts.targets.iter().filter(|t| t.dynamic.is_none()) {
+                external.set_material(
+                    surface_of(t),
+                    0.5 * (self.friction + t.friction),
+                    0.5 * (self.restitution + t.restitution),
+                );
+            }
             let (_, x0) = body.predicted_mut();
             for f in &mut contacts.found {
                 let t = &contacts.targets[f.target as usize];
-                let u = t.velocity_at(f.point);
+                let u = t.velocity_now_at(f.point);
                 let approach =
                     ((f.at - to_rapier(x0[f.particle as usize])) * (1.0 / h) - u).dot(f.normal);
                 let e = 0.5 * (self.restitution + t.restitution);
-                f.bounce = if approach < -resting && e > 0.0 {
-                    e * -approach * h
+                (f.bounce, f.pushed, f.rubbed) = (0.0, 0.0, 0.0);
+                if approach >= -resting {
+                    continue;
+                }
+                if t.dynamic.is_some() {
+                    f.bounce = e * -approach * h;
                 } else {
-                    0.0
-                };
-                f.pushed = 0.0;
+                    external.fast(
+                        bi,
+                        surface_of(t),
+                        centre,
+                        f64::from(f.mass),
+                        super::from_rapier(f.at),
+                        super::from_rapier(f.normal),
+                        f64::from(-approach),
+                    );
+                }
             }
         }
+    }
+
+    /// Pushes the particles out of the colliders in [`PASSES`] passes (see the file's design
+    /// notes), and with `settled` pulls the attached ones too; every push is recorded for the
+    /// response, which gives friction and restitution. The first projection (`settled` false)
+    /// runs on the predicted positions, before the shape's pull, so the goals see the contacts;
+    /// the second after the pull, on the positions the substep ends with, so that no particle
+    /// ends it inside a collider and the rigid bodies' impulses hold all that the particles did
+    /// in it (the pull included: otherwise a rigid body would feel a soft body's elasticity a
+    /// substep late, and a heavy body on a stiff hinge would gain energy). What the rigid bodies
+    /// received is given to them in `end_substep`.
+    fn project(
+        &mut self,
+        step: &Substep<D>,
+        bodies: &mut [Body<D>],
+        search: Search,
+        settled: bool,
+    ) {
+        let h = step.h;
+        let Scratch {
+            per_body,
+            impulses,
+            external,
+        } = &mut *self.scratch;
+        let rigid = &self.rapier.bodies;
         for _ in 0..PASSES {
-            for (body, contacts) in bodies.iter_mut().zip(per_body.iter_mut()) {
+            for (bi, (body, contacts)) in bodies.iter_mut().zip(per_body.iter_mut()).enumerate() {
                 if contacts.found.is_empty() {
                     continue;
                 }
+                let centre = <D as Dim>::narrow(body.pose().centre);
                 let (x, _) = body.predicted_mut();
                 for f in &mut contacts.found {
                     let t = &contacts.targets[f.target as usize];
+                    if settled && t.dynamic.is_some() {
+                        // Dynamic rigid bodies take their contacts' pushes once, on the predicted
+                        // positions: pushed again after the pull, a body resting on particles
+                        // would be pushed up twice by what holds it up, and rock.
+                        continue;
+                    }
                     let i = f.particle as usize;
                     let n = f.normal;
                     let arm = f.point - t.com;
@@ -338,40 +434,59 @@ impl Stage<'_> {
                         None => (Vector::ZERO, 0.0),
                     };
                     let xi = to_rapier(x[i]);
-                    let c = f.depth + f.bounce - ((xi - f.at) - moved).dot(n);
+                    // A dynamic target's bounce is given once, by the first projection; the
+                    // second only keeps the particle out.
+                    let bounce = if settled { 0.0 } else { f.bounce };
+                    let c = f.depth + bounce - ((xi - f.at) - moved).dot(n);
                     if c <= 0.0 {
                         continue;
                     }
                     let w_p = 1.0 / f.mass;
                     let lambda = c / (w_p + w_r);
-                    f.pushed += lambda;
                     x[i] = super::from_rapier(xi + n * (lambda * w_p));
-                    if let Some(handle) = t.dynamic {
-                        impulses.push(&rigid[handle], handle, arm, n * -lambda, h);
+                    match t.dynamic {
+                        Some(handle) => {
+                            f.pushed += lambda;
+                            impulses.push(&rigid[handle], handle, arm, n * -lambda, h);
+                        }
+                        None => external.push(
+                            bi,
+                            surface_of(t),
+                            centre,
+                            f64::from(lambda),
+                            x[i],
+                            super::from_rapier(n),
+                            super::from_rapier(t.velocity_at(f.point) * h),
+                        ),
                     }
                 }
             }
-            for a in self.attachments.iter() {
-                pull(a, bodies, rigid, impulses, search);
+            if settled {
+                for a in self.attachments.iter() {
+                    pull(a, bodies, rigid, impulses, search);
+                }
             }
             impulses.commit();
         }
-        // Coulomb friction: the slide relative to the collider over the substep, taken out up to
-        // μ times the contact's push.
+        // Coulomb friction against dynamic targets, particle by particle, in the first
+        // projection: the slide relative to the collider over the substep, taken out up to μ
+        // times the contact's push. Fixed and moving colliders get theirs from the response, as
+        // the world's own obstacles do.
         for (body, contacts) in bodies.iter_mut().zip(per_body.iter_mut()) {
-            if contacts.found.is_empty() {
+            if contacts.found.is_empty() || settled {
                 continue;
             }
             let (x, x0) = body.predicted_mut();
-            for f in &contacts.found {
+            for f in &mut contacts.found {
+                let t = &contacts.targets[f.target as usize];
+                let Some(handle) = t.dynamic else { continue };
                 if f.pushed <= 0.0 {
                     continue;
                 }
-                let t = &contacts.targets[f.target as usize];
                 let i = f.particle as usize;
                 let n = f.normal;
                 let arm = f.point - t.com;
-                let moved = t.dynamic.map_or(Vector::ZERO, |h| impulses.moved(h, arm));
+                let moved = impulses.moved(handle, arm);
                 let xi = to_rapier(x[i]);
                 let slide = (xi - to_rapier(x0[i])) - (t.velocity_at(f.point) * h + moved);
                 let tangent = slide - n * slide.dot(n);
@@ -381,19 +496,26 @@ impl Stage<'_> {
                 }
                 let dir = tangent * (1.0 / length);
                 let w_p = 1.0 / f.mass;
-                let w_r = t.dynamic.map_or(0.0, |handle| {
-                    impulses.inv_mass(&rigid[handle], handle, arm, dir)
-                });
+                let w_r = impulses.inv_mass(&rigid[handle], handle, arm, dir);
                 let mu = 0.5 * (self.friction + t.friction);
-                let lambda = (length / (w_p + w_r)).min(mu * f.pushed);
-                x[i] = super::from_rapier(xi - dir * (lambda * w_p));
-                if let Some(handle) = t.dynamic {
-                    impulses.push(&rigid[handle], handle, arm, dir * lambda, h);
+                let lambda = (length / (w_p + w_r)).min(mu * f.pushed - f.rubbed);
+                if lambda <= 0.0 {
+                    continue;
                 }
+                f.rubbed += lambda;
+                x[i] = super::from_rapier(xi - dir * (lambda * w_p));
+                impulses.push(&rigid[handle], handle, arm, dir * lambda, h);
             }
         }
         impulses.commit();
     }
+}
+
+/// A fixed or moving collider as a surface of the soft world's response (one patch per body,
+/// collider and part).
+fn surface_of(t: &Target) -> Surface {
+    let (index, generation) = t.collider.into_raw_parts();
+    Surface::Fixed((u64::from(index) << 32) | u64::from(generation))
 }
 
 /// How far the farthest point of collider `co` is from the centre of mass of its body `rb` (at
@@ -466,6 +588,21 @@ impl Impulses {
         slot.impulse += j;
         slot.torque += torque(arm, j);
     }
+
+    /// As [`Impulses::push`], for a joint (an attachment): the impulse changes the rigid body's
+    /// velocity before Rapier's step, which moves it by all of `p/m`, so that the held point's
+    /// velocity is its change of position over the substep, as the particle's is. (As a force
+    /// over the step, it would move the body by only `reach` of that while its velocity took all
+    /// of it, and a body swinging on a hinge would gain energy.)
+    fn hold(&mut self, rb: &RigidBody, handle: RigidBodyHandle, arm: Vector, p: Vector, h: f32) {
+        let (moved, turned) = displacement(rb, arm, p);
+        let slot = self.slot(handle);
+        slot.moving += moved;
+        slot.turning += turned;
+        let j = p * (1.0 / h);
+        slot.held += j;
+        slot.held_torque += torque(arm, j);
+    }
 }
 
 /// Pulls an attachment's particles towards their targets in one of the [`PASSES`] (each pass
@@ -497,8 +634,10 @@ fn pull(
     let com = body
         .zip(motion)
         .map(|((_, rb), m)| rb.mass_properties().world_com + m.linvel * h);
-    // 1 − (1 − k)^(1/passes) per pass: k of the gap over the passes.
-    let k = 1.0 - (1.0 - a.stiffness).powf(1.0 / PASSES as f32);
+    // The stiffness is given per reference step, as a soft body's is: over this substep it closes
+    // k_h of the gap (`stiffness_over`), 1 − (1 − k_h)^(1/passes) per pass.
+    let k_h = softbody::body::stiffness_over(a.stiffness, h);
+    let k = 1.0 - (1.0 - k_h).powf(1.0 / PASSES as f32);
     let dynamic = body.filter(|(_, rb)| rb.is_dynamic());
     for (&(b, i), &target) in a.resolved.iter().zip(&a.targets) {
         let Some(soft) = bodies.get_mut(b as usize) else {
@@ -527,14 +666,14 @@ fn pull(
         let lambda = k * length / (w_p + w_r);
         x[i] = super::from_rapier(xi + dir * (lambda * w_p));
         if let Some((handle, rb)) = dynamic {
-            impulses.push(rb, handle, arm, dir * -lambda, h);
+            impulses.hold(rb, handle, arm, dir * -lambda, h);
         }
     }
 }
 
 /// How the contacts of a substep are searched for.
 #[derive(Copy, Clone, Debug)]
-struct Search {
+pub(crate) struct Search {
     /// The substep, seconds.
     h: f32,
     /// Gravity, world units/s².
@@ -631,6 +770,7 @@ fn find_body(rapier: &PhysicsWorld, body: &Body<D>, out: &mut BodyContacts, sear
                     com: rb.mass_properties().world_com + motion.linvel * h,
                     linvel: motion.linvel,
                     angvel: motion.angvel,
+                    linvel_now: rb.linvel(),
                     friction: co.friction(),
                     restitution: co.restitution(),
                 }
@@ -643,6 +783,7 @@ fn find_body(rapier: &PhysicsWorld, body: &Body<D>, out: &mut BodyContacts, sear
                 com: Vector::ZERO,
                 linvel: Vector::ZERO,
                 angvel: Default::default(),
+                linvel_now: Vector::ZERO,
                 friction: co.friction(),
                 restitution: co.restitution(),
             },
@@ -689,6 +830,7 @@ fn find_body(rapier: &PhysicsWorld, body: &Body<D>, out: &mut BodyContacts, sear
                     at: p,
                     bounce: 0.0,
                     pushed: 0.0,
+                    rubbed: 0.0,
                 });
             }
         }

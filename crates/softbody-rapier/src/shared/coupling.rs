@@ -36,7 +36,18 @@ impl Default for Coupling {
 impl Coupling {
     /// A coupling with a Rapier world the caller already has (its bodies, colliders, joints and
     /// parameters are kept; its gravity is replaced by the soft world's at every step).
-    pub fn new(rapier: PhysicsWorld) -> Self {
+    ///
+    /// Rapier caps every rigid body's speed at `normalized_max_linear_velocity` (400 length
+    /// units per second by default), silently. The coupled world needs no such cap: the soft
+    /// world takes enough substeps that no collider moves further than a collision radius in one
+    /// ([`softbody::world::ExternalStage::sweep`]). So a Rapier world that still has Rapier's
+    /// default cap gets none; a cap the caller chose is kept.
+    pub fn new(mut rapier: PhysicsWorld) -> Self {
+        let params = &mut rapier.integration_parameters;
+        let default = super::rapier::prelude::IntegrationParameters::default();
+        if params.normalized_max_linear_velocity == default.normalized_max_linear_velocity {
+            params.normalized_max_linear_velocity = f32::MAX;
+        }
         Self {
             rapier,
             attachments: Vec::new(),
@@ -89,7 +100,8 @@ impl Coupling {
 
     /// Holds the particles of `soft`'s body `body` within `radius` of `at` to `anchor` — where
     /// each is now, in the world or in the rigid body's frame — closing `stiffness` (0, 1] of the
-    /// gap per substep. Returns the attachment's index.
+    /// gap per reference step of 1/60 s (see [`Attachment::stiffness`]). Returns the attachment's
+    /// index.
     ///
     /// # Errors
     /// [`CouplingError`] for a body or rigid body that does not exist, a radius that is not
@@ -198,6 +210,7 @@ impl Coupling {
             rapier_seconds: 0.0,
             coupling_seconds: 0.0,
             contacts: 0,
+            search: None,
         };
         let stepped = soft.step_with(&mut stage);
         let (rapier, coupling, contacts) =

@@ -177,7 +177,10 @@ impl Coupling {
             RigidKind::Fixed => RigidBodyBuilder::fixed(),
             RigidKind::Kinematic => RigidBodyBuilder::kinematic_velocity_based(),
         };
-        let builder = builder.pose(pose);
+        // The soft world's substeps keep every collider's travel per substep within a collision
+        // radius, its turn included (`Stage::sweep`), so Rapier's per-substep cap on turning is
+        // not needed, and a spin a scene gives is kept.
+        let builder = builder.pose(pose).allow_fast_rotation(true);
         let builder = if desc.kind == RigidKind::Fixed {
             builder
         } else {

@@ -844,10 +844,11 @@ impl<D: Dim> Body<D> {
         let spin = D::spin(inertia, kept.angular_momentum);
         // u = δ e^(−k h) (V + h a + Ω (x − c)): the uniform part goes with the acceleration (which
         // the integrator multiplies by (1 − δ) e^(−k h)), the turn into the pass when there is one.
-        let share = f64::from(m.damping * drag);
-        let keep = (1.0 - m.damping) * drag;
+        let damping = m.damping_over(h);
+        let share = f64::from(damping * drag);
+        let keep = (1.0 - damping) * drag;
         let lin = D::narrow((kept.velocity + ah) * share);
-        let mut k = self.integrator(h).with_keep(keep);
+        let mut k = Self::integrator_of(h, self.continuous_constants(h)).with_keep(keep);
         let turning = D::dmat_max_abs(spin) > 1e-9;
         if keep > 0.0 && !turning {
             return k.with_extra_accel::<D>(lin * (1.0 / keep));
@@ -873,10 +874,24 @@ impl<D: Dim> Body<D> {
     /// `tolerance.velocity` (and then its velocities are set to zero).
     pub fn release_constants(&self, h: f32) -> ReleaseConstants<D> {
         let m = &self.material;
+        self.constants_with(h, m.stiffness, m.damping)
+    }
+
+    /// The same constants for a continuous-mode step of `h` seconds, whose stiffness and damping
+    /// are taken over `h` from the [reference step](crate::body::REFERENCE_STEP)
+    /// ([`Material::stiffness_over`], [`Material::damping_over`]); the integrator then damps
+    /// relative to the rigid motion rather than by `keep` alone (see [`Body::continuous_start`]).
+    pub fn continuous_constants(&self, h: f32) -> ReleaseConstants<D> {
+        let m = &self.material;
+        self.constants_with(h, m.stiffness_over(h), m.damping_over(h))
+    }
+
+    /// A step's constants for stiffness `alpha` and damping `damping` of that step.
+    fn constants_with(&self, h: f32, alpha: f32, damping: f32) -> ReleaseConstants<D> {
         ReleaseConstants {
-            keep: 1.0 - m.damping,
-            pull: m.stiffness / h,
-            accel_h: self.acceleration * h + self.fit.goal_bias * (m.stiffness / h),
+            keep: 1.0 - damping,
+            pull: alpha / h,
+            accel_h: self.acceleration * h + self.fit.goal_bias * (alpha / h),
             tolerance: self.tested_tolerance(h),
         }
     }
@@ -944,7 +959,11 @@ impl<D: Dim> Body<D> {
     /// The integrator's constants for a step of `h`: damping, pull, the acceleration with the goal
     /// bias correction, the rest tolerances.
     fn integrator(&self, h: f32) -> Integrator {
-        let c = self.release_constants(h);
+        Self::integrator_of(h, self.release_constants(h))
+    }
+
+    /// The integrator of constants `c` for a step of `h`.
+    fn integrator_of(h: f32, c: ReleaseConstants<D>) -> Integrator {
         Integrator::new::<D>(
             c.keep,
             c.pull,
@@ -984,6 +1003,36 @@ impl<D: Dim> Body<D> {
             e += f64::from(self.rest.mass(i)) * f64::from(D::length_squared(v));
         }
         0.5 * e
+    }
+
+    /// The elastic energy of the body's shape as a continuous-mode body's stiffness sees it:
+    /// `½ k Σ m |x − g|²`, with `g` the goals of a fit of the positions now (one fit of the whole
+    /// body, in its deformation mode) and `k = α / ((1 − α) h_ref²)` the spring that its
+    /// stiffness is per second ([`stiffness_over`](crate::body::stiffness_over), `h_ref` the
+    /// [reference step](crate::body::REFERENCE_STEP)). With the kinetic energy and the potential
+    /// of gravity it is the energy that damping takes away and nothing else should add to. A
+    /// body of stiffness 1 (rigid goals) has none to store: infinite unless it is exactly at its
+    /// goals. The fit works on a copy: nothing of the body changes.
+    pub fn elastic_energy(&self) -> f64 {
+        let mut copy = self.clone();
+        let pose = copy.fit();
+        let mut goals = vec![D::zero(); self.len()];
+        let bias = write_goals(
+            &pose,
+            &self.rest,
+            &mut goals,
+            &mut crate::shape::FitScratch::default(),
+        );
+        let mut sum = 0.0;
+        for (i, (&x, &g)) in self.particles.positions.iter().zip(&goals).enumerate() {
+            sum += f64::from(self.rest.mass(i)) * f64::from(D::length_squared(g + bias - x));
+        }
+        let alpha = f64::from(self.material.stiffness);
+        if alpha >= 1.0 {
+            return if sum > 0.0 { f64::INFINITY } else { 0.0 };
+        }
+        let h = f64::from(crate::body::REFERENCE_STEP);
+        0.5 * alpha / ((1.0 - alpha) * h * h) * sum
     }
 
     /// The largest distance of a particle from its goal.

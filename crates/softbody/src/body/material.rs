@@ -27,11 +27,13 @@ use crate::shape::{Deformation, Plasticity, RotationEstimator};
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct Material {
     /// Stiffness α, in (0, 1] ([`STIFFNESS`]): the fraction of the way to the goals closed per
-    /// step (per substep in a physical world).
+    /// step in the release mode (the thesis's), and per [`REFERENCE_STEP`] in the continuous
+    /// mode and the physical world, whatever their step ([`Material::stiffness_over`]).
     pub stiffness: f32,
-    /// Damping δ, in [0, 1) ([`DAMPING`]): the fraction of the wobble's velocity (relative to the
-    /// body's rigid motion) lost per step in the continuous mode; of all velocity in the release
-    /// mode (the thesis's `fp = 1 − δ`).
+    /// Damping δ, in [0, 1) ([`DAMPING`]): the fraction of all velocity lost per step in the
+    /// release mode (the thesis's `fp = 1 − δ`); in the continuous mode the fraction of the
+    /// wobble's velocity (relative to the body's rigid motion) lost per [`REFERENCE_STEP`]
+    /// ([`Material::damping_over`]).
     pub damping: f32,
     /// Air drag, 1/s ([`AIR_DRAG`]): velocity, flight and spin included, decays as
     /// `e^(−air_drag · t)`. Continuous mode only.
@@ -55,7 +57,76 @@ pub struct Material {
     pub fracture: Option<Fracture>,
 }
 
+/// The step, in seconds, for which a continuous-mode body's stiffness and damping are given: 1/60
+/// s, a frame of a game. Steps and substeps of other lengths take what makes the same motion in
+/// the same time ([`stiffness_over`], [`Material::damping_over`]).
+pub const REFERENCE_STEP: f32 = 1.0 / 60.0;
+
+/// The fraction of the way to the goals that stiffness `alpha` (given per [`REFERENCE_STEP`])
+/// closes in a step or substep of `h` seconds.
+///
+/// The pull `x ← x + α_h (g − x)` of a position-based step is a spring of stiffness `k` (1/s²)
+/// taken implicitly, as XPBD takes a constraint of compliance `1/k`: `α_h = k h² / (1 + k h²)`.
+/// `k` is what gives `alpha` at the reference step, `k h_ref² = α / (1 − α)`, so
+///
+/// ```text
+/// α_h = α r² / (1 − α + α r²),   r = h / h_ref
+/// ```
+///
+/// The body then springs back with the same angular frequency `√k` at any step and substep count
+/// (the motion converges as `h` shrinks), and `α_h = α` at the reference step itself (exactly:
+/// that case returns `alpha`). Stiffness 1 is a rigid pull at any step.
+///
+/// ```
+/// use softbody::body::{REFERENCE_STEP, stiffness_over};
+/// assert_eq!(stiffness_over(0.3, REFERENCE_STEP), 0.3);
+/// assert_eq!(stiffness_over(1.0, 0.001), 1.0);
+/// // Half the step: a quarter of k h², so a quarter of the pull for a soft body.
+/// let half = stiffness_over(0.01, REFERENCE_STEP / 2.0);
+/// assert!((half / 0.01 - 0.25).abs() < 0.01);
+/// // The same spring: k = α_h / ((1 − α_h) h²) does not depend on h.
+/// let k = |h: f32| { let a = stiffness_over(0.5, h) as f64; a / ((1.0 - a) * (h as f64).powi(2)) };
+/// assert!((k(0.001) / k(REFERENCE_STEP) - 1.0).abs() < 1e-4);
+/// ```
+pub fn stiffness_over(alpha: f32, h: f32) -> f32 {
+    if h == REFERENCE_STEP || alpha >= 1.0 {
+        return alpha;
+    }
+    let r = f64::from(h / REFERENCE_STEP);
+    let a = f64::from(alpha);
+    let kh2 = a * r * r;
+    (kh2 / (1.0 - a + kh2)) as f32
+}
+
 impl Material {
+    /// The fraction of the way to the goals this material's stiffness closes in a continuous-mode
+    /// step or substep of `h` seconds ([`stiffness_over`]).
+    pub fn stiffness_over(&self, h: f32) -> f32 {
+        stiffness_over(self.stiffness, h)
+    }
+
+    /// The fraction of the wobble's velocity a continuous-mode step or substep of `h` seconds
+    /// keeps: `(1 − δ)^(h / h_ref)`, so that the wobble decays at the same rate per second at any
+    /// step ([`REFERENCE_STEP`]). Exactly `1 − δ` at the reference step.
+    pub fn keep_over(&self, h: f32) -> f32 {
+        let keep = 1.0 - self.damping;
+        if h == REFERENCE_STEP {
+            keep
+        } else {
+            libm::powf(keep, h / REFERENCE_STEP)
+        }
+    }
+
+    /// The damping of a continuous-mode step or substep of `h` seconds: `1 −`
+    /// [`Material::keep_over`], exactly `δ` at the reference step.
+    pub fn damping_over(&self, h: f32) -> f32 {
+        if h == REFERENCE_STEP {
+            self.damping
+        } else {
+            1.0 - self.keep_over(h)
+        }
+    }
+
     /// The defaults for a body whose particles are `spacing` apart (the collision radius is
     /// [`COLLISION_RADIUS`]'s default times the spacing).
     pub fn for_spacing(spacing: f32) -> Self {

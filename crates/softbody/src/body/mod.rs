@@ -21,7 +21,7 @@ pub use body::{Body, ContinuousStart, QuadraticRest, ReleaseConstants};
 pub use body_builder::BodyBuilder;
 pub use builtin::{BUILTIN_NAMES, Builtin};
 pub use lattice::Lattice;
-pub use material::Material;
+pub use material::{Material, REFERENCE_STEP, stiffness_over};
 pub use outline::{DrawnBlueprint, MAX_OUTLINE_POINTS, Outline};
 pub use rest_shape::RestShape;
 pub use voxels::{MAX_VOXEL_ROWS, VoxelBlueprint};

@@ -40,6 +40,7 @@ use crate::dim::Dim;
 use crate::dynamics::{Mode, RigidMotion, dot};
 
 use super::contact_patch::PatchSum;
+use super::external_contacts::ExternalContacts;
 
 /// Passes over the contacts.
 const PASSES: usize = 8;
@@ -49,8 +50,8 @@ const PASSES: usize = 8;
 struct Contact<D: Dim> {
     /// The body pushed along `normal`.
     a: usize,
-    /// The other body, or none for a wall or obstacle.
-    b: Option<usize>,
+    /// What it touches.
+    b: Other,
     at: D::DVector,
     /// Unit, pointing into `a`.
     normal: D::DVector,
@@ -63,11 +64,24 @@ struct Contact<D: Dim> {
     bounce: f64,
     /// Whether the contact came in fast (faster than a resting contact does).
     fast: bool,
+    /// Its Coulomb friction coefficient.
+    friction: f64,
     /// The accumulated normal impulse of the response, `j` (at least `−pushed` for a fast contact,
     /// at least 0 for a resting one).
     normal_impulse: f64,
     /// The accumulated friction impulse (on `a`).
     friction_impulse: D::DVector,
+}
+
+/// What a body's contact touches.
+#[derive(Copy, Clone, Debug, PartialEq)]
+enum Other {
+    /// A wall, an obstacle or an external stage's surface that takes no impulse.
+    Surface,
+    /// Another body of the world.
+    Body(usize),
+    /// A party of the external stage ([`ExternalContacts`]).
+    Party(usize),
 }
 
 /// What the response did to one body in this substep.
@@ -142,17 +156,20 @@ impl<D: Dim> ContactResponse<D> {
         self.contacts.capacity() * std::mem::size_of::<Contact<D>>()
     }
 
-    /// Responds to the substep's patches: the bodies' own surface patches, and `pairs` between
-    /// bodies. Each body's `scratch.response` must hold its rigid motion ([`BodyResponse::from`]);
-    /// it is left with the motion after the response.
+    /// Responds to the substep's patches: the bodies' own surface patches, `pairs` between
+    /// bodies, and an external stage's patches (`external`, whose parties are left with their
+    /// motion after the response). Each body's `scratch.response` must hold its rigid motion
+    /// ([`BodyResponse::from`]); it is left with the motion after the response.
     pub(crate) fn respond(
         &mut self,
         bodies: &mut [Body<D>],
         pairs: &[(u32, u32, PatchSum<D>)],
+        external: Option<&mut ExternalContacts<D>>,
         law: ResponseLaw,
     ) {
         let h = f64::from(law.h);
-        let contact = |a: usize, b: Option<usize>, p: &PatchSum<D>| -> Option<Contact<D>> {
+        let contact = |a: usize, b: Other, p: &PatchSum<D>, material: Option<(f32, f32)>| {
+            let (friction, restitution) = material.unwrap_or((law.friction, law.restitution));
             let length = dot::<D>(p.normal, p.normal).sqrt();
             if p.push <= 0.0 || length <= 0.0 || !length.is_finite() {
                 return None;
@@ -161,7 +178,7 @@ impl<D: Dim> ContactResponse<D> {
             // rather than being stopped, and sprung back, by the body's own elasticity); any
             // other at least stops approaching, which is what holds a tall body up on its base.
             let bounce = if p.fast_mass > 0.0 {
-                f64::from(law.restitution) * p.fast_speed / p.fast_mass
+                f64::from(restitution) * p.fast_speed / p.fast_mass
             } else {
                 0.0
             };
@@ -178,6 +195,7 @@ impl<D: Dim> ContactResponse<D> {
                 pushed: p.push / h,
                 bounce,
                 fast: p.fast_mass > 0.0,
+                friction: f64::from(friction),
                 normal_impulse: 0.0,
                 friction_impulse: D::DVector::default(),
             })
@@ -185,28 +203,47 @@ impl<D: Dim> ContactResponse<D> {
         self.contacts.clear();
         // Room for every patch there is, so that contacts made one by one do not grow it.
         let surfaces: usize = bodies.iter().map(|b| b.scratch.surface_patches.len()).sum();
-        self.contacts.reserve(surfaces + pairs.len());
+        let outside = external.as_ref().map_or(0, |e| e.patches.len());
+        self.contacts.reserve(surfaces + pairs.len() + outside);
         for (i, body) in bodies.iter().enumerate() {
             if body.mode() != Mode::Continuous {
                 continue;
             }
             for p in &body.scratch.surface_patches {
-                self.contacts.extend(contact(i, None, p));
+                self.contacts.extend(contact(i, Other::Surface, p, None));
+            }
+        }
+        if let Some(e) = external.as_deref() {
+            for p in &e.patches {
+                let a = p.body as usize;
+                if bodies.get(a).is_none_or(|b| b.mode() != Mode::Continuous) {
+                    continue;
+                }
+                let other = match p.party {
+                    Some(k) if (k as usize) < e.parties.len() => Other::Party(k as usize),
+                    Some(_) => continue,
+                    None => Other::Surface,
+                };
+                self.contacts.extend(contact(a, other, &p.sums, p.material));
             }
         }
         for (a, b, p) in pairs {
             self.contacts
-                .extend(contact(*a as usize, Some(*b as usize), p));
+                .extend(contact(*a as usize, Other::Body(*b as usize), p, None));
         }
         if self.contacts.is_empty() {
             return;
         }
-        let mu = f64::from(law.friction);
+        let mut none = Vec::new();
+        let parties = match external {
+            Some(e) => &mut e.parties,
+            None => &mut none,
+        };
         for _ in 0..PASSES {
             for c in &mut self.contacts {
                 // Restitution, or no approach: the relative normal velocity up to the target.
                 {
-                    let (ma, mb) = motions(bodies, c);
+                    let (ma, mb) = motions(bodies, parties, c);
                     let k = ma.inverse_mass_along(c.normal, c.at)
                         + mb.map_or(0.0, |m| m.inverse_mass_along(c.normal, c.at));
                     let vn = dot::<D>(c.relative(&ma, mb.as_ref()), c.normal);
@@ -220,16 +257,16 @@ impl<D: Dim> ContactResponse<D> {
                         let dj = total - c.normal_impulse;
                         c.normal_impulse = total;
                         if dj != 0.0 {
-                            c.push(bodies, c.normal * dj, false);
+                            c.push(bodies, parties, c.normal * dj, false);
                         }
                     }
                 }
                 // Coulomb friction: stop the sliding at the contact, within μ × the normal impulse.
-                let (ma, mb) = motions(bodies, c);
+                let (ma, mb) = motions(bodies, parties, c);
                 let rel = c.relative(&ma, mb.as_ref());
                 let tangent = rel - c.normal * dot::<D>(rel, c.normal);
                 let slide = dot::<D>(tangent, tangent).sqrt();
-                let bound = mu * (c.pushed + c.normal_impulse).max(0.0);
+                let bound = c.friction * (c.pushed + c.normal_impulse).max(0.0);
                 let mut wanted = c.friction_impulse;
                 if slide > 0.0 {
                     let t = tangent * (1.0 / slide);
@@ -248,19 +285,28 @@ impl<D: Dim> ContactResponse<D> {
                 let dj = wanted - c.friction_impulse;
                 c.friction_impulse = wanted;
                 if dot::<D>(dj, dj) > 0.0 {
-                    c.push(bodies, dj, true);
+                    c.push(bodies, parties, dj, true);
                 }
             }
         }
     }
 }
 
-/// The current rigid motions of a contact's two bodies.
-fn motions<D: Dim>(bodies: &[Body<D>], c: &Contact<D>) -> (RigidMotion<D>, Option<RigidMotion<D>>) {
-    (
-        bodies[c.a].scratch.response.after,
-        c.b.map(|k| bodies[k].scratch.response.after),
-    )
+/// The external stage's parties: each one's motion before the response and after it.
+type Parties<D> = Vec<(RigidMotion<D>, RigidMotion<D>)>;
+
+/// The current rigid motions of a contact's two bodies (none for a surface).
+fn motions<D: Dim>(
+    bodies: &[Body<D>],
+    parties: &Parties<D>,
+    c: &Contact<D>,
+) -> (RigidMotion<D>, Option<RigidMotion<D>>) {
+    let other = match c.b {
+        Other::Surface => None,
+        Other::Body(k) => Some(bodies[k].scratch.response.after),
+        Other::Party(k) => Some(parties[k].1),
+    };
+    (bodies[c.a].scratch.response.after, other)
 }
 
 impl<D: Dim> Contact<D> {
@@ -270,13 +316,21 @@ impl<D: Dim> Contact<D> {
     }
 
     /// Applies impulse `j` to `a` at the contact, and `−j` to `b`.
-    fn push(&self, bodies: &mut [Body<D>], j: D::DVector, friction: bool) {
+    fn push(
+        &self,
+        bodies: &mut [Body<D>],
+        parties: &mut Parties<D>,
+        j: D::DVector,
+        friction: bool,
+    ) {
         bodies[self.a].scratch.response.apply(j, self.at, friction);
-        if let Some(b) = self.b {
-            bodies[b]
+        match self.b {
+            Other::Surface => {}
+            Other::Body(b) => bodies[b]
                 .scratch
                 .response
-                .apply(j * -1.0, self.at, friction);
+                .apply(j * -1.0, self.at, friction),
+            Other::Party(k) => parties[k].1.apply(j * -1.0, self.at),
         }
     }
 }

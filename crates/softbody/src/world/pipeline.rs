@@ -15,12 +15,14 @@
 //! fit, goals  the pose (or the regions' fits) of the predicted x,       shape_match
 //!             goals g
 //! plasticity  the plastic state creeps (past the yield)
-//! integrate   x ← x + α (g − x); contacts projected once more;          shape_match, settle
+//! integrate   x ← x + α_h (g − x); contacts projected once more, and    shape_match, settle
+//!             the external stage's (ExternalStage::settle);
 //!             x pushed out of walls and obstacles again (recorded);
 //!             v ← (x − x₀)/h (taken as v + (x − x̂)/h from the
 //!             prediction x̂); the body's rigid motion (V, Ω)
 //! respond     Coulomb friction and restitution on each body's rigid     ContactResponse
-//!             motion, from its contact patches (contact_response)
+//!             motion, from its contact patches and the external stage's
+//!             (ExternalStage::contacts, contact_response)
 //! damp        the response given to the particles; then              finish
 //!             v ← v_r + (1 − δ)^(1/n) (v − v_r), v_r = V + Ω (x − c),
 //!             and v ← e^(−k h) v (air drag k); the rest test
@@ -66,6 +68,7 @@ use crate::stats::{Stage, StageTimer, now};
 use super::contact::{Pass, Surfaces, collide_surfaces};
 use super::contact_patch::{PatchSum, parts};
 use super::contact_response::{BodyResponse, ContactResponse, ResponseLaw};
+use super::external_contacts::ExternalContacts;
 use super::particle_contacts::{PairPass, ParticleContacts};
 
 /// One substep of the physical step, as every stage sees it.
@@ -143,6 +146,25 @@ pub trait ExternalStage<D: Dim> {
         let _ = (substep, bodies);
     }
 
+    /// Runs after the shapes' pull, on the positions the substep ends with (before velocities are
+    /// taken from them): a second projection of the stage's constraints, as the world's own
+    /// walls and obstacles push particles out again there, so that the pull does not leave them
+    /// inside, and so that what the stage gives to bodies of its own (impulses on rigid bodies)
+    /// holds all the particles did in the substep. Bodies in the release mode are included and
+    /// should be left alone.
+    fn settle(&mut self, substep: &Substep<D>, bodies: &mut [Body<D>]) {
+        let _ = (substep, bodies);
+    }
+
+    /// The contacts the stage recorded in this substep's `collide` and `settle`, for the world's
+    /// contact response, which gives the bodies friction and restitution off the stage's
+    /// surfaces as off its own walls and obstacles, and the stage's parties their share (see
+    /// [`ExternalContacts`]). Asked once per substep, after `settle`. `None` (the default): the
+    /// stage recorded none, and gives friction and restitution itself if it gives any.
+    fn contacts(&mut self) -> Option<&mut ExternalContacts<D>> {
+        None
+    }
+
     /// Runs when the substep is over: positions and velocities are final for it.
     fn end_substep(&mut self, substep: &Substep<D>, bodies: &[Body<D>]) {
         let _ = (substep, bodies);
@@ -205,6 +227,9 @@ pub(crate) fn substep<D: Dim>(
         contacts.reproject(bodies, pair_pass(step, None));
         collide_seconds += (now() - start).max(0.0);
     }
+    let start = now();
+    external.settle(step, bodies);
+    collide_seconds += (now() - start).max(0.0);
     for_bodies(bodies, parallel, |b| {
         if b.mode() == Mode::Continuous {
             settle(b, step, surfaces);
@@ -219,6 +244,7 @@ pub(crate) fn substep<D: Dim>(
     scratch.response.respond(
         bodies,
         pairs,
+        external.contacts(),
         ResponseLaw {
             h: step.h,
             restitution: step.restitution,
@@ -427,13 +453,13 @@ fn shape_match<D: Dim>(b: &mut Body<D>, h: f32) {
         );
     }
     timer.end(Stage::Plasticity);
-    // Stiffness acts on each substep (the documented rule, `docs/parameters.md`): n substeps close
-    // 1 − (1 − α)^n of the way per step, so more substeps make a body stiffer. Damping, below, is
-    // shared out over the substeps instead.
+    // Stiffness is given per reference step and taken over the substep's h (`stiffness_over`, an
+    // implicit spring of the same k at any h), so that neither dt nor the substep count, automatic
+    // ones included, changes how stiff a body is. Damping, below, likewise.
     // The pull has no net push in exact arithmetic; what rounding the positions to f32 gives it
     // is summed here and taken back out of the velocities (`settle`), so that momentum is kept to
     // the rounding of the velocities, not of the positions.
-    let alpha = b.material.stiffness;
+    let alpha = b.material.stiffness_over(h);
     let rest = &b.rest;
     let p = &mut b.particles;
     zip_chunks(
@@ -531,8 +557,9 @@ fn finish<D: Dim>(b: &mut Body<D>, step: &Substep<D>) {
     let sw = D::narrow_matrix(response.slid.1 * f64::from(h));
     let vr = D::narrow(after.velocity);
     let wr = D::narrow_matrix(after.spin);
-    // Damping takes δ per step, shared out over the substeps; air drag k per second.
-    let keep = libm::powf(1.0 - b.material.damping, 1.0 / step.count.max(1) as f32);
+    // Damping takes δ per reference step, (1 − δ)^(h / h_ref) kept per substep; air drag k per
+    // second.
+    let keep = b.material.keep_over(h);
     let drag = libm::expf(-b.material.air_drag * h);
     let tol = b.tested_tolerance(h).velocity;
     let tol2 = tol * tol;
