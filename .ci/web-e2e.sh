@@ -28,7 +28,10 @@ need=""
 command -v chromium >/dev/null || need="$need chromium fonts-dejavu-core"
 command -v node >/dev/null || need="$need nodejs"
 command -v npm >/dev/null || need="$need npm"
-command -v convert >/dev/null || need="$need imagemagick"
+# ImageMagick's own `convert` (Debian's, in /usr/bin): a `convert` elsewhere on the PATH may be a
+# stand-in that is not ImageMagick.
+[ -x /usr/bin/convert ] && /usr/bin/convert -version 2>/dev/null | grep -q ImageMagick ||
+  need="$need imagemagick"
 command -v Xvfb >/dev/null || need="$need xvfb xauth"
 if [ -n "$need" ]; then
   echo "web: installing$need"
@@ -59,7 +62,7 @@ for path in scenes/*.json; do
 done
 export NATIVE_RESULTS
 # An image to drop on the page: an opaque rectangle on a transparent ground.
-convert -size 48x32 xc:none -fill '#3080d0' -draw 'rectangle 6,6 41,25' "$out/shape.png"
+/usr/bin/convert -size 48x32 xc:none -fill '#3080d0' -draw 'rectangle 6,6 41,25' "$out/shape.png"
 export DROP_IMAGE="$out/shape.png"
 node crates/softbody-web/tests/e2e.mjs dist "$out" 10000,100000
 

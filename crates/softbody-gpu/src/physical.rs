@@ -60,6 +60,7 @@ pub(crate) struct ObstacleConstants {
 #[derive(Copy, Clone, Debug, Pod, Zeroable)]
 pub(crate) struct PhysState {
     pub radius: f32,
+    /// The stiffness per reference step; the pull takes its substep's own from the tables.
     pub stiffness: f32,
     pub extra: f32,
     pub rest_radius: f32,

@@ -63,17 +63,19 @@
 //! proportional to the approach speed. Every positional correction `Δx` of a particle of mass `m`
 //! changes its velocity by `Δx / h` (the soft world's velocity pass), and the rigid body receives
 //! the opposite impulse, `−m Δx / h`, at the contact point: the momentum of the pair is kept. The
-//! impulses change the rigid bodies' velocities just before Rapier's step, which then moves each
-//! by `h Δv`, the displacement the passes reckoned with: a rigid body's velocity follows its
-//! position as a particle's does, so the coupling makes no energy (a hinge swings down, never
-//! up). Rapier's own cap on rigid speeds (400 units/s by default) is lifted
+//! impulses act as a force over Rapier's step, as gravity does, so a box resting on a soft body
+//! reads at rest. Fixed and moving colliders take no friction or restitution of their own: their
+//! pushes go to the soft world's contact response ([`softbody::world::ExternalContacts`]), so a
+//! soft body bounces off and rests on them exactly as on a static obstacle of the same shape.
+//! Rapier's own cap on rigid speeds (400 units/s by default) is lifted
 //! ([`dim2::Coupling::new`]): the substeps bound every collider's travel instead.
 //! Fixed and kinematic bodies take no impulse, as the soft world's own obstacles.
 //!
 //! **Attachments** ([`dim2::Attachment`]) hold particles to points in a rigid body's frame or to
 //! fixed points with a stiffness (the fraction of the gap closed per reference step of 1/60 s, as
-//! a soft body's stiffness is, so the same at any substep count); the pull is shared
-//! and returned as an impulse like a contact, so a hanging soft body pulls its rigid body down.
+//! a soft body's stiffness is, so the same at any substep count), after the soft bodies' pull;
+//! the pull is shared and returned to the rigid body as an impulse on its velocity before
+//! Rapier's step, so a hanging soft body pulls its rigid body down and a hinge makes no energy.
 //!
 //! **Holding by a point** ([`dim2::Hold`]): an app's pointer picks a rigid body by a point or a
 //! ray ([`dim2::Coupling::pick`]) and takes hold of it there ([`dim2::Coupling::hold`]); each

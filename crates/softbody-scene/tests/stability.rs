@@ -160,3 +160,33 @@ fn the_motion_converges_as_the_step_and_the_substeps_shrink() {
         "1 vs 2, 2 vs 4, 4 vs 8 substeps: {d:?}"
     );
 }
+
+#[test]
+fn soft_blocks_stacked_at_the_defaults_do_not_pass_into_each_other() {
+    let mut s = scene("stack-4.json");
+    run(&mut s, 3000, |_, _| {});
+    let bodies = s.world.bodies();
+    let contact = 2.0 * bodies[0].collision_radius();
+    let mut closest = f32::MAX;
+    for (i, a) in bodies.iter().enumerate() {
+        for b in &bodies[i + 1..] {
+            for p in a.positions() {
+                for q in b.positions() {
+                    closest = closest.min(p.distance(*q));
+                }
+            }
+        }
+    }
+    assert!(
+        closest >= 0.9 * contact,
+        "particles of two blocks {closest} apart, the contact distance {contact}"
+    );
+    // Each block on the one below: the centres of mass rise block by block.
+    let heights: Vec<f64> = bodies.iter().map(|b| b.centre_of_mass().y).collect();
+    assert!(
+        heights
+            .windows(2)
+            .all(|w| w[1] - w[0] > 3.0 * f64::from(contact)),
+        "{heights:?}"
+    );
+}

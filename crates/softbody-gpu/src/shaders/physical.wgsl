@@ -75,7 +75,8 @@ struct Obstacle {
 
 // One physical body's constants (uploaded) and what its substep's stages hand on.
 struct Phys {
-    // Collision radius, stiffness, (|g| + |a|) h of the step, the rest shape's radius.
+    // Collision radius, stiffness (per reference step: the pull takes its substep's from the
+    // tables), (|g| + |a|) h of the step, the rest shape's radius.
     radius: f32,
     stiffness: f32,
     extra: f32,

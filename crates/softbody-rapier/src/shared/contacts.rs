@@ -16,11 +16,24 @@
 //! multiplied by its number of constraints in the substep (mass splitting: each pass moves it by
 //! all of them at once, so no order of the constraints is favoured and none is given the whole
 //! body). At the end of each pass the rigid body's share moves it in the passes' reckoning (its
-//! centre by `P/m`, its turn by `I⁻¹ (r × P)`), so that the next pass sees it there: a box pressed
-//! between two soft bodies is pushed by both consistently. Coulomb friction follows, up to μ times
-//! each contact's total push. The impulses on each rigid body are added up and given to its
-//! velocity once, before Rapier's step, so that Rapier moves it by just what the passes reckoned:
-//! its change of velocity is its change of position over the substep, as a particle's is.
+//! centre by `P/m`, its turn by `I⁻¹ (r × P)`, scaled by how much of that Rapier's own substeps
+//! will move it), so that the next pass sees it there: a box pressed between two soft bodies is
+//! pushed by both consistently. The impulses on each rigid body are added up and given to it once,
+//! as a force over Rapier's step (beside the user's own forces, which are put back after it).
+//!
+//! There are two projections a substep, as the soft world has for its own walls and obstacles:
+//! `collide`, on the predicted positions, so that the shapes' goals see the contacts, and `settle`,
+//! after the shapes' pull, so that no particle ends the substep inside a fixed or moving collider.
+//! Contacts with those colliders take no friction or restitution here: their pushes are recorded
+//! in the soft world's [`ExternalContacts`] and its contact response gives both to each soft body as
+//! a whole, exactly as off a static obstacle. Contacts with dynamic rigid bodies are projected in
+//! `collide` alone (pushed again after the pull, a box resting on particles rocks), with their
+//! bounce in the push and Coulomb friction per particle, up to μ times each contact's push.
+//! Attachments pull in `settle`, after the shapes' pull, so that a rigid body feels a soft body's
+//! elasticity in the substep it acts, and their impulses change the rigid body's velocity before
+//! Rapier's step rather than acting as a force over it: the held point's velocity is then its
+//! change of position over the substep, as the particle's is, and a bar on a hinge gains no energy
+//! from the coupling.
 
 use super::rapier::math::{AngVector, Pose, Vector};
 use super::rapier::parry::bounding_volume::{Aabb, BoundingVolume};

@@ -37,6 +37,10 @@ use super::contact_patch::{PatchSum, part, parts};
 /// come into contact during the projection passes are still found.
 const SEARCH_MARGIN: f32 = 0.25;
 
+/// How strongly the stacking weights favour the higher particle of a pair between two bodies: a
+/// particle a whole contact distance above its partner takes `e^κ` times its share.
+const STACKING: f32 = 2.0;
+
 /// Within a body, pairs closer than this many contact distances at rest never collide.
 const SELF_EXCLUSION: f32 = 1.5;
 
@@ -87,6 +91,8 @@ pub(crate) struct PairPass {
     /// With `Some(threshold)`, pairs coming together faster than it (world units/s) record their
     /// approach speed for restitution: the first pass of a substep.
     pub approach: Option<f32>,
+    /// The unit vector against gravity (zero without gravity), for the stacking weights.
+    pub up: [f32; 3],
 }
 
 type Aabb = ([f32; 3], [f32; 3]);
@@ -656,7 +662,8 @@ impl<D: Dim> ParticleContacts<D> {
         let inv_h = 1.0 / pass.h;
         // Consecutive pairs mostly join the same two bodies: the last patch found is tried first.
         let mut last: Option<((u32, u32, u32), usize)> = None;
-        for &(a, b) in &self.pairs {
+        for k in 0..self.pairs.len() {
+            let (a, b) = self.pairs[k];
             let (a, b) = (a as usize, b as usize);
             let d = self.pos[a] - self.pos[b];
             let reach = self.radius[a] + self.radius[b];
@@ -668,7 +675,23 @@ impl<D: Dim> ParticleContacts<D> {
             let n = d * (1.0 / l);
             let pen = reach - l;
             let (wa, wb) = (self.weight[a], self.weight[b]);
-            let (sa, sb) = (wa / (wa + wb), wb / (wa + wb));
+            let (ba0, bb0) = (self.body[a], self.body[b]);
+            let (sa, sb) = if ba0 >> 1 != bb0 >> 1 && pass.up != [0.0; 3] {
+                // Between two bodies under gravity, the higher particle takes more of the push:
+                // its weight is scaled by e^(κ Δh / reach), Δh how much higher it is. A stack is
+                // then pushed up from below rather than its lower bodies into the floor, and
+                // what rests on a body is held up by it in one pass (shock propagation, as mass
+                // scaling for stacking in position-based dynamics).
+                let mut dh = 0.0f32;
+                for (k, &u) in pass.up.iter().enumerate().take(D::N) {
+                    dh += u * (D::component(self.pos[a], k) - D::component(self.pos[b], k));
+                }
+                let f = libm::expf((STACKING * dh / reach).clamp(-8.0, 8.0));
+                let (wa, wb) = (wa * f, wb);
+                (wa / (wa + wb), wb / (wa + wb))
+            } else {
+                (wa / (wa + wb), wb / (wa + wb))
+            };
             let (ba, bb) = (self.body[a], self.body[b]);
             let approach = pass.approach.map(|threshold| {
                 let rel = (self.pos[a] - self.prev[a]) - (self.pos[b] - self.prev[b]);
@@ -714,8 +737,11 @@ impl<D: Dim> ParticleContacts<D> {
                 }
             };
             let patch = &mut self.patches[slot].2;
+            // The normal impulse (× h) the pair gave: with stacking weights the higher particle
+            // takes more of the push than its mass would, and its share is the contact's weight
+            // on it (what friction is bounded by).
             patch.add_push(
-                f64::from(pen / (wa + wb)),
+                f64::from((pen * sa / wa).max(pen * sb / wb)),
                 mid,
                 reach,
                 into_lower,
@@ -835,6 +861,7 @@ mod tests {
                 h: 0.01,
                 friction: 0.3,
                 approach: None,
+                up: [0.0; 3],
             });
         }
         let end = worst(&c);

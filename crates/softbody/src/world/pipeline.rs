@@ -263,10 +263,18 @@ pub(crate) fn substep<D: Dim>(
 
 /// The particle contacts' pass constants; `approach` the resting threshold of the first pass.
 fn pair_pass<D: Dim>(step: &Substep<D>, approach: Option<f32>) -> PairPass {
+    let g = D::length_squared(step.gravity).sqrt();
+    let mut up = [0.0f32; 3];
+    if g > 0.0 && g.is_finite() {
+        for (k, u) in up.iter_mut().enumerate().take(D::N) {
+            *u = -D::component(step.gravity, k) / g;
+        }
+    }
     PairPass {
         h: step.h,
         friction: step.friction,
         approach,
+        up,
     }
 }
 
