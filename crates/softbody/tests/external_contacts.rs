@@ -218,3 +218,32 @@ fn stiffness_and_damping_mean_the_same_at_any_step_and_substep_count() {
         assert!((x - s[3]).abs() < 0.1 * 0.3 * 14.0, "{e:?} {s:?}");
     }
 }
+
+#[test]
+fn elastic_energy_is_zero_at_rest_and_grows_with_the_square_of_the_stretch() {
+    let body = || {
+        BodyBuilder::builtin(Builtin::Rectangle {
+            width: 6,
+            height: 6,
+        })
+        .unwrap()
+        .spacing(2.0)
+        .stiffness(0.3)
+        .mode(Mode::Continuous)
+        .build()
+        .unwrap()
+    };
+    let rest = body();
+    assert!(rest.elastic_energy() < 1e-9, "{}", rest.elastic_energy());
+    // One corner pulled out by d: the rigid fit takes part of it up, the rest is the stretch.
+    let pulled = |d: f32| {
+        let mut b = body();
+        let mut x = b.positions().to_vec();
+        x[0] += Vec2::new(d, 0.0);
+        b.set_positions(&x).unwrap();
+        b.elastic_energy()
+    };
+    let (e1, e2) = (pulled(0.1), pulled(0.2));
+    assert!(e1 > 0.0);
+    assert!((e2 / e1 - 4.0).abs() < 0.05, "{e1} {e2}");
+}

@@ -1012,17 +1012,20 @@ impl<D: Dim> Body<D> {
     /// [reference step](crate::body::REFERENCE_STEP)). With the kinetic energy and the potential
     /// of gravity it is the energy that damping takes away and nothing else should add to. A
     /// body of stiffness 1 (rigid goals) has none to store: infinite unless it is exactly at its
-    /// goals. The fit works on a copy: nothing of the body changes.
+    /// goals. Nothing of the body changes.
     pub fn elastic_energy(&self) -> f64 {
-        let mut copy = self.clone();
-        let pose = copy.fit();
-        let mut goals = vec![D::zero(); self.len()];
-        let bias = write_goals(
-            &pose,
+        let mut scratch = crate::shape::FitScratch::default();
+        let pose = fit_parts(
+            &self.particles,
             &self.rest,
-            &mut goals,
-            &mut crate::shape::FitScratch::default(),
+            &self.material,
+            &self.fit,
+            self.pin,
+            None,
+            &mut scratch,
         );
+        let mut goals = vec![D::zero(); self.len()];
+        let bias = write_goals(&pose, &self.rest, &mut goals, &mut scratch);
         let mut sum = 0.0;
         for (i, (&x, &g)) in self.particles.positions.iter().zip(&goals).enumerate() {
             sum += f64::from(self.rest.mass(i)) * f64::from(D::length_squared(g + bias - x));
